@@ -1,0 +1,32 @@
+# pinarm: every target creates and uses the virtual environment at .venv.
+PYTHON ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.installed
+
+.PHONY: demo test lint venv clean
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -e '.[test]'
+	touch $(STAMP)
+
+venv: $(STAMP)
+
+## make demo: the main job on the default (paper's) arm.
+demo: $(STAMP)
+	$(BIN)/pinarm info
+
+## make lint: ruff and mypy.
+lint: $(STAMP)
+	$(BIN)/ruff check src tests benchmarks examples
+	$(BIN)/ruff format --check src tests benchmarks examples
+	$(BIN)/mypy
+
+## make test: lint, then the whole test suite.
+test: lint
+	$(BIN)/python -m pytest
+
+clean:
+	rm -rf $(VENV) out build dist

@@ -1,0 +1,48 @@
+"""Cheap input checks shared by the arm, the controllers and the simulator."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import numpy.typing as npt
+
+from pinarm.errors import ConfigurationError, NonFiniteError, ShapeError
+
+
+def vector(x: npt.ArrayLike, n: int, name: str) -> np.ndarray:
+    """Return ``x`` as a finite float vector of shape (n,), or raise a :class:`PinarmError`.
+
+    The fast path (an ndarray of float64 already of the right shape) costs about a microsecond.
+    """
+    if type(x) is not np.ndarray or x.dtype != np.float64:
+        try:
+            x = np.asarray(x, dtype=np.float64)
+        except (TypeError, ValueError) as err:
+            raise ShapeError(name, (n,), np.shape(np.asarray(x, dtype=object))) from err
+    if x.shape != (n,):
+        raise ShapeError(name, (n,), x.shape)
+    if not math.isfinite(x.sum()):
+        if not np.isfinite(x).all():
+            raise NonFiniteError(name)
+    return x
+
+
+def per_joint(value: npt.ArrayLike, n: int, name: str, *, positive: bool = False) -> np.ndarray:
+    """Broadcast a scalar or a per-joint array to a non-negative vector of shape (n,).
+
+    Args:
+        value: a scalar or an array of shape (n,).
+        n: the number of joints.
+        name: the parameter's name, for error messages.
+        positive: require every entry > 0 instead of >= 0.
+    """
+    arr = np.asarray(value, dtype=np.float64)
+    if arr.ndim == 0:
+        arr = np.full(n, float(arr))
+    arr = vector(arr, n, name).copy()
+    if positive and (arr <= 0).any():
+        raise ConfigurationError(f"{name}: every entry must be > 0, got {arr.tolist()}")
+    if (arr < 0).any():
+        raise ConfigurationError(f"{name}: every entry must be >= 0, got {arr.tolist()}")
+    return arr

@@ -1,0 +1,353 @@
+"""The :class:`Arm`: one object that owns a Pinocchio model and exposes its dynamics terms.
+
+Conventions: joint positions ``q`` [rad or m] have the model's ``nq`` entries, velocities ``v``
+[rad/s or m/s], accelerations ``a`` and torques ``tau`` [N·m or N] have ``nv`` entries. The equation
+of motion is
+
+.. math::
+
+    \\tau = M(q)\\,\\ddot q + C(q, \\dot q)\\,\\dot q + g(q).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+import pinocchio as pin
+
+from pinarm._checks import per_joint, vector
+from pinarm.errors import ConfigurationError, FrameNotFound
+
+GeometryLoader = Callable[[Any, Any], Any]
+
+
+class Arm:
+    """A fixed-base robot arm: Pinocchio's model and data, and the dynamics terms as methods.
+
+    Build one with :func:`pinarm.load_arm`. Every method checks its inputs (size and finiteness) and
+    returns a fresh array that the caller may keep.
+
+    Attributes:
+        model: Pinocchio's ``Model``.
+        data: Pinocchio's ``Data`` for ``model``, used as scratch space by the methods.
+        name: the robot's name from the URDF.
+        urdf_path: the URDF file the arm was loaded from, or ``None``.
+        nq: size of a configuration vector.
+        nv: size of a velocity, acceleration or torque vector (the degrees of freedom).
+        joint_names: the names of the moving joints, in model order.
+        ee_frame: the name of the end-effector frame.
+        joint_axes: every moving joint's URDF type and axis, by name.
+        link_masses: the mass of every URDF link as read from the file [kg] (not updated by
+            :meth:`with_payload` or :meth:`with_scaled_masses`).
+    """
+
+    def __init__(
+        self,
+        model: Any,
+        *,
+        name: str | None = None,
+        urdf_path: str | Path | None = None,
+        ee_frame: str | None = None,
+        geometry_loader: GeometryLoader | None = None,
+        link_masses: dict[str, float] | None = None,
+        joint_axes: dict[str, tuple[str, tuple[float, float, float]]] | None = None,
+    ) -> None:
+        self.model = model
+        self.data = model.createData()
+        self.name: str = name if name is not None else str(model.name)
+        self.urdf_path = Path(urdf_path) if urdf_path is not None else None
+        self.nq: int = int(model.nq)
+        self.nv: int = int(model.nv)
+        self.joint_names: tuple[str, ...] = tuple(model.names[1:])
+        self._frame_ids = _frame_index(model)
+        self._geometry_loader = geometry_loader
+        self._geometry: dict[str, Any] = {}
+        self.link_masses: dict[str, float] = dict(link_masses or {})
+        self.joint_axes = dict(joint_axes or {})
+        self.ee_frame: str = ee_frame if ee_frame is not None else _default_ee_frame(model)
+        self._ee_id = self.frame_id(self.ee_frame)
+
+    def __repr__(self) -> str:
+        return (
+            f"Arm(name={self.name!r}, nq={self.nq}, nv={self.nv}, "
+            f"joints={list(self.joint_names)}, gravity={self.gravity_magnitude:g} m/s²)"
+        )
+
+    # -- limits and constants -------------------------------------------------------------------
+
+    @property
+    def lower(self) -> np.ndarray:
+        """Lower joint position limits, shape (nq,) [rad or m]; ``-inf`` where unbounded."""
+        return np.array(self.model.lowerPositionLimit, dtype=float)
+
+    @property
+    def upper(self) -> np.ndarray:
+        """Upper joint position limits, shape (nq,) [rad or m]; ``+inf`` where unbounded."""
+        return np.array(self.model.upperPositionLimit, dtype=float)
+
+    @property
+    def effort_limit(self) -> np.ndarray:
+        """Joint effort limits from the URDF, shape (nv,) [N·m or N]."""
+        return np.array(self.model.effortLimit, dtype=float)
+
+    @property
+    def velocity_limit(self) -> np.ndarray:
+        """Joint velocity limits from the URDF, shape (nv,) [rad/s or m/s]."""
+        return np.array(self.model.velocityLimit, dtype=float)
+
+    @property
+    def gravity_magnitude(self) -> float:
+        """The magnitude of the gravity vector [m/s²]; gravity points along −z."""
+        return float(np.linalg.norm(self.model.gravity.linear))
+
+    @property
+    def moving_mass(self) -> float:
+        """The mass carried by the joints [kg] (links fixed to the world excluded)."""
+        return float(sum(inertia.mass for inertia in self.model.inertias[1:]))
+
+    @property
+    def total_mass(self) -> float:
+        """The mass of every link of the robot, base included [kg]."""
+        return float(sum(inertia.mass for inertia in self.model.inertias))
+
+    @property
+    def frame_names(self) -> tuple[str, ...]:
+        """The names of every frame of the model (links, joints, fixed frames)."""
+        return tuple(frame.name for frame in self.model.frames)
+
+    def frame_id(self, frame: str) -> int:
+        """The index of a frame in ``model.frames``; raises :class:`FrameNotFound`."""
+        try:
+            return self._frame_ids[frame]
+        except KeyError:
+            raise FrameNotFound(frame, self.frame_names) from None
+
+    # -- configurations -------------------------------------------------------------------------
+
+    def neutral(self) -> np.ndarray:
+        """The neutral configuration, shape (nq,) (all joint angles zero)."""
+        return np.array(pin.neutral(self.model))
+
+    def random_configuration(self, rng: np.random.Generator) -> np.ndarray:
+        """A configuration drawn uniformly within the joint limits, shape (nq,).
+
+        Unbounded joints (continuous) are drawn in [−π, π]. Deterministic for a seeded ``rng``.
+        """
+        lo, hi = self._tangent_limits()
+        return np.array(pin.integrate(self.model, pin.neutral(self.model), rng.uniform(lo, hi)))
+
+    def _tangent_limits(self) -> tuple[np.ndarray, np.ndarray]:
+        lo = np.full(self.nv, -np.pi)
+        hi = np.full(self.nv, np.pi)
+        for joint in self.model.joints[1:]:
+            if joint.nq == joint.nv:
+                sl_q = slice(joint.idx_q, joint.idx_q + joint.nq)
+                sl_v = slice(joint.idx_v, joint.idx_v + joint.nv)
+                jl = np.array(self.model.lowerPositionLimit[sl_q])
+                ju = np.array(self.model.upperPositionLimit[sl_q])
+                lo[sl_v] = np.where(np.isfinite(jl), np.maximum(jl, -np.pi), -np.pi)
+                hi[sl_v] = np.where(np.isfinite(ju), np.minimum(ju, np.pi), np.pi)
+        return lo, hi
+
+    # -- dynamics terms -------------------------------------------------------------------------
+
+    def mass_matrix(self, q: npt.ArrayLike) -> np.ndarray:
+        """The joint-space inertia matrix M(q) by CRBA: symmetric positive definite, (nv, nv).
+
+        Args:
+            q: configuration, shape (nq,) [rad or m].
+
+        Returns:
+            M(q) [kg·m² for revolute joints].
+        """
+        q = vector(q, self.nq, "q")
+        M = pin.crba(self.model, self.data, q)
+        return np.triu(M) + np.triu(M, 1).T
+
+    def bias(self, q: npt.ArrayLike, v: npt.ArrayLike) -> np.ndarray:
+        """The bias torque h(q, v) = C(q, v) v + g(q), by RNEA at zero acceleration, shape (nv,).
+
+        Args:
+            q: configuration, shape (nq,).
+            v: joint velocity, shape (nv,) [rad/s].
+
+        Returns:
+            h [N·m].
+        """
+        q = vector(q, self.nq, "q")
+        v = vector(v, self.nv, "v")
+        return np.array(pin.nonLinearEffects(self.model, self.data, q, v))
+
+    def gravity(self, q: npt.ArrayLike) -> np.ndarray:
+        """The generalized gravity torque g(q) = ∂P/∂q, shape (nv,) [N·m]."""
+        q = vector(q, self.nq, "q")
+        return np.array(pin.computeGeneralizedGravity(self.model, self.data, q))
+
+    def coriolis_matrix(self, q: npt.ArrayLike, v: npt.ArrayLike) -> np.ndarray:
+        """The Coriolis matrix C(q, v), shape (nv, nv), with Ṁ − 2C skew-symmetric.
+
+        ``C(q, v) @ v`` is the Coriolis and centrifugal torque [N·m].
+        """
+        q = vector(q, self.nq, "q")
+        v = vector(v, self.nv, "v")
+        return np.array(pin.computeCoriolisMatrix(self.model, self.data, q, v))
+
+    def inverse_dynamics(self, q: npt.ArrayLike, v: npt.ArrayLike, a: npt.ArrayLike) -> np.ndarray:
+        """The torque τ = M(q) a + C(q, v) v + g(q) by RNEA, shape (nv,) [N·m].
+
+        Args:
+            q: configuration, shape (nq,).
+            v: joint velocity, shape (nv,) [rad/s].
+            a: joint acceleration, shape (nv,) [rad/s²].
+        """
+        q = vector(q, self.nq, "q")
+        v = vector(v, self.nv, "v")
+        a = vector(a, self.nv, "a")
+        return np.array(pin.rnea(self.model, self.data, q, v, a))
+
+    def forward_dynamics(
+        self, q: npt.ArrayLike, v: npt.ArrayLike, tau: npt.ArrayLike
+    ) -> np.ndarray:
+        """The acceleration a = M(q)⁻¹ (τ − C(q, v) v − g(q)) by ABA, shape (nv,) [rad/s²].
+
+        Args:
+            q: configuration, shape (nq,).
+            v: joint velocity, shape (nv,) [rad/s].
+            tau: joint torque, shape (nv,) [N·m].
+        """
+        q = vector(q, self.nq, "q")
+        v = vector(v, self.nv, "v")
+        tau = vector(tau, self.nv, "tau")
+        return np.array(pin.aba(self.model, self.data, q, v, tau))
+
+    def kinetic_energy(self, q: npt.ArrayLike, v: npt.ArrayLike) -> float:
+        """The kinetic energy ½ vᵀ M(q) v [J]."""
+        q = vector(q, self.nq, "q")
+        v = vector(v, self.nv, "v")
+        return float(pin.computeKineticEnergy(self.model, self.data, q, v))
+
+    def potential_energy(self, q: npt.ArrayLike) -> float:
+        """The gravitational potential energy Σ mᵢ g zᵢ [J], zero at height z = 0."""
+        q = vector(q, self.nq, "q")
+        return float(pin.computePotentialEnergy(self.model, self.data, q))
+
+    # -- kinematics -----------------------------------------------------------------------------
+
+    def frame_position(self, q: npt.ArrayLike, frame: str) -> np.ndarray:
+        """The position of a frame's origin in the world, shape (3,) [m]."""
+        fid = self.frame_id(frame)
+        return self._frame_position(vector(q, self.nq, "q"), fid)
+
+    def end_effector_position(self, q: npt.ArrayLike) -> np.ndarray:
+        """The position of the end-effector frame (``ee_frame``) in the world, shape (3,) [m]."""
+        return self._frame_position(vector(q, self.nq, "q"), self._ee_id)
+
+    def _frame_position(self, q: np.ndarray, fid: int) -> np.ndarray:
+        pin.forwardKinematics(self.model, self.data, q)
+        return np.array(pin.updateFramePlacement(self.model, self.data, fid).translation)
+
+    # -- geometry -------------------------------------------------------------------------------
+
+    @property
+    def visual_model(self) -> Any:
+        """Pinocchio's visual ``GeometryModel`` (built on first use; meshes that were not found
+        are skipped)."""
+        return self._geometry_model("visual")
+
+    @property
+    def collision_model(self) -> Any:
+        """Pinocchio's collision ``GeometryModel`` (built on first use)."""
+        return self._geometry_model("collision")
+
+    def _geometry_model(self, kind: str) -> Any:
+        if kind not in self._geometry:
+            if self._geometry_loader is None:
+                self._geometry[kind] = pin.GeometryModel()
+            else:
+                geom_type = (
+                    pin.GeometryType.VISUAL if kind == "visual" else pin.GeometryType.COLLISION
+                )
+                self._geometry[kind] = self._geometry_loader(self.model, geom_type)
+        return self._geometry[kind]
+
+    # -- variants for model mismatch ------------------------------------------------------------
+
+    def copy(self) -> Arm:
+        """A deep copy of the arm with its own model and data."""
+        return self._with_model(pin.Model(self.model), self.link_masses)
+
+    def with_payload(self, mass: float, frame: str | None = None) -> Arm:
+        """A copy of the arm carrying a point mass at a frame (default: the end effector).
+
+        Args:
+            mass: the payload [kg], ≥ 0.
+            frame: the frame at whose origin the point mass sits; default ``ee_frame``.
+
+        Returns:
+            A new :class:`Arm`; this one is unchanged.
+        """
+        mass = float(mass)
+        if not np.isfinite(mass) or mass < 0:
+            raise ConfigurationError(f"payload mass must be a finite number >= 0 kg, got {mass}")
+        fid = self.frame_id(frame if frame is not None else self.ee_frame)
+        model = pin.Model(self.model)
+        f = model.frames[fid]
+        payload = pin.Inertia(mass, np.array(f.placement.translation), np.zeros((3, 3)))
+        model.inertias[f.parentJoint] = model.inertias[f.parentJoint] + payload
+        arm = self._with_model(model, self.link_masses)
+        arm.name = f"{self.name}+{mass:g}kg"
+        return arm
+
+    def with_scaled_masses(self, scale: float | Sequence[float] | np.ndarray) -> Arm:
+        """A copy of the arm whose moving bodies' masses and inertias are multiplied by ``scale``.
+
+        Args:
+            scale: one factor for every body, or one per joint (shape (njoints,)), each ≥ 0.
+        """
+        nb = self.model.njoints - 1
+        factors = per_joint(scale, nb, "scale")
+        model = pin.Model(self.model)
+        for i, s in enumerate(factors, start=1):
+            inertia = model.inertias[i]
+            model.inertias[i] = pin.Inertia(
+                inertia.mass * s, np.array(inertia.lever), np.array(inertia.inertia) * s
+            )
+        return self._with_model(model, self.link_masses)
+
+    def _with_model(self, model: Any, link_masses: dict[str, float]) -> Arm:
+        arm = Arm(
+            model,
+            name=self.name,
+            urdf_path=self.urdf_path,
+            ee_frame=self.ee_frame,
+            geometry_loader=self._geometry_loader,
+            link_masses=link_masses,
+            joint_axes=self.joint_axes,
+        )
+        arm._geometry = self._geometry
+        return arm
+
+
+def _frame_index(model: Any) -> dict[str, int]:
+    """Frame name to index; where a name repeats (a link and a joint), the first body frame wins."""
+    index: dict[str, int] = {}
+    for i, frame in enumerate(model.frames):
+        is_body = frame.type == pin.FrameType.BODY
+        if frame.name not in index or (is_body and frame.name not in _bodies(model, index)):
+            index[frame.name] = i
+    return index
+
+
+def _bodies(model: Any, index: dict[str, int]) -> set[str]:
+    return {n for n, i in index.items() if model.frames[i].type == pin.FrameType.BODY}
+
+
+def _default_ee_frame(model: Any) -> str:
+    """The frame furthest down the last joint's chain: the last frame attached to the last joint."""
+    last_joint = model.njoints - 1
+    candidates = [f.name for f in model.frames if f.parentJoint == last_joint]
+    return candidates[-1] if candidates else model.frames[len(model.frames) - 1].name

@@ -1,0 +1,113 @@
+"""The ``pinarm`` command line.
+
+Every subcommand turns a :class:`~pinarm.errors.PinarmError` (and any other failure) into one line
+on stderr and a non-zero exit status: no traceback reaches the user.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import warnings
+from collections.abc import Callable, Sequence
+from typing import Any
+
+import numpy as np
+
+from pinarm.errors import PinarmError
+
+EXIT_ERROR = 2
+EXIT_INTERNAL = 3
+
+
+def _add_info(sub: Any) -> None:
+    p = sub.add_parser(
+        "info",
+        help="print an arm's joints, links, masses, and M and g at the neutral configuration",
+        description="Print an arm: joints (type, axis, limits), links with masses, total mass, "
+        "nq/nv, gravity, and M(q) and g(q) at the neutral configuration.",
+    )
+    p.add_argument(
+        "source",
+        nargs="?",
+        default=None,
+        help="a URDF file or a robot name (default: the paper's two-link arm)",
+    )
+    p.add_argument("--json", action="store_true", help="print JSON instead of text")
+    p.add_argument("--gravity", type=float, default=9.81, help="gravity [m/s²] (default 9.81)")
+    p.add_argument(
+        "--package-dir",
+        action="append",
+        default=None,
+        metavar="DIR",
+        help="a folder to resolve package:// mesh paths in (repeatable)",
+    )
+    p.set_defaults(run=_run_info)
+
+
+def _run_info(args: argparse.Namespace) -> int:
+    from pinarm.info import arm_summary, format_summary
+    from pinarm.loading import load_arm
+
+    arm = load_arm(args.source, package_dirs=args.package_dir, gravity=args.gravity)
+    summary = arm_summary(arm)
+    if args.json:
+        print(json.dumps(summary, indent=2))
+    else:
+        print(format_summary(summary))
+    return 0
+
+
+COMMANDS: list[Callable[[Any], None]] = [_add_info]
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser with every subcommand."""
+    parser = argparse.ArgumentParser(
+        prog="pinarm",
+        description="Load, check, control, measure and watch a robot arm's rigid-body dynamics.",
+    )
+    from pinarm import __version__
+
+    parser.add_argument("--version", action="version", version=f"pinarm {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for add in COMMANDS:
+        add(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; returns the exit status."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, "run", None):
+        parser.print_help()
+        return EXIT_ERROR
+    np.set_printoptions(precision=6, suppress=True, linewidth=100)
+    with warnings.catch_warnings():
+        warnings.simplefilter("default")
+        warnings.formatwarning = _format_warning
+        try:
+            return int(args.run(args))
+        except PinarmError as err:
+            print(f"pinarm {args.command}: error: {err}", file=sys.stderr)
+            return EXIT_ERROR
+        except KeyboardInterrupt:
+            print(f"pinarm {args.command}: interrupted", file=sys.stderr)
+            return 130
+        except Exception as err:
+            print(
+                f"pinarm {args.command}: internal error ({type(err).__name__}: {err}); "
+                "please report it",
+                file=sys.stderr,
+            )
+            return EXIT_INTERNAL
+
+
+def _format_warning(message: Any, category: Any, *_: Any, **__: Any) -> str:
+    return f"pinarm: warning: {message}\n"
+
+
+if __name__ == "__main__":
+    sys.exit(main())

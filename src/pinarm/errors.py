@@ -1,0 +1,106 @@
+"""Exceptions and warnings raised by pinarm.
+
+Every error pinarm raises on purpose is a :class:`PinarmError`. Subclasses carry the data a caller
+needs to react (the file, the element, the expected shape, the valid names), and their message says
+what is wrong and what would fix it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+
+class PinarmError(Exception):
+    """Base class of every error raised by pinarm."""
+
+
+class PinarmWarning(UserWarning):
+    """Base class of every warning issued by pinarm."""
+
+
+class MeshNotFoundWarning(PinarmWarning):
+    """A mesh named by a URDF could not be found; the model loads, the visual is skipped."""
+
+
+class URDFError(PinarmError, ValueError):
+    """A URDF file is unreadable, malformed, unsafe or physically implausible.
+
+    Attributes:
+        path: the URDF file (or ``"<string>"`` for XML given as text).
+        element: the link or joint concerned, as ``"link 'name'"``, or ``None`` for the whole file.
+        problem: what is wrong and what would fix it.
+    """
+
+    def __init__(self, path: str | Path, problem: str, element: str | None = None) -> None:
+        self.path = str(path)
+        self.element = element
+        self.problem = problem
+        where = f"{self.path}: {element}: " if element else f"{self.path}: "
+        super().__init__(where + problem)
+
+
+class UnknownRobotError(PinarmError, KeyError):
+    """A robot name that is neither a file nor a robot of the registry.
+
+    Attributes:
+        name: the name that was given.
+        valid: the robot names that exist.
+    """
+
+    def __init__(self, name: str, valid: Sequence[str]) -> None:
+        self.name = name
+        self.valid = tuple(valid)
+        super().__init__(name)
+
+    def __str__(self) -> str:
+        return (
+            f"unknown robot {self.name!r}: not a URDF file and not one of the robots shipped by "
+            f"example-robot-data that pinarm knows: {', '.join(self.valid)}. "
+            "Give a path to a .urdf file or one of these names."
+        )
+
+
+class FrameNotFound(PinarmError, KeyError):
+    """A frame name that the arm's model does not have.
+
+    Attributes:
+        name: the name that was asked for.
+        frames: the frame names that exist.
+    """
+
+    def __init__(self, name: str, frames: Sequence[str]) -> None:
+        self.name = name
+        self.frames = tuple(frames)
+        super().__init__(name)
+
+    def __str__(self) -> str:
+        return f"frame {self.name!r} does not exist; the arm's frames are: {', '.join(self.frames)}"
+
+
+class ShapeError(PinarmError, ValueError):
+    """An array of the wrong shape, e.g. a joint vector of the wrong length.
+
+    Attributes:
+        name: what the array is (``"q"``, ``"kp"``).
+        expected: the expected shape.
+        got: the shape that came.
+    """
+
+    def __init__(self, name: str, expected: tuple[int, ...], got: tuple[int, ...]) -> None:
+        self.name = name
+        self.expected = expected
+        self.got = got
+        super().__init__(f"{name}: expected shape {expected}, got {got}")
+
+
+class NonFiniteError(PinarmError, ValueError):
+    """An input holds NaN or infinity where finite numbers are required."""
+
+    def __init__(self, name: str) -> None:
+        self.name = name
+        super().__init__(f"{name}: holds NaN or infinity; every entry must be a finite number")
+
+
+class ConfigurationError(PinarmError, ValueError):
+    """An invalid parameter: a negative gain, a non-positive time step, an unknown option."""

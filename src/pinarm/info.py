@@ -1,0 +1,124 @@
+"""A description of an arm, as a JSON-ready dict and as text (``pinarm info``)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+
+from pinarm.arm import Arm
+
+
+def arm_summary(arm: Arm) -> dict[str, Any]:
+    """Joints, links, masses, sizes, gravity, and M and g at the neutral configuration.
+
+    Units: lengths [m], angles [rad], masses [kg], torques [N·m], M [kg·m²] (revolute joints).
+    """
+    q0 = arm.neutral()
+    joints = []
+    for name, joint in zip(arm.joint_names, arm.model.joints[1:], strict=True):
+        jtype, axis = arm.joint_axes.get(name, (str(joint.shortname()), (float("nan"),) * 3))
+        sq = slice(joint.idx_q, joint.idx_q + joint.nq)
+        sv = slice(joint.idx_v, joint.idx_v + joint.nv)
+        joints.append(
+            {
+                "name": name,
+                "type": jtype,
+                "axis": list(axis),
+                "lower": None
+                if jtype == "continuous"
+                else _finite_or_none(arm.model.lowerPositionLimit[sq]),
+                "upper": None
+                if jtype == "continuous"
+                else _finite_or_none(arm.model.upperPositionLimit[sq]),
+                "effort": _finite_or_none(arm.model.effortLimit[sv]),
+                "velocity": _finite_or_none(arm.model.velocityLimit[sv]),
+                "nq": int(joint.nq),
+                "nv": int(joint.nv),
+            }
+        )
+    return {
+        "name": arm.name,
+        "urdf": str(arm.urdf_path) if arm.urdf_path else None,
+        "nq": arm.nq,
+        "nv": arm.nv,
+        "gravity": arm.gravity_magnitude,
+        "total_mass": arm.total_mass,
+        "moving_mass": arm.moving_mass,
+        "ee_frame": arm.ee_frame,
+        "joints": joints,
+        "links": [{"name": k, "mass": v} for k, v in arm.link_masses.items()],
+        "neutral": q0.tolist(),
+        "mass_matrix": arm.mass_matrix(q0).tolist(),
+        "gravity_torque": arm.gravity(q0).tolist(),
+        "end_effector": arm.end_effector_position(q0).tolist(),
+        "units": {
+            "length": "m",
+            "angle": "rad",
+            "mass": "kg",
+            "gravity": "m/s^2",
+            "torque": "N*m (N for prismatic joints)",
+            "mass_matrix": "kg*m^2 (kg for prismatic)",
+            "effort": "N*m or N",
+            "velocity": "rad/s or m/s",
+        },
+        "pinocchio": pin.__version__,
+    }
+
+
+def _finite_or_none(values: Any) -> list[float | None] | float | None:
+    out = [float(x) if np.isfinite(x) else None for x in np.asarray(values, dtype=float)]
+    return out[0] if len(out) == 1 else out
+
+
+def _fmt(x: Any) -> str:
+    if x is None:
+        return "-"
+    if isinstance(x, list):
+        return "[" + ", ".join(_fmt(v) for v in x) + "]"
+    return f"{x:.4g}"
+
+
+def format_summary(s: dict[str, Any]) -> str:
+    """The summary as aligned text for a terminal."""
+    lines = [
+        f"{s['name']}  ({s['urdf'] or 'built in memory'})",
+        f"  dof: nq = {s['nq']}, nv = {s['nv']}    total mass: {s['total_mass']:.4g} kg "
+        f"(moving: {s['moving_mass']:.4g} kg)    "
+        f"gravity: {s['gravity']:g} m/s² along -z    end effector: {s['ee_frame']}",
+        "",
+        "joints",
+    ]
+    header = ("name", "type", "axis", "lower", "upper", "effort", "velocity")
+    rows = [header] + [
+        (
+            j["name"],
+            j["type"],
+            " ".join(f"{a:g}" for a in j["axis"]),
+            _fmt(j["lower"]),
+            _fmt(j["upper"]),
+            _fmt(j["effort"]),
+            _fmt(j["velocity"]),
+        )
+        for j in s["joints"]
+    ]
+    widths = [max(len(r[i]) for r in rows) for i in range(len(header))]
+    for r in rows:
+        lines.append("  " + "  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)).rstrip())
+    lines.append("  (limits in rad or m; effort in N·m or N; velocity in rad/s or m/s)")
+    lines += ["", "links"]
+    width = max([len(k["name"]) for k in s["links"]] + [4])
+    for link in s["links"]:
+        lines.append(f"  {link['name'].ljust(width)}  {link['mass']:.4g} kg")
+    q0 = np.array(s["neutral"])
+    with np.printoptions(precision=5, suppress=True, linewidth=100):
+        lines += [
+            "",
+            f"at the neutral configuration q0 = {q0}:",
+            "  M(q0) [kg·m²] =",
+            *("    " + line for line in str(np.array(s["mass_matrix"])).splitlines()),
+            f"  g(q0) [N·m]   = {np.array(s['gravity_torque'])}",
+            f"  end effector  = {np.array(s['end_effector'])} m",
+        ]
+    return "\n".join(lines)
