@@ -1,5 +1,6 @@
 """pinarm: a robot arm's rigid-body dynamics to load, check, control, measure and watch."""
 
+from pinarm import metrics
 from pinarm.arm import Arm
 from pinarm.errors import (
     ConfigurationError,
@@ -29,5 +30,6 @@ __all__ = [
     "URDFError",
     "UnknownRobotError",
     "load_arm",
+    "metrics",
     "robot_names",
 ]

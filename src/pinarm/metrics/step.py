@@ -1,0 +1,186 @@
+"""Step-response characteristics: python-control's ``step_info`` for a step from y0 to y_final."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, fields
+from types import MappingProxyType
+from typing import ClassVar
+
+import numpy as np
+import numpy.typing as npt
+
+from pinarm.errors import ConfigurationError, NonFiniteError, ShapeError
+from pinarm.metrics._signals import series
+from pinarm.metrics.jsonable import to_jsonable
+
+
+@dataclass(frozen=True)
+class StepInfo:
+    """Characteristics of one sampled step response (one joint).
+
+    Times are read on the given time axis, as python-control and MATLAB do: for a step applied at
+    ``t_s`` rather than at ``t[0] = 0``, subtract ``t_s`` from ``settling_time`` and ``peak_time``
+    (or pass ``t - t_s``). Percentages are relative to the step size ``|y_final - y0|``.
+
+    Attributes:
+        rise_time: time from the first sample at or beyond 10 % of the step to the first sample at
+            or beyond 90 % [s], no interpolation; NaN if the response never reaches 90 % (or 10 %).
+        settling_time: time of the first sample after the last one outside the band
+            ``|y - y_final| < settling_band * |y_final - y0|`` [s] (a sample on the band's edge is
+            outside); ``t[0]`` if no sample is outside; NaN if the last sample is outside (the
+            response never settles).
+        overshoot: how far the response goes beyond ``y_final``, in percent of the step [%]; 0 if
+            it never does.
+        undershoot: how far the response goes from ``y0`` the wrong way (away from ``y_final``), in
+            percent of the step [%]; 0 if it never does.
+        peak: the response's value at the sample farthest from ``y0`` (the first one if several)
+            [unit of y].
+        peak_time: the time of that sample [s].
+        steady_state_error: ``y_final - y[-1]`` [unit of y].
+    """
+
+    rise_time: float
+    settling_time: float
+    overshoot: float
+    undershoot: float
+    peak: float
+    peak_time: float
+    steady_state_error: float
+
+    UNITS: ClassVar[Mapping[str, str]] = MappingProxyType(
+        {
+            "rise_time": "s",
+            "settling_time": "s",
+            "overshoot": "%",
+            "undershoot": "%",
+            "peak": "unit of y",
+            "peak_time": "s",
+            "steady_state_error": "unit of y",
+        }
+    )
+
+    def as_dict(self) -> dict[str, float | None]:
+        """Return the fields as a JSON-ready dict (NaN becomes ``None``); units are in ``UNITS``."""
+        result: dict[str, float | None] = to_jsonable(
+            {f.name: getattr(self, f.name) for f in fields(self)}
+        )
+        return result
+
+
+def _endpoint(value: npt.ArrayLike, n: int | None, name: str) -> np.ndarray:
+    """Return y0 or y_final as a float vector of n entries (a scalar is broadcast), or one entry."""
+    arr = np.asarray(value, dtype=np.float64)
+    size = 1 if n is None else n
+    if arr.ndim == 0:
+        arr = np.full(size, float(arr))
+    elif n is None or arr.shape != (n,):
+        raise ShapeError(name, () if n is None else (n,), arr.shape)
+    if not np.isfinite(arr).all():
+        raise NonFiniteError(name)
+    return arr
+
+
+def _one_joint(
+    t: np.ndarray,
+    y: np.ndarray,
+    y0: float,
+    y_final: float,
+    settling_band: float,
+    rise_limits: tuple[float, float],
+) -> StepInfo:
+    """Step characteristics of one response, computed on the normalized response (0 → 1)."""
+    yn = (y - y0) / (y_final - y0)
+
+    lower = np.flatnonzero(yn >= rise_limits[0])
+    upper = np.flatnonzero(yn >= rise_limits[1])
+    rise_time = float(t[upper[0]] - t[lower[0]]) if upper.size else math.nan
+
+    outside = np.flatnonzero(np.abs(yn - 1.0) >= settling_band)
+    settled = 0 if outside.size == 0 else int(outside[-1]) + 1
+    settling_time = float(t[settled]) if settled < t.size else math.nan
+
+    peak_index = int(np.argmax(np.abs(yn)))
+    beyond = float(yn.max()) - 1.0
+    wrong_way = float(yn.min())
+    return StepInfo(
+        rise_time=rise_time,
+        settling_time=settling_time,
+        overshoot=100.0 * beyond if beyond > 0 else 0.0,
+        undershoot=-100.0 * wrong_way if wrong_way < 0 else 0.0,
+        peak=float(y[peak_index]),
+        peak_time=float(t[peak_index]),
+        steady_state_error=float(y_final - y[-1]),
+    )
+
+
+def step_info(
+    t: npt.ArrayLike,
+    y: npt.ArrayLike,
+    y0: npt.ArrayLike,
+    y_final: npt.ArrayLike,
+    settling_band: float = 0.02,
+    *,
+    rise_limits: tuple[float, float] = (0.1, 0.9),
+) -> StepInfo | tuple[StepInfo, ...]:
+    r"""Rise time, settling time, overshoot, undershoot, peak and steady-state error of a step.
+
+    The definitions are those of python-control's ``step_info`` (and MATLAB's ``stepinfo``), applied
+    to the normalized response
+
+    .. math:: \tilde y(t) = \frac{y(t) - y_0}{y_{final} - y_0},
+
+    which goes from 0 to 1 whatever the step's start and sign: for ``y0 = 0`` they coincide with
+    ``control.step_info(y, T=t, yfinal=y_final)``, and in general every percentage and time equals
+    python-control's on :math:`\tilde y` with ``yfinal=1`` (``peak`` is the value of y itself, at the
+    sample where python-control's peak of :math:`|\tilde y|` is). See :class:`StepInfo` for each
+    field.
+
+    Args:
+        t: sample times [s], shape (N,), finite and strictly increasing.
+        y: the response, shape (N,) for one joint or (N, n) for n joints [any unit, e.g. rad].
+        y0: the value before the step: a scalar, or for an (N, n) response a scalar or shape (n,).
+        y_final: the target value, shaped like ``y0``.
+        settling_band: half-width of the settling band, as a fraction of the step size
+            ``|y_final - y0|`` [-], in (0, 1); 0.02 is the common 2 % criterion.
+        rise_limits: the rise time runs from the first sample at ``rise_limits[0]`` of the step to
+            the first at ``rise_limits[1]`` [-], with 0 <= lower < upper <= 1.
+
+    Returns:
+        A :class:`StepInfo` for a response of shape (N,); a tuple of n :class:`StepInfo`, one per
+        column (joint), for a response of shape (N, n).
+
+    Raises:
+        ShapeError: ``t`` is not 1-D, ``y`` does not have N rows, or ``y0`` / ``y_final`` do not
+            match the number of joints.
+        NonFiniteError: an input holds NaN or infinity.
+        ConfigurationError: ``t`` is not strictly increasing or has fewer than 2 samples, the
+            band or the rise limits are out of range, or a step has size zero (``y0 == y_final``:
+            no percentage of it is defined, so pinarm refuses rather than return NaN).
+    """
+    t_arr, y_arr = series(t, y, "y")
+    band = float(settling_band)
+    if not 0.0 < band < 1.0:
+        raise ConfigurationError(f"settling_band: must be in (0, 1), e.g. 0.02, got {band!r}")
+    low, high = (float(v) for v in rise_limits)
+    if not 0.0 <= low < high <= 1.0:
+        raise ConfigurationError(
+            f"rise_limits: need 0 <= lower < upper <= 1, e.g. (0.1, 0.9), got {rise_limits!r}"
+        )
+    n = None if y_arr.ndim == 1 else y_arr.shape[1]
+    start = _endpoint(y0, n, "y0")
+    final = _endpoint(y_final, n, "y_final")
+    zero = np.flatnonzero(final == start)
+    if zero.size:
+        which = "" if n is None else f" for joint {int(zero[0])}"
+        raise ConfigurationError(
+            f"y0 and y_final are equal ({float(start[zero[0]])!r}){which}: a step of size zero "
+            "has no rise time, overshoot or settling band; measure it with max_error instead"
+        )
+    columns = y_arr.reshape(t_arr.size, -1)
+    infos = tuple(
+        _one_joint(t_arr, columns[:, j], start[j], final[j], band, (low, high))
+        for j in range(columns.shape[1])
+    )
+    return infos[0] if n is None else infos
