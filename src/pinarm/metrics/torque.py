@@ -15,18 +15,25 @@ The chattering index has two parts, for the M samples :math:`\tau_0 \dots \tau_{
 
 - **high-frequency share** [-], the fraction of the torque's fluctuation power above the cut-off
   frequency :math:`f_c`. The samples must be uniformly spaced (step h; pinarm refuses otherwise
-  rather than resample, because interpolation would itself filter the switching). With
-  :math:`d_k` the torque minus its least-squares straight line (this removes the mean and a slow
-  drift such as gravity compensation during a move), :math:`x_k = w_k d_k` with the Hann window
-  :math:`w_k = \tfrac12 - \tfrac12\cos\frac{2\pi k}{M-1}` (``numpy.hanning``; it stops the jump
-  between the window's ends from leaking into high frequencies), and
-  :math:`X_m = \sum_k x_k e^{-2\pi i k m / M}` at :math:`f_m = m / (M h)`:
+  rather than resample, because interpolation would itself filter the switching). Let
 
-  .. math:: \mathrm{share} = \frac{\sum_{|f_m| > f_c} |X_m|^2}{\sum_m |X_m|^2}
+  .. math::
 
-  over the two-sided spectrum. It is ~0 for a smooth torque below :math:`f_c`, ~1 for switching
-  far above it, and 1 − 8/π² ≈ 0.19 for a square wave of fundamental between f_c/3 and f_c.
-  A torque that is a straight line to round-off (e.g. constant, or zero) has share 0.
+      d_k = \tau_k - \tau_0 - (\tau_{M-1} - \tau_0)\,\frac{k}{M-1} - c, \qquad
+      X_m = \sum_{k=0}^{M-1} d_k\, e^{-2\pi i k m / M} \text{ at } f_m = \frac{m}{M h},
+
+  with :math:`c` the mean of the rest, i.e. the torque minus the straight line through its first
+  and last samples, minus the mean. Removing that line takes out a slow drift (gravity
+  compensation during a move) and makes the periodic extension that the DFT assumes continuous, so
+  a smooth torque leaks only ~1e-6 of its power above :math:`f_c`; no window is applied, so every
+  sample weighs the same (a burst of switching counts as much at the window's ends as in the
+  middle). Then, over the two-sided spectrum,
+
+  .. math:: \mathrm{share} = \frac{\sum_{|f_m| > f_c} |X_m|^2}{\sum_m |X_m|^2}.
+
+  It is ~0 for a smooth torque below :math:`f_c`, ~1 for switching far above it, and
+  1 − 8/π² ≈ 0.19 for a square wave of fundamental between f_c/3 and f_c. A torque that is a
+  straight line to round-off (e.g. constant, or zero) has share 0.
 """
 
 from __future__ import annotations
@@ -81,8 +88,8 @@ class ChatteringIndex:
 
     Attributes:
         total_variation_rate: Σ|τ_{k+1} − τ_k| / duration, per joint [N·m/s].
-        high_frequency_share: fraction of the detrended, Hann-windowed torque's power above
-            ``cutoff``, per joint [-], in [0, 1].
+        high_frequency_share: fraction of the detrended torque's power above ``cutoff``, per
+            joint [-], in [0, 1].
         cutoff: the cut-off frequency [Hz].
         after: start of the window the index was computed over [s].
     """
@@ -116,21 +123,20 @@ def _uniform_step(t: np.ndarray) -> float:
 
 
 def _high_frequency_share(tau: np.ndarray, h: float, cutoff: float) -> np.ndarray:
-    """Share of the detrended, Hann-windowed power above ``cutoff`` per column of (M, n) ``tau``."""
+    """Share of the power above ``cutoff`` per column of (M, n) ``tau``, as the module defines it."""
     m = tau.shape[0]
-    k = np.arange(m, dtype=np.float64) - 0.5 * (m - 1)
-    slope = (k @ tau) / (k @ k)
-    detrended = tau - tau.mean(axis=0) - np.outer(k, slope)
-    spectrum = np.abs(np.fft.rfft(np.hanning(m)[:, None] * detrended, axis=0)) ** 2
+    ramp = np.linspace(0.0, 1.0, m)[:, None]
+    detrended = tau - tau[0] - (tau[-1] - tau[0]) * ramp
+    detrended -= detrended.mean(axis=0)
+    spectrum = np.abs(np.fft.rfft(detrended, axis=0)) ** 2
     weight = np.full(spectrum.shape[0], 2.0)
     weight[0] = 1.0
     if m % 2 == 0:
         weight[-1] = 1.0
     power = weight[:, None] * spectrum
     above = np.fft.rfftfreq(m, d=h) > cutoff
-    total = power.sum(axis=0)
     flat = np.abs(detrended).max(axis=0) <= 1e-12 * np.abs(tau).max(axis=0)
-    share = power[above].sum(axis=0) / np.where(flat, 1.0, total)
+    share = power[above].sum(axis=0) / np.where(flat, 1.0, power.sum(axis=0))
     return np.where(flat, 0.0, share)
 
 
