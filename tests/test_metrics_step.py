@@ -165,6 +165,16 @@ def test_settling_band_is_relative_to_the_step_size() -> None:
     assert info.steady_state_error == pytest.approx(0.05)
 
 
+def test_sample_on_the_band_edge_counts_as_outside() -> None:
+    """A sample exactly on the band's edge is outside it, as in python-control."""
+    t = np.arange(5.0)
+    y = np.array([0.0, 0.5, 1.25, 1.0, 1.0])
+    info = step_info(t, y, 0.0, 1.0, settling_band=0.25)
+    ref = control.step_info(y, T=t, yfinal=1.0, SettlingTimeThreshold=0.25)
+    assert isinstance(info, StepInfo)
+    assert info.settling_time == ref["SettlingTime"] == 3.0
+
+
 def test_never_settling_response_gives_nan() -> None:
     """An undamped oscillation that ends outside the band has a NaN settling time."""
     t = np.linspace(0.0, 20.0, 2001)
