@@ -25,7 +25,8 @@ The chattering index has two parts, for the M samples :math:`\tau_0 \dots \tau_{
   with :math:`c` the mean of the rest, i.e. the torque minus the straight line through its first
   and last samples, minus the mean. Removing that line takes out a slow drift (gravity
   compensation during a move) and makes the periodic extension that the DFT assumes continuous, so
-  a smooth torque leaks only ~1e-6 of its power above :math:`f_c`; no window is applied, so every
+  a smooth torque leaks little power above :math:`f_c` (1e-7 to 2e-6 for sines and smooth steps of
+  a few seconds at 1 kHz, with a 10 Hz cut-off); no window is applied, so every
   sample weighs the same (a burst of switching counts as much at the window's ends as in the
   middle). Then, over the two-sided spectrum,
 
