@@ -13,19 +13,31 @@ from pinarm.errors import ConfigurationError, NonFiniteError, ShapeError
 def vector(x: npt.ArrayLike, n: int, name: str) -> np.ndarray:
     """Return ``x`` as a finite float vector of shape (n,), or raise a :class:`PinarmError`.
 
-    The fast path (an ndarray of float64 already of the right shape) costs about a microsecond.
+    The fast path (an ndarray of float64 already of the right shape) costs about half a
+    microsecond: one dot product detects NaN and infinity (an overflow to infinity of a finite
+    vector falls through to the exact check).
     """
-    if type(x) is not np.ndarray or x.dtype != np.float64:
-        try:
-            x = np.asarray(x, dtype=np.float64)
-        except (TypeError, ValueError) as err:
-            raise ShapeError(name, (n,), np.shape(np.asarray(x, dtype=object))) from err
+    if type(x) is not np.ndarray or x.dtype is not _FLOAT64:
+        x = _as_float_array(x, n, name)
     if x.shape != (n,):
         raise ShapeError(name, (n,), x.shape)
-    if not math.isfinite(x.sum()):
-        if not np.isfinite(x).all():
-            raise NonFiniteError(name)
+    if not math.isfinite(x.dot(x)) and not np.isfinite(x).all():
+        raise NonFiniteError(name)
     return x
+
+
+_FLOAT64 = np.dtype(np.float64)
+
+
+def _as_float_array(x: npt.ArrayLike, n: int, name: str) -> np.ndarray:
+    if np.iscomplexobj(x):
+        raise ShapeError(name, (n,), np.shape(x), "real numbers, got complex values")
+    try:
+        return np.asarray(x, dtype=np.float64)
+    except (TypeError, ValueError) as err:
+        raise ShapeError(
+            name, (n,), np.shape(np.asarray(x, dtype=object)), f"numbers, got {x!r:.80}"
+        ) from err
 
 
 def per_joint(value: npt.ArrayLike, n: int, name: str, *, positive: bool = False) -> np.ndarray:

@@ -29,7 +29,8 @@ class Arm:
     """A fixed-base robot arm: Pinocchio's model and data, and the dynamics terms as methods.
 
     Build one with :func:`pinarm.load_arm`. Every method checks its inputs (size and finiteness) and
-    returns a fresh array that the caller may keep.
+    returns a fresh array that the caller may keep (Pinocchio's Python bindings copy their results
+    out of ``data``; ``tests/test_arm_inputs.py`` checks it).
 
     Attributes:
         model: Pinocchio's ``Model``.
@@ -164,9 +165,8 @@ class Arm:
         Returns:
             M(q) [kg·m² for revolute joints].
         """
-        q = vector(q, self.nq, "q")
-        M = pin.crba(self.model, self.data, q)
-        return np.triu(M) + np.triu(M, 1).T
+        # Pinocchio's binding fills the lower triangle, which the C++ CRBA leaves untouched
+        return pin.crba(self.model, self.data, vector(q, self.nq, "q"))
 
     def bias(self, q: npt.ArrayLike, v: npt.ArrayLike) -> np.ndarray:
         """The bias torque h(q, v) = C(q, v) v + g(q), by RNEA at zero acceleration, shape (nv,).
@@ -180,12 +180,12 @@ class Arm:
         """
         q = vector(q, self.nq, "q")
         v = vector(v, self.nv, "v")
-        return np.array(pin.nonLinearEffects(self.model, self.data, q, v))
+        return pin.nonLinearEffects(self.model, self.data, q, v)
 
     def gravity(self, q: npt.ArrayLike) -> np.ndarray:
         """The generalized gravity torque g(q) = ∂P/∂q, shape (nv,) [N·m]."""
         q = vector(q, self.nq, "q")
-        return np.array(pin.computeGeneralizedGravity(self.model, self.data, q))
+        return pin.computeGeneralizedGravity(self.model, self.data, q)
 
     def coriolis_matrix(self, q: npt.ArrayLike, v: npt.ArrayLike) -> np.ndarray:
         """The Coriolis matrix C(q, v), shape (nv, nv), with Ṁ − 2C skew-symmetric.
@@ -194,7 +194,7 @@ class Arm:
         """
         q = vector(q, self.nq, "q")
         v = vector(v, self.nv, "v")
-        return np.array(pin.computeCoriolisMatrix(self.model, self.data, q, v))
+        return pin.computeCoriolisMatrix(self.model, self.data, q, v)
 
     def inverse_dynamics(self, q: npt.ArrayLike, v: npt.ArrayLike, a: npt.ArrayLike) -> np.ndarray:
         """The torque τ = M(q) a + C(q, v) v + g(q) by RNEA, shape (nv,) [N·m].
@@ -207,7 +207,7 @@ class Arm:
         q = vector(q, self.nq, "q")
         v = vector(v, self.nv, "v")
         a = vector(a, self.nv, "a")
-        return np.array(pin.rnea(self.model, self.data, q, v, a))
+        return pin.rnea(self.model, self.data, q, v, a)
 
     def forward_dynamics(
         self, q: npt.ArrayLike, v: npt.ArrayLike, tau: npt.ArrayLike
@@ -222,7 +222,7 @@ class Arm:
         q = vector(q, self.nq, "q")
         v = vector(v, self.nv, "v")
         tau = vector(tau, self.nv, "tau")
-        return np.array(pin.aba(self.model, self.data, q, v, tau))
+        return pin.aba(self.model, self.data, q, v, tau)
 
     def kinetic_energy(self, q: npt.ArrayLike, v: npt.ArrayLike) -> float:
         """The kinetic energy ½ vᵀ M(q) v [J]."""

@@ -85,13 +85,20 @@ class ShapeError(PinarmError, ValueError):
         name: what the array is (``"q"``, ``"kp"``).
         expected: the expected shape.
         got: the shape that came.
+        what: for entries that are not real numbers, what was expected and what came.
     """
 
-    def __init__(self, name: str, expected: tuple[int, ...], got: tuple[int, ...]) -> None:
+    def __init__(
+        self, name: str, expected: tuple[int, ...], got: tuple[int, ...], what: str | None = None
+    ) -> None:
         self.name = name
         self.expected = expected
         self.got = got
-        super().__init__(f"{name}: expected shape {expected}, got {got}")
+        if what is None:
+            message = f"{name}: expected shape {expected}, got {got}"
+        else:  # the shape may be right but the entries are not numbers
+            message = f"{name}: expected shape {expected} of {what}"
+        super().__init__(message)
 
 
 class NonFiniteError(PinarmError, ValueError):

@@ -4,15 +4,17 @@ from __future__ import annotations
 
 import math
 import os
-from collections.abc import Sequence
+import warnings
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pinocchio as pin
 
+from pinarm._cpp_output import captured_stderr
 from pinarm.arm import Arm
-from pinarm.errors import PinarmError, URDFError
+from pinarm.errors import PinarmError, PinarmWarning, URDFError
 from pinarm.robots import ROBOTS, default_urdf, example_robot_data_share, registry_path
 from pinarm.urdf import URDFDocument, parse_urdf, resolve_meshes
 
@@ -63,20 +65,18 @@ def arm_from_document(
 ) -> Arm:
     """Build an :class:`Arm` from a parsed, checked URDF (see :func:`pinarm.urdf.parse_urdf`)."""
     xml = doc.to_string()
-    try:
-        model = pin.buildModelFromXML(xml)
-    except (RuntimeError, ValueError) as err:
-        raise URDFError(doc.path, f"Pinocchio could not build the model: {err}") from err
+    model = _call_parser(doc.path, "build the model", lambda: pin.buildModelFromXML(xml))
     model.name = doc.name
     model.gravity.linear = np.array([0.0, 0.0, -gravity])
     _check_mass_matrix(model, doc.path)
     dirs = [str(d) for d in package_dirs]
 
     def load_geometry(m: Any, geom_type: Any) -> Any:
-        try:
-            return pin.buildGeomFromUrdfString(m, xml, geom_type, package_dirs=dirs)
-        except (RuntimeError, ValueError) as err:
-            raise URDFError(doc.path, f"Pinocchio could not load the geometry: {err}") from err
+        return _call_parser(
+            doc.path,
+            "load the geometry",
+            lambda: pin.buildGeomFromUrdfString(m, xml, geom_type, package_dirs=dirs),
+        )
 
     if ee_frame is not None and not any(f.name == ee_frame for f in model.frames):
         ee_frame = None
@@ -89,6 +89,30 @@ def arm_from_document(
         link_masses=doc.link_masses,
         joint_axes=doc.joint_axes(),
     )
+
+
+def _call_parser(path: str, what: str, parse: Callable[[], Any]) -> Any:
+    """Run one of Pinocchio's URDF parsers with its C++ output caught.
+
+    An exception, or an ``Error`` line that urdfdom prints when it skips an element, becomes a
+    :class:`URDFError`; other output becomes a :class:`PinarmWarning`.
+    """
+    failure: Exception | None = None
+    with captured_stderr() as cpp:
+        try:
+            result = parse()
+        except (RuntimeError, ValueError) as err:
+            failure = err
+    if failure is not None or cpp.errors:
+        reason = "; ".join(cpp.errors) or str(failure)
+        raise URDFError(path, f"Pinocchio could not {what}: {reason}") from failure
+    if cpp.lines:
+        warnings.warn(
+            f"{path}: Pinocchio's URDF parser said: {' '.join(cpp.lines)}",
+            PinarmWarning,
+            stacklevel=4,
+        )
+    return result
 
 
 def _gravity(gravity: float) -> float:

@@ -20,11 +20,18 @@ import numpy as np
 from lxml import etree
 
 from pinarm.errors import MeshNotFoundWarning, URDFError
+from pinarm.urdf_values import check_values
 
 MAX_URDF_BYTES = 64 * 1024 * 1024
 JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
 MOVABLE = ("revolute", "continuous", "prismatic")
 INERTIA_RTOL = 1e-9
+INERTIA_ATOL = 1e-18
+"""[kg·m²]: rounding noise in a zero tensor (``ixz="2.4e-35"``) is not an error."""
+NO_DTD = (
+    "the file declares a DOCTYPE; pinarm refuses DTDs and entities in URDF files "
+    "(they can read local files or expand without bound). Remove the <!DOCTYPE ...> block."
+)
 
 
 @dataclass(frozen=True)
@@ -74,6 +81,9 @@ def parse_urdf(text: bytes | str, path: str | Path = "<string>") -> URDFDocument
     data = text.encode() if isinstance(text, str) else text
     if len(data) > MAX_URDF_BYTES:
         raise URDFError(path, f"the file is larger than {MAX_URDF_BYTES // 2**20} MiB")
+    if b"<!DOCTYPE" in data or b"<!ENTITY" in data:
+        # refused before parsing: an entity bomb or an external entity never reaches libxml2
+        raise URDFError(path, NO_DTD)
     parser = etree.XMLParser(
         resolve_entities=False,
         no_network=True,
@@ -86,13 +96,11 @@ def parse_urdf(text: bytes | str, path: str | Path = "<string>") -> URDFDocument
     try:
         tree = etree.fromstring(data, parser=parser).getroottree()
     except etree.XMLSyntaxError as err:
+        if "entity" in str(err).lower():  # a DTD in an encoding the byte check cannot see
+            raise URDFError(path, NO_DTD) from err
         raise URDFError(path, f"not well-formed XML: {err}; fix the XML syntax") from err
     if tree.docinfo.internalDTD is not None or tree.docinfo.doctype:
-        raise URDFError(
-            path,
-            "the file declares a DOCTYPE; pinarm refuses DTDs and entities in URDF files "
-            "(they can read local files or expand without bound). Remove the <!DOCTYPE ...> block.",
-        )
+        raise URDFError(path, NO_DTD)
     root = tree.getroot()
     if any(isinstance(node, etree._Entity) for node in root.iter()):
         raise URDFError(path, "the file uses XML entities; replace them by their text")
@@ -101,8 +109,11 @@ def parse_urdf(text: bytes | str, path: str | Path = "<string>") -> URDFDocument
     name = root.get("name")
     if not name:
         raise URDFError(path, 'the <robot> element has no name attribute; add name="..."')
-    masses = _check_links(root, path)
-    _check_joints(root, path, masses)
+    masses, principal = _check_links(root, path)
+    for link in _check_joints(root, path, masses):
+        if link in principal:
+            _check_inertia(principal[link], path, f"link '{link}'")
+    check_values(root, path)
     return URDFDocument(path=path, root=root, name=name, link_masses=masses)
 
 
@@ -131,8 +142,10 @@ def _number(el: etree._Element, attr: str, path: str, where: str, default: float
     return value
 
 
-def _check_links(root: etree._Element, path: str) -> dict[str, float]:
+def _check_links(root: etree._Element, path: str) -> tuple[dict[str, float], dict[str, np.ndarray]]:
+    """Every link's mass [kg] and principal moments of inertia [kg·m²] (links with an inertia)."""
     masses: dict[str, float] = {}
+    principal: dict[str, np.ndarray] = {}
     for link in root.findall("link"):
         lname = link.get("name")
         if not lname:
@@ -140,28 +153,42 @@ def _check_links(root: etree._Element, path: str) -> dict[str, float]:
         where = f"link '{lname}'"
         if lname in masses:
             raise URDFError(path, "the link name is used twice; link names must be unique", where)
-        masses[lname] = _check_inertial(link.find("inertial"), path, where)
+        masses[lname], moments = _check_inertial(link.find("inertial"), path, where)
+        if moments is not None:
+            principal[lname] = moments
     if not masses:
         raise URDFError(path, "the robot has no <link>; a URDF arm needs links joined by joints")
-    return masses
+    return masses, principal
 
 
-def _check_inertial(inertial: etree._Element | None, path: str, where: str) -> float:
+def _check_inertial(
+    inertial: etree._Element | None, path: str, where: str
+) -> tuple[float, np.ndarray | None]:
     if inertial is None:
-        return 0.0
+        return 0.0, None
     mass_el = inertial.find("mass")
-    mass = 0.0 if mass_el is None else _number(mass_el, "value", path, where, None)
+    if mass_el is None:
+        raise URDFError(path, '<inertial> has no <mass value="..."/>; add it', where)
+    mass = _number(mass_el, "value", path, where, None)
     if mass < 0:
         raise URDFError(path, f"mass {mass} kg is negative; a mass must be >= 0 kg", where)
     inertia_el = inertial.find("inertia")
     if inertia_el is None:
-        return mass
+        raise URDFError(
+            path,
+            '<inertial> has no <inertia ixx="..." .../>; add it (all zeros for a point mass)',
+            where,
+        )
     keys = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
-    ixx, ixy, ixz, iyy, iyz, izz = (_number(inertia_el, k, path, where, 0.0) for k in keys)
+    ixx, ixy, ixz, iyy, iyz, izz = (_number(inertia_el, k, path, where, None) for k in keys)
     inertia = np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
-    principal = np.linalg.eigvalsh(inertia)
-    scale = max(float(np.abs(principal).max()), 1e-300)
-    tol = INERTIA_RTOL * scale
+    return mass, np.linalg.eigvalsh(inertia)
+
+
+def _check_inertia(principal: np.ndarray, path: str, where: str) -> None:
+    """A moving link's inertia tensor must be positive semi-definite and satisfy the triangle
+    inequality (links fixed to the world do not enter the dynamics and are not checked)."""
+    tol = INERTIA_RTOL * float(np.abs(principal).max()) + INERTIA_ATOL
     if principal.min() < -tol:
         raise URDFError(
             path,
@@ -179,10 +206,10 @@ def _check_inertial(inertial: etree._Element | None, path: str, where: str) -> f
             "inertia tensor",
             where,
         )
-    return mass
 
 
-def _check_joints(root: etree._Element, path: str, masses: dict[str, float]) -> None:
+def _check_joints(root: etree._Element, path: str, masses: dict[str, float]) -> list[str]:
+    """Check the tree and every joint; return the links that move (beyond a movable joint)."""
     parent_of: dict[str, str] = {}
     children: dict[str, list[tuple[str, str, str]]] = {}
     names: set[str] = set()
@@ -264,6 +291,18 @@ def _check_joints(root: etree._Element, path: str, masses: dict[str, float]) -> 
                 "downstream of the joint a positive mass",
                 f"joint '{jname}'",
             )
+    return _descendants([child for _, child in movable], children)
+
+
+def _descendants(tops: list[str], children: dict[str, list[tuple[str, str, str]]]) -> list[str]:
+    """The links ``tops`` and every link below them."""
+    out: list[str] = []
+    stack = list(tops)
+    while stack:
+        link = stack.pop()
+        out.append(link)
+        stack.extend(child for child, _, _ in children.get(link, []))
+    return list(dict.fromkeys(out))
 
 
 def _check_movable(joint: etree._Element, jtype: str, path: str, where: str) -> None:
@@ -286,7 +325,7 @@ def _check_movable(joint: etree._Element, jtype: str, path: str, where: str) -> 
     if jtype != "continuous" and lower > upper:
         raise URDFError(path, f"limit lower={lower} exceeds upper={upper}; swap them", where)
     for attr in ("effort", "velocity"):
-        if _number(limit, attr, path, where, 0.0) < 0:
+        if _number(limit, attr, path, where, None) < 0:
             raise URDFError(path, f"limit {attr} must be >= 0", where)
 
 
@@ -306,6 +345,14 @@ def _subtree_masses(
         seen.add(link)
         order.append(link)
         stack.extend(child for child, _, _ in children.get(link, []))
+    unreached = [link for link in masses if link not in seen]
+    if unreached:
+        raise URDFError(
+            path,
+            f"links {', '.join(unreached)} cannot be reached from the root link {root!r}: their "
+            "joints form a cycle; a URDF must be a tree",
+            f"link '{unreached[0]}'",
+        )
     for link in reversed(order):
         total[link] = masses[link] + sum(total[c] for c, _, _ in children.get(link, []))
     return total

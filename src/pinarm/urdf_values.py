@@ -1,0 +1,150 @@
+"""Checks of the URDF values that Pinocchio's C++ parser (urdfdom) reads besides the tree.
+
+urdfdom does not stop at a malformed visual, material or inertial: it prints an error on stderr and
+drops the element, so a model would load with a visual missing or, worse, a link without its
+inertia. :func:`check_values` refuses such files first, with the file, the element and the fix.
+"""
+
+from __future__ import annotations
+
+import math
+
+from lxml import etree
+
+from pinarm.errors import URDFError
+
+SHAPES: dict[str, tuple[str, ...]] = {
+    "box": ("size",),
+    "cylinder": ("radius", "length"),
+    "sphere": ("radius",),
+    "mesh": ("filename",),
+}
+"""The geometry elements and their required attributes."""
+
+OPTIONAL_NUMBERS: dict[str, tuple[str, ...]] = {
+    "dynamics": ("damping", "friction"),
+    "safety_controller": ("soft_lower_limit", "soft_upper_limit", "k_position", "k_velocity"),
+    "calibration": ("rising", "falling"),
+    "mimic": ("multiplier", "offset"),
+}
+"""Per-joint elements whose attributes, when present, must be finite numbers."""
+
+
+def owner(el: etree._Element) -> str | None:
+    """The link or joint that holds ``el``, as ``"link 'name'"``, or ``None`` at the top level."""
+    node: etree._Element | None = el
+    while node is not None:
+        if node.tag in ("link", "joint"):
+            return f"{node.tag} '{node.get('name')}'"
+        node = node.getparent()
+    return None
+
+
+def numbers(el: etree._Element, attr: str, n: int, path: str, *, required: bool = True) -> None:
+    """Check that ``el``'s attribute holds ``n`` finite numbers (or is absent if not required)."""
+    raw = el.get(attr)
+    where = owner(el)
+    if raw is None:
+        if required:
+            raise URDFError(path, f'<{el.tag}> has no {attr} attribute; add {attr}="..."', where)
+        return
+    parts = raw.split()
+    try:
+        values = [float(x) for x in parts]
+    except ValueError:
+        values = []
+    if len(values) != n or not all(math.isfinite(x) for x in values):
+        count = "a finite number" if n == 1 else f"{n} finite numbers"
+        raise URDFError(path, f'<{el.tag} {attr}="{raw}">: {attr} must be {count}', where)
+
+
+def check_values(root: etree._Element, path: str) -> None:
+    """Check every origin, geometry, colour and joint property that urdfdom parses.
+
+    Raises:
+        URDFError: a value is missing, not a number, not finite or of the wrong length.
+    """
+    for origin in root.iter("origin"):
+        for attr in ("xyz", "rpy"):
+            numbers(origin, attr, 3, path, required=False)
+    _check_materials(root, path)
+    for kind in ("visual", "collision"):
+        for element in root.iter(kind):
+            _check_geometry(element, path)
+    joints = {joint.get("name") for joint in root.findall("joint")}
+    for joint in root.findall("joint"):
+        for mimic in joint.findall("mimic"):
+            if mimic.get("joint") not in joints:
+                raise URDFError(
+                    path,
+                    f"<mimic joint={mimic.get('joint')!r}> names no joint of the robot; "
+                    "name an existing joint or remove the <mimic>",
+                    owner(mimic),
+                )
+        for tag, attrs in OPTIONAL_NUMBERS.items():
+            for el in joint.findall(tag):
+                for attr in attrs:
+                    numbers(el, attr, 1, path, required=False)
+
+
+def _check_materials(root: etree._Element, path: str) -> None:
+    for color in root.iter("color"):
+        numbers(color, "rgba", 4, path)
+        if any(not 0.0 <= float(x) <= 1.0 for x in (color.get("rgba") or "").split()):
+            raise URDFError(
+                path,
+                f'<color rgba="{color.get("rgba")}">: each entry must be in [0, 1]',
+                owner(color),
+            )
+    defined: set[str] = set()
+    for material in root.findall("material"):
+        name = material.get("name") or ""
+        if name in defined:
+            raise URDFError(
+                path, f"material {name!r} is defined twice; give materials unique names"
+            )
+        if material.find("color") is None and material.find("texture") is None:
+            raise URDFError(
+                path, f"material {name!r} has neither <color> nor <texture>; add a color"
+            )
+        defined.add(name)
+    for visual in root.iter("visual"):
+        for material in visual.findall("material"):
+            name = material.get("name") or ""
+            bare = material.find("color") is None and material.find("texture") is None
+            if bare and name not in defined:
+                raise URDFError(
+                    path,
+                    f"material {name!r} is not defined; define it at the top level "
+                    f'(<material name="{name}"><color rgba="..."/></material>) or give it a color',
+                    owner(material),
+                )
+
+
+def _check_geometry(element: etree._Element, path: str) -> None:
+    where = owner(element)
+    geometry = element.find("geometry")
+    shapes = [] if geometry is None else [c for c in geometry if isinstance(c.tag, str)]
+    if not shapes:
+        raise URDFError(
+            path,
+            f"a <{element.tag}> has no <geometry> shape; add one of "
+            f"<{'/>, <'.join(SHAPES)}/> or remove the <{element.tag}>",
+            where,
+        )
+    for shape in shapes:
+        if shape.tag not in SHAPES:
+            raise URDFError(
+                path,
+                f"<{shape.tag}> is not a URDF geometry; use one of <{'/>, <'.join(SHAPES)}/>",
+                where,
+            )
+        for attr in SHAPES[shape.tag]:
+            if attr == "filename":
+                if not shape.get(attr):
+                    raise URDFError(path, '<mesh> has no filename; add filename="..."', where)
+                numbers(shape, "scale", 3, path, required=False)
+            else:
+                numbers(shape, attr, 3 if attr == "size" else 1, path)
+                if any(float(x) < 0 for x in (shape.get(attr) or "").split()):
+                    raise URDFError(path, f"<{shape.tag} {attr}> must be >= 0", where)
