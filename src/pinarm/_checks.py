@@ -14,14 +14,14 @@ def vector(x: npt.ArrayLike, n: int, name: str) -> np.ndarray:
     """Return ``x`` as a finite float vector of shape (n,), or raise a :class:`PinarmError`.
 
     The fast path (an ndarray of float64 already of the right shape) costs about half a
-    microsecond: one dot product detects NaN and infinity (an overflow to infinity of a finite
-    vector falls through to the exact check).
+    microsecond: one Python sum detects NaN and infinity (a finite vector whose sum overflows to
+    infinity falls through to the exact check).
     """
     if type(x) is not np.ndarray or x.dtype is not _FLOAT64:
         x = _as_float_array(x, n, name)
     if x.shape != (n,):
         raise ShapeError(name, (n,), x.shape)
-    if not math.isfinite(x.dot(x)) and not np.isfinite(x).all():
+    if not math.isfinite(sum(x.tolist())) and not np.isfinite(x).all():
         raise NonFiniteError(name)
     return x
 
