@@ -1,0 +1,63 @@
+"""The built wheel carries pinarm's URDFs and finds them without the source checkout."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import zipfile
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(scope="module")
+def wheel(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A wheel of the project, built offline with the hatchling installed in the venv."""
+    dist = tmp_path_factory.mktemp("dist")
+    pip = [sys.executable, "-m", "pip", "--disable-pip-version-check", "-q"]
+    offline = ["--no-deps", "--no-build-isolation", "--no-index"]
+    build = subprocess.run(
+        [*pip, "wheel", *offline, "-w", str(dist), str(ROOT)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+        check=False,
+    )
+    assert build.returncode == 0, build.stderr
+    (path,) = dist.glob("pinarm-*.whl")
+    return path
+
+
+def test_wheel_contains_the_urdf(wheel: Path) -> None:
+    """The wheel holds ``pinarm/urdf/two_link.urdf``, byte for byte the checkout's ``urdf/two_link.urdf``."""
+    with zipfile.ZipFile(wheel) as zf:
+        assert (
+            zf.read("pinarm/urdf/two_link.urdf") == (ROOT / "urdf" / "two_link.urdf").read_bytes()
+        )
+        assert "pinarm/py.typed" in zf.namelist()
+
+
+def test_unpacked_wheel_loads_the_paper_arm(wheel: Path, tmp_path: Path) -> None:
+    """Imported from the unpacked wheel (outside the checkout), ``load_arm()`` finds its own URDF."""
+    site = tmp_path / "site"
+    with zipfile.ZipFile(wheel) as zf:
+        zf.extractall(site)
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    code = "import pinarm; print(pinarm.__file__); print(pinarm.load_arm().urdf_path)"
+    run = subprocess.run(
+        [sys.executable, "-c", code],
+        cwd=elsewhere,
+        env={**os.environ, "PYTHONPATH": str(site)},
+        capture_output=True,
+        text=True,
+        timeout=120,
+        check=False,
+    )
+    assert run.returncode == 0, run.stderr
+    module, urdf = (Path(line) for line in run.stdout.splitlines())
+    assert module.is_relative_to(site)
+    assert urdf == site / "pinarm" / "urdf" / "two_link.urdf"
