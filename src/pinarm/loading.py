@@ -15,8 +15,9 @@ import pinocchio as pin
 from pinarm._cpp_output import captured_stderr
 from pinarm.arm import Arm
 from pinarm.errors import PinarmError, PinarmWarning, URDFError
+from pinarm.meshes import resolve_meshes
 from pinarm.robots import ROBOTS, default_urdf, example_robot_data_share, registry_path
-from pinarm.urdf import URDFDocument, parse_urdf, resolve_meshes
+from pinarm.urdf import URDFDocument, parse_urdf
 
 PathLike = str | os.PathLike[str]
 

@@ -1,25 +1,23 @@
 """Reading a URDF safely and checking it before Pinocchio's C++ parser sees it.
 
 :func:`parse_urdf` parses the XML with no DTD, no entity expansion and no network access, then
-checks the kinematic structure and the physical plausibility of every link, raising
-:class:`~pinarm.errors.URDFError` with the file, the element and the fix.
-:func:`resolve_meshes` rewrites every mesh filename to an absolute path, or drops the geometry with a
-:class:`~pinarm.errors.MeshNotFoundWarning`.
+checks the kinematic structure, every value urdfdom would parse and the physical plausibility
+of every moving link, raising :class:`~pinarm.errors.URDFError` with the file, the element and
+the fix.
+Mesh paths are resolved by :func:`pinarm.meshes.resolve_meshes`.
 """
 
 from __future__ import annotations
 
 import math
-import warnings
-from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from urllib.parse import unquote, urlparse
 
 import numpy as np
 from lxml import etree
 
-from pinarm.errors import MeshNotFoundWarning, URDFError
+from pinarm.errors import URDFError
+from pinarm.meshes import resolve_meshes as resolve_meshes  # re-exported: it used to live here
 from pinarm.urdf_values import check_values
 
 MAX_URDF_BYTES = 64 * 1024 * 1024
@@ -356,67 +354,3 @@ def _subtree_masses(
     for link in reversed(order):
         total[link] = masses[link] + sum(total[c] for c, _, _ in children.get(link, []))
     return total
-
-
-def resolve_meshes(doc: URDFDocument, search_dirs: Sequence[Path]) -> list[Path]:
-    """Rewrite every ``<mesh filename>`` to an absolute path; drop geometry whose mesh is missing.
-
-    ``package://PKG/REST`` resolves to ``D/PKG/REST`` (or ``D/REST`` when ``D`` is named ``PKG``)
-    for each search folder ``D``; a relative name resolves against the URDF's folder, then its
-    parents and the search folders. A mesh that cannot be found is reported by a
-    :class:`MeshNotFoundWarning` naming the file and the folders searched, and its ``<visual>`` or
-    ``<collision>`` is removed, so the model still loads for dynamics.
-
-    Args:
-        doc: the parsed URDF (modified in place).
-        search_dirs: folders to search, in order.
-
-    Returns:
-        The folders searched, for messages.
-    """
-    dirs = [Path(d) for d in search_dirs]
-    for mesh in list(doc.root.iter("mesh")):
-        filename = mesh.get("filename") or ""
-        found = _find_mesh(filename, dirs)
-        if found is not None:
-            mesh.set("filename", str(found))
-            continue
-        geometry = mesh.getparent()
-        element = geometry.getparent() if geometry is not None else None
-        owner = element.getparent() if element is not None else None
-        link = owner.get("name") if owner is not None else "?"
-        warnings.warn(
-            f"{doc.path}: link '{link}': mesh {filename!r} not found (searched "
-            f"{', '.join(str(d) for d in dirs) or 'nowhere'}); the model loads for dynamics, "
-            "this geometry is skipped. Pass package_dirs=[...] with the folder that holds it.",
-            MeshNotFoundWarning,
-            stacklevel=3,
-        )
-        if element is not None and owner is not None:
-            owner.remove(element)
-    return dirs
-
-
-def _find_mesh(filename: str, dirs: Sequence[Path]) -> Path | None:
-    if not filename:
-        return None
-    if filename.startswith("package://"):
-        rest = filename[len("package://") :]
-        package, _, sub = rest.partition("/")
-        for d in dirs:
-            for candidate in (d / package / sub, d / sub if d.name == package else None):
-                if candidate is not None and candidate.is_file():
-                    return candidate.resolve()
-        return None
-    if filename.startswith("file://"):
-        candidate = Path(unquote(urlparse(filename).path))
-        return candidate.resolve() if candidate.is_file() else None
-    if "://" in filename:
-        return None
-    candidate = Path(filename)
-    if candidate.is_absolute():
-        return candidate if candidate.is_file() else None
-    for d in dirs:
-        if (d / candidate).is_file():
-            return (d / candidate).resolve()
-    return None
