@@ -56,3 +56,26 @@ def test_console_script_on_a_bad_file(tmp_path: Path) -> None:
     assert run.returncode == EXIT_ERROR
     assert run.stdout == ""
     one_error_line(run.stderr, str(path))
+
+
+def test_main_leaves_the_process_settings_alone() -> None:
+    """Calling the CLI from Python restores numpy's print options and the warning formatter."""
+    import warnings
+
+    import numpy as np
+
+    from pinarm.cli import main
+
+    before_fmt, before_np = warnings.formatwarning, np.get_printoptions()
+    assert main(["info"]) == 0
+    assert warnings.formatwarning is before_fmt
+    assert np.get_printoptions() == before_np
+
+
+def test_empty_source_is_a_clear_error(capsys) -> None:
+    """An empty SOURCE is refused with a message that says what to give instead."""
+    from pinarm.cli import main
+
+    assert main(["info", ""]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "source is empty" in err[0]

@@ -84,8 +84,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     if not getattr(args, "run", None):
         parser.print_help()
         return EXIT_ERROR
-    np.set_printoptions(precision=6, suppress=True, linewidth=100)
-    with warnings.catch_warnings():
+    saved_format = warnings.formatwarning
+    with warnings.catch_warnings(), np.printoptions(precision=6, suppress=True, linewidth=100):
         warnings.simplefilter("default")
         warnings.formatwarning = _format_warning
         try:
@@ -103,6 +103,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                 file=sys.stderr,
             )
             return EXIT_INTERNAL
+        finally:
+            warnings.formatwarning = saved_format
 
 
 def _format_warning(message: Any, category: Any, *_: Any, **__: Any) -> str:

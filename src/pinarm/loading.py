@@ -134,6 +134,10 @@ def _resolve_source(source: PathLike | None) -> tuple[Path, str | None]:
             f"source must be None, a path to a URDF file or a robot name, got {type(source).__name__}"
         )
     text = os.fspath(source)
+    if not text.strip():
+        raise PinarmError(
+            "source is empty: give a path to a URDF file, a robot name, or None for the paper's arm"
+        )
     path = Path(text).expanduser()
     if path.is_file():
         return path.resolve(), None
