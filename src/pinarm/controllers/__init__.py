@@ -1,0 +1,16 @@
+"""Joint-torque controllers: ``controller(t, q, v, ref) -> tau``, with ``reset()``."""
+
+from pinarm.controllers.base import Controller, ModelBasedController
+from pinarm.controllers.computed_torque import ComputedTorquePD
+from pinarm.controllers.pid import PID
+from pinarm.controllers.sliding_mode import SlidingMode
+from pinarm.controllers.zero import ZeroTorque
+
+__all__ = [  # noqa: RUF022 (plain sorted())
+    "ComputedTorquePD",
+    "Controller",
+    "ModelBasedController",
+    "PID",
+    "SlidingMode",
+    "ZeroTorque",
+]

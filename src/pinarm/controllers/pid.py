@@ -1,0 +1,111 @@
+"""Independent-joint PID, exactly the paper's eqs. 15–16, with integral anti-windup."""
+
+from __future__ import annotations
+
+import numpy as np
+import numpy.typing as npt
+
+from pinarm.controllers.base import Controller, broadcast, gain_size, gains
+from pinarm.errors import ConfigurationError
+
+
+class PID(Controller):
+    """Model-free PID on every joint, independently (the paper's eqs. 15–16).
+
+    .. math::
+
+        \\tau_i = K_{p,i} (q_{d,i} - q_i) - K_{d,i} \\dot q_i
+                 + K_{i,i} \\int (q_{d,i} - q_i)\\, dt
+
+    With ``derivative="error"`` the damping term is :math:`K_{d,i} (\\dot q_{d,i} - \\dot q_i)`
+    instead (derivative of the error rather than of the measurement).
+
+    The integral advances by backward rectangles over the time between successive calls:
+    :math:`I_k = I_{k-1} + (q_d - q)_k (t_k - t_{k-1})`, with a zero step on the first call
+    after :meth:`reset`, so it works at any control rate.
+
+    Anti-windup (conditional integration, "clamping"): when :meth:`bind` gave a torque limit
+    and the tentative torque of joint i exceeds it with the error pushing further the same way
+    (:math:`|\\tau_i| > \\tau_{max,i}` and :math:`e_i \\tau_i > 0`), joint i's integral is held
+    at its previous value for that step. The simulator then clips τ to the limit. Without a
+    limit (or with ``anti_windup=False``) the integral always runs.
+
+    Args:
+        kp: proportional gain, scalar or per joint [N·m/rad], ≥ 0.
+        ki: integral gain [N·m/(rad·s)], ≥ 0.
+        kd: derivative gain [N·m·s/rad], ≥ 0.
+        derivative: ``"measurement"`` (the paper's −K_d q̇) or ``"error"`` (K_d (q̇_d − q̇)).
+        anti_windup: hold the integral while the torque limit clamps (see above).
+    """
+
+    name = "PID"
+
+    def __init__(
+        self,
+        kp: npt.ArrayLike,
+        ki: npt.ArrayLike,
+        kd: npt.ArrayLike,
+        derivative: str = "measurement",
+        *,
+        anti_windup: bool = True,
+    ) -> None:
+        if derivative not in ("measurement", "error"):
+            raise ConfigurationError(
+                f"derivative: expected 'measurement' or 'error', got {derivative!r}"
+            )
+        self._raw = {"kp": gains(kp, "kp"), "ki": gains(ki, "ki"), "kd": gains(kd, "kd")}
+        n = gain_size(*self._raw.items())
+        super().__init__(None, n)
+        self.derivative = derivative
+        self.anti_windup = bool(anti_windup)
+        self._on_error = derivative == "error"
+        self.integral: np.ndarray | None = None
+        self._t_last: float | None = None
+        if n is not None:
+            self._setup(n)
+
+    def _setup(self, nv: int) -> None:
+        self.kp = broadcast(self._raw["kp"], nv, "kp")
+        self.ki = broadcast(self._raw["ki"], nv, "ki")
+        self.kd = broadcast(self._raw["kd"], nv, "kd")
+        self.reset()
+
+    def reset(self) -> None:
+        """Zero the integral and forget the last call's time."""
+        super().reset()
+        self.integral = None if self.nv is None else np.zeros(self.nv)
+        self._t_last = None
+
+    def compute(
+        self,
+        t: float,
+        q: np.ndarray,
+        v: np.ndarray,
+        q_d: np.ndarray,
+        qd_d: np.ndarray,
+        qdd_d: np.ndarray,
+    ) -> np.ndarray:
+        """τ = Kp e − Kd q̇ + Ki ∫e dt with e = q_d − q (fast path, no checks)."""
+        e = q_d - q if self._model is None else -self.error(q, q_d)
+        dt = 0.0 if self._t_last is None else t - self._t_last
+        self._t_last = t
+        integral = self.integral
+        assert integral is not None
+        new = integral + e * dt
+        rate = qd_d - v if self._on_error else -v
+        tau_pd = self.kp * e + self.kd * rate
+        tau = tau_pd + self.ki * new
+        limit = self.torque_limit
+        if limit is not None and self.anti_windup:
+            wind = (np.abs(tau) > limit) & (e * tau > 0.0)
+            if wind.any():
+                new = np.where(wind, integral, new)
+                tau = tau_pd + self.ki * new
+        self.integral = new
+        return tau
+
+    def __repr__(self) -> str:
+        return (
+            f"PID(kp={self._raw['kp'].tolist()}, ki={self._raw['ki'].tolist()}, "
+            f"kd={self._raw['kd'].tolist()}, derivative={self.derivative!r})"
+        )

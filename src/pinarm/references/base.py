@@ -1,0 +1,90 @@
+"""The :class:`Reference` interface: a desired joint trajectory with analytic derivatives."""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+
+import numpy as np
+import numpy.typing as npt
+
+from pinarm.errors import ConfigurationError, ShapeError
+
+RefSample = tuple[np.ndarray, np.ndarray, np.ndarray]
+"""One sample of a reference: desired position, velocity and acceleration, each of shape (n,)."""
+
+
+class Reference(ABC):
+    """A desired joint trajectory ``t -> (q_d, qd_d, qdd_d)``.
+
+    The three arrays have shape (n,), one entry per degree of freedom: positions [rad or m],
+    velocities [rad/s or m/s] and accelerations [rad/s² or m/s²], with analytic derivatives. For an
+    arm whose configuration has more entries than its velocity (continuous joints, ``nq != nv``),
+    ``q_d`` holds one angle per degree of freedom, measured from the neutral configuration.
+
+    The returned arrays may be shared between calls and are read-only; copy them to modify them.
+
+    Attributes:
+        n: the number of degrees of freedom the reference is written for.
+    """
+
+    n: int
+
+    @abstractmethod
+    def __call__(self, t: float) -> RefSample:
+        """The desired position, velocity and acceleration at time ``t`` [s]."""
+
+    @property
+    def start(self) -> np.ndarray:
+        """Where the reference is just before t = 0, shape (n,).
+
+        :func:`pinarm.simulate` starts the arm there (at rest) when no ``q0`` is given. It is
+        ``q_d(0)`` for a continuous reference and the pose held before the step for a
+        :class:`~pinarm.Step`.
+        """
+        return self(0.0)[0].copy()
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}(n={self.n})"
+
+
+def joint_array(value: npt.ArrayLike, name: str) -> np.ndarray:
+    """``value`` as a finite float array of ndim 0 or 1 (a scalar or one entry per joint)."""
+    try:
+        arr = np.array(value, dtype=np.float64)
+    except (TypeError, ValueError) as err:
+        raise ConfigurationError(f"{name}: expected a number or a 1-D array of numbers") from err
+    if arr.ndim > 1:
+        raise ShapeError(name, (arr.shape[-1],), arr.shape)
+    if not np.isfinite(arr).all():
+        raise ConfigurationError(f"{name}: every entry must be a finite number, got {arr.tolist()}")
+    return arr
+
+
+def common_size(arrays: dict[str, np.ndarray], n: int | None = None) -> int:
+    """The joint count shared by the 1-D arrays among ``arrays`` (scalars broadcast).
+
+    Args:
+        arrays: the parameters by name.
+        n: the joint count when every parameter is a scalar (default 1).
+
+    Raises:
+        ShapeError: two parameters disagree on the joint count, or disagree with ``n``.
+    """
+    size = n
+    for name, arr in arrays.items():
+        if arr.ndim == 1:
+            if size is None:
+                size = arr.shape[0]
+            elif arr.shape[0] != size:
+                raise ShapeError(name, (size,), arr.shape)
+    if size is None:
+        return 1
+    if size < 1:
+        raise ConfigurationError(f"a reference needs at least one joint, got n = {size}")
+    return int(size)
+
+
+def frozen(x: np.ndarray) -> np.ndarray:
+    """``x`` marked read-only (the reference may hand the same array out again)."""
+    x.flags.writeable = False
+    return x
