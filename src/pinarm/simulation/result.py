@@ -1,0 +1,79 @@
+"""The :class:`SimulationResult` of :func:`pinarm.simulate`."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True, eq=False)
+class SimulationResult:
+    """A closed-loop run, sampled every integration step ``dt`` (arrays are read-only).
+
+    Row i belongs to time ``t[i]``: the state there, the torque applied from there to the next
+    sample (zero-order hold), and the acceleration that torque produces at the state.
+
+    Attributes:
+        t: sample times, shape (N,) [s], ``t[i] = i · dt``.
+        q: configurations, shape (N, nq) [rad or m] (``nq == nv`` unless the arm has continuous
+            joints, whose configuration is (cos θ, sin θ)).
+        v: joint velocities, shape (N, nv) [rad/s].
+        a: joint accelerations, shape (N, nv) [rad/s²], from ABA at (q, v, τ + τ_ext).
+        tau: the controller's torque after the torque limit, shape (N, nv) [N·m]; held between
+            control updates.
+        q_ref: desired positions, shape (N, nv) [rad or m] (angles from the neutral pose).
+        v_ref: desired velocities, shape (N, nv) [rad/s].
+        a_ref: desired accelerations, shape (N, nv) [rad/s²].
+        e: the tracking error e = q ⊖ q_ref, shape (N, nv) [rad] (``q − q_ref`` when
+            ``nq == nv``; Pinocchio's ``difference``, angles wrapped to (−π, π], otherwise).
+        s: the controller's sliding variable at the last control update, shape (N, nv)
+            [rad/s], or ``None`` for a controller without one.
+        success: ``False`` if the run stopped early because the state blew up.
+        message: what happened, with the time and the joint when the run failed.
+        tau_cmd: the controller's torque before the limit, shape (N, nv) [N·m], or ``None``
+            when no torque limit was given (then it equals ``tau``).
+        tau_ext: the external disturbance torque, shape (N, nv) [N·m], or ``None``.
+        controller: the controller's name.
+        integrator: ``"rk4"``, ``"euler"`` or ``"adaptive"``.
+        dt: the integration (and sampling) step [s].
+        control_dt: the control period [s], a multiple of ``dt``.
+        joint_names: the names of the moving joints.
+    """
+
+    t: np.ndarray
+    q: np.ndarray
+    v: np.ndarray
+    a: np.ndarray
+    tau: np.ndarray
+    q_ref: np.ndarray
+    v_ref: np.ndarray
+    a_ref: np.ndarray
+    e: np.ndarray
+    s: np.ndarray | None
+    success: bool
+    message: str
+    tau_cmd: np.ndarray | None = None
+    tau_ext: np.ndarray | None = None
+    controller: str = ""
+    integrator: str = "rk4"
+    dt: float = 0.0
+    control_dt: float = 0.0
+    joint_names: tuple[str, ...] = ()
+
+    def __post_init__(self) -> None:
+        for value in self.__dict__.values():
+            if isinstance(value, np.ndarray):
+                value.flags.writeable = False
+
+    @property
+    def n_samples(self) -> int:
+        """The number of samples N."""
+        return int(self.t.shape[0])
+
+    def __repr__(self) -> str:
+        t_end = self.t[-1] if self.t.size else float("nan")
+        return (
+            f"SimulationResult({self.controller!r}, {self.integrator}, N={self.n_samples}, "
+            f"t_end={t_end:g} s, success={self.success}, message={self.message!r})"
+        )
