@@ -51,7 +51,7 @@ class Controller(ABC):
     def __init__(self, nq: int | None = None, nv: int | None = None) -> None:
         self.nq = nq
         self.nv = nv
-        self._fixed = {"nq": nq, "nv": nv}
+        self._fixed = {"nv": nv, "nq": nq}
         self.s: np.ndarray | None = None
         self.torque_limit: np.ndarray | None = None
         self._model: Any = None

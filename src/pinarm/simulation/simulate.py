@@ -94,16 +94,17 @@ def simulate(
             f"integrator: expected one of {', '.join(map(repr, INTEGRATORS))}, got {integrator!r}"
         )
     ratio = _ratio(control_dt, dt)
+    if reference is not None:
+        if not isinstance(reference, Reference):
+            raise ConfigurationError(
+                f"reference: expected a pinarm Reference (Step, Sinusoid, ...), got "
+                f"{type(reference).__name__}"
+            )
+        if reference.n != arm.nv:
+            raise ShapeError("reference (its n, one entry per joint)", (arm.nv,), (reference.n,))
     q_start = _initial_configuration(arm, reference, q0)
     if reference is None:
         reference = Step(_angles(arm, q_start))
-    if not isinstance(reference, Reference):
-        raise ConfigurationError(
-            f"reference: expected a pinarm Reference (Step, Sinusoid, ...), got "
-            f"{type(reference).__name__}"
-        )
-    if reference.n != arm.nv:
-        raise ShapeError("reference (its n, one entry per joint)", (arm.nv,), (reference.n,))
     v_start = np.zeros(arm.nv) if v0 is None else vector(v0, arm.nv, "v0").copy()
     limit = _torque_limit(arm, torque_limit)
     if disturbance is not None:
@@ -157,12 +158,7 @@ def _initial_configuration(
     if q0 is None:
         if reference is None:
             return arm.neutral()
-        if not isinstance(reference, Reference):
-            return arm.neutral()  # reported by the caller's type check
-        start = vector(reference.start, reference.n, "reference.start")
-        if start.shape != (arm.nv,):
-            return arm.neutral()  # reported by the caller's size check
-        q = start
+        q = vector(reference.start, arm.nv, "reference.start")
     else:
         q = np.asarray(q0, dtype=np.float64)
         if q.shape != (arm.nq,) and q.shape != (arm.nv,):
@@ -254,7 +250,7 @@ def _result(arm: Arm, plan: Plan, r: Record, n: int, failure: Failure | None) ->
     message = (
         f"reached t = {t_end:g} s"
         if failure is None
-        else _failure_message(arm, failure, plan.dt * max(n - 1, 0))
+        else _failure_message(arm, failure, n, plan.dt * max(n - 1, 0))
     )
     return SimulationResult(
         t=cut(r.t), q=q, v=cut(r.v), a=cut(r.a), tau=cut(r.tau), q_ref=q_ref,
@@ -266,11 +262,15 @@ def _result(arm: Arm, plan: Plan, r: Record, n: int, failure: Failure | None) ->
     )  # fmt: skip
 
 
-def _failure_message(arm: Arm, f: Failure, t_last: float) -> str:
+def _failure_message(arm: Arm, f: Failure, n_valid: int, t_last: float) -> str:
     names = (
         arm.joint_names if len(arm.joint_names) == arm.nv else [f"v[{i}]" for i in range(arm.nv)]
     )
-    tail = f"; the arrays end at the last valid sample, t = {t_last:g} s"
+    tail = (
+        f"; the arrays end at the last valid sample, t = {t_last:g} s"
+        if n_valid
+        else "; no sample is valid"
+    )
     bad_tau = ~np.isfinite(f.tau)
     if bad_tau.any():
         j = int(np.argmax(bad_tau))
