@@ -92,6 +92,7 @@ def run_fixed(p: Plan, r: Record) -> Outcome:
     q, v = p.q0.copy(), p.v0.copy()
     tau = np.zeros(nv)
     s_cur = None
+    np.multiply(np.arange(n_steps + 1), dt, out=t_)
     for i in range(n_steps + 1):
         t = i * dt
         q_d, qd_d, qdd_d = reference(t)
@@ -115,7 +116,6 @@ def run_fixed(p: Plan, r: Record) -> Outcome:
             ext = dist(t)
             ext_[i] = ext  # type: ignore[index]
             tau_p = tau + ext
-        t_[i] = t
         q_[i] = q
         v_[i] = v
         k1 = aba(model, data, q, v, tau_p)

@@ -1,0 +1,139 @@
+"""Closed-loop simulation speed: pinarm.simulate against the same loop in bare Pinocchio calls.
+
+The run: computed-torque sliding mode control (boundary layer, exact model) holding a step, RK4
+at dt = 1 ms for 10 s (10,000 steps), on the paper's two-link arm, UR5 and Panda.
+
+Baselines, measured in the same process, interleaved with pinarm's runs, best of ``--repeat``:
+
+- "bare crba+nle": the loop as the issue states it, with no pinarm code: the SMC law written out
+  with ``pin.crba`` and ``pin.nonLinearEffects`` (τ = M a + h), then RK4 with 4 × ``pin.aba``,
+  recording q, v and τ in preallocated arrays.
+- "bare rnea": the same, with the controller's torque as one ``pin.rnea(q, v, a)`` call
+  (= M a + h), which is what pinarm's SlidingMode does; the ratio to this one is pinarm's
+  overhead for the same arithmetic.
+
+pinarm's time includes everything simulate() does: input checks, allocation, the reference and
+controller calls, recording t, q, v, a, τ, the reference and s, and building the result.
+Each baseline's final state is checked against pinarm's, so the loops compute the same run.
+
+Run: ``.venv/bin/python benchmarks/bench_simulate.py`` (``--repeat 5`` for steadier figures).
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+
+import pinarm
+
+DT, DURATION = 1e-3, 10.0
+N_STEPS = round(DURATION / DT)
+LAM, K, PHI = 5.0, 10.0, 0.05
+
+
+def bare_loop(model: Any, q0: np.ndarray, q_d: np.ndarray, *, rnea: bool) -> np.ndarray:
+    """SMC (sat) + RK4 in bare Pinocchio and numpy; returns the final (q, v)."""
+    data = model.createData()
+    nv = model.nv
+    lam, k, inv_phi = np.full(nv, LAM), np.full(nv, K), np.full(nv, 1.0 / PHI)
+    qd_d, qdd_d = np.zeros(nv), np.zeros(nv)
+    h = np.full(nv, DT)
+    h2, h6 = h / 2.0, h / 6.0
+    Q, V, TAU = (
+        np.empty((N_STEPS + 1, nv)),
+        np.empty((N_STEPS + 1, nv)),
+        np.empty((N_STEPS + 1, nv)),
+    )
+    q, v = q0.copy(), np.zeros(nv)
+    for i in range(N_STEPS + 1):
+        e = q - q_d
+        ed = v - qd_d
+        x = (ed + lam * e) * inv_phi
+        np.minimum(x, 1.0, out=x)
+        np.maximum(x, -1.0, out=x)
+        a = qdd_d - lam * ed - k * x
+        if rnea:
+            tau = pin.rnea(model, data, q, v, a)
+        else:
+            tau = pin.crba(model, data, q) @ a + pin.nonLinearEffects(model, data, q, v)
+        Q[i], V[i], TAU[i] = q, v, tau
+        if i == N_STEPS:
+            break
+        k1 = pin.aba(model, data, q, v, tau)
+        v2 = v + h2 * k1
+        k2 = pin.aba(model, data, q + h2 * v, v2, tau)
+        v3 = v + h2 * k2
+        k3 = pin.aba(model, data, q + h2 * v2, v3, tau)
+        v4 = v + h * k3
+        k4 = pin.aba(model, data, q + h * v3, v4, tau)
+        q = q + h6 * (v + 2.0 * (v2 + v3) + v4)
+        v = v + h6 * (k1 + 2.0 * (k2 + k3) + k4)
+    return np.concatenate((q, v))
+
+
+def pinarm_run(arm: pinarm.Arm, q0: np.ndarray, q_d: np.ndarray) -> np.ndarray:
+    """The same run through pinarm.simulate; returns the final (q, v)."""
+    smc = pinarm.SlidingMode(arm, LAM, K, PHI, switching="sat")
+    r = pinarm.simulate(arm, smc, pinarm.Step(q_d), DURATION, dt=DT, q0=q0)
+    assert r.success, r.message
+    return np.concatenate((r.q[-1], r.v[-1]))
+
+
+def timed(fn: Any, *args: Any, **kwargs: Any) -> tuple[float, np.ndarray]:
+    start = time.perf_counter()
+    out = fn(*args, **kwargs)
+    return time.perf_counter() - start, out
+
+
+def bench(name: str, arm: pinarm.Arm, repeat: int) -> dict[str, float]:
+    q0 = arm.neutral()
+    q_d = q0 + 0.3 * np.where(np.arange(arm.nv) % 2 == 0, 1.0, -1.0)
+    q_d = np.clip(q_d, arm.lower, arm.upper)
+    best = {"pinarm": np.inf, "bare crba+nle": np.inf, "bare rnea": np.inf}
+    finals: dict[str, np.ndarray] = {}
+    for _ in range(repeat):
+        for label in best:
+            if label == "pinarm":
+                elapsed, final = timed(pinarm_run, arm, q0, q_d)
+            else:
+                elapsed, final = timed(bare_loop, arm.model, q0, q_d, rnea=label == "bare rnea")
+            best[label] = min(best[label], elapsed)
+            finals[label] = final
+    for label in ("bare crba+nle", "bare rnea"):
+        gap = float(np.abs(finals[label] - finals["pinarm"]).max())
+        assert gap < 1e-9, f"{name}: {label} ends {gap:g} away from pinarm's run"
+    return best
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeat", type=int, default=3, help="runs per loop; the best counts")
+    parser.add_argument("--arms", nargs="*", default=["two_link", "ur5", "panda"])
+    args = parser.parse_args()
+    print(
+        f"SMC (sat) + RK4, dt = {DT * 1e3:g} ms, {DURATION:g} s = {N_STEPS} steps; "
+        f"best of {args.repeat}; pin {pin.__version__}, numpy {np.__version__}"
+    )
+    header = f"{'arm':10} {'nv':>3} {'pinarm':>14} {'bare crba+nle':>16} {'bare rnea':>14} {'ratio':>8} {'ratio':>8}"
+    print(header)
+    print(
+        f"{'':10} {'':>3} {'[steps/s]':>14} {'[steps/s]':>16} {'[steps/s]':>14} {'(crba)':>8} {'(rnea)':>8}"
+    )
+    for name in args.arms:
+        arm = pinarm.load_arm(name, gravity=9.8)
+        best = bench(name, arm, args.repeat)
+        rate = {k: N_STEPS / v for k, v in best.items()}
+        print(
+            f"{name:10} {arm.nv:>3} {rate['pinarm']:>14,.0f} {rate['bare crba+nle']:>16,.0f} "
+            f"{rate['bare rnea']:>14,.0f} {best['pinarm'] / best['bare crba+nle']:>8.3f} "
+            f"{best['pinarm'] / best['bare rnea']:>8.3f}"
+        )
+    print("ratio = pinarm's time / the bare loop's time (target ≤ 1.25 against crba+nle)")
+
+
+if __name__ == "__main__":
+    main()
