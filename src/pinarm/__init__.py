@@ -1,5 +1,6 @@
 """pinarm: a robot arm's rigid-body dynamics to load, check, control, measure and watch."""
 
+from pinarm import metrics
 from pinarm.arm import Arm
 from pinarm.controllers import PID, ComputedTorquePD, Controller, SlidingMode, ZeroTorque
 from pinarm.errors import (
@@ -43,6 +44,7 @@ __all__ = [  # noqa: RUF022 (plain sorted(), as tests/test_smoke.py checks)
     "UnknownRobotError",
     "ZeroTorque",
     "load_arm",
+    "metrics",
     "robot_names",
     "simulate",
 ]
