@@ -242,3 +242,14 @@ def test_bad_input_raises(kwargs: dict[str, Any], error: type[PinarmError], word
     args.update(kwargs)
     with pytest.raises(error, match=words):
         simulate(**args)
+
+
+def test_a_controller_returning_the_wrong_size_is_refused() -> None:
+    """A controller whose fast path returns a torque of the wrong size fails before the run."""
+
+    class Wrong(ZeroTorque):
+        def compute(self, *args: Any) -> np.ndarray:
+            return np.zeros(3)
+
+    with pytest.raises(ShapeError, match=r"compute\(\): expected shape \(2,\), got \(3,\)"):
+        simulate(ARM, Wrong(), Step(TARGET), 0.01)

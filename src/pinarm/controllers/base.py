@@ -150,7 +150,20 @@ class Controller(ABC):
         qd_d: np.ndarray,
         qdd_d: np.ndarray,
     ) -> np.ndarray:
-        """The fast path: τ without input checks; may return an internal buffer."""
+        """The fast path: τ without input checks.
+
+        Args:
+            t: time [s].
+            q: configuration, float64 of shape (nq,).
+            v: joint velocity, shape (nv,) [rad/s].
+            q_d: desired position, shape (nv,) (read-only; do not modify).
+            qd_d: desired velocity, shape (nv,).
+            qdd_d: desired acceleration, shape (nv,).
+
+        Returns:
+            τ, a float64 array of shape (nv,) [N·m]; it may be an internal buffer that the next
+            call overwrites (:func:`pinarm.simulate` checks the shape once before the run).
+        """
 
     def error(self, q: np.ndarray, q_d: np.ndarray) -> np.ndarray:
         """The position error e = q ⊖ q_d, shape (nv,): ``q − q_d``, or Pinocchio's

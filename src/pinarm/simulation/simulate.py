@@ -110,6 +110,7 @@ def simulate(
     if disturbance is not None:
         _check_disturbance(disturbance, arm.nv)
     controller.bind(arm, limit)
+    _check_controller_output(controller, reference, q_start, v_start)
     controller.reset()
     n_steps = max(1, math.ceil(duration / dt - 1e-9))
     plan = Plan(
@@ -208,6 +209,17 @@ def _check_disturbance(disturbance: Disturbance, nv: int) -> None:
             f"disturbance: expected a function t -> tau_ext, got {type(disturbance).__name__}"
         )
     vector(disturbance(0.0), nv, "disturbance(0)")
+
+
+def _check_controller_output(
+    controller: Controller, reference: Reference, q: np.ndarray, v: np.ndarray
+) -> None:
+    """One probe call of the fast path at the start state (the caller resets afterwards)."""
+    controller.reset()
+    tau = controller.compute(0.0, q.copy(), v.copy(), *reference(0.0))
+    if not isinstance(tau, np.ndarray) or tau.dtype != np.float64 or tau.shape != v.shape:
+        got = np.shape(tau)
+        raise ShapeError(f"torque returned by {controller.name}.compute()", v.shape, got)
 
 
 def _allocate(arm: Arm, plan: Plan) -> Record:
