@@ -15,6 +15,7 @@ from typing import Any
 
 import numpy as np
 
+from pinarm.cli_simulate import add as _add_simulate
 from pinarm.errors import PinarmError
 
 EXIT_ERROR = 2
@@ -59,7 +60,7 @@ def _run_info(args: argparse.Namespace) -> int:
     return 0
 
 
-COMMANDS: list[Callable[[Any], None]] = [_add_info]
+COMMANDS: list[Callable[[Any], None]] = [_add_info, _add_simulate]
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -84,8 +85,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     if not getattr(args, "run", None):
         parser.print_help()
         return EXIT_ERROR
-    np.set_printoptions(precision=6, suppress=True, linewidth=100)
-    with warnings.catch_warnings():
+    saved_format = warnings.formatwarning
+    with warnings.catch_warnings(), np.printoptions(precision=6, suppress=True, linewidth=100):
         warnings.simplefilter("default")
         warnings.formatwarning = _format_warning
         try:
@@ -103,6 +104,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                 file=sys.stderr,
             )
             return EXIT_INTERNAL
+        finally:
+            warnings.formatwarning = saved_format
 
 
 def _format_warning(message: Any, category: Any, *_: Any, **__: Any) -> str:
