@@ -36,14 +36,19 @@ def test_notebook_runs_top_to_bottom(path: Path, tmp_path: Path) -> None:
     nb = nbformat.read(path, as_version=4)
     os.environ.setdefault("MPLBACKEND", "Agg")
     client = NotebookClient(
-        nb, timeout=TIME_LIMIT, kernel_name="python3",
+        nb,
+        timeout=TIME_LIMIT,
+        kernel_name="python3",
         resources={"metadata": {"path": str(path.parent)}},
     )
     start = time.perf_counter()
     client.execute()
     print(f"{path.name}: {time.perf_counter() - start:.1f} s")
     errors = [
-        out for cell in nb.cells if cell.cell_type == "code" for out in cell.outputs
+        out
+        for cell in nb.cells
+        if cell.cell_type == "code"
+        for out in cell.outputs
         if out.output_type == "error"
     ]
     assert not errors
