@@ -1,0 +1,132 @@
+"""``record`` and ``record_comparison``: a simulation (or arrays of t and q) to a :class:`Recording`."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+import pinocchio as pin
+
+from pinarm.arm import Arm
+from pinarm.errors import ConfigurationError, ShapeError
+from pinarm.viz.build import TINTS, Run, build
+from pinarm.viz.recording import Recording
+from pinarm.viz.sampling import check_rate, trajectory
+
+
+def record(
+    arm: Arm,
+    trajectory_or_t: Any,
+    q: npt.ArrayLike | None = None,
+    *,
+    fps: float = 30.0,
+    speed: float = 1.0,
+    reference: npt.ArrayLike | bool | None = None,
+    label: str | None = None,
+    title: str | None = None,
+) -> Recording:
+    """Record an animation of ``arm`` along a trajectory, for a static page or a live viewer.
+
+    Args:
+        arm: the arm to show (its visual geometry; no collision meshes).
+        trajectory_or_t: a result with ``.t`` [s] and ``.q`` (and optionally ``.q_ref``), such as
+            a ``SimulationResult``; or the sample times, shape (N,) [s], with ``q``.
+        q: configurations, shape (N, nq), when ``trajectory_or_t`` is the time array.
+        fps: display rate [frames/s], 30–60; frames are interpolated from the samples.
+        speed: simulated seconds per displayed second (1 plays in real time, 0.5 in slow motion).
+        reference: desired configurations on the same time base, shape (N, nq) (or (N, nv) joint
+            offsets from the neutral pose); ``None`` takes the result's ``q_ref`` if it has one;
+            ``False`` shows no reference. The page marks the desired end-effector position and
+            draws its path.
+        label: the legend's name for the run (default: the arm's name, and the controller's).
+        title: the page title (default ``"pinarm: <arm name>"``).
+
+    Returns:
+        The :class:`Recording`; ``.save("arm.html")`` writes the page.
+    """
+    fps, speed = check_rate(fps, speed)
+    run = _run(arm, trajectory_or_t, q, reference, label, tint=None)
+    return build([run], fps=fps, speed=speed, title=title or f"pinarm: {arm.name}")
+
+
+def record_comparison(
+    runs: Sequence[tuple[Arm, Any, str]],
+    *,
+    fps: float = 30.0,
+    speed: float = 1.0,
+    reference: bool = True,
+    title: str | None = None,
+) -> Recording:
+    """Record several runs side by side on one clock: offset along x, tinted and labelled.
+
+    Args:
+        runs: ``(arm, result, label)`` for each run; ``result`` has ``.t``, ``.q`` and optionally
+            ``.q_ref`` (a ``SimulationResult``).
+        fps: display rate [frames/s], 30–60.
+        speed: simulated seconds per displayed second.
+        reference: show each run's reference marker and path (from its ``q_ref``).
+        title: the page title (default: the labels joined by " vs ").
+    """
+    fps, speed = check_rate(fps, speed)
+    if not runs:
+        raise ConfigurationError("runs: give at least one (arm, result, label)")
+    checked = []
+    for i, item in enumerate(runs):
+        if len(item) != 3:
+            raise ConfigurationError(
+                f"runs[{i}]: expected (arm, result, label), got {len(item)} items"
+            )
+        arm, result, label = item
+        ref = None if reference else False
+        checked.append(_run(arm, result, None, ref, str(label), tint=TINTS[i % len(TINTS)]))
+    name = title or " vs ".join(r.label for r in checked)
+    return build(checked, fps=fps, speed=speed, title=name)
+
+
+def _run(
+    arm: Arm,
+    trajectory_or_t: Any,
+    q: npt.ArrayLike | None,
+    reference: npt.ArrayLike | bool | None,
+    label: str | None,
+    tint: tuple[float, float, float] | None,
+) -> Run:
+    if not isinstance(arm, Arm):
+        raise ConfigurationError(
+            f"arm: expected a pinarm.Arm (see pinarm.load_arm), got {type(arm).__name__}"
+        )
+    if hasattr(trajectory_or_t, "t") and hasattr(trajectory_or_t, "q"):
+        if q is not None:
+            raise ConfigurationError("q: give either a result with .t and .q, or t and q, not both")
+        result = trajectory_or_t
+        t, qs = trajectory(result.t, result.q, arm.nq)
+        if reference is None:
+            reference = getattr(result, "q_ref", None)
+        controller = getattr(result, "controller", None)
+    else:
+        if q is None:
+            raise ConfigurationError("q: required when the second argument is an array of times")
+        t, qs = trajectory(trajectory_or_t, q, arm.nq)
+        controller = None
+    q_ref = None if reference is None or reference is False else _reference(arm, reference, t.size)
+    if label is None:
+        label = f"{arm.name} ({controller})" if controller else arm.name
+    return Run(arm=arm, t=t, q=qs, q_ref=q_ref, label=label, tint=tint)
+
+
+def _reference(arm: Arm, reference: Any, n: int) -> np.ndarray:
+    """Reference configurations (n, nq); joint offsets (n, nv) are integrated from neutral."""
+    ref = np.asarray(reference, dtype=float)
+    if ref.ndim == 1:
+        ref = np.broadcast_to(ref, (n, ref.size))
+    if ref.ndim == 2 and ref.shape == (n, arm.nq):
+        out = np.array(ref)
+    elif ref.ndim == 2 and ref.shape == (n, arm.nv):
+        q0 = pin.neutral(arm.model)
+        out = np.array([pin.integrate(arm.model, q0, r) for r in ref])
+    else:
+        raise ShapeError("reference", (n, arm.nq), ref.shape)
+    _, out = trajectory(np.arange(n, dtype=float), out, arm.nq, "reference")
+    return out

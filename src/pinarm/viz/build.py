@@ -1,0 +1,181 @@
+"""Assemble a recording: arms, reference markers, end-effector paths, camera and animation tracks."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import meshcat
+import meshcat.geometry as mg
+import numpy as np
+import pinocchio as pin
+from meshcat.animation import Animation
+from meshcat.commands import SetAnimation
+
+from pinarm.arm import Arm
+from pinarm.viz.camera import FIELD_OF_VIEW_DEG, frame_points
+from pinarm.viz.recorder import Recorder
+from pinarm.viz.recording import LegendEntry, Recording
+from pinarm.viz.sampling import frame_times, interpolate
+from pinarm.viz.scene import ArmScene
+
+REFERENCE_COLOR = (0.17, 0.63, 0.17)
+PATH_COLOR = (0.84, 0.15, 0.16)
+TINTS = ((0.12, 0.47, 0.71), (1.0, 0.50, 0.05), (0.58, 0.40, 0.74), (0.55, 0.34, 0.29))
+BACKGROUND = ([0.98, 0.98, 0.98], [0.80, 0.83, 0.87])
+
+
+@dataclass(frozen=True)
+class Run:
+    """One arm along one trajectory, checked.
+
+    Attributes:
+        arm: the arm.
+        t: sample times, shape (N,) [s].
+        q: configurations, shape (N, nq).
+        q_ref: reference configurations, shape (N, nq), or ``None``.
+        label: the name shown in the legend.
+        tint: RGB in [0, 1] blended into the arm's colors, or ``None``.
+    """
+
+    arm: Arm
+    t: np.ndarray
+    q: np.ndarray
+    q_ref: np.ndarray | None
+    label: str
+    tint: tuple[float, float, float] | None
+
+
+def build(runs: Sequence[Run], *, fps: float, speed: float, title: str) -> Recording:
+    """Record ``runs`` side by side (offset along x) on one display clock."""
+    t0 = min(float(r.t[0]) for r in runs)
+    t1 = max(float(r.t[-1]) for r in runs)
+    times = frame_times(t0, t1, fps, speed)
+    recorder = Recorder()
+    root = meshcat.Visualizer(window=recorder)
+    animation = Animation(default_framerate=fps)
+    layouts = [_layout(r, times) for r in runs]
+    width = max(float(np.ptp(pts[:, 0])) for _, _, _, pts in layouts)
+    spacing = 1.25 * width + 0.2
+    cloud = []
+    legend = []
+    for i, (run, (frames, ee, ref, pts)) in enumerate(zip(runs, layouts, strict=True)):
+        offset = np.array([spacing * (i - (len(runs) - 1) / 2), 0.0, 0.0])
+        cloud.append(pts + offset)
+        node = root[f"run{i}"]
+        node.set_transform(_translation(offset))
+        color = run.tint if run.tint is not None else PATH_COLOR
+        scene = ArmScene(run.arm, node, tint=run.tint)
+        _animate_arm(scene, frames, root, node, animation)
+        _line(node["ee_path"], ee, color)
+        if ref is not None:
+            _line(node["reference/path"], ref, REFERENCE_COLOR, opacity=0.7)
+            radius = 0.03 * max(float(np.ptp(pts, axis=0).max()), 0.5)
+            node["reference/marker"].set_object(
+                mg.Sphere(radius),
+                mg.MeshLambertMaterial(color=_hex(REFERENCE_COLOR), opacity=0.6, transparent=True),
+            )
+            for k, p in enumerate(ref):
+                with animation.at_frame(root, k) as frame:
+                    frame[_relative(node["reference/marker"], root)].set_transform(_translation(p))
+            node["reference/marker"].set_transform(_translation(ref[0]))
+        legend.append(LegendEntry(run.label, color, scene.skipped))
+    framing = frame_points(np.vstack(cloud))
+    shift = _translation(-framing.center)
+    root.set_transform(shift)
+    grid = root["/Grid"]
+    if framing.planar:
+        behind = _translation([0.0, 0.3 * spacing if len(runs) > 1 else 0.3, 0.0])
+        grid.set_transform(shift @ behind @ _rotation_x(np.pi / 2))
+    else:
+        grid.set_transform(shift)
+    root["/Axes"].set_transform(shift)
+    camera = root["/Cameras/default/rotated/<object>"]
+    camera.set_property("fov", FIELD_OF_VIEW_DEG)
+    camera.set_property("position", framing.camera_position())
+    root["/Background"].set_property("top_color", BACKGROUND[0])
+    root["/Background"].set_property("bottom_color", BACKGROUND[1])
+    root.window.send(SetAnimation(animation, play=False, repetitions=1))
+    return Recording(
+        commands=tuple(recorder.commands()),
+        fps=fps,
+        speed=speed,
+        t0=t0,
+        t1=t1,
+        frames=len(times),
+        title=title,
+        legend=tuple(legend),
+        reference_color=REFERENCE_COLOR if any(r.q_ref is not None for r in runs) else None,
+    )
+
+
+def _layout(
+    run: Run, times: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray | None, np.ndarray]:
+    """Frames, end-effector path, reference path and every point to keep in view."""
+    model = run.arm.model
+    frames = interpolate(model, run.t, run.q, times)
+    ee = np.array([run.arm.end_effector_position(q) for q in frames])
+    ref = None
+    if run.q_ref is not None:
+        q_ref = interpolate(model, run.t, run.q_ref, times)
+        ref = np.array([run.arm.end_effector_position(q) for q in q_ref])
+    data = model.createData()
+    joints: list[np.ndarray] = []
+    for q in frames[:: max(1, len(frames) // 50)]:
+        pin.forwardKinematics(model, data, q)
+        joints.extend(np.array(m.translation) for m in data.oMi)
+    pts = np.vstack([ee, *([] if ref is None else [ref]), np.array(joints)])
+    return frames, ee, ref, pts
+
+
+def _animate_arm(
+    scene: ArmScene,
+    frames: np.ndarray,
+    root: meshcat.Visualizer,
+    node: meshcat.Visualizer,
+    animation: Animation,
+) -> None:
+    first = scene.placements(frames[0])
+    for path, placement in zip(scene.nodes, first, strict=True):
+        root[path].set_transform(placement)
+    targets = [_relative(root[scene.nodes[j]], root) for j in scene.moving]
+    for k, q in enumerate(frames):
+        placements = scene.placements(q)
+        with animation.at_frame(root, k) as frame:
+            for j, target in zip(scene.moving, targets, strict=True):
+                frame[target].set_transform(placements[j])
+
+
+def _relative(vis: meshcat.Visualizer, root: meshcat.Visualizer) -> str:
+    """``vis``'s path relative to ``root`` (meshcat's animation paths are relative to it)."""
+    entries = vis.path.entries[len(root.path.entries) :]
+    return "/".join(entries)
+
+
+def _line(
+    vis: meshcat.Visualizer, points: np.ndarray, rgb: Sequence[float], opacity: float = 1.0
+) -> None:
+    geometry = mg.PointsGeometry(np.asarray(points, dtype=np.float32).T)
+    material = mg.LineBasicMaterial(
+        color=_hex(rgb), linewidth=2, opacity=opacity, transparent=opacity < 1.0
+    )
+    vis.set_object(mg.Line(geometry, material))
+
+
+def _hex(rgb: Sequence[float]) -> int:
+    r, g, b = (round(255 * float(np.clip(c, 0.0, 1.0))) for c in rgb)
+    return (r << 16) | (g << 8) | b
+
+
+def _translation(p: Sequence[float] | np.ndarray) -> np.ndarray:
+    T = np.eye(4)
+    T[:3, 3] = np.asarray(p, dtype=float)
+    return T
+
+
+def _rotation_x(angle: float) -> np.ndarray:
+    T = np.eye(4)
+    c, s = np.cos(angle), np.sin(angle)
+    T[1:3, 1:3] = [[c, -s], [s, c]]
+    return T

@@ -1,0 +1,75 @@
+"""The result of a recording: meshcat commands that a static page or a live server plays."""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from pinarm.viz.recorder import Command
+
+
+@dataclass(frozen=True)
+class LegendEntry:
+    """One arm of a recording, as the page's legend names it.
+
+    Attributes:
+        label: the run's name (shown as text, never as markup).
+        color: the RGB color of its tint and end-effector path, in [0, 1].
+        skipped: warnings for visuals that could not be shown.
+    """
+
+    label: str
+    color: tuple[float, float, float]
+    skipped: list[str] = field(default_factory=list)
+
+
+@dataclass(frozen=True)
+class Recording:
+    """An animation of one or more arms, as meshcat commands.
+
+    Attributes:
+        commands: the scene and the animation, in the order a viewer must apply them.
+        fps: display rate [frames/s].
+        speed: simulated seconds per displayed second.
+        t0: simulation time of the first frame [s].
+        t1: simulation time of the last frame [s].
+        frames: number of display frames.
+        title: the page's title (text).
+        legend: one entry per arm.
+        reference_color: the color of the reference marker and path, or ``None`` without one.
+    """
+
+    commands: tuple[Command, ...]
+    fps: float
+    speed: float
+    t0: float
+    t1: float
+    frames: int
+    title: str
+    legend: tuple[LegendEntry, ...]
+    reference_color: tuple[float, float, float] | None = None
+
+    @property
+    def duration(self) -> float:
+        """How long the animation plays at its speed [s]."""
+        return (self.frames - 1) / self.fps
+
+    def html(self) -> str:
+        """The self-contained page: meshcat's viewer inline, the commands embedded, no URL."""
+        from pinarm.viz.html import page
+
+        return page(
+            self.commands, title=self.title, legend=self.legend, reference=self.reference_color
+        )
+
+    def save(self, path: str | os.PathLike[str]) -> Path:
+        """Write :meth:`html` to ``path`` (UTF-8) and return the path."""
+        out = Path(path)
+        out.write_text(self.html(), encoding="utf-8")
+        return out
+
+    def _repr_html_(self) -> str:
+        from pinarm.viz.jupyter import iframe
+
+        return iframe(self.html())

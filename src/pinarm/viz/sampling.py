@@ -1,0 +1,104 @@
+"""Display frames from a simulation's time base: the configuration at every frame of the video.
+
+A frame ``k`` is shown at display time ``k / fps`` [s] and shows the simulation at
+``t[0] + speed · k / fps`` [s]; configurations in between samples are interpolated on the
+configuration manifold with ``pinocchio.interpolate`` (linear for revolute and prismatic joints,
+along the circle for continuous ones).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+import pinocchio as pin
+
+from pinarm.errors import ConfigurationError, NonFiniteError, ShapeError
+
+FPS_RANGE = (30.0, 60.0)
+
+
+@dataclass(frozen=True)
+class Frames:
+    """Configurations sampled at a display rate.
+
+    Attributes:
+        fps: display rate [frames/s].
+        speed: simulated seconds per displayed second (1 is real time).
+        t: the simulation time of every frame, shape (K,) [s].
+        q: the configuration at every frame, shape (K, nq).
+    """
+
+    fps: float
+    speed: float
+    t: np.ndarray
+    q: np.ndarray
+
+    @property
+    def duration(self) -> float:
+        """How long the animation plays [s] at its own speed."""
+        return (len(self.t) - 1) / self.fps
+
+
+def check_rate(fps: float, speed: float) -> tuple[float, float]:
+    """Validate the display rate [frames/s] (30–60) and the speed factor (> 0)."""
+    fps = float(fps)
+    speed = float(speed)
+    lo, hi = FPS_RANGE
+    if not lo <= fps <= hi:
+        raise ConfigurationError(
+            f"fps: expected a display rate from {lo:g} to {hi:g} frames/s, got {fps:g}"
+        )
+    if not np.isfinite(speed) or speed <= 0:
+        raise ConfigurationError(f"speed: expected a factor > 0 (1 is real time), got {speed:g}")
+    return fps, speed
+
+
+def trajectory(
+    t: npt.ArrayLike, q: npt.ArrayLike, nq: int, name: str = "q"
+) -> tuple[np.ndarray, np.ndarray]:
+    """Check a time base (strictly increasing, finite) and configurations of shape (N, nq)."""
+    t = np.asarray(t, dtype=float)
+    q = np.asarray(q, dtype=float)
+    if t.ndim != 1 or t.size < 1:
+        raise ShapeError("t", (-1,), t.shape)
+    if q.ndim == 1 and nq == 1:
+        q = q[:, None]
+    if q.shape != (t.size, nq):
+        raise ShapeError(name, (t.size, nq), q.shape)
+    if not np.isfinite(t).all():
+        raise NonFiniteError("t")
+    if not np.isfinite(q).all():
+        raise NonFiniteError(name)
+    if t.size > 1 and not (np.diff(t) > 0).all():
+        raise ConfigurationError("t: the sample times must be strictly increasing")
+    return t, q
+
+
+def frame_times(t0: float, t1: float, fps: float, speed: float) -> np.ndarray:
+    """The simulation time of every display frame from ``t0`` to ``t1`` [s] (the last one is t1)."""
+    count = int(np.ceil((t1 - t0) / speed * fps - 1e-9)) + 1
+    return np.minimum(t0 + speed * np.arange(count) / fps, t1)
+
+
+def interpolate(model: Any, t: np.ndarray, q: np.ndarray, times: np.ndarray) -> np.ndarray:
+    """The configuration at each of ``times`` [s], interpolated between the samples ``(t, q)``;
+    held at the first and last sample outside their span."""
+    out = np.empty((times.size, q.shape[1]))
+    if t.size == 1:
+        out[:] = q[0]
+        return out
+    idx = np.clip(np.searchsorted(t, times, side="right") - 1, 0, t.size - 2)
+    alpha = np.clip((times - t[idx]) / (t[idx + 1] - t[idx]), 0.0, 1.0)
+    for k, (i, a) in enumerate(zip(idx, alpha, strict=True)):
+        out[k] = pin.interpolate(model, q[i], q[i + 1], float(a))
+    return out
+
+
+def sample(
+    model: Any, t: np.ndarray, q: np.ndarray, times: np.ndarray, fps: float, speed: float
+) -> Frames:
+    """The :class:`Frames` of a trajectory at the given frame times."""
+    return Frames(fps=fps, speed=speed, t=times, q=interpolate(model, t, q, times))

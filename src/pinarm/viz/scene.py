@@ -1,0 +1,137 @@
+"""An arm's visual geometry in a meshcat scene: loaded by Pinocchio's ``MeshcatVisualizer``.
+
+Each visual gets two scene nodes: ``.../visuals/<name>`` carries the rigid placement ``oMg`` that
+``pinocchio.updateGeometryPlacements`` computes (the node the animation moves), and its child
+``.../visuals/<name>/geometry`` holds the mesh or primitive with the URDF's mesh scale as a fixed
+transform. Pinocchio's own ``updatePlacements`` bakes the scale into the placement it sends; a
+quaternion taken from that scaled matrix is wrong, so the two are kept apart here.
+
+Geometry names come from the URDF and are data: a ``/`` (and ``%``) is percent-encoded so that every
+visual is exactly one scene node, whatever its name.
+"""
+
+from __future__ import annotations
+
+import warnings
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+
+from pinarm.arm import Arm
+
+GEOMETRY_CHILD = "geometry"
+
+
+def node_name(name: str) -> str:
+    """A URDF name as one meshcat path segment: ``%`` and ``/`` percent-encoded.
+
+    The encoding is injective, so distinct names never share a node; a name that would be empty or
+    would collide with meshcat's reserved ``<object>`` child is encoded too.
+    """
+    out = name.replace("%", "%25").replace("/", "%2F")
+    if out in ("", "<object>", GEOMETRY_CHILD):
+        out = "%" + out.encode().hex() + "%"
+    return out
+
+
+def _loader_class() -> type:
+    import coal
+    from pinocchio.visualize import MeshcatVisualizer
+    from pinocchio.visualize.meshcat_visualizer import loadMesh as load_mesh
+
+    class _Loader(MeshcatVisualizer):
+        """Pinocchio's loader with encoded node names and the scale on a fixed child node."""
+
+        def getViewerNodeName(self, geometry_object: Any, geometry_type: Any) -> str:
+            group = (
+                self.viewerVisualGroupName
+                if geometry_type == pin.GeometryType.VISUAL
+                else self.viewerCollisionGroupName
+            )
+            return f"{group}/{node_name(geometry_object.name)}/{GEOMETRY_CHILD}"
+
+        def loadViewerGeometryObject(
+            self, geometry_object: Any, geometry_type: Any, color: Any = None
+        ) -> None:
+            with warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always")
+                super().loadViewerGeometryObject(geometry_object, geometry_type, color)
+            self.skipped.extend(str(w.message) for w in caught)
+            node = self.viewer[self.getViewerNodeName(geometry_object, geometry_type)]
+            scale = np.asarray(geometry_object.meshScale, dtype=float).reshape(3)
+            if geometry_object.name in self.prescaled:
+                scale = np.ones(3)
+            node.set_transform(np.diag([*scale, 1.0]))
+
+        def loadMeshFromFile(self, geometry_object: Any) -> Any:
+            """A tinted mesh is sent as Pinocchio's triangles (already scaled): meshcat's viewer
+            keeps a ``.dae`` file's own materials and ignores the tint."""
+            if self.tinted and isinstance(geometry_object.geometry, coal.BVHModelBase):
+                self.prescaled.add(geometry_object.name)
+                return load_mesh(geometry_object.geometry)
+            return super().loadMeshFromFile(geometry_object)
+
+        def updatePlacements(self, geometry_type: Any) -> None:
+            """Placements are written by :class:`ArmScene`, unscaled."""
+
+    return _Loader
+
+
+class ArmScene:
+    """An arm's visuals loaded under one meshcat path, and their placements for a configuration.
+
+    Args:
+        arm: the arm; only its visual model is shown (no collision geometry).
+        viewer: a ``meshcat.Visualizer`` (on a :class:`~pinarm.viz.recorder.Recorder` or a server)
+            at the path under which the arm goes.
+        tint: an RGB color in [0, 1] blended half-and-half into every visual's color, or ``None``.
+
+    Attributes:
+        nodes: the scene path of every visual, in the visual model's order.
+        skipped: warnings for visuals that could not be shown.
+    """
+
+    def __init__(self, arm: Arm, viewer: Any, *, tint: Sequence[float] | None = None) -> None:
+        self.arm = arm
+        self.model = arm.model
+        self.data = arm.model.createData()
+        self.visual_model = _tinted(arm.visual_model, tint)
+        self.visual_data = self.visual_model.createData()
+        loader = _loader_class()(self.model, None, self.visual_model, data=self.data)
+        loader.skipped = []
+        loader.tinted = tint is not None
+        loader.prescaled = set()
+        loader.initViewer(viewer=viewer)
+        loader.loadViewerModel(rootNodeName="arm")
+        self.skipped: list[str] = list(loader.skipped)
+        group = viewer[loader.viewerVisualGroupName]
+        self.nodes: list[str] = [
+            group[node_name(g.name)].path.lower() for g in self.visual_model.geometryObjects
+        ]
+        self.moving: list[int] = [
+            i for i, g in enumerate(self.visual_model.geometryObjects) if g.parentJoint != 0
+        ]
+
+    def placements(self, q: np.ndarray) -> list[np.ndarray]:
+        """Every visual's placement ``oMg`` in the arm's base frame at ``q``, as 4×4 matrices.
+
+        Computed by ``forwardKinematics`` and ``updateGeometryPlacements``, with no mesh scale.
+        """
+        pin.forwardKinematics(self.model, self.data, q)
+        pin.updateGeometryPlacements(self.model, self.data, self.visual_model, self.visual_data)
+        return [np.array(m.homogeneous) for m in self.visual_data.oMg]
+
+
+def _tinted(visual_model: Any, tint: Sequence[float] | None) -> Any:
+    if tint is None:
+        return visual_model
+    color = np.clip(np.asarray(tint, dtype=float).reshape(3), 0.0, 1.0)
+    out = visual_model.copy()
+    for g in out.geometryObjects:
+        rgba = np.array(g.meshColor, dtype=float)
+        rgba[:3] = 0.5 * rgba[:3] + 0.5 * color
+        g.meshColor = rgba
+        g.overrideMaterial = True
+    return out
