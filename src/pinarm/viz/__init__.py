@@ -8,15 +8,18 @@
 from pinarm.viz.api import record, record_comparison
 from pinarm.viz.html import MESHCAT_VERSION
 from pinarm.viz.jupyter import show
+from pinarm.viz.live import LiveViewer, live
 from pinarm.viz.recorder import Command, Recorder
 from pinarm.viz.recording import LegendEntry, Recording
 
 __all__ = [
-    "MESHCAT_VERSION",
     "Command",
     "LegendEntry",
+    "LiveViewer",
+    "MESHCAT_VERSION",
     "Recorder",
     "Recording",
+    "live",
     "record",
     "record_comparison",
     "show",

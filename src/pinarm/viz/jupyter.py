@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import html as _html
+import warnings
 from typing import Any
 
 from pinarm.viz.recording import Recording
@@ -26,6 +27,8 @@ def show(recording: Recording, *, height: int = 480) -> Any:
     """
     from IPython.display import HTML, display
 
-    obj = HTML(iframe(recording.html(), height=height))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)  # "Consider using IPython.display.IFrame"
+        obj = HTML(iframe(recording.html(), height=height))
     display(obj)
     return obj

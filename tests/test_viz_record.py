@@ -1,0 +1,287 @@
+"""Recordings: poses equal Pinocchio's, the time base, the reference, size, names and the page."""
+
+from __future__ import annotations
+
+import hashlib
+import html.parser
+import re
+from importlib import metadata
+from pathlib import Path
+from types import SimpleNamespace
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from pinocchio.visualize.meshcat_visualizer import applyScalingOnHomegeneousTransform
+from viz_support import (
+    HOSTILE,
+    SPHERE,
+    by_type,
+    chain_urdf,
+    page_commands,
+    pose,
+    tracks,
+    transform,
+    write_stl,
+)
+
+import pinarm
+import pinarm.viz as viz
+from pinarm.errors import ConfigurationError, ShapeError
+from pinarm.viz.html import viewer_path
+from pinarm.viz.scene import node_name
+
+VISUALS = "/meshcat/run0/arm/visuals/"
+
+
+@pytest.fixture(scope="module")
+def arm() -> pinarm.Arm:
+    return pinarm.load_arm(gravity=9.8)
+
+
+def swing(t: np.ndarray) -> np.ndarray:
+    return np.stack([0.8 * np.sin(0.6 * t), 1.2 * np.sin(0.9 * t) + 0.3], axis=1)
+
+
+def oMg(arm: pinarm.Arm, q: np.ndarray) -> list[np.ndarray]:
+    data = arm.model.createData()
+    gdata = arm.visual_model.createData()
+    pin.forwardKinematics(arm.model, data, q)
+    pin.updateGeometryPlacements(arm.model, data, arm.visual_model, gdata)
+    return [np.array(m.homogeneous) for m in gdata.oMg]
+
+
+def test_every_name_in_viz_all_exists() -> None:
+    """Every name in ``pinarm.viz.__all__`` exists, and the list is sorted."""
+    for name in viz.__all__:
+        assert hasattr(viz, name), name
+    assert list(viz.__all__) == sorted(viz.__all__)
+
+
+def test_animated_poses_equal_pinocchio_geometry_placements(arm: pinarm.Arm) -> None:
+    """Every visual's recorded pose at every frame equals updateGeometryPlacements (≤ 1e-6)."""
+    t = np.arange(0, 61) / 30.0
+    q = swing(t)
+    cmds = page_commands(viz.record(arm, t, q).html())
+    clips = tracks(cmds)
+    geoms = arm.visual_model.geometryObjects
+    moving = [i for i, g in enumerate(geoms) if g.parentJoint != 0]
+    assert {VISUALS + node_name(geoms[i].name) for i in moving} == set(clips) - {
+        "/meshcat/run0/reference/marker"
+    }
+    for k in (0, 17, 60):
+        expected = oMg(arm, q[k])
+        for i in moving:
+            got = pose(clips[VISUALS + node_name(geoms[i].name)], k)
+            np.testing.assert_allclose(got, expected[i], atol=1e-6)
+    for i, g in enumerate(geoms):
+        if g.parentJoint == 0:
+            np.testing.assert_allclose(
+                transform(cmds, VISUALS + node_name(g.name)), expected[i], atol=1e-9
+            )
+
+
+def test_scaled_mesh_sits_where_pinocchio_puts_it(tmp_path: Path) -> None:
+    """A mesh with scale != 1: node pose × fixed scale child = oMg · diag(scale), rotation unscaled."""
+    stl = write_stl(tmp_path / "tet.stl")
+    visual = (
+        '<visual><origin xyz="0.3 0.1 -0.05" rpy="0.4 0.2 0.1"/>'
+        f'<geometry><mesh filename="{stl}" scale="2 0.5 3"/></geometry></visual>'
+    )
+    urdf = tmp_path / "scaled.urdf"
+    urdf.write_text(chain_urdf(["link1", "link2"], visual, axis="0.3 -1 0.2"))
+    arm = pinarm.load_arm(urdf)
+    t = np.array([0.0, 1.0])
+    q = np.array([[0.3, -0.5], [1.4, 0.9]])
+    cmds = page_commands(viz.record(arm, t, q).html())
+    clips = tracks(cmds)
+    expected = oMg(arm, q[-1])
+    for i, g in enumerate(arm.visual_model.geometryObjects):
+        assert np.allclose(g.meshScale, [2, 0.5, 3])
+        node = VISUALS + node_name(g.name)
+        T = pose(clips[node], 30)
+        np.testing.assert_allclose(T[:3, :3] @ T[:3, :3].T, np.eye(3), atol=1e-9)
+        S = transform(cmds, node + "/geometry")
+        pinocchio_matrix = applyScalingOnHomegeneousTransform(expected[i], g.meshScale)
+        np.testing.assert_allclose(T @ S, pinocchio_matrix, atol=1e-6)
+        (obj,) = [c for c in by_type(cmds, "set_object") if c["path"] == node + "/geometry"]
+        assert obj["object"]["geometries"][0]["format"] == "stl"
+
+
+def test_frames_follow_the_time_base_with_a_speed_factor(arm: pinarm.Arm) -> None:
+    """Frames are fps apart in display time and show t0 + speed·k/fps of the simulation."""
+    t = np.sort(np.random.default_rng(3).uniform(0.5, 4.5, 97))
+    t[0], t[-1] = 0.5, 4.5
+    a, b = np.array([0.2, -0.4]), np.array([0.3, 0.25])
+    q = a + np.outer(t, b)
+    rec = viz.record(arm, t, q, fps=48, speed=2.0)
+    assert rec.duration == pytest.approx((4.5 - 0.5) / 2.0)
+    assert rec.frames == 4 * 48 / 2 + 1
+    clips = tracks(page_commands(rec.html()))
+    clip = clips[VISUALS + node_name("link2_1")]
+    assert clip["fps"] == 48
+    assert [k for k, _ in clip[".position"]] == list(range(rec.frames))
+    for k in (0, 13, 50, rec.frames - 1):
+        t_sim = 0.5 + 2.0 * k / 48
+        tip = arm.frame_position(a + b * t_sim, "link2")
+        link2 = pose(clip, k) @ np.linalg.inv(
+            arm.visual_model.geometryObjects[5].placement.homogeneous
+        )
+        np.testing.assert_allclose(link2[:3, 3], tip, atol=1e-9)
+
+
+def test_continuous_joint_is_interpolated_on_the_circle(tmp_path: Path) -> None:
+    """A continuous joint (nq = 2, nv = 1) at a quarter of the way from 0 to 120° is at 30°."""
+    urdf = tmp_path / "wheel.urdf"
+    urdf.write_text(chain_urdf(["wheel"], SPHERE, kind="continuous", axis="0 0 1"))
+    arm = pinarm.load_arm(urdf)
+    assert (arm.nq, arm.nv) == (2, 1)
+    c, s = np.cos(np.deg2rad(120)), np.sin(np.deg2rad(120))
+    rec = viz.record(arm, [0.0, 0.4], [[1.0, 0.0], [c, s]])
+    clip = tracks(page_commands(rec.html()))[VISUALS + node_name("wheel_0")]
+    R = pose(clip, 3)[:3, :3]
+    assert np.degrees(np.arctan2(R[1, 0], R[0, 0])) == pytest.approx(30.0, abs=1e-6)
+
+
+def test_reference_marker_and_paths_follow_forward_kinematics(arm: pinarm.Arm) -> None:
+    """The marker sits at the desired end-effector position; the lines trace both paths."""
+    t = np.arange(0, 31) / 30.0
+    q, q_ref = swing(t), swing(t + 0.5)
+    result = SimpleNamespace(t=t, q=q, q_ref=q_ref, controller="smc")
+    rec = viz.record(arm, result)
+    assert rec.legend[0].label == "two_link (smc)"
+    cmds = page_commands(rec.html())
+    marker = tracks(cmds)["/meshcat/run0/reference/marker"]
+    for k in (0, 9, 30):
+        np.testing.assert_allclose(
+            pose(marker, k)[:3, 3], arm.end_effector_position(q_ref[k]), atol=1e-9
+        )
+    lines = {
+        c["path"]: c["object"] for c in by_type(cmds, "set_object") if "Line" in str(c["object"])
+    }
+    for path, qs in (("/meshcat/run0/ee_path", q), ("/meshcat/run0/reference/path", q_ref)):
+        geometry = lines[path]["geometries"][0]["data"]["attributes"]["position"]
+        xyz = np.frombuffer(geometry["array"].data, dtype=np.float32).reshape(-1, 3)
+        np.testing.assert_allclose(xyz, [arm.end_effector_position(x) for x in qs], atol=1e-6)
+    no_ref = page_commands(viz.record(arm, result, reference=False).html())
+    assert not [c for c in no_ref if "reference" in c["path"]]
+
+
+def test_ten_seconds_of_the_paper_arm_stay_under_two_megabytes(
+    arm: pinarm.Arm, tmp_path: Path
+) -> None:
+    """A 10 s recording of the paper's arm at 60 fps, comparison of two runs, is under 2 MB."""
+    t = np.linspace(0, 10, 10001)
+    one = SimpleNamespace(t=t, q=swing(t), q_ref=swing(t + 0.1))
+    two = SimpleNamespace(t=t, q=swing(t) + 0.05, q_ref=swing(t + 0.1))
+    single = viz.record(arm, one).save(tmp_path / "one.html")
+    both = viz.record_comparison([(arm, one, "PID"), (arm, two, "SMC")], fps=60).save(
+        tmp_path / "two.html"
+    )
+    assert single.stat().st_size < 2_000_000
+    assert both.stat().st_size < 2_000_000
+
+
+def test_page_embeds_meshcat_0_3_2_viewer_and_fetches_nothing(arm: pinarm.Arm) -> None:
+    """The inlined script is meshcat 0.3.2's installed bundle; nothing else names a URL."""
+    assert metadata.version("meshcat") == viz.MESHCAT_VERSION == "0.3.2"
+    page = viz.record(arm, [0.0, 1.0], [[0.0, 0.0], [1.0, 1.0]]).html()
+    script = page.split('<script nonce="', 1)[1].split(">", 1)[1].split("</script>", 1)[0]
+    installed = viewer_path().read_bytes()
+    assert (
+        hashlib.sha256(script.strip("\n").encode()).hexdigest()
+        == hashlib.sha256(installed).hexdigest()
+    )
+    rest = page.replace(script, "")
+    assert not re.search(r"(https?|wss?)://", rest)
+    # the bundle names XHTML's namespace, and a socket URL only in Viewer.connect(), never called
+    urls = set(re.findall(r"(?:https?|wss?)://[^\"' )]*", script))
+    assert urls == {"http://www.w3.org/1999/xhtml", "ws://${location.host}`"}
+    assert "connect(" not in rest
+    assert "default-src 'none'" in rest and "connect-src" not in rest
+    assert not re.search(r"\b(src|href)\s*=", rest)
+
+
+def test_only_visual_meshes_are_embedded_for_ur5() -> None:
+    """UR5: one node per visual .dae mesh, its file embedded, and no collision geometry."""
+    ur5 = pinarm.load_arm("ur5")
+    cmds = page_commands(viz.record(ur5, [0.0, 0.1], np.zeros((2, 6))).html())
+    objects = [c for c in by_type(cmds, "set_object") if c["path"].startswith(VISUALS)]
+    visuals = ur5.visual_model.geometryObjects
+    assert len(objects) == len(visuals) == 7
+    for c, g in zip(objects, visuals, strict=True):
+        assert c["path"] == VISUALS + node_name(g.name) + "/geometry"
+        assert c["object"]["object"]["format"] == "dae"
+        assert c["object"]["object"]["data"] == Path(g.meshPath).read_text()
+    assert not [c for c in cmds if "collision" in c["path"] and c["type"] != "set_property"]
+
+
+def test_urdf_names_are_data_not_markup_or_paths(tmp_path: Path) -> None:
+    """Hostile and slashed link names: one node each, their decoded names intact, no raw markup."""
+    names = [HOSTILE, "a/b", "a//b", "a", "/", "%2F"]
+    urdf = tmp_path / "names.urdf"
+    urdf.write_text(chain_urdf(names, SPHERE))
+    arm = pinarm.load_arm(urdf)
+    rec = viz.record(arm, [0.0, 1.0], np.zeros((2, len(names))), label=HOSTILE, title=HOSTILE)
+    page = rec.html()
+    assert "<script>window.__pwned" not in page
+    assert page.count("&lt;/script&gt;&lt;script&gt;window.__pwned") == 3
+    cmds = page_commands(page)
+    paths = [c["path"] for c in by_type(cmds, "set_object") if c["path"].startswith(VISUALS)]
+    segments = [p[len(VISUALS) :].split("/") for p in paths]
+    assert all(len(s) == 2 and s[1] == "geometry" for s in segments)
+    decoded = {s[0].replace("%2F", "/").replace("%25", "%") for s in segments}
+    assert decoded == {f"{n}_0" for n in names}
+
+
+class _Iframe(html.parser.HTMLParser):
+    def handle_starttag(self, tag: str, attrs: list[tuple[str, str | None]]) -> None:
+        if tag == "iframe":
+            self.srcdoc = dict(attrs)["srcdoc"]
+
+
+def test_jupyter_iframe_srcdoc_is_the_page_escaped(
+    arm: pinarm.Arm, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """show() displays an iframe whose srcdoc attribute parses back to exactly the page."""
+    rec = viz.record(arm, [0.0, 1.0], [[0.0, 0.0], [1.0, 1.0]], title=f'"{HOSTILE}&amp;')
+    shown = []
+    monkeypatch.setattr("IPython.display.display", shown.append)
+    obj = viz.show(rec)
+    assert shown == [obj]
+    parser = _Iframe()
+    parser.feed(obj.data)
+    nonce = re.compile(r"nonce-?[A-Za-z0-9_-]+|nonce=\"[A-Za-z0-9_-]+")
+    assert nonce.sub("N", parser.srcdoc) == nonce.sub("N", rec.html())
+    assert rec._repr_html_().startswith("<iframe srcdoc=")
+
+
+def test_camera_looks_at_the_paper_arm_plane(arm: pinarm.Arm) -> None:
+    """For the planar arm the camera looks along +y at the center of what moves."""
+    t = np.linspace(0, 2, 61)
+    cmds = page_commands(viz.record(arm, t, swing(t)).html())
+    (cam,) = [c for c in cmds if c["type"] == "set_property" and c["property"] == "position"]
+    x, y, z = cam["value"]
+    assert cam["path"] == "/Cameras/default/rotated/<object>"
+    assert x == pytest.approx(0.0, abs=1e-12) and y == pytest.approx(0.0, abs=1e-12) and z > 1.0
+    shift = transform(cmds, "/meshcat")[:3, 3]
+    ee = np.array([arm.end_effector_position(q) for q in swing(t)])
+    assert np.all(ee.min(axis=0)[[0, 2]] <= -shift[[0, 2]]) and np.all(
+        -shift[[0, 2]] <= ee.max(axis=0)[[0, 2]]
+    )
+
+
+def test_bad_inputs_raise_clear_errors(arm: pinarm.Arm) -> None:
+    """Out-of-range fps, wrong shapes and unordered times are refused with the reason."""
+    t = np.linspace(0, 1, 5)
+    q = np.zeros((5, 2))
+    with pytest.raises(ConfigurationError, match="fps: expected a display rate from 30 to 60"):
+        viz.record(arm, t, q, fps=10)
+    with pytest.raises(ConfigurationError, match="speed"):
+        viz.record(arm, t, q, speed=0)
+    with pytest.raises(ShapeError, match=r"q: expected shape \(5, 2\), got \(5, 3\)"):
+        viz.record(arm, t, np.zeros((5, 3)))
+    with pytest.raises(ConfigurationError, match="strictly increasing"):
+        viz.record(arm, t[::-1], q)
+    with pytest.raises(ConfigurationError, match="q: required"):
+        viz.record(arm, t)
