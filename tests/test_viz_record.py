@@ -13,6 +13,12 @@ import numpy as np
 import pinocchio as pin
 import pytest
 from pinocchio.visualize.meshcat_visualizer import applyScalingOnHomegeneousTransform
+
+import pinarm
+import pinarm.viz as viz
+from pinarm.errors import ConfigurationError, ShapeError
+from pinarm.viz.html import MESHCAT_VERSION, viewer_path
+from pinarm.viz.scene import node_name
 from viz_support import (
     HOSTILE,
     SPHERE,
@@ -24,12 +30,6 @@ from viz_support import (
     transform,
     write_stl,
 )
-
-import pinarm
-import pinarm.viz as viz
-from pinarm.errors import ConfigurationError, ShapeError
-from pinarm.viz.html import viewer_path
-from pinarm.viz.scene import node_name
 
 VISUALS = "/meshcat/run0/arm/visuals/"
 
@@ -184,7 +184,7 @@ def test_ten_seconds_of_the_paper_arm_stay_under_two_megabytes(
 
 def test_page_embeds_meshcat_0_3_2_viewer_and_fetches_nothing(arm: pinarm.Arm) -> None:
     """The inlined script is meshcat 0.3.2's installed bundle; nothing else names a URL."""
-    assert metadata.version("meshcat") == viz.MESHCAT_VERSION == "0.3.2"
+    assert metadata.version("meshcat") == MESHCAT_VERSION == "0.3.2"
     page = viz.record(arm, [0.0, 1.0], [[0.0, 0.0], [1.0, 1.0]]).html()
     script = page.split('<script nonce="', 1)[1].split(">", 1)[1].split("</script>", 1)[0]
     installed = viewer_path().read_bytes()

@@ -6,7 +6,6 @@
 """
 
 from pinarm.viz.api import record, record_comparison
-from pinarm.viz.html import MESHCAT_VERSION
 from pinarm.viz.jupyter import show
 from pinarm.viz.live import LiveViewer, live
 from pinarm.viz.recorder import Command, Recorder
@@ -16,7 +15,6 @@ __all__ = [
     "Command",
     "LegendEntry",
     "LiveViewer",
-    "MESHCAT_VERSION",
     "Recorder",
     "Recording",
     "live",

@@ -28,17 +28,17 @@ def _bridge_class() -> type:
     import tornado.web
     from meshcat.servers.zmqserver import ZMQWebSocketBridge
 
-    class _LocalApplication(tornado.web.Application):  # type: ignore[misc]
+    class _LocalApplication(tornado.web.Application):
         """meshcat's web application, listening on 127.0.0.1 only."""
 
         servers: list[Any]
 
-        def listen(self, port: int, address: str = HOST, **kwargs: Any) -> Any:
+        def listen(self, port: int, address: str | None = None, **kwargs: Any) -> Any:
             server = super().listen(port, address=HOST, **kwargs)
             self.servers.append(server)
             return server
 
-    class _LocalBridge(ZMQWebSocketBridge):  # type: ignore[misc]
+    class _LocalBridge(ZMQWebSocketBridge):
         def make_app(self) -> Any:
             app = super().make_app()
             local = _LocalApplication(app.wildcard_router.rules)
@@ -59,6 +59,8 @@ class LiveViewer:
     """
 
     def __init__(self) -> None:
+        self._closed = True
+        self._socket: Any = None
         self._ready = threading.Event()
         self._error: BaseException | None = None
         self._bridge: Any = None
@@ -124,7 +126,7 @@ class LiveViewer:
 
     def close(self) -> None:
         """Stop the server and free its ports; safe to call twice."""
-        if getattr(self, "_closed", True):
+        if self._closed:
             return
         self._closed = True
         self._socket.close(linger=0)
