@@ -218,7 +218,7 @@ def test_only_visual_meshes_are_embedded_for_ur5() -> None:
 
 def test_urdf_names_are_data_not_markup_or_paths(tmp_path: Path) -> None:
     """Hostile and slashed link names: one node each, their decoded names intact, no raw markup."""
-    names = [HOSTILE, "a/b", "a//b", "a", "/", "%2F"]
+    names = [HOSTILE, "a/b", "a//b", "a", "/", "%2F", "\u2215", "%25"]
     urdf = tmp_path / "names.urdf"
     urdf.write_text(chain_urdf(names, SPHERE))
     arm = pinarm.load_arm(urdf)
@@ -230,7 +230,10 @@ def test_urdf_names_are_data_not_markup_or_paths(tmp_path: Path) -> None:
     paths = [c["path"] for c in by_type(cmds, "set_object") if c["path"].startswith(VISUALS)]
     segments = [p[len(VISUALS) :].split("/") for p in paths]
     assert all(len(s) == 2 and s[1] == "geometry" for s in segments)
-    decoded = {s[0].replace("%2F", "/").replace("%25", "%") for s in segments}
+    decoded = {
+        s[0].replace("\u2215", "/").replace("%E2%88%95", "\u2215").replace("%25", "%")
+        for s in segments
+    }
     assert decoded == {f"{n}_0" for n in names}
 
 

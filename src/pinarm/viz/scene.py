@@ -6,8 +6,8 @@ Each visual gets two scene nodes: ``.../visuals/<name>`` carries the rigid place
 transform. Pinocchio's own ``updatePlacements`` bakes the scale into the placement it sends; a
 quaternion taken from that scaled matrix is wrong, so the two are kept apart here.
 
-Geometry names come from the URDF and are data: a ``/`` (and ``%``) is percent-encoded so that every
-visual is exactly one scene node, whatever its name.
+Geometry names come from the URDF and are data: a ``/`` is replaced by a look-alike (see
+:func:`node_name`) so that every visual is exactly one scene node, whatever its name.
 """
 
 from __future__ import annotations
@@ -22,15 +22,18 @@ import pinocchio as pin
 from pinarm.arm import Arm
 
 GEOMETRY_CHILD = "geometry"
+DIVISION_SLASH = "\u2215"
 
 
 def node_name(name: str) -> str:
-    """A URDF name as one meshcat path segment: ``%`` and ``/`` percent-encoded.
+    """A URDF name as one meshcat path segment that reads like the name.
 
-    The encoding is injective, so distinct names never share a node; a name that would be empty or
-    would collide with meshcat's reserved ``<object>`` child is encoded too.
+    A ``/`` becomes the look-alike ``∕`` (U+2215) and a real ``∕`` and ``%`` are percent-encoded,
+    so the encoding is injective: distinct names never share a node, and meshcat's scene tree
+    shows the name as text. A name that would be empty or meshcat's reserved ``<object>`` (or the
+    ``geometry`` child) is hex-encoded between ``%`` signs.
     """
-    out = name.replace("%", "%25").replace("/", "%2F")
+    out = name.replace("%", "%25").replace(DIVISION_SLASH, "%E2%88%95").replace("/", DIVISION_SLASH)
     if out in ("", "<object>", GEOMETRY_CHILD):
         out = "%" + out.encode().hex() + "%"
     return out
