@@ -10,12 +10,12 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 import pytest
-from viz_support import HOSTILE, SPHERE, chain_urdf, write_stl
 
 import pinarm
 import pinarm.viz as viz
 from pinarm.viz.jupyter import iframe
 from pinarm.viz.scene import node_name
+from viz_support import HOSTILE, SPHERE, chain_urdf, write_stl
 
 CHROMIUM = Path("/usr/bin/chromium")
 ARGS = [
@@ -120,7 +120,7 @@ def test_paper_arm_plays_moves_and_matches_forward_kinematics(page: Any, tmp_pat
         pin.updateGeometryPlacements(arm.model, data, arm.visual_model, gdata)
         for elements, placement in zip(got["poses"], gdata.oMg, strict=True):
             np.testing.assert_allclose(column_major(elements), placement.homogeneous, atol=1e-5)
-        u, v = (int(round(c)) for c in got["pixel"])
+        u, v = (round(c) for c in got["pixel"])
         assert is_orange(shot[v, u]), f"no end-effector sphere at pixel {(u, v)}: {shot[v, u]}"
         shots.append(shot)
         pixels.append((u, v))
