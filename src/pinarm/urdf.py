@@ -1,30 +1,35 @@
 """Reading a URDF safely and checking it before Pinocchio's C++ parser sees it.
 
 :func:`parse_urdf` parses the XML with no DTD, no entity expansion and no network access, then
-checks the kinematic structure and the physical plausibility of every link, raising
-:class:`~pinarm.errors.URDFError` with the file, the element and the fix.
-:func:`resolve_meshes` rewrites every mesh filename to an absolute path, or drops the geometry with a
-:class:`~pinarm.errors.MeshNotFoundWarning`.
+checks the kinematic structure, every value urdfdom would parse and the physical plausibility
+of every moving link, raising :class:`~pinarm.errors.URDFError` with the file, the element and
+the fix.
+Mesh paths are resolved by :func:`pinarm.meshes.resolve_meshes`.
 """
 
 from __future__ import annotations
 
 import math
-import warnings
-from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from urllib.parse import unquote, urlparse
 
 import numpy as np
 from lxml import etree
 
-from pinarm.errors import MeshNotFoundWarning, URDFError
+from pinarm.errors import URDFError
+from pinarm.meshes import resolve_meshes as resolve_meshes  # re-exported: it used to live here
+from pinarm.urdf_values import check_values
 
 MAX_URDF_BYTES = 64 * 1024 * 1024
 JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
 MOVABLE = ("revolute", "continuous", "prismatic")
 INERTIA_RTOL = 1e-9
+INERTIA_ATOL = 1e-18
+"""[kg·m²]: rounding noise in a zero tensor (``ixz="2.4e-35"``) is not an error."""
+NO_DTD = (
+    "the file declares a DOCTYPE; pinarm refuses DTDs and entities in URDF files "
+    "(they can read local files or expand without bound). Remove the <!DOCTYPE ...> block."
+)
 
 
 @dataclass(frozen=True)
@@ -74,6 +79,9 @@ def parse_urdf(text: bytes | str, path: str | Path = "<string>") -> URDFDocument
     data = text.encode() if isinstance(text, str) else text
     if len(data) > MAX_URDF_BYTES:
         raise URDFError(path, f"the file is larger than {MAX_URDF_BYTES // 2**20} MiB")
+    if b"<!DOCTYPE" in data or b"<!ENTITY" in data:
+        # refused before parsing: an entity bomb or an external entity never reaches libxml2
+        raise URDFError(path, NO_DTD)
     parser = etree.XMLParser(
         resolve_entities=False,
         no_network=True,
@@ -86,13 +94,11 @@ def parse_urdf(text: bytes | str, path: str | Path = "<string>") -> URDFDocument
     try:
         tree = etree.fromstring(data, parser=parser).getroottree()
     except etree.XMLSyntaxError as err:
+        if "entity" in str(err).lower():  # a DTD in an encoding the byte check cannot see
+            raise URDFError(path, NO_DTD) from err
         raise URDFError(path, f"not well-formed XML: {err}; fix the XML syntax") from err
     if tree.docinfo.internalDTD is not None or tree.docinfo.doctype:
-        raise URDFError(
-            path,
-            "the file declares a DOCTYPE; pinarm refuses DTDs and entities in URDF files "
-            "(they can read local files or expand without bound). Remove the <!DOCTYPE ...> block.",
-        )
+        raise URDFError(path, NO_DTD)
     root = tree.getroot()
     if any(isinstance(node, etree._Entity) for node in root.iter()):
         raise URDFError(path, "the file uses XML entities; replace them by their text")
@@ -101,8 +107,11 @@ def parse_urdf(text: bytes | str, path: str | Path = "<string>") -> URDFDocument
     name = root.get("name")
     if not name:
         raise URDFError(path, 'the <robot> element has no name attribute; add name="..."')
-    masses = _check_links(root, path)
-    _check_joints(root, path, masses)
+    masses, principal = _check_links(root, path)
+    for link in _check_joints(root, path, masses):
+        if link in principal:
+            _check_inertia(principal[link], path, f"link '{link}'")
+    check_values(root, path)
     return URDFDocument(path=path, root=root, name=name, link_masses=masses)
 
 
@@ -131,8 +140,10 @@ def _number(el: etree._Element, attr: str, path: str, where: str, default: float
     return value
 
 
-def _check_links(root: etree._Element, path: str) -> dict[str, float]:
+def _check_links(root: etree._Element, path: str) -> tuple[dict[str, float], dict[str, np.ndarray]]:
+    """Every link's mass [kg] and principal moments of inertia [kg·m²] (links with an inertia)."""
     masses: dict[str, float] = {}
+    principal: dict[str, np.ndarray] = {}
     for link in root.findall("link"):
         lname = link.get("name")
         if not lname:
@@ -140,28 +151,42 @@ def _check_links(root: etree._Element, path: str) -> dict[str, float]:
         where = f"link '{lname}'"
         if lname in masses:
             raise URDFError(path, "the link name is used twice; link names must be unique", where)
-        masses[lname] = _check_inertial(link.find("inertial"), path, where)
+        masses[lname], moments = _check_inertial(link.find("inertial"), path, where)
+        if moments is not None:
+            principal[lname] = moments
     if not masses:
         raise URDFError(path, "the robot has no <link>; a URDF arm needs links joined by joints")
-    return masses
+    return masses, principal
 
 
-def _check_inertial(inertial: etree._Element | None, path: str, where: str) -> float:
+def _check_inertial(
+    inertial: etree._Element | None, path: str, where: str
+) -> tuple[float, np.ndarray | None]:
     if inertial is None:
-        return 0.0
+        return 0.0, None
     mass_el = inertial.find("mass")
-    mass = 0.0 if mass_el is None else _number(mass_el, "value", path, where, None)
+    if mass_el is None:
+        raise URDFError(path, '<inertial> has no <mass value="..."/>; add it', where)
+    mass = _number(mass_el, "value", path, where, None)
     if mass < 0:
         raise URDFError(path, f"mass {mass} kg is negative; a mass must be >= 0 kg", where)
     inertia_el = inertial.find("inertia")
     if inertia_el is None:
-        return mass
+        raise URDFError(
+            path,
+            '<inertial> has no <inertia ixx="..." .../>; add it (all zeros for a point mass)',
+            where,
+        )
     keys = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
-    ixx, ixy, ixz, iyy, iyz, izz = (_number(inertia_el, k, path, where, 0.0) for k in keys)
+    ixx, ixy, ixz, iyy, iyz, izz = (_number(inertia_el, k, path, where, None) for k in keys)
     inertia = np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
-    principal = np.linalg.eigvalsh(inertia)
-    scale = max(float(np.abs(principal).max()), 1e-300)
-    tol = INERTIA_RTOL * scale
+    return mass, np.linalg.eigvalsh(inertia)
+
+
+def _check_inertia(principal: np.ndarray, path: str, where: str) -> None:
+    """A moving link's inertia tensor must be positive semi-definite and satisfy the triangle
+    inequality (links fixed to the world do not enter the dynamics and are not checked)."""
+    tol = INERTIA_RTOL * float(np.abs(principal).max()) + INERTIA_ATOL
     if principal.min() < -tol:
         raise URDFError(
             path,
@@ -179,10 +204,10 @@ def _check_inertial(inertial: etree._Element | None, path: str, where: str) -> f
             "inertia tensor",
             where,
         )
-    return mass
 
 
-def _check_joints(root: etree._Element, path: str, masses: dict[str, float]) -> None:
+def _check_joints(root: etree._Element, path: str, masses: dict[str, float]) -> list[str]:
+    """Check the tree and every joint; return the links that move (beyond a movable joint)."""
     parent_of: dict[str, str] = {}
     children: dict[str, list[tuple[str, str, str]]] = {}
     names: set[str] = set()
@@ -264,6 +289,18 @@ def _check_joints(root: etree._Element, path: str, masses: dict[str, float]) -> 
                 "downstream of the joint a positive mass",
                 f"joint '{jname}'",
             )
+    return _descendants([child for _, child in movable], children)
+
+
+def _descendants(tops: list[str], children: dict[str, list[tuple[str, str, str]]]) -> list[str]:
+    """The links ``tops`` and every link below them."""
+    out: list[str] = []
+    stack = list(tops)
+    while stack:
+        link = stack.pop()
+        out.append(link)
+        stack.extend(child for child, _, _ in children.get(link, []))
+    return list(dict.fromkeys(out))
 
 
 def _check_movable(joint: etree._Element, jtype: str, path: str, where: str) -> None:
@@ -286,7 +323,7 @@ def _check_movable(joint: etree._Element, jtype: str, path: str, where: str) -> 
     if jtype != "continuous" and lower > upper:
         raise URDFError(path, f"limit lower={lower} exceeds upper={upper}; swap them", where)
     for attr in ("effort", "velocity"):
-        if _number(limit, attr, path, where, 0.0) < 0:
+        if _number(limit, attr, path, where, None) < 0:
             raise URDFError(path, f"limit {attr} must be >= 0", where)
 
 
@@ -306,70 +343,14 @@ def _subtree_masses(
         seen.add(link)
         order.append(link)
         stack.extend(child for child, _, _ in children.get(link, []))
+    unreached = [link for link in masses if link not in seen]
+    if unreached:
+        raise URDFError(
+            path,
+            f"links {', '.join(unreached)} cannot be reached from the root link {root!r}: their "
+            "joints form a cycle; a URDF must be a tree",
+            f"link '{unreached[0]}'",
+        )
     for link in reversed(order):
         total[link] = masses[link] + sum(total[c] for c, _, _ in children.get(link, []))
     return total
-
-
-def resolve_meshes(doc: URDFDocument, search_dirs: Sequence[Path]) -> list[Path]:
-    """Rewrite every ``<mesh filename>`` to an absolute path; drop geometry whose mesh is missing.
-
-    ``package://PKG/REST`` resolves to ``D/PKG/REST`` (or ``D/REST`` when ``D`` is named ``PKG``)
-    for each search folder ``D``; a relative name resolves against the URDF's folder, then its
-    parents and the search folders. A mesh that cannot be found is reported by a
-    :class:`MeshNotFoundWarning` naming the file and the folders searched, and its ``<visual>`` or
-    ``<collision>`` is removed, so the model still loads for dynamics.
-
-    Args:
-        doc: the parsed URDF (modified in place).
-        search_dirs: folders to search, in order.
-
-    Returns:
-        The folders searched, for messages.
-    """
-    dirs = [Path(d) for d in search_dirs]
-    for mesh in list(doc.root.iter("mesh")):
-        filename = mesh.get("filename") or ""
-        found = _find_mesh(filename, dirs)
-        if found is not None:
-            mesh.set("filename", str(found))
-            continue
-        geometry = mesh.getparent()
-        element = geometry.getparent() if geometry is not None else None
-        owner = element.getparent() if element is not None else None
-        link = owner.get("name") if owner is not None else "?"
-        warnings.warn(
-            f"{doc.path}: link '{link}': mesh {filename!r} not found (searched "
-            f"{', '.join(str(d) for d in dirs) or 'nowhere'}); the model loads for dynamics, "
-            "this geometry is skipped. Pass package_dirs=[...] with the folder that holds it.",
-            MeshNotFoundWarning,
-            stacklevel=3,
-        )
-        if element is not None and owner is not None:
-            owner.remove(element)
-    return dirs
-
-
-def _find_mesh(filename: str, dirs: Sequence[Path]) -> Path | None:
-    if not filename:
-        return None
-    if filename.startswith("package://"):
-        rest = filename[len("package://") :]
-        package, _, sub = rest.partition("/")
-        for d in dirs:
-            for candidate in (d / package / sub, d / sub if d.name == package else None):
-                if candidate is not None and candidate.is_file():
-                    return candidate.resolve()
-        return None
-    if filename.startswith("file://"):
-        candidate = Path(unquote(urlparse(filename).path))
-        return candidate.resolve() if candidate.is_file() else None
-    if "://" in filename:
-        return None
-    candidate = Path(filename)
-    if candidate.is_absolute():
-        return candidate if candidate.is_file() else None
-    for d in dirs:
-        if (d / candidate).is_file():
-            return (d / candidate).resolve()
-    return None
