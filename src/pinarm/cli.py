@@ -15,6 +15,7 @@ from typing import Any
 
 import numpy as np
 
+from pinarm.cli_animate import add as _add_animate
 from pinarm.cli_simulate import add as _add_simulate
 from pinarm.errors import PinarmError
 
@@ -60,7 +61,7 @@ def _run_info(args: argparse.Namespace) -> int:
     return 0
 
 
-COMMANDS: list[Callable[[Any], None]] = [_add_info, _add_simulate]
+COMMANDS: list[Callable[[Any], None]] = [_add_info, _add_simulate, _add_animate]
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -5,6 +5,7 @@
 >>> pinarm.viz.show(rec)                      # inline in Jupyter
 """
 
+from pinarm.viz import _quiet  # noqa: F401  (first: imports meshcat quietly)
 from pinarm.viz.api import record, record_comparison
 from pinarm.viz.jupyter import show
 from pinarm.viz.live import LiveViewer, live

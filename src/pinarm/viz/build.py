@@ -90,6 +90,8 @@ def build(runs: Sequence[Run], *, fps: float, speed: float, title: str) -> Recor
     else:
         grid.set_transform(shift)
     root["/Axes"].set_transform(shift)
+    if len(runs) > 1:
+        root["/Axes"].set_property("visible", False)  # the world origin is no run's base
     camera = root["/Cameras/default/rotated/<object>"]
     camera.set_property("fov", FIELD_OF_VIEW_DEG)
     camera.set_property("position", framing.camera_position())

@@ -39,7 +39,7 @@ class Framing:
         return [x, z, -y]
 
 
-def frame_points(points: np.ndarray, *, aspect: float = 16 / 9, margin: float = 1.15) -> Framing:
+def frame_points(points: np.ndarray, *, aspect: float = 16 / 9, margin: float = 1.25) -> Framing:
     """A camera for a cloud of points that must stay in view, shape (M, 3) [m].
 
     Points that all lie in one plane y = const get a side view looking along +y (x to the right,

@@ -145,7 +145,6 @@ body {{ margin: 0; }}
     for (var j = 0; j < text.length; j++) bytes[j] = text.charCodeAt(j);
     viewer.handle_command_bytearray(bytes);
   }}
-  viewer.gui.open();
   if (viewer.gui.__folders["Scene"]) viewer.gui.__folders["Scene"].close();
   var started = Date.now();
   window.pinarm = {{ready: false}};

@@ -1,0 +1,121 @@
+"""``pinarm animate``: simulate, then write the animation as one self-contained HTML page.
+
+With no options: the paper's arm (gravity 9.8 m/s², as in the study), the pick-and-place task with
+the sliding mode controller, written to ``out/animate.html``. ``--compare pid,smc`` runs several
+controllers on the same task and shows them side by side; ``--live`` plays in a meshcat viewer on
+127.0.0.1 until Enter is pressed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+from pinarm.errors import ConfigurationError
+
+REFERENCES = ("step", "sine", "pick-place")
+
+
+def add(sub: Any) -> None:
+    """Register ``pinarm animate``."""
+    from pinarm.controllers.defaults import KINDS
+
+    p = sub.add_parser(
+        "animate",
+        help="simulate and write the arm's animation as a self-contained HTML page",
+        description=" ".join(__doc__.split("\n\n")[1].split()),
+    )
+    p.add_argument("--arm", default=None, metavar="SOURCE", help="URDF file or robot name")
+    p.add_argument("--package-dir", action="append", default=None, metavar="DIR")
+    p.add_argument("--gravity", type=float, default=9.8, help="[m/s²] (default 9.8, the study's)")
+    p.add_argument("--controller", choices=KINDS, default="smc", help="(default smc)")
+    p.add_argument(
+        "--reference", choices=REFERENCES, default="pick-place", help="(default pick-place)"
+    )
+    p.add_argument(
+        "--compare",
+        default=None,
+        metavar="KINDS",
+        help="comma-separated controllers to show side by side, e.g. pid,smc",
+    )
+    p.add_argument("--duration", type=float, default=None, help="[s] (default: the task + 1 s)")
+    p.add_argument("--fps", type=float, default=30.0, help="display rate, 30–60 (default 30)")
+    p.add_argument("--speed", type=float, default=1.0, help="1 = real time (default 1)")
+    p.add_argument("--live", action="store_true", help="also play in a live viewer on 127.0.0.1")
+    p.add_argument("--out", type=Path, default=Path("out/animate.html"), help="the page to write")
+    p.set_defaults(run=run)
+
+
+def _kinds(args: argparse.Namespace) -> list[str]:
+    from pinarm.controllers.defaults import KINDS
+
+    if args.compare is None:
+        return [args.controller]
+    kinds = [k.strip().lower() for k in args.compare.split(",") if k.strip()]
+    bad = [k for k in kinds if k not in KINDS]
+    if bad or not kinds:
+        raise ConfigurationError(
+            f"--compare: expected controllers from {', '.join(KINDS)} separated by commas, "
+            f"got {args.compare!r}"
+        )
+    return kinds
+
+
+def simulate_runs(args: argparse.Namespace) -> tuple[Any, list[tuple[str, Any]]]:
+    """Load the arm and simulate the task once per controller kind; returns (arm, [(kind, result)])."""
+    from pinarm.cli_simulate import build_reference
+    from pinarm.controllers.defaults import default_gains, make_controller
+    from pinarm.loading import load_arm
+    from pinarm.simulation import simulate
+
+    kinds = _kinds(args)
+    arm = load_arm(args.arm, package_dirs=args.package_dir, gravity=args.gravity)
+    task = argparse.Namespace(
+        reference=args.reference,
+        start=None,
+        target=None,
+        place=None,
+        amplitude=0.3,
+        frequency=0.5,
+        move_time=2.0,
+        dwell_time=1.0,
+    )
+    reference, start = build_reference(arm, task)
+    duration = args.duration
+    if duration is None:
+        duration = reference.duration + 1.0 if args.reference == "pick-place" else 5.0
+    runs = []
+    for kind in kinds:
+        extra = {"switching": "sat"} if kind == "smc" else {}
+        controller = make_controller(kind, arm, **default_gains(arm, kind), **extra)
+        runs.append((kind, simulate(arm, controller, reference, duration, q0=start)))
+    return arm, runs
+
+
+def run(args: argparse.Namespace) -> int:
+    """Simulate, record, write the page (and play it live with ``--live``)."""
+    from pinarm import viz
+
+    arm, runs = simulate_runs(args)
+    if len(runs) == 1:
+        kind, result = runs[0]
+        title = f"{arm.name}: {result.controller}, {args.reference}"
+        rec = viz.record(arm, result, fps=args.fps, speed=args.speed, title=title)
+    else:
+        labelled = [(arm, result, result.controller) for _, result in runs]
+        title = f"{arm.name}, {args.reference}: " + " vs ".join(k.upper() for k, _ in runs)
+        rec = viz.record_comparison(labelled, fps=args.fps, speed=args.speed, title=title)
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    path = rec.save(args.out)
+    size = path.stat().st_size
+    print(f"wrote {path} ({size / 1e6:.2f} MB, {rec.duration:.1f} s at {rec.fps:g} fps)")
+    for kind, result in runs:
+        if not result.success:
+            print(f"  {kind}: {result.message}", file=sys.stderr)
+    if args.live:
+        with viz.live(rec) as viewer:
+            print(f"live viewer: {viewer.url} (press Enter to stop)")
+            sys.stdin.readline()
+    return 0 if all(result.success for _, result in runs) else 1

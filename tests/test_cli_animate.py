@@ -1,0 +1,57 @@
+"""``pinarm animate``: the default experiment and a comparison, written as pages."""
+
+from __future__ import annotations
+
+import io
+from pathlib import Path
+
+import pytest
+
+from pinarm.cli import main
+from viz_support import by_type, page_commands, tracks
+
+
+def test_animate_defaults_to_the_paper_arm_pick_and_place_with_smc(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """With no options but --out: the paper's arm, pick-and-place, SMC, one animated run."""
+    out = tmp_path / "anim.html"
+    assert main(["animate", "--out", str(out)]) == 0
+    page = out.read_text()
+    assert "<title>two_link: SMC (sat), pick-place</title>" in page
+    clips = tracks(page_commands(page))
+    assert {p.split("/")[2] for p in clips} == {"run0"}
+    assert "wrote" in capsys.readouterr().out
+
+
+def test_animate_compare_shows_each_controller_side_by_side(tmp_path: Path) -> None:
+    """--compare pid,smc: two runs, offset along x, labelled with the controllers' names."""
+    out = tmp_path / "cmp.html"
+    assert main(["animate", "--compare", "pid,smc", "--duration", "2", "--out", str(out)]) == 0
+    page = out.read_text()
+    cmds = page_commands(page)
+    offsets = [
+        c["matrix"][12]
+        for c in by_type(cmds, "set_transform")
+        if c["path"] in ("/meshcat/run0", "/meshcat/run1")
+    ]
+    assert len(offsets) == 2 and offsets[0] < 0 < offsets[1]
+    assert (
+        "PID" in page.split('id="pinarm-legend"')[1]
+        and "SMC" in page.split('id="pinarm-legend"')[1]
+    )
+
+
+def test_animate_rejects_unknown_controllers(capsys: pytest.CaptureFixture[str]) -> None:
+    """--compare with an unknown controller is one error line and exit status 2."""
+    assert main(["animate", "--compare", "pid,foo"]) == 2
+    assert "--compare: expected controllers from pid, smc, ctc, none" in capsys.readouterr().err
+
+
+def test_animate_live_serves_until_enter(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """--live prints a 127.0.0.1 URL and stops when stdin ends."""
+    monkeypatch.setattr("sys.stdin", io.StringIO("\n"))
+    assert main(["animate", "--duration", "1", "--live", "--out", str(tmp_path / "a.html")]) == 0
+    assert "live viewer: http://127.0.0.1:" in capsys.readouterr().out
