@@ -149,7 +149,7 @@ def test_reference_marker_and_paths_follow_forward_kinematics(arm: pinarm.Arm) -
     q, q_ref = swing(t), swing(t + 0.5)
     result = SimpleNamespace(t=t, q=q, q_ref=q_ref, controller="smc")
     rec = viz.record(arm, result)
-    assert rec.legend[0].label == "two_link (smc)"
+    assert rec.legend[0].label == "two_link: smc"
     cmds = page_commands(rec.html())
     marker = tracks(cmds)["/meshcat/run0/reference/marker"]
     for k in (0, 9, 30):

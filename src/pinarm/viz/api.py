@@ -40,7 +40,7 @@ def record(
             offsets from the neutral pose); ``None`` takes the result's ``q_ref`` if it has one;
             ``False`` shows no reference. The page marks the desired end-effector position and
             draws its path.
-        label: the legend's name for the run (default: the arm's name, and the controller's).
+        label: the legend's name for the run (default: the arm's name and the result's controller).
         title: the page title (default ``"pinarm: <arm name>"``).
 
     Returns:
@@ -112,7 +112,7 @@ def _run(
         controller = None
     q_ref = None if reference is None or reference is False else _reference(arm, reference, t.size)
     if label is None:
-        label = f"{arm.name} ({controller})" if controller else arm.name
+        label = f"{arm.name}: {controller}" if controller else arm.name
     return Run(arm=arm, t=t, q=qs, q_ref=q_ref, label=label, tint=tint)
 
 

@@ -48,8 +48,8 @@ def frame_points(points: np.ndarray, *, aspect: float = 16 / 9, margin: float = 
     lo = points.min(axis=0)
     hi = points.max(axis=0)
     center = 0.5 * (lo + hi)
-    half = np.maximum(0.5 * (hi - lo), 0.05)
     extent = float(np.max(hi - lo)) or 1.0
+    half = 0.5 * (hi - lo) + 0.12 * extent  # room for the links' and the base's own size
     planar = bool(hi[1] - lo[1] <= 1e-6 * extent)
     direction = SIDE_VIEW if planar else OBLIQUE_VIEW
     tan = np.tan(FIELD_OF_VIEW / 2)
