@@ -1,0 +1,66 @@
+"""Validated frozen dataclasses: the checks every settings section shares."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from pinarm.errors import ConfigurationError
+
+NJOINTS = 2
+"""The paper's arm has two joints; every per-joint setting has this many entries."""
+
+Vec = tuple[float, ...]
+"""A per-joint setting: (joint 1, joint 2)."""
+
+
+class Checked:
+    """Mixin: typed, validated fields for frozen dataclasses (lists become tuples of floats)."""
+
+    def _set(self, name: str, value: Any) -> None:
+        object.__setattr__(self, name, value)
+
+    def _number(self, name: str, *, positive: bool = False, minimum: float | None = None) -> None:
+        x = _as_float(getattr(self, name), name)
+        if positive and not x > 0:
+            raise ConfigurationError(f"{name}: must be > 0, got {x:g}")
+        if minimum is not None and x < minimum:
+            raise ConfigurationError(f"{name}: must be >= {minimum:g}, got {x:g}")
+        self._set(name, x)
+
+    def _optional(self, name: str) -> None:
+        if getattr(self, name) is not None:
+            self._number(name, positive=True)
+
+    def _vector(self, name: str, *, minimum: float | None = None, positive: bool = False) -> None:
+        value = getattr(self, name)
+        if isinstance(value, (str, bytes)) or not hasattr(value, "__len__"):
+            raise ConfigurationError(
+                f"{name}: expected a list of {NJOINTS} numbers (one per joint), got {value!r}"
+            )
+        if len(value) != NJOINTS:
+            raise ConfigurationError(
+                f"{name}: expected {NJOINTS} numbers (one per joint), got {len(value)}"
+            )
+        xs = tuple(_as_float(x, name) for x in value)
+        if positive and any(not x > 0 for x in xs):
+            raise ConfigurationError(f"{name}: every entry must be > 0, got {list(xs)}")
+        if minimum is not None and any(x < minimum for x in xs):
+            raise ConfigurationError(f"{name}: every entry must be >= {minimum:g}, got {list(xs)}")
+        self._set(name, xs)
+
+    def _choice(self, name: str, options: tuple[str, ...]) -> None:
+        value = getattr(self, name)
+        if value not in options:
+            raise ConfigurationError(
+                f"{name}: expected one of {', '.join(map(repr, options))}, got {value!r}"
+            )
+
+
+def _as_float(value: Any, name: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ConfigurationError(f"{name}: expected a number, got {value!r}")
+    x = float(value)
+    if not math.isfinite(x):
+        raise ConfigurationError(f"{name}: must be a finite number, got {x}")
+    return x

@@ -1,0 +1,307 @@
+"""The study's experiments A–E on the paper's arm; each returns a frozen result with its metrics.
+
+- A: the uncompensated arm (zero torque) from a raised pose, and its total energy (Fig. 2).
+- B: pick-and-place regulation by steps, rest → pick → place (Figs. 3–6, Table 2).
+- C: sinusoidal tracking (Figs. 7–8).
+- D: the SMC's chattering with sign, sat and tanh switching under a sampled controller.
+- E: robustness (unknown payload and a step disturbance) and fairness (a common torque limit).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+import pinarm
+from pinarm.arm import Arm
+from pinarm.study import measure
+from pinarm.study.config import StudyConfig
+from pinarm.study.measure import StepFigures
+from pinarm.study.scenarios import (
+    StepDisturbance,
+    StepSequence,
+    label,
+    make_controller,
+    sim_options,
+)
+
+Progress = Callable[[str], None]
+COMPARED = ("pid", "smc", "ctc")
+"""The controllers of experiments B, C and E: the paper's two and the computed-torque baseline."""
+SWITCHINGS = ("sign", "sat", "tanh")
+
+
+@dataclass(frozen=True)
+class Uncompensated:
+    """Experiment A. ``energy`` and ``kinetic`` [J] per sample; ``drift`` = max |E(t) − E(0)| [J];
+    ``exchanged`` = the range of the potential energy over the run [J], the drift's scale."""
+
+    run: Any
+    energy: np.ndarray
+    kinetic: np.ndarray
+    drift: float
+    exchanged: float
+
+
+@dataclass(frozen=True)
+class Move:
+    """One step of experiment B: from ``start`` [rad] to ``target`` [rad], set at ``t0`` [s]."""
+
+    name: str
+    t0: float
+    t1: float
+    start: tuple[float, ...]
+    target: tuple[float, ...]
+
+
+@dataclass(frozen=True)
+class Regulation:
+    """Experiment B: ``runs[label]`` and ``steps[label][k]``, the figures of move k."""
+
+    moves: tuple[Move, ...]
+    runs: dict[str, Any]
+    steps: dict[str, tuple[StepFigures, ...]]
+
+
+@dataclass(frozen=True)
+class Tracking:
+    """Experiment C: per controller, RMS and max error after the transient, RMS over the run [rad]."""
+
+    runs: dict[str, Any]
+    rms: dict[str, np.ndarray]
+    max: dict[str, np.ndarray]
+    rms_all: dict[str, np.ndarray]
+
+
+@dataclass(frozen=True)
+class Chattering:
+    """Experiment D, per switching function, over the sliding-phase window.
+
+    ``variation`` [N·m/s] and ``hf_share`` [-] form the chattering index; ``rms`` [rad] is the
+    tracking error's RMS and ``peak`` [N·m] the peak torque in the window.
+    """
+
+    runs: dict[str, Any]
+    variation: dict[str, np.ndarray]
+    hf_share: dict[str, np.ndarray]
+    rms: dict[str, np.ndarray]
+    peak: dict[str, np.ndarray]
+
+
+@dataclass(frozen=True)
+class Robustness:
+    """Experiment E1: step figures before the disturbance, the largest |e| after it [rad], the
+    final |e| [rad] and the mean |e| over the last second [rad]."""
+
+    runs: dict[str, Any]
+    steps: dict[str, StepFigures]
+    max_after: dict[str, np.ndarray]
+    final: dict[str, np.ndarray]
+
+
+@dataclass(frozen=True)
+class Fairness:
+    """Experiment E2: step figures, peak |τ| [N·m] and the share of time at the limit [-]."""
+
+    runs: dict[str, Any]
+    steps: dict[str, StepFigures]
+    peak: dict[str, np.ndarray]
+    saturated: dict[str, np.ndarray]
+
+
+def _done(progress: Progress | None, text: str) -> None:
+    if progress is not None:
+        progress(text)
+
+
+def run_uncompensated(
+    config: StudyConfig, arm: Arm, progress: Progress | None = None
+) -> Uncompensated:
+    """Experiment A: zero torque from ``uncompensated.q0`` at rest."""
+    c = config.uncompensated
+    q0 = np.array(c.q0)
+    run = pinarm.simulate(
+        arm,
+        make_controller("none", config, arm),
+        pinarm.Step(q0),
+        c.duration,
+        q0=q0,
+        v0=np.zeros(arm.nv),
+        **sim_options(config),
+    )
+    kinetic = np.array([arm.kinetic_energy(q, v) for q, v in zip(run.q, run.v, strict=True)])
+    potential = np.array([arm.potential_energy(q) for q in run.q])
+    energy = kinetic + potential
+    _done(progress, "A: zero torque")
+    return Uncompensated(
+        run=run,
+        energy=energy,
+        kinetic=kinetic,
+        drift=float(np.max(np.abs(energy - energy[0]))),
+        exchanged=float(np.ptp(potential)),
+    )
+
+
+def regulation_moves(config: StudyConfig) -> tuple[Move, ...]:
+    """The two steps of experiment B: rest → pick at 0, pick → place at ``move_duration``."""
+    T = config.regulation.move_duration
+    p = config.poses
+    return (
+        Move("rest → pick", 0.0, T, p.rest, p.pick),
+        Move("pick → place", T, 2 * T, p.pick, p.place),
+    )
+
+
+def run_regulation(config: StudyConfig, arm: Arm, progress: Progress | None = None) -> Regulation:
+    """Experiment B: each controller regulates rest → pick → place by steps, the exact model."""
+    moves = regulation_moves(config)
+    reference = StepSequence([m.t0 for m in moves], [m.target for m in moves])
+    runs: dict[str, Any] = {}
+    steps: dict[str, tuple[StepFigures, ...]] = {}
+    band = config.metrics.settling_band
+    for kind in COMPARED:
+        name = _name(kind, config)
+        run = pinarm.simulate(
+            arm,
+            make_controller(kind, config, arm),
+            reference,
+            moves[-1].t1,
+            q0=np.array(config.poses.rest),
+            v0=np.zeros(arm.nv),
+            **sim_options(config),
+        )
+        runs[name] = run
+        steps[name] = tuple(
+            measure.step_figures(
+                run.t,
+                run.q,
+                m.t0,
+                m.t1 if k + 1 < len(moves) else np.inf,
+                np.array(m.start),
+                np.array(m.target),
+                band,
+            )
+            for k, m in enumerate(moves)
+        )
+        _done(progress, f"B: {name} rest → pick → place")
+    return Regulation(moves=moves, runs=runs, steps=steps)
+
+
+def run_tracking(config: StudyConfig, arm: Arm, progress: Progress | None = None) -> Tracking:
+    """Experiment C: each controller tracks the sinusoid from rest at its starting point."""
+    c = config.tracking
+    reference = pinarm.Sinusoid(c.amplitude, c.frequency, offset=c.offset, phase=c.phase)
+    q0 = np.array(reference(0.0)[0], dtype=float)
+    out: dict[str, dict[str, Any]] = {"runs": {}, "rms": {}, "max": {}, "rms_all": {}}
+    for kind in COMPARED:
+        name = _name(kind, config)
+        run = pinarm.simulate(
+            arm,
+            make_controller(kind, config, arm),
+            reference,
+            c.duration,
+            q0=q0,
+            v0=np.zeros(arm.nv),
+            **sim_options(config),
+        )
+        e = run.q_ref - run.q
+        out["runs"][name] = run
+        out["rms"][name] = measure.rms_error(run.t, e, after=c.transient)
+        out["max"][name] = measure.max_error(run.t, e, after=c.transient)
+        out["rms_all"][name] = measure.rms_error(run.t, e)
+        _done(progress, f"C: {name} sinusoid")
+    return Tracking(**out)
+
+
+def run_chattering(config: StudyConfig, arm: Arm, progress: Progress | None = None) -> Chattering:
+    """Experiment D: the SMC with each switching function on rest → pick, a sampled controller."""
+    c = config.chattering
+    out: dict[str, dict[str, Any]] = {
+        k: {} for k in ("runs", "variation", "hf_share", "rms", "peak")
+    }
+    for switching in SWITCHINGS:
+        run = pinarm.simulate(
+            arm,
+            make_controller("smc", config, arm, switching=switching),
+            pinarm.Step(np.array(config.poses.pick)),
+            c.duration,
+            dt=c.dt,
+            q0=np.array(config.poses.rest),
+            v0=np.zeros(arm.nv),
+            integrator=config.simulation.integrator,
+            control_dt=c.control_dt,
+        )
+        m = measure.window(run.t, c.window_start)
+        variation, share = measure.chattering(run.t[m], run.tau[m], c.cutoff)
+        out["runs"][switching] = run
+        out["variation"][switching] = variation
+        out["hf_share"][switching] = share
+        out["rms"][switching] = measure.rms_error(run.t[m], (run.q_ref - run.q)[m])
+        out["peak"][switching] = measure.peak_torque(run.tau[m])
+        _done(progress, f"D: SMC ({switching}) at {1e3 * c.control_dt:g} ms control period")
+    return Chattering(**out)
+
+
+def run_robustness(config: StudyConfig, arm: Arm, progress: Progress | None = None) -> Robustness:
+    """Experiment E1: rest → pick on a plant with an unknown payload and a step disturbance."""
+    c = config.robustness
+    plant = arm.with_payload(c.payload)
+    disturbance = StepDisturbance(c.disturbance, c.disturbance_time)
+    pick, rest = np.array(config.poses.pick), np.array(config.poses.rest)
+    out: dict[str, dict[str, Any]] = {k: {} for k in ("runs", "steps", "max_after", "final")}
+    for kind in COMPARED:
+        name = _name(kind, config)
+        run = pinarm.simulate(
+            plant,
+            make_controller(kind, config, arm),
+            pinarm.Step(pick),
+            c.duration,
+            q0=rest,
+            v0=np.zeros(arm.nv),
+            disturbance=disturbance,
+            **sim_options(config),
+        )
+        e = run.q_ref - run.q
+        out["runs"][name] = run
+        out["steps"][name] = measure.step_figures(
+            run.t, run.q, 0.0, c.disturbance_time, rest, pick, config.metrics.settling_band
+        )
+        out["max_after"][name] = measure.max_error(run.t, e, after=c.disturbance_time)
+        out["final"][name] = np.abs(e[-1])
+        _done(progress, f"E1: {name} with a {c.payload:g} kg payload and a disturbance")
+    return Robustness(**out)
+
+
+def run_fairness(config: StudyConfig, arm: Arm, progress: Progress | None = None) -> Fairness:
+    """Experiment E2: rest → pick with every controller under the same torque limit."""
+    c = config.fairness
+    limit = np.array(c.torque_limit)
+    pick, rest = np.array(config.poses.pick), np.array(config.poses.rest)
+    out: dict[str, dict[str, Any]] = {k: {} for k in ("runs", "steps", "peak", "saturated")}
+    for kind in COMPARED:
+        name = _name(kind, config)
+        run = pinarm.simulate(
+            arm,
+            make_controller(kind, config, arm),
+            pinarm.Step(pick),
+            c.duration,
+            q0=rest,
+            v0=np.zeros(arm.nv),
+            torque_limit=limit,
+            **sim_options(config),
+        )
+        out["runs"][name] = run
+        out["steps"][name] = measure.step_figures(
+            run.t, run.q, 0.0, np.inf, rest, pick, config.metrics.settling_band
+        )
+        out["peak"][name] = measure.peak_torque(run.tau)
+        out["saturated"][name] = np.mean(np.abs(run.tau) >= limit * (1 - 1e-9), axis=0)
+        _done(progress, f"E2: {name} under a {limit[0]:g} / {limit[1]:g} N·m limit")
+    return Fairness(**out)
+
+
+def _name(kind: str, config: StudyConfig) -> str:
+    return label(kind, config.smc.switching if kind == "smc" else None)

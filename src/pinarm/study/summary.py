@@ -1,0 +1,243 @@
+"""The study's numbers as tables and as the metrics.json document."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from pinarm.study.runner import StudyResults
+from pinarm.study.tables import (
+    PAPER_TABLE2,
+    TABLE2_UNITS,
+    Column,
+    Table,
+    cells,
+    json_value,
+    per_joint,
+)
+
+STEP_COLUMNS = (
+    *per_joint("settling_time", "settling", "s"),
+    *per_joint("overshoot", "overshoot", "%"),
+)
+
+
+def _smc_name(results: StudyResults) -> str:
+    return next(name for name in results.regulation.runs if name.startswith("SMC"))
+
+
+def table2(results: StudyResults) -> dict[str, Any]:
+    """Table 2 for metrics.json: ours (the first move of B) and the paper's, in [s] and [%]."""
+    steps = results.regulation.steps
+    out: dict[str, Any] = {}
+    for key, name in (("pid", "PID"), ("smc", _smc_name(results))):
+        first = steps[name][0]
+        out[key] = {
+            "settling_time": json_value(first.settling_time),
+            "overshoot": json_value(first.overshoot),
+        }
+    out["paper"] = PAPER_TABLE2
+    return out
+
+
+def build_tables(results: StudyResults) -> dict[str, Table]:
+    """Every table of the report, by key."""
+    tables = [
+        _gains(results),
+        _uncompensated(results),
+        _table2(results),
+        _regulation(results),
+        _tracking(results),
+        _chattering(results),
+        _robustness(results),
+        _fairness(results),
+    ]
+    return {t.key: t for t in tables}
+
+
+def metrics_document(results: StudyResults) -> dict[str, Any]:
+    """The content of metrics.json: deterministic for a config (no timings)."""
+    from pinarm import __version__
+
+    return {
+        "pinarm_version": __version__,
+        "units": {"table2": TABLE2_UNITS},
+        "table2": table2(results),
+        "tables": {k: t.to_json() for k, t in build_tables(results).items()},
+    }
+
+
+def _gains(results: StudyResults) -> Table:
+    c, d = results.config, results.design
+    rows: list[tuple[Any, ...]] = [
+        ("PID Kp", "N·m/rad", *c.pid.kp, *d.pid["kp"]),
+        ("PID Ki", "N·m/(rad·s)", *c.pid.ki, *d.pid["ki"]),
+        ("PID Kd", "N·m·s/rad", *c.pid.kd, *d.pid["kd"]),
+        ("SMC Λ", "1/s", *c.smc.lam, *d.smc["lam"]),
+        ("SMC K", "rad/s²", *c.smc.k, *d.smc["k"]),
+        ("SMC Φ", "rad/s", *c.smc.phi, *d.smc["phi"]),
+        ("CTC-PD Kp", "1/s²", *c.ctc.kp, *d.ctc["kp"]),
+        ("CTC-PD Kd", "1/s", *c.ctc.kd, *d.ctc["kd"]),
+        ("torque limit (E2)", "N·m", *c.fairness.torque_limit, *d.torque_limit),
+        ("J = max M_ii", "kg·m²", *d.inertia, *d.inertia),
+        ("max |g_i|", "N·m", *d.max_gravity, *d.max_gravity),
+        ("SMC model-error bound F", "rad/s²", *d.uncertainty, *d.uncertainty),
+        ("SMC reaching margin η", "rad/s²", *d.margin, *d.margin),
+    ]
+    return Table(
+        "gains",
+        "Gains used and what the design rules give",
+        (
+            Column("unit", "unit"),
+            Column("used_1", "used θ1"),
+            Column("used_2", "used θ2"),
+            Column("rule_1", "rule θ1"),
+            Column("rule_2", "rule θ2"),
+        ),
+        tuple(rows),
+        "Units per row (second column); 'used' comes from the config, 'rule' from the design rules.",
+    )
+
+
+def _uncompensated(results: StudyResults) -> Table:
+    a = results.uncompensated
+    return Table(
+        "uncompensated",
+        "A. Uncompensated arm: energy conservation",
+        (
+            Column("initial_energy", "E(0)", "J"),
+            Column("drift", "max |E(t) − E(0)|", "J"),
+            Column("exchanged", "potential energy range", "J"),
+            Column("relative_drift", "drift / range", ""),
+        ),
+        (
+            (
+                "zero torque",
+                float(a.energy[0]),
+                a.drift,
+                a.exchanged,
+                a.drift / max(a.exchanged, 1e-300),
+            ),
+        ),
+    )
+
+
+def _table2(results: StudyResults) -> Table:
+    steps = results.regulation.steps
+    smc = _smc_name(results)
+    p = PAPER_TABLE2
+    rows = [
+        ("PID (ours)", *cells(steps["PID"][0].settling_time, steps["PID"][0].overshoot)),
+        ("PID (paper)", *cells(p["pid"]["settling_time"], p["pid"]["overshoot"])),
+        (f"{smc} (ours)", *cells(steps[smc][0].settling_time, steps[smc][0].overshoot)),
+        ("SMC (paper)", *cells(p["smc"]["settling_time"], p["smc"]["overshoot"])),
+        ("CTC-PD (ours)", *cells(steps["CTC-PD"][0].settling_time, steps["CTC-PD"][0].overshoot)),
+    ]
+    band = 100 * results.config.metrics.settling_band
+    return Table(
+        "table2",
+        "Table 2. Step response characteristics, ours (rest → pick) next to the paper's",
+        STEP_COLUMNS,
+        tuple(rows),
+        f"Settling: {band:g} % band of the step size; overshoot in percent of the step size.",
+    )
+
+
+def _regulation(results: StudyResults) -> Table:
+    reg = results.regulation
+    rows = []
+    for name, per_move in reg.steps.items():
+        peak = np.max(np.abs(reg.runs[name].tau), axis=0)
+        for move, s in zip(reg.moves, per_move, strict=True):
+            rows.append(
+                (f"{name}, {move.name}", *cells(s.settling_time, s.overshoot, s.rise_time, peak))
+            )
+    return Table(
+        "regulation",
+        "B. Pick-and-place regulation by steps: both moves",
+        (
+            *STEP_COLUMNS,
+            *per_joint("rise_time", "rise", "s"),
+            *per_joint("peak_torque", "peak |τ|", "N·m"),
+        ),
+        tuple(rows),
+        "Peak torque over the whole run (both moves).",
+    )
+
+
+def _tracking(results: StudyResults) -> Table:
+    c = results.tracking
+    after = results.config.tracking.transient
+    rows = tuple((n, *cells(c.rms[n], c.max[n], c.rms_all[n])) for n in c.runs)
+    return Table(
+        "tracking",
+        f"C. Sinusoidal tracking: errors after the {after:g} s transient, and over the whole run",
+        (
+            *per_joint("rms_error", "RMS e", "rad"),
+            *per_joint("max_error", "max |e|", "rad"),
+            *per_joint("rms_error_all", "RMS e (whole run)", "rad"),
+        ),
+        rows,
+    )
+
+
+def _chattering(results: StudyResults) -> Table:
+    d = results.chattering
+    c = results.config.chattering
+    rows = tuple(
+        (f"SMC ({n})", *cells(d.variation[n], d.hf_share[n], d.rms[n], d.peak[n])) for n in d.runs
+    )
+    return Table(
+        "chattering",
+        f"D. Chattering index from t = {c.window_start:g} s, control period {1e3 * c.control_dt:g} ms",
+        (
+            *per_joint("total_variation", "TV(τ)/s", "N·m/s"),
+            *per_joint("high_frequency_share", f"power > {c.cutoff:g} Hz", ""),
+            *per_joint("rms_error", "RMS e", "rad"),
+            *per_joint("peak_torque", "peak |τ|", "N·m"),
+        ),
+        rows,
+        "TV(τ)/s: total variation of the torque per second; power share: fraction of the torque's "
+        "power (mean removed) above the cut-off frequency.",
+    )
+
+
+def _robustness(results: StudyResults) -> Table:
+    r = results.robustness
+    c = results.config.robustness
+    rows = tuple(
+        (n, *cells(r.steps[n].settling_time, r.steps[n].overshoot, r.max_after[n], r.final[n]))
+        for n in r.runs
+    )
+    return Table(
+        "robustness",
+        f"E1. Unknown {c.payload:g} kg payload, disturbance {list(c.disturbance)} N·m from "
+        f"t = {c.disturbance_time:g} s",
+        (
+            *STEP_COLUMNS,
+            *per_joint("max_error_after", "max |e| after d", "rad"),
+            *per_joint("final_error", "final |e|", "rad"),
+        ),
+        rows,
+        "Settling and overshoot measured before the disturbance starts.",
+    )
+
+
+def _fairness(results: StudyResults) -> Table:
+    f = results.fairness
+    lim = results.config.fairness.torque_limit
+    rows = tuple(
+        (n, *cells(f.steps[n].settling_time, f.steps[n].overshoot, f.peak[n], f.saturated[n]))
+        for n in f.runs
+    )
+    return Table(
+        "fairness",
+        f"E2. Rest → pick under the same torque limit |τ| ≤ {lim[0]:.4g} / {lim[1]:.4g} N·m",
+        (
+            *STEP_COLUMNS,
+            *per_joint("peak_torque", "peak |τ|", "N·m"),
+            *per_joint("saturated", "time at limit", ""),
+        ),
+        rows,
+    )
