@@ -15,6 +15,7 @@ from typing import Any
 
 import numpy as np
 
+from pinarm.cli_compare import add_compare
 from pinarm.errors import PinarmError
 
 EXIT_ERROR = 2
@@ -59,7 +60,7 @@ def _run_info(args: argparse.Namespace) -> int:
     return 0
 
 
-COMMANDS: list[Callable[[Any], None]] = [_add_info]
+COMMANDS: list[Callable[[Any], None]] = [_add_info, add_compare]
 
 
 def build_parser() -> argparse.ArgumentParser:

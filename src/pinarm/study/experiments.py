@@ -234,13 +234,12 @@ def run_chattering(config: StudyConfig, arm: Arm, progress: Progress | None = No
             integrator=config.simulation.integrator,
             control_dt=c.control_dt,
         )
-        m = measure.window(run.t, c.window_start)
-        variation, share = measure.chattering(run.t[m], run.tau[m], c.cutoff)
+        variation, share = measure.chattering(run.t, run.tau, c.cutoff, after=c.window_start)
         out["runs"][switching] = run
         out["variation"][switching] = variation
         out["hf_share"][switching] = share
-        out["rms"][switching] = measure.rms_error(run.t[m], (run.q_ref - run.q)[m])
-        out["peak"][switching] = measure.peak_torque(run.tau[m])
+        out["rms"][switching] = measure.rms_error(run.t, run.q_ref - run.q, after=c.window_start)
+        out["peak"][switching] = measure.peak_torque(run.t, run.tau, after=c.window_start)
         _done(progress, f"D: SMC ({switching}) at {1e3 * c.control_dt:g} ms control period")
     return Chattering(**out)
 
@@ -297,7 +296,7 @@ def run_fairness(config: StudyConfig, arm: Arm, progress: Progress | None = None
         out["steps"][name] = measure.step_figures(
             run.t, run.q, 0.0, np.inf, rest, pick, config.metrics.settling_band
         )
-        out["peak"][name] = measure.peak_torque(run.tau)
+        out["peak"][name] = measure.peak_torque(run.t, run.tau)
         out["saturated"][name] = np.mean(np.abs(run.tau) >= limit * (1 - 1e-9), axis=0)
         _done(progress, f"E2: {name} under a {limit[0]:g} / {limit[1]:g} N·m limit")
     return Fairness(**out)

@@ -51,19 +51,19 @@ def step_figures(
         y0: the configuration the step starts from [rad].
         y_final: the step's target [rad].
         band: the settling band as a fraction of the step size.
+
+    A joint whose target equals its start has no step: its figures are NaN.
     """
     m = window(t, start, stop)
     tt = t[m] - start
-    infos = [
-        metrics.step_info(tt, q[m, j], float(y0[j]), float(y_final[j]), settling_band=band)
-        for j in range(q.shape[1])
-    ]
-    return StepFigures(
-        settling_time=np.array([float(i.settling_time) for i in infos]),
-        overshoot=np.array([float(i.overshoot) for i in infos]),
-        rise_time=np.array([float(i.rise_time) for i in infos]),
-        steady_state_error=np.array([float(i.steady_state_error) for i in infos]),
-    )
+    out = np.full((4, q.shape[1]), np.nan)
+    for j in range(q.shape[1]):
+        if y_final[j] == y0[j]:
+            continue  # no step on this joint: no percentage of it is defined
+        info = metrics.step_info(tt, q[m, j], float(y0[j]), float(y_final[j]), settling_band=band)
+        assert isinstance(info, metrics.StepInfo)
+        out[:, j] = (info.settling_time, info.overshoot, info.rise_time, info.steady_state_error)
+    return StepFigures(*out)
 
 
 def rms_error(t: np.ndarray, e: np.ndarray, after: float = 0.0) -> np.ndarray:
@@ -76,24 +76,21 @@ def max_error(t: np.ndarray, e: np.ndarray, after: float = 0.0) -> np.ndarray:
     return np.atleast_1d(np.asarray(metrics.max_error(t, e, after=after), dtype=float))
 
 
-def peak_torque(tau: np.ndarray) -> np.ndarray:
-    """Largest |τ| of each joint, shape (nv,) [N·m]."""
-    return np.atleast_1d(np.asarray(metrics.peak_torque(tau), dtype=float))
+def peak_torque(t: np.ndarray, tau: np.ndarray, after: float = 0.0) -> np.ndarray:
+    """Largest |τ| of each joint from ``after`` on, shape (nv,) [N·m]."""
+    return np.atleast_1d(np.asarray(metrics.peak_torque(t, tau, after=after), dtype=float))
 
 
-def rms_torque(t: np.ndarray, tau: np.ndarray) -> np.ndarray:
-    """RMS torque of each joint, shape (nv,) [N·m]."""
-    return np.atleast_1d(np.asarray(metrics.rms_torque(tau), dtype=float))
-
-
-def chattering(t: np.ndarray, tau: np.ndarray, cutoff: float) -> tuple[np.ndarray, np.ndarray]:
-    """The chattering index of each joint's torque.
+def chattering(
+    t: np.ndarray, tau: np.ndarray, cutoff: float, after: float = 0.0
+) -> tuple[np.ndarray, np.ndarray]:
+    """The chattering index of each joint's torque from ``after`` on.
 
     Returns:
         (total variation of τ per second [N·m/s], share of τ's power above ``cutoff`` [-]).
     """
-    index = metrics.chattering_index(t, tau, cutoff=cutoff)
+    index = metrics.chattering_index(t, tau, cutoff=cutoff, after=after)
     return (
-        np.atleast_1d(np.asarray(index.total_variation, dtype=float)),
+        np.atleast_1d(np.asarray(index.total_variation_rate, dtype=float)),
         np.atleast_1d(np.asarray(index.high_frequency_share, dtype=float)),
     )

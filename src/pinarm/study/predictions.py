@@ -2,7 +2,8 @@
 
 - PID: each joint as the double integrator J ẍ = τ of the design rule, closed by the PID. The
   step response of :math:`(K_p s + K_i) / (J s^3 + K_d s^2 + K_p s + K_i)` (derivative on the
-  measurement) ignores gravity and coupling, which the real arm adds.
+  measurement) ignores gravity and coupling, which the real arm adds. For the design rule's triple
+  pole it is the same for every ω after scaling time by 1/ω: 24.9 % overshoot, settling at 7.89/ω.
 - SMC with an exact model and continuous control: each joint obeys exactly
   :math:`\\dot s = -K\\,\\mathrm{sat}(s/\\Phi)`, :math:`\\dot e = s - \\Lambda e`, decoupled, whatever
   the arm's inertia.
@@ -19,10 +20,20 @@ SAMPLES = 20001
 
 
 def pid_step(
-    inertia: float, kp: float, ki: float, kd: float, horizon: float, band: float
+    inertia: float,
+    kp: float,
+    ki: float,
+    kd: float,
+    horizon: float,
+    band: float,
+    derivative: str = "measurement",
 ) -> tuple[float, float]:
-    """Settling time [s] and overshoot [%] of a unit step for the PID on J ẍ = τ."""
-    system = signal.lti([kp, ki], [inertia, kd, kp, ki])
+    """Settling time [s] and overshoot [%] of a unit step for the PID on J ẍ = τ.
+
+    With ``derivative="error"`` the reference also passes through Kd: numerator Kd s² + Kp s + Ki.
+    """
+    numerator = [kp, ki] if derivative == "measurement" else [kd, kp, ki]
+    system = signal.lti(numerator, [inertia, kd, kp, ki])
     t = np.linspace(0.0, horizon, SAMPLES)
     _, y = signal.step(system, T=t)
     figures = step_figures(t, y[:, None], 0.0, np.inf, np.zeros(1), np.ones(1), band)

@@ -6,6 +6,8 @@ from typing import Any
 
 import numpy as np
 
+from pinarm.metrics import to_jsonable
+from pinarm.study import predictions
 from pinarm.study.runner import StudyResults
 from pinarm.study.tables import (
     PAPER_TABLE2,
@@ -13,7 +15,6 @@ from pinarm.study.tables import (
     Column,
     Table,
     cells,
-    json_value,
     per_joint,
 )
 
@@ -34,8 +35,8 @@ def table2(results: StudyResults) -> dict[str, Any]:
     for key, name in (("pid", "PID"), ("smc", _smc_name(results))):
         first = steps[name][0]
         out[key] = {
-            "settling_time": json_value(first.settling_time),
-            "overshoot": json_value(first.overshoot),
+            "settling_time": to_jsonable(first.settling_time),
+            "overshoot": to_jsonable(first.overshoot),
         }
     out["paper"] = PAPER_TABLE2
     return out
@@ -134,14 +135,40 @@ def _table2(results: StudyResults) -> Table:
         ("SMC (paper)", *cells(p["smc"]["settling_time"], p["smc"]["overshoot"])),
         ("CTC-PD (ours)", *cells(steps["CTC-PD"][0].settling_time, steps["CTC-PD"][0].overshoot)),
     ]
+    pid_model, smc_model = predicted_steps(results)
+    rows.append(("PID, linear model (prediction)", *cells(*pid_model)))
+    rows.append(("SMC, ideal sliding (prediction)", *cells(*smc_model)))
     band = 100 * results.config.metrics.settling_band
     return Table(
         "table2",
         "Table 2. Step response characteristics, ours (rest → pick) next to the paper's",
         STEP_COLUMNS,
         tuple(rows),
-        f"Settling: {band:g} % band of the step size; overshoot in percent of the step size.",
+        f"Settling: {band:g} % band of the step size; overshoot in percent of the step size. "
+        "Predictions: each PID joint as the double integrator J q̈ = τ of the design rule (no "
+        "gravity, no coupling); the SMC's exact-model sliding dynamics ṡ = −K sat(s/Φ), "
+        "ė = s − Λe (see pinarm.study.predictions).",
     )
+
+
+def predicted_steps(results: StudyResults) -> tuple[tuple[list[float], list[float]], ...]:
+    """(settling times [s], overshoots [%]) per joint that the simple models predict for the first
+    move of B: the PID on the design rule's double integrator, the SMC's ideal sliding dynamics."""
+    c, d = results.config, results.design
+    move = results.regulation.moves[0]
+    band = c.metrics.settling_band
+    step = np.subtract(move.target, move.start)
+    pid = [
+        predictions.pid_step(
+            d.inertia[j], c.pid.kp[j], c.pid.ki[j], c.pid.kd[j], move.t1, band, c.pid.derivative
+        )
+        for j in range(len(step))
+    ]
+    smc = [
+        predictions.smc_step(c.smc.lam[j], c.smc.k[j], c.smc.phi[j], step[j], move.t1, band)
+        for j in range(len(step))
+    ]
+    return tuple(([p[0] for p in m], [p[1] for p in m]) for m in (pid, smc))  # type: ignore[return-value]
 
 
 def _regulation(results: StudyResults) -> Table:

@@ -9,6 +9,8 @@ from typing import Any
 
 import numpy as np
 
+from pinarm.metrics import to_jsonable
+
 PAPER_TABLE2 = {
     "pid": {"settling_time": [5.0, 7.0], "overshoot": [71.0, 44.0]},
     "smc": {"settling_time": [0.58, 0.69], "overshoot": [0.0, 0.0]},
@@ -53,28 +55,12 @@ class Table:
             "rows": [
                 {
                     "name": row[0],
-                    **{c.key: json_value(v) for c, v in zip(self.columns, row[1:], strict=True)},
+                    **{c.key: to_jsonable(v) for c, v in zip(self.columns, row[1:], strict=True)},
                 }
                 for row in self.rows
             ],
             "note": self.note,
         }
-
-
-def json_value(value: Any) -> Any:
-    """A JSON-safe copy: NaN and infinities become ``None``, arrays lists, numpy scalars floats."""
-    if isinstance(value, dict):
-        return {str(k): json_value(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple, np.ndarray)):
-        return [json_value(v) for v in value]
-    if isinstance(value, (bool, np.bool_)):
-        return bool(value)
-    if isinstance(value, (int, np.integer)):
-        return int(value)
-    if isinstance(value, (float, np.floating)):
-        x = float(value)
-        return x if math.isfinite(x) else None
-    return value
 
 
 def per_joint(key: str, label: str, unit: str) -> tuple[Column, Column]:

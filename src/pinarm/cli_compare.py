@@ -1,0 +1,55 @@
+"""``pinarm compare``: the paper's study (experiments A–E) and its report folder."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from typing import Any
+
+
+def add_compare(sub: Any) -> None:
+    """Register the ``compare`` subcommand."""
+    p = sub.add_parser(
+        "compare",
+        help="run the paper's PID vs SMC study and write its report (the main job)",
+        description="Run the paper's experiments on its two-link arm — uncompensated arm, "
+        "pick-and-place steps (Table 2), sinusoidal tracking, chattering, robustness and "
+        "fairness — and write report.md, report.html, metrics.json, config.toml and one PNG "
+        "per figure.",
+    )
+    p.add_argument(
+        "--config",
+        metavar="FILE",
+        default=None,
+        help="a TOML config (e.g. a config.toml written by an earlier run); keys left out keep "
+        "their defaults",
+    )
+    p.add_argument(
+        "--out", metavar="DIR", default="out/compare", help="output folder (default out/compare)"
+    )
+    p.set_defaults(run=run_compare)
+
+
+def run_compare(args: argparse.Namespace) -> int:
+    """Run the study with the parsed arguments; returns the exit status."""
+    from pinarm import study
+    from pinarm.study.progress import TerminalProgress
+
+    config = study.load_config(args.config) if args.config else study.default_config()
+    progress = TerminalProgress(study.RUNS)
+    results = study.compare(config, args.out, progress=progress)
+    t2 = study.table2(results)
+    print(f"wrote {args.out}/: report.html, report.md, metrics.json, config.toml, figures")
+    for key in ("pid", "smc"):
+        row = t2[key]
+        print(
+            f"Table 2, {key.upper()}: settling {_fmt(row['settling_time'])} s, "
+            f"overshoot {_fmt(row['overshoot'])} %"
+        )
+    print("(paper: PID 5 / 7 s, 71 / 44 %; SMC 0.58 / 0.69 s, 0 / 0 %)")
+    sys.stdout.flush()
+    return 0
+
+
+def _fmt(values: list[float | None]) -> str:
+    return " / ".join("never" if v is None else f"{v:.3g}" for v in values)

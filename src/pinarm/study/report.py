@@ -1,0 +1,173 @@
+"""Write the study's outputs: report.md, a self-contained report.html, metrics.json, config.toml.
+
+The report is a list of blocks (headings, paragraphs, bullet lists, tables, figures) that render to
+Markdown and to HTML alike; the HTML embeds every figure as a base64 ``data:`` URI, so the one file
+can be mailed or opened offline.
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+import json
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+from pinarm.study.config_io import save_config
+from pinarm.study.figures import FigureFile, write_figures
+from pinarm.study.runner import StudyResults
+from pinarm.study.summary import build_tables, metrics_document
+from pinarm.study.tables import Table, format_value
+
+OUTPUTS = ("report.md", "report.html", "metrics.json", "config.toml")
+"""The files every run writes, besides one PNG per figure."""
+
+
+@dataclass(frozen=True)
+class Heading:
+    level: int
+    text: str
+
+
+@dataclass(frozen=True)
+class Paragraph:
+    text: str
+
+
+@dataclass(frozen=True)
+class Bullets:
+    items: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class TableBlock:
+    table: Table
+
+
+@dataclass(frozen=True)
+class FigureBlock:
+    figure: FigureFile
+
+
+Block = Heading | Paragraph | Bullets | TableBlock | FigureBlock
+
+
+def write_outputs(results: StudyResults, out: str | Path) -> dict[str, Path]:
+    """Write every output of a study into the folder ``out`` (created if needed).
+
+    Returns:
+        The path of each file written, by name (the names of :data:`OUTPUTS` and the PNGs).
+    """
+    from pinarm.study.narrative import report_blocks
+
+    folder = Path(out)
+    folder.mkdir(parents=True, exist_ok=True)
+    figures = write_figures(results, folder)
+    tables = build_tables(results)
+    blocks = report_blocks(results, tables, {f.name: f for f in figures})
+    paths = {f.name: f.path for f in figures}
+    paths["report.md"] = folder / "report.md"
+    paths["report.md"].write_text(to_markdown(blocks), encoding="utf-8")
+    paths["report.html"] = folder / "report.html"
+    paths["report.html"].write_text(to_html(blocks), encoding="utf-8")
+    paths["metrics.json"] = folder / "metrics.json"
+    text = json.dumps(metrics_document(results), indent=2, allow_nan=False, ensure_ascii=False)
+    paths["metrics.json"].write_text(text + "\n", encoding="utf-8")
+    paths["config.toml"] = save_config(results.config, folder / "config.toml")
+    return paths
+
+
+def _table_rows(table: Table) -> tuple[list[str], list[list[str]]]:
+    header = [""] + [f"{c.label} [{c.unit}]" if c.unit else c.label for c in table.columns]
+    body = [
+        [str(row[0])]
+        + [format_value(v, c.unit) for c, v in zip(table.columns, row[1:], strict=True)]
+        for row in table.rows
+    ]
+    return header, body
+
+
+def to_markdown(blocks: list[Block]) -> str:
+    """The report as GitHub-flavoured Markdown; figures link to the PNGs next to it."""
+    lines: list[str] = []
+    for b in blocks:
+        if isinstance(b, Heading):
+            lines += ["#" * b.level + " " + b.text, ""]
+        elif isinstance(b, Paragraph):
+            lines += [b.text, ""]
+        elif isinstance(b, Bullets):
+            lines += [f"- {item}" for item in b.items] + [""]
+        elif isinstance(b, TableBlock):
+            header, body = _table_rows(b.table)
+            lines += [f"**{b.table.title}**", ""]
+            lines += ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+            lines += ["| " + " | ".join(row) + " |" for row in body]
+            lines += [""] + ([f"*{b.table.note}*", ""] if b.table.note else [])
+        else:
+            f = b.figure
+            lines += [f"![{f.title}]({f.name})", "", f"*{f.title}.* {f.caption}", ""]
+    return "\n".join(lines)
+
+
+def _inline(text: str) -> str:
+    """Markdown's inline code, bold and italics as HTML, everything else escaped."""
+    out = html.escape(text, quote=False)
+    out = re.sub(r"`([^`]+)`", r"<code>\1</code>", out)
+    out = re.sub(r"\*\*([^*]+)\*\*", r"<strong>\1</strong>", out)
+    return re.sub(r"(?<![\w*])\*([^*\s][^*]*)\*(?![\w*])", r"<em>\1</em>", out)
+
+
+CSS = """
+body { font-family: system-ui, sans-serif; max-width: 60em; margin: 2em auto; padding: 0 1em;
+       line-height: 1.5; color: #222; }
+table { border-collapse: collapse; margin: 0.5em 0 1.5em; font-size: 0.9em; }
+th, td { border: 1px solid #bbb; padding: 0.25em 0.6em; text-align: right; }
+td:first-child, th:first-child { text-align: left; }
+th { background: #eee; }
+caption { caption-side: top; font-weight: bold; text-align: left; padding-bottom: 0.3em; }
+figure { margin: 1em 0 2em; } figure img { max-width: 100%; border: 1px solid #ddd; }
+figcaption { font-size: 0.9em; color: #444; } code { background: #f3f3f3; padding: 0 0.2em; }
+.note { font-size: 0.85em; color: #555; margin-top: -1em; }
+"""
+
+
+def to_html(blocks: list[Block]) -> str:
+    """The report as one HTML file with the figures embedded as base64 PNG data URIs."""
+    title = next((b.text for b in blocks if isinstance(b, Heading)), "pinarm compare")
+    parts = [
+        "<!DOCTYPE html>",
+        '<html lang="en"><head><meta charset="utf-8">',
+        f"<title>{html.escape(title)}</title><style>{CSS}</style></head><body>",
+    ]
+    for b in blocks:
+        if isinstance(b, Heading):
+            parts.append(f"<h{b.level}>{_inline(b.text)}</h{b.level}>")
+        elif isinstance(b, Paragraph):
+            parts.append(f"<p>{_inline(b.text)}</p>")
+        elif isinstance(b, Bullets):
+            items = "".join(f"<li>{_inline(i)}</li>" for i in b.items)
+            parts.append(f"<ul>{items}</ul>")
+        elif isinstance(b, TableBlock):
+            header, body = _table_rows(b.table)
+            head = "".join(f"<th>{html.escape(h)}</th>" for h in header)
+            rows = "".join(
+                "<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in row) + "</tr>"
+                for row in body
+            )
+            parts.append(
+                f"<table><caption>{html.escape(b.table.title)}</caption>"
+                f"<thead><tr>{head}</tr></thead><tbody>{rows}</tbody></table>"
+            )
+            if b.table.note:
+                parts.append(f'<p class="note">{_inline(b.table.note)}</p>')
+        else:
+            f = b.figure
+            data = base64.b64encode(f.path.read_bytes()).decode("ascii")
+            parts.append(
+                f'<figure><img alt="{html.escape(f.title)}" src="data:image/png;base64,{data}">'
+                f"<figcaption><strong>{html.escape(f.title)}.</strong> {_inline(f.caption)}"
+                "</figcaption></figure>"
+            )
+    parts.append("</body></html>")
+    return "\n".join(parts) + "\n"
