@@ -12,7 +12,8 @@ from pinarm.study.claims import claim_bullets, errata_bullets
 from pinarm.study.figures import FigureFile
 from pinarm.study.report import Block, Bullets, FigureBlock, Heading, Paragraph, TableBlock
 from pinarm.study.runner import StudyResults
-from pinarm.study.tables import Table, format_value
+from pinarm.study.summary import predicted_steps
+from pinarm.study.tables import PAPER_TABLE2, Table, format_value
 
 
 def num(x: float, unit: str = "") -> str:
@@ -116,7 +117,7 @@ def _setup(r: StudyResults) -> tuple[str, ...]:
         f"Integration: fixed-step {s.integrator.upper()} with dt = {1e3 * s.dt:g} ms; the "
         f"controller runs every {control} and its torque is held in between (zero-order hold). "
         "The paper used MATLAB's ode45 with a continuous controller.",
-        f"Poses [rad]: rest {list(np.round(c.poses.rest, 4))} (hanging down, the uncontrolled "
+        f"Poses [rad]: rest {[round(x, 4) for x in c.poses.rest]} (hanging down, the uncontrolled "
         f"arm's stable equilibrium), pick {list(c.poses.pick)}, place {list(c.poses.place)}. "
         f"Experiment B steps rest → pick at t = 0 and pick → place at t = {moves[1].t0:g} s.",
         "PID (paper's eqs. 15–16): τ_i = Kp_i (θ_d,i − θ_i) − Kd_i θ̇_i + Ki_i ∫(θ_d,i − θ_i) dt, "
@@ -171,18 +172,23 @@ def _b_text(r: StudyResults) -> str:
     smc = next(n for n in steps if n.startswith("SMC"))
     pid1, smc1, ctc1 = steps["PID"][0], steps[smc][0], steps["CTC-PD"][0]
     ratio = np.asarray(pid1.settling_time) / np.asarray(smc1.settling_time)
+    paper = PAPER_TABLE2
+    paper_ratio = np.divide(paper["pid"]["settling_time"], paper["smc"]["settling_time"])
+    (pid_ts, pid_os), (smc_ts, _) = predicted_steps(r)
     return (
         f"Rest → pick: the PID settles in {pair(pid1.settling_time, 's')} with "
         f"{pair(pid1.overshoot, '%')} overshoot; the SMC in {pair(smc1.settling_time, 's')} with "
         f"{pair(smc1.overshoot, '%')} (paper: 5 / 7 s and 71 / 44 % for the PID, 0.58 / 0.69 s "
-        "and 0 / 0 % for the SMC). The ordering and the SMC's zero overshoot agree with the paper. "
-        f"The magnitudes do not: our PID/SMC settling-time ratio is {pair(ratio)}, the paper's "
-        "8.6 / 10. Both settling times scale as 1/ω, and the paper gives no gains; its ratio "
-        "suggests its PID had a much lower bandwidth than its SMC, while ours share ω. The "
-        "prediction rows check the simulation independently: the SMC with an exact model follows "
-        "its ideal sliding dynamics, and joint 1 of the PID follows the linear double-integrator "
-        "design (24.9 % overshoot, 7.89/ω settling) while joint 2, light and driven by link 1's "
-        "motion and by gravity, departs from it. The SMC's zero overshoot is structural: with the "
+        f"and 0 / 0 % for the SMC). Our PID/SMC settling-time ratio is {pair(ratio)}, the "
+        f"paper's {pair(paper_ratio)}. Both settling times scale as 1/ω, and the paper gives no "
+        "gains, so its magnitudes cannot be reproduced, only its structure; a much larger ratio "
+        "than ours would mean that the paper's PID had a lower bandwidth than its SMC, while ours "
+        "share ω. The prediction rows check the simulation independently. The SMC with an exact "
+        f"model should follow its ideal sliding dynamics ({pair(smc_ts, 's')}). The PID's "
+        f"independent-joint linear design predicts {pair(pid_ts, 's')} and {pair(pid_os, '%')}; "
+        "where the arm departs from it, the cause is what that design ignores: gravity (which "
+        "the integral must learn, sagging first) and the coupling through M12 (joint 2 is light "
+        "and is driven by link 1's acceleration). The SMC's zero overshoot is structural: with the "
         "exact model each joint obeys ṡ = −K sat(s/Φ), so s never changes sign and e = q − q_d "
         "approaches zero from one side. CTC-PD, with the same model and no switching, settles in "
         f"{pair(ctc1.settling_time, 's')} with {pair(ctc1.overshoot, '%')}: in the nominal case "

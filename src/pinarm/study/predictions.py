@@ -12,7 +12,7 @@
 from __future__ import annotations
 
 import numpy as np
-from scipy import integrate, signal
+from scipy import linalg, signal
 
 from pinarm.study.measure import step_figures
 
@@ -43,17 +43,30 @@ def pid_step(
 def smc_step(
     lam: float, k: float, phi: float, step: float, horizon: float, band: float
 ) -> tuple[float, float]:
-    """Settling time [s] and overshoot [%] of a step of ``step`` [rad] under ideal sliding."""
+    """Settling time [s] and overshoot [%] of a step of ``step`` [rad] under ideal sliding.
 
-    def rhs(_: float, x: np.ndarray) -> list[float]:
-        e, s = x
-        return [s - lam * e, -k * float(np.clip(s / phi, -1.0, 1.0))]
-
+    The sliding dynamics are piecewise linear: while |s| > Φ (reaching) ṡ = −K sign(s), inside the
+    layer ṡ = −(K/Φ) s, and always ė = s − Λe. Each phase is propagated exactly with the matrix
+    exponential of the augmented state (e, s, 1), the phase change at t_r = (|s0| − Φ)/K included.
+    """
     t = np.linspace(0.0, horizon, SAMPLES)
-    sol = integrate.solve_ivp(
-        rhs, (0.0, horizon), [-step, -lam * step], t_eval=t, rtol=1e-10, atol=1e-12,
-        max_step=min(phi / max(k, 1e-12), horizon / 100),
-    )  # fmt: skip
-    y = step + sol.y[0]
+    h = t[1] - t[0]
+    x = np.array([-step, -lam * step, 1.0])
+    sigma = float(np.sign(x[1]))
+    reaching = np.array([[-lam, 1.0, 0.0], [0.0, 0.0, -k * sigma], [0.0, 0.0, 0.0]])
+    layer = np.array([[-lam, 1.0, 0.0], [0.0, -k / phi, 0.0], [0.0, 0.0, 0.0]])
+    t_r = max(abs(x[1]) - phi, 0.0) / k if k > 0 else np.inf
+    e = np.empty(SAMPLES)
+    e[0] = x[0]
+    step_reaching, step_layer = linalg.expm(reaching * h), linalg.expm(layer * h)
+    for i in range(1, SAMPLES):
+        if t[i] <= t_r:
+            x = step_reaching @ x
+        elif t[i - 1] < t_r:  # the phase changes inside this sample interval
+            x = linalg.expm(layer * (t[i] - t_r)) @ linalg.expm(reaching * (t_r - t[i - 1])) @ x
+        else:
+            x = step_layer @ x
+        e[i] = x[0]
+    y = step + e
     figures = step_figures(t, y[:, None], 0.0, np.inf, np.zeros(1), np.array([step]), band)
     return float(figures.settling_time[0]), float(figures.overshoot[0])

@@ -101,13 +101,18 @@ def to_markdown(blocks: list[Block]) -> str:
         elif isinstance(b, TableBlock):
             header, body = _table_rows(b.table)
             lines += [f"**{b.table.title}**", ""]
-            lines += ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-            lines += ["| " + " | ".join(row) + " |" for row in body]
+            lines += ["| " + " | ".join(map(_cell, header)) + " |", "|" + "---|" * len(header)]
+            lines += ["| " + " | ".join(map(_cell, row)) + " |" for row in body]
             lines += [""] + ([f"*{b.table.note}*", ""] if b.table.note else [])
         else:
             f = b.figure
             lines += [f"![{f.title}]({f.name})", "", f"*{f.title}.* {f.caption}", ""]
     return "\n".join(lines)
+
+
+def _cell(text: str) -> str:
+    """A Markdown table cell: a literal ``|`` (as in |τ|) must be escaped."""
+    return text.replace("|", "\\|")
 
 
 def _inline(text: str) -> str:

@@ -1,0 +1,136 @@
+"""The study's config: TOML round trip, defaults, derived gains and clear errors."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from pinarm import load_arm
+from pinarm.cli import main
+from pinarm.errors import ConfigurationError
+from pinarm.study import config_from_dict, default_config, load_config, save_config
+from pinarm.study.design import design_gains, workspace_grid
+
+M1 = M2 = 0.5
+L1, L2 = 1.0, 0.8
+G = 9.8
+
+
+@pytest.fixture(scope="module")
+def arm():
+    return load_arm(gravity=G)
+
+
+@pytest.fixture(scope="module")
+def config(arm):
+    return default_config(arm)
+
+
+def test_config_round_trips_through_toml(config, arm, tmp_path):
+    """Loading a saved config, saving it again and loading it once more gives equal configs."""
+    first = tmp_path / "a.toml"
+    second = tmp_path / "b.toml"
+    save_config(config, first)
+    loaded = load_config(first, arm=arm)
+    save_config(loaded, second)
+    assert loaded == config
+    assert load_config(second, arm=arm) == loaded
+    assert first.read_text() == second.read_text()
+
+
+def test_pid_rule_places_a_triple_pole(config):
+    """The PID rule puts the three poles of J s³ + Kd s² + Kp s + Ki at −ω, with J = max M_ii
+    from the closed form (m1 l1² + m2 (l1 + l2)² for joint 1, m2 l2² for joint 2)."""
+    w = config.design.bandwidth
+    inertia = [M1 * L1**2 + M2 * (L1 + L2) ** 2, M2 * L2**2]
+    for j, J in enumerate(inertia):
+        poles = np.roots([J, config.pid.kd[j], config.pid.kp[j], config.pid.ki[j]])
+        np.testing.assert_allclose(poles.real, -w, rtol=2e-2)
+        np.testing.assert_allclose(poles.imag, 0.0, atol=2e-2 * w)
+
+
+def test_torque_limit_is_a_multiple_of_the_largest_gravity_torque(config):
+    """The fairness limit is torque_factor × max |g_i|, with the closed-form maxima
+    (m1 + m2) g l1 + m2 g l2 and m2 g l2 (arm stretched horizontally)."""
+    factor = config.design.torque_factor
+    expected = [factor * ((M1 + M2) * G * L1 + M2 * G * L2), factor * M2 * G * L2]
+    np.testing.assert_allclose(config.fairness.torque_limit, expected, rtol=1e-5)
+
+
+def test_switching_gain_bounds_the_model_error_at_random_poses(config, arm):
+    """K − η bounds |M̂⁻¹(Δg + d)| (payload gravity plus a worst-case disturbance) at random
+    configurations, to within the 5° resolution of the design grid."""
+    d = config.design
+    rules = design_gains(arm, d, config.poses, config.simulation.control_period)
+    loaded = arm.with_payload(d.payload_bound)
+    rng = np.random.default_rng(3)
+    bound = np.subtract(config.smc.k, rules.margin)
+    for q in rng.uniform(-np.pi, np.pi, size=(200, 2)):
+        M_inv = np.linalg.inv(arm.mass_matrix(q))
+        for signs in ((1, 1), (1, -1), (-1, 1), (-1, -1)):
+            err = M_inv @ (
+                loaded.gravity(q) - arm.gravity(q) + np.multiply(signs, d.disturbance_bound)
+            )
+            assert np.all(np.abs(err) <= 1.02 * bound)
+    assert workspace_grid(5).shape == (25, 2)
+
+
+def test_left_out_gains_follow_the_design_section(arm):
+    """A file that sets only the bandwidth gets PID gains scaled as ω, ω², ω³ and Λ = ω."""
+    base = default_config(arm)
+    fast = config_from_dict({"design": {"bandwidth": 2 * base.design.bandwidth}}, arm=arm)
+    np.testing.assert_allclose(fast.pid.kd, np.multiply(base.pid.kd, 2), rtol=1e-5)
+    np.testing.assert_allclose(fast.pid.kp, np.multiply(base.pid.kp, 4), rtol=1e-5)
+    np.testing.assert_allclose(fast.pid.ki, np.multiply(base.pid.ki, 8), rtol=1e-5)
+    np.testing.assert_allclose(fast.smc.lam, np.multiply(base.smc.lam, 2), rtol=1e-5)
+    assert fast.tracking == base.tracking
+
+
+def test_explicit_gains_override_the_rules(arm):
+    """A gain given in the file is used as given; the others still come from the rules."""
+    cfg = config_from_dict({"pid": {"kp": [10, 20]}}, arm=arm)
+    assert cfg.pid.kp == (10.0, 20.0)
+    assert cfg.pid.ki == default_config(arm).pid.ki
+
+
+@pytest.mark.parametrize(
+    ("data", "words"),
+    [
+        ({"pid": {"kpp": [1, 2]}}, ["unknown key 'kpp'", "[pid]", "kp, ki, kd"]),
+        ({"pdi": {}}, ["unknown section [pdi]", "pid"]),
+        ({"pid": {"kp": [-1, 2]}}, ["[pid] kp", ">= 0"]),
+        ({"smc": {"phi": [0.0, 1.0]}}, ["[smc] phi", "> 0"]),
+        ({"poses": {"pick": [1, 2, 3]}}, ["[poses] pick", "expected 2 numbers"]),
+        ({"simulation": {"dt": "fast"}}, ["[simulation] dt", "expected a number"]),
+        ({"smc": {"switching": "relay"}}, ["[smc] switching", "'sat'"]),
+        ({"tracking": {"transient": 20.0}}, ["[tracking] transient", "shorter than duration"]),
+    ],
+)
+def test_bad_config_names_the_key(arm, data, words):
+    """An unknown section or key, or a bad value, is a ConfigurationError naming it."""
+    with pytest.raises(ConfigurationError) as info:
+        config_from_dict(data, source="my.toml", arm=arm)
+    message = str(info.value)
+    assert message.startswith("my.toml: ")
+    for word in words:
+        assert word in message
+
+
+def test_cli_rejects_a_bad_config_with_one_line(tmp_path, capsys):
+    """`pinarm compare --config` with a bad value exits with status 2 and one line on stderr."""
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[pid]\nkp = [1.0, -2.0]\n")
+    assert main(["compare", "--config", str(bad), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1
+    assert "[pid] kp" in err and str(bad) in err
+    assert not (tmp_path / "out").exists()
+
+
+def test_cli_rejects_invalid_toml(tmp_path, capsys):
+    """A file that is not TOML is reported as such, in one line, with exit status 2."""
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[pid\nkp = 1\n")
+    assert main(["compare", "--config", str(bad)]) == 2
+    err = capsys.readouterr().err
+    assert "not valid TOML" in err and err.count("\n") == 1
