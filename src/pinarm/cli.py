@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 
 from pinarm.cli_compare import add_compare
+from pinarm.cli_simulate import add as _add_simulate
 from pinarm.errors import PinarmError
 
 EXIT_ERROR = 2
@@ -60,7 +61,7 @@ def _run_info(args: argparse.Namespace) -> int:
     return 0
 
 
-COMMANDS: list[Callable[[Any], None]] = [_add_info, add_compare]
+COMMANDS: list[Callable[[Any], None]] = [_add_info, _add_simulate, add_compare]
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -85,8 +86,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     if not getattr(args, "run", None):
         parser.print_help()
         return EXIT_ERROR
-    np.set_printoptions(precision=6, suppress=True, linewidth=100)
-    with warnings.catch_warnings():
+    saved_format = warnings.formatwarning
+    with warnings.catch_warnings(), np.printoptions(precision=6, suppress=True, linewidth=100):
         warnings.simplefilter("default")
         warnings.formatwarning = _format_warning
         try:
@@ -104,6 +105,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                 file=sys.stderr,
             )
             return EXIT_INTERNAL
+        finally:
+            warnings.formatwarning = saved_format
 
 
 def _format_warning(message: Any, category: Any, *_: Any, **__: Any) -> str:
