@@ -14,9 +14,10 @@ $(STAMP): pyproject.toml
 
 venv: $(STAMP)
 
-## make demo: the main job on the default (paper's) arm.
+## make demo: the main job: the paper's PID vs SMC study, report in out/compare/.
 demo: $(STAMP)
 	$(BIN)/pinarm info
+	$(BIN)/pinarm compare --out out/compare
 
 ## make lint: ruff and mypy.
 lint: $(STAMP)

@@ -8,17 +8,10 @@ import re
 import numpy as np
 import pytest
 
-import pinarm
 from pinarm.cli import main
 from pinarm.study import OUTPUTS, compare, config_from_dict, load_config, table2
 from pinarm.study.figures import FIGURES
 from pinarm.study.summary import predicted_steps
-
-NEEDED = ("simulate", "PID", "SlidingMode", "ComputedTorquePD", "ZeroTorque", "Step", "Sinusoid")
-pytestmark = pytest.mark.skipif(
-    not all(hasattr(pinarm, name) for name in NEEDED),
-    reason="needs pinarm's controllers, references and simulator (not merged yet)",
-)
 
 SHORT = {
     "uncompensated": {"duration": 2.0},

@@ -158,7 +158,7 @@ def regulation_moves(config: StudyConfig) -> tuple[Move, ...]:
 def run_regulation(config: StudyConfig, arm: Arm, progress: Progress | None = None) -> Regulation:
     """Experiment B: each controller regulates rest → pick → place by steps, the exact model."""
     moves = regulation_moves(config)
-    reference = StepSequence([m.t0 for m in moves], [m.target for m in moves])
+    reference = StepSequence(moves[0].start, [m.t0 for m in moves], [m.target for m in moves])
     runs: dict[str, Any] = {}
     steps: dict[str, tuple[StepFigures, ...]] = {}
     band = config.metrics.settling_band

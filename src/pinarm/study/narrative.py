@@ -4,6 +4,7 @@ paper's claims. Every number and verdict is computed from the results, never typ
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -22,7 +23,7 @@ def num(x: float, unit: str = "") -> str:
     return text if math.isnan(float(x)) or not unit else f"{text} {unit}"
 
 
-def pair(xs: np.ndarray | tuple[float, ...], unit: str = "") -> str:
+def pair(xs: np.ndarray | Sequence[float], unit: str = "") -> str:
     """Joint 1 and joint 2 values as "a / b unit"."""
     a, b = (format_value(float(x), unit) for x in xs)
     return f"{a} / {b} {unit}".rstrip()

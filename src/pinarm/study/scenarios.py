@@ -11,6 +11,7 @@ import numpy.typing as npt
 
 import pinarm
 from pinarm.arm import Arm
+from pinarm.references.base import Reference, RefSample
 from pinarm.study.config import StudyConfig
 
 LABELS = {"pid": "PID", "smc": "SMC", "ctc": "CTC-PD", "none": "zero torque"}
@@ -46,22 +47,30 @@ def make_controller(
     raise ValueError(f"unknown controller kind {kind!r}")
 
 
-class StepSequence:
-    """Piecewise-constant targets: ``targets[k]`` from ``times[k]`` on (a chain of :class:`pinarm.Step`).
+class StepSequence(Reference):
+    """Piecewise-constant targets: ``targets[k]`` from ``times[k]`` on, a chain of
+    :class:`pinarm.Step` each starting where the previous one ends.
 
     Args:
-        times: the switching times, increasing, the first one 0 [s].
+        initial: the pose before the first step (the reference's :attr:`start`) [rad].
+        times: the switching times, increasing [s].
         targets: one joint configuration per time [rad].
     """
 
-    def __init__(self, times: Sequence[float], targets: Sequence[npt.ArrayLike]) -> None:
+    def __init__(
+        self, initial: npt.ArrayLike, times: Sequence[float], targets: Sequence[npt.ArrayLike]
+    ) -> None:
         self.times = [float(t) for t in times]
-        self._steps = [pinarm.Step(x, t0=t) for t, x in zip(self.times, targets, strict=True)]
+        before = [initial, *targets[:-1]]
+        self._steps = [
+            pinarm.Step(x, t0=t, initial=b)
+            for t, x, b in zip(self.times, targets, before, strict=True)
+        ]
+        self.n = self._steps[0].n
 
-    def __call__(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def __call__(self, t: float) -> RefSample:
         """The reference at time ``t`` [s]: (q_d [rad], q̇_d [rad/s], q̈_d [rad/s²])."""
-        k = max(bisect_right(self.times, t) - 1, 0)
-        return tuple(self._steps[k](t))  # type: ignore[return-value]
+        return self._steps[max(bisect_right(self.times, t) - 1, 0)](t)
 
 
 class StepDisturbance:

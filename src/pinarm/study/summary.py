@@ -168,7 +168,7 @@ def predicted_steps(results: StudyResults) -> tuple[tuple[list[float], list[floa
         predictions.smc_step(c.smc.lam[j], c.smc.k[j], c.smc.phi[j], step[j], move.t1, band)
         for j in range(len(step))
     ]
-    return tuple(([p[0] for p in m], [p[1] for p in m]) for m in (pid, smc))  # type: ignore[return-value]
+    return tuple(([p[0] for p in m], [p[1] for p in m]) for m in (pid, smc))
 
 
 def _regulation(results: StudyResults) -> Table:
