@@ -151,8 +151,10 @@ def fig_chattering_index(r: StudyResults) -> Figure:
     fig = Figure(figsize=(9, 4), layout="constrained")
     ax1, ax2 = fig.subplots(1, 2)
     for j, shift in ((0, -0.2), (1, 0.2)):
-        ax1.bar(x + shift, [d.variation[n][j] for n in names], 0.4, label=f"joint {j + 1}")
-        ax2.bar(x + shift, [d.hf_share[n][j] for n in names], 0.4, label=f"joint {j + 1}")
+        bars = ax1.bar(x + shift, [d.variation[n][j] for n in names], 0.4, label=f"joint {j + 1}")
+        ax1.bar_label(bars, fmt="%.2g", fontsize=7)
+        bars = ax2.bar(x + shift, [d.hf_share[n][j] for n in names], 0.4, label=f"joint {j + 1}")
+        ax2.bar_label(bars, fmt="%.2g", fontsize=7)
     ax1.set_yscale("log")
     cutoff = r.config.chattering.cutoff
     for ax in (ax1, ax2):
