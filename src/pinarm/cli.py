@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 
 from pinarm.cli_animate import add as _add_animate
+from pinarm.cli_compare import add_compare
 from pinarm.cli_simulate import add as _add_simulate
 from pinarm.errors import PinarmError
 
@@ -61,7 +62,7 @@ def _run_info(args: argparse.Namespace) -> int:
     return 0
 
 
-COMMANDS: list[Callable[[Any], None]] = [_add_info, _add_simulate, _add_animate]
+COMMANDS: list[Callable[[Any], None]] = [_add_info, add_compare, _add_simulate, _add_animate]
 
 
 def build_parser() -> argparse.ArgumentParser:
