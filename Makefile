@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: demo test lint venv clean bench
+.PHONY: demo test lint venv clean bench notebook
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -32,6 +32,11 @@ test: lint
 ## make bench: closed-loop simulation speed against the same loop in bare Pinocchio.
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_simulate.py
+
+## make notebook: JupyterLab on notebooks/ in the project's environment.
+notebook: $(STAMP)
+	$(BIN)/python -m pip install --quiet -e '.[test,notebook]'
+	$(BIN)/jupyter lab notebooks/
 
 clean:
 	rm -rf $(VENV) out build dist
