@@ -6,33 +6,15 @@ import json
 import re
 
 import numpy as np
-import pytest
 
 from pinarm.cli import main
-from pinarm.study import OUTPUTS, compare, config_from_dict, load_config, table2
+from pinarm.study import ANIMATIONS, OUTPUTS, load_config, table2
 from pinarm.study.figures import FIGURES
 from pinarm.study.summary import predicted_steps
-
-SHORT = {
-    "uncompensated": {"duration": 2.0},
-    "regulation": {"move_duration": 4.0},
-    "tracking": {"duration": 3.0, "transient": 1.5},
-    "chattering": {"duration": 1.5, "window_start": 1.0},
-    "robustness": {"duration": 4.0, "disturbance_time": 2.5},
-    "fairness": {"duration": 3.0},
-}
-"""A study with short durations: every experiment, a few seconds of simulated time each."""
 
 
 def _no_nan(token: str) -> float:
     raise ValueError(f"metrics.json holds the non-JSON token {token}")
-
-
-@pytest.fixture(scope="module")
-def short_run(tmp_path_factory):
-    out = tmp_path_factory.mktemp("compare")
-    results = compare(config_from_dict(SHORT), out)
-    return results, out
 
 
 def test_compare_writes_every_output(short_run):
@@ -65,13 +47,15 @@ def test_metrics_json_is_valid_with_table2(short_run):
 
 
 def test_report_html_is_self_contained(short_run):
-    """report.html embeds every figure as a data URI and loads nothing from elsewhere."""
+    """report.html embeds every figure as a data URI, loads nothing from elsewhere, and links
+    only to the animation pages next to it."""
     _, out = short_run
     text = (out / "report.html").read_text()
     sources = re.findall(r'src="([^"]*)"', text)
     assert len(sources) == len(FIGURES)
     assert all(s.startswith("data:image/png;base64,") for s in sources)
-    assert "href=" not in text
+    assert set(re.findall(r'href="([^"]*)"', text)) <= set(ANIMATIONS)
+    assert text.count("href=") == len(re.findall(r'href="animation_[A-Z]_\w+\.html"', text))
     md = (out / "report.md").read_text()
     assert all(f"]({f[0]})" in md for f in FIGURES)
 
@@ -114,10 +98,16 @@ def test_smc_with_exact_model_follows_ideal_sliding(short_run):
 
 
 def test_full_default_run_smc_settles_before_pid(tmp_path, capsys):
-    """The default study (as `make demo` runs it): in B the SMC settles before the PID on both
-    joints and both moves, without overshoot, and the run reports Table 2 on stdout."""
-    assert main(["compare", "--out", str(tmp_path)]) == 0
-    assert "Table 2" in capsys.readouterr().out
+    """The default study (as `make demo` runs it, but --no-animations): in B the SMC settles
+    before the PID on both joints and both moves, without overshoot, and the run reports Table 2
+    on stdout."""
+    assert main(["compare", "--no-animations", "--out", str(tmp_path)]) == 0
+    stdout = capsys.readouterr().out
+    assert "Table 2" in stdout and "animation" not in stdout
+    assert (
+        not list(tmp_path.glob("animation*"))
+        and "href=" not in (tmp_path / "report.html").read_text()
+    )
     doc = json.loads((tmp_path / "metrics.json").read_text(), parse_constant=_no_nan)
     t2 = doc["table2"]
     never = float("inf")

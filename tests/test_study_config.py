@@ -104,6 +104,8 @@ def test_explicit_gains_override_the_rules(arm):
         ({"simulation": {"dt": "fast"}}, ["[simulation] dt", "expected a number"]),
         ({"smc": {"switching": "relay"}}, ["[smc] switching", "'sat'"]),
         ({"tracking": {"transient": 20.0}}, ["[tracking] transient", "shorter than duration"]),
+        ({"output": {"animations": "yes"}}, ["[output] animations", "true or false"]),
+        ({"output": {"fps": 24}}, ["[output] fps", "from 30 to 60"]),
     ],
 )
 def test_bad_config_names_the_key(arm, data, words):

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import hashlib
 import html.parser
 import re
 from importlib import metadata
@@ -17,11 +16,12 @@ from pinocchio.visualize.meshcat_visualizer import applyScalingOnHomegeneousTran
 import pinarm
 import pinarm.viz as viz
 from pinarm.errors import ConfigurationError, ShapeError
-from pinarm.viz.html import MESHCAT_VERSION, viewer_path
+from pinarm.viz.html import MESHCAT_VERSION
 from pinarm.viz.scene import node_name
 from viz_support import (
     HOSTILE,
     SPHERE,
+    assert_self_contained,
     by_type,
     chain_urdf,
     page_commands,
@@ -186,20 +186,7 @@ def test_page_embeds_meshcat_0_3_2_viewer_and_fetches_nothing(arm: pinarm.Arm) -
     """The inlined script is meshcat 0.3.2's installed bundle; nothing else names a URL."""
     assert metadata.version("meshcat") == MESHCAT_VERSION == "0.3.2"
     page = viz.record(arm, [0.0, 1.0], [[0.0, 0.0], [1.0, 1.0]]).html()
-    script = page.split('<script nonce="', 1)[1].split(">", 1)[1].split("</script>", 1)[0]
-    installed = viewer_path().read_bytes()
-    assert (
-        hashlib.sha256(script.strip("\n").encode()).hexdigest()
-        == hashlib.sha256(installed).hexdigest()
-    )
-    rest = page.replace(script, "")
-    assert not re.search(r"(https?|wss?)://", rest)
-    # the bundle names XHTML's namespace, and a socket URL only in Viewer.connect(), never called
-    urls = set(re.findall(r"(?:https?|wss?)://[^\"' )]*", script))
-    assert urls == {"http://www.w3.org/1999/xhtml", "ws://${location.host}`"}
-    assert "connect(" not in rest
-    assert "default-src 'none'" in rest and "connect-src" not in rest
-    assert not re.search(r"\b(src|href)\s*=", rest)
+    assert_self_contained(page)
 
 
 def test_only_visual_meshes_are_embedded_for_ur5() -> None:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import base64
+import hashlib
 import re
 import struct
 from pathlib import Path
@@ -22,6 +23,27 @@ def page_commands(page: str) -> list[dict[str, Any]]:
     return [
         umsgpack.unpackb(base64.b64decode(s)) for s in re.findall(r'"([A-Za-z0-9+/=]+)"', block)
     ]
+
+
+def assert_self_contained(page: str) -> None:
+    """The page's inlined script is meshcat 0.3.2's installed bundle, and nothing else in it names
+    a URL, a socket or an external source: it plays offline from file://."""
+    from pinarm.viz.html import viewer_path
+
+    script = page.split('<script nonce="', 1)[1].split(">", 1)[1].split("</script>", 1)[0]
+    installed = viewer_path().read_bytes()
+    assert (
+        hashlib.sha256(script.strip("\n").encode()).hexdigest()
+        == hashlib.sha256(installed).hexdigest()
+    )
+    rest = page.replace(script, "")
+    assert not re.search(r"(https?|wss?)://", rest)
+    # the bundle names XHTML's namespace, and a socket URL only in Viewer.connect(), never called
+    urls = set(re.findall(r"(?:https?|wss?)://[^\"' )]*", script))
+    assert urls == {"http://www.w3.org/1999/xhtml", "ws://${location.host}`"}
+    assert "connect(" not in rest
+    assert "default-src 'none'" in rest and "connect-src" not in rest
+    assert not re.search(r"\b(src|href)\s*=", rest)
 
 
 def by_type(commands: list[dict[str, Any]], kind: str) -> list[dict[str, Any]]:

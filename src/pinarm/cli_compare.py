@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from dataclasses import replace
 from typing import Any
 
 
@@ -14,8 +15,9 @@ def add_compare(sub: Any) -> None:
         help="run the paper's PID vs SMC study and write its report (the main job)",
         description="Run the paper's experiments on its two-link arm — uncompensated arm, "
         "pick-and-place steps (Table 2), sinusoidal tracking, chattering, robustness and "
-        "fairness — and write report.md, report.html, metrics.json, config.toml and one PNG "
-        "per figure.",
+        "fairness — and write report.md, report.html, metrics.json, config.toml, one PNG "
+        "per figure and an animation page (HTML) per experiment A, B, C and E1, linked from "
+        "the report.",
     )
     p.add_argument(
         "--config",
@@ -27,6 +29,11 @@ def add_compare(sub: Any) -> None:
     p.add_argument(
         "--out", metavar="DIR", default="out/compare", help="output folder (default out/compare)"
     )
+    p.add_argument(
+        "--no-animations",
+        action="store_true",
+        help="write no animation pages (overrides [output] animations of the config)",
+    )
     p.set_defaults(run=run_compare)
 
 
@@ -36,10 +43,17 @@ def run_compare(args: argparse.Namespace) -> int:
     from pinarm.study.progress import TerminalProgress
 
     config = study.load_config(args.config) if args.config else study.default_config()
+    if args.no_animations:
+        config = replace(config, output=replace(config.output, animations=False))
     progress = TerminalProgress(study.RUNS)
-    results = study.compare(config, args.out, progress=progress)
+    results = study.run_study(config, progress=progress)
+    paths = study.write_outputs(results, args.out)
     t2 = study.table2(results)
-    print(f"wrote {args.out}/: report.html, report.md, metrics.json, config.toml, figures")
+    pages = [name for name in study.ANIMATIONS if name in paths]
+    animations = f", animations: {', '.join(pages)}" if pages else ""
+    print(
+        f"wrote {args.out}/: report.html, report.md, metrics.json, config.toml, figures{animations}"
+    )
     for key in ("pid", "smc"):
         row = t2[key]
         print(

@@ -4,6 +4,7 @@
 >>> config = study.default_config()            # gains from the design rules
 >>> results = study.run_study(config)           # experiments A–E
 >>> paths = study.write_outputs(results, "out/compare")   # report.md/.html, metrics.json, PNGs
+>>> # ... and the animation pages of study.ANIMATIONS, unless config.output.animations is False
 
 :func:`compare` does the last two steps at once; :func:`load_config` and :func:`save_config` read
 and write the TOML config that ``pinarm compare --config`` accepts.
@@ -13,6 +14,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from pinarm.study.animations import ANIMATIONS, AnimationFile
 from pinarm.study.config import StudyConfig
 from pinarm.study.config_io import (
     config_from_dict,
@@ -39,7 +41,7 @@ def compare(
     Args:
         config: the settings; default :func:`default_config`.
         out: the folder to write ``report.md``, ``report.html``, ``metrics.json``,
-            ``config.toml`` and the PNGs into.
+            ``config.toml``, the PNGs and (with ``[output] animations``) the animation pages into.
         progress: called with a short text after every simulation.
     """
     results = run_study(config, progress=progress)
@@ -48,8 +50,10 @@ def compare(
 
 
 __all__ = [
+    "ANIMATIONS",
     "OUTPUTS",
     "RUNS",
+    "AnimationFile",
     "GainDesign",
     "StudyConfig",
     "StudyResults",

@@ -28,6 +28,11 @@ class Checked:
             raise ConfigurationError(f"{name}: must be >= {minimum:g}, got {x:g}")
         self._set(name, x)
 
+    def _flag(self, name: str) -> None:
+        value = getattr(self, name)
+        if not isinstance(value, bool):
+            raise ConfigurationError(f"{name}: expected true or false, got {value!r}")
+
     def _optional(self, name: str) -> None:
         if getattr(self, name) is not None:
             self._number(name, positive=True)

@@ -15,6 +15,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+from pinarm.errors import ConfigurationError
 from pinarm.study._checked import Checked, Vec
 from pinarm.study.experiment_settings import (
     ChatteringSettings,
@@ -181,6 +182,28 @@ class CTCSettings(Checked):
 
 
 @dataclass(frozen=True)
+class OutputSettings(Checked):
+    """What ``pinarm compare`` writes besides the report, metrics and figures (no effect on numbers).
+
+    Attributes:
+        animations: also write the experiments' animations (self-contained HTML pages of the arm
+            moving, linked from the report; see :mod:`pinarm.study.animations`).
+        fps: the animations' display rate [frames/s], 30–60 (they play in real time).
+    """
+
+    animations: bool = True
+    fps: float = 30.0
+
+    def __post_init__(self) -> None:
+        self._flag("animations")
+        self._number("fps")
+        if not 30.0 <= self.fps <= 60.0:
+            raise ConfigurationError(
+                f"fps: expected a display rate from 30 to 60 frames/s, got {self.fps:g}"
+            )
+
+
+@dataclass(frozen=True)
 class StudyConfig:
     """Every setting of ``pinarm compare``; build the default with
     :func:`pinarm.study.default_config`, read one with :func:`pinarm.study.load_config`."""
@@ -199,6 +222,7 @@ class StudyConfig:
     chattering: ChatteringSettings = field(default_factory=ChatteringSettings)
     robustness: RobustnessSettings = field(default_factory=RobustnessSettings)
     metrics: MetricsSettings = field(default_factory=MetricsSettings)
+    output: OutputSettings = field(default_factory=OutputSettings)
 
 
 SECTION_ORDER = (
@@ -216,6 +240,7 @@ SECTION_ORDER = (
     "robustness",
     "fairness",
     "metrics",
+    "output",
 )
 """The order of the sections in a written ``config.toml``."""
 

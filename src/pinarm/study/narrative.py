@@ -4,14 +4,23 @@ paper's claims. Every number and verdict is computed from the results, never typ
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 
 from pinarm import __version__
+from pinarm.study.animations import AnimationFile
 from pinarm.study.claims import claim_bullets, errata_bullets
 from pinarm.study.figures import FigureFile
-from pinarm.study.report import Block, Bullets, FigureBlock, Heading, Paragraph, TableBlock
+from pinarm.study.report import (
+    AnimationBlock,
+    Block,
+    Bullets,
+    FigureBlock,
+    Heading,
+    Paragraph,
+    TableBlock,
+)
 from pinarm.study.runner import StudyResults
 from pinarm.study.summary import predicted_steps
 from pinarm.study.tables import PAPER_TABLE2, Table, format_value
@@ -30,11 +39,19 @@ def pair(xs: np.ndarray | Sequence[float], unit: str = "") -> str:
 
 
 def report_blocks(
-    r: StudyResults, tables: dict[str, Table], figures: dict[str, FigureFile]
+    r: StudyResults,
+    tables: dict[str, Table],
+    figures: dict[str, FigureFile],
+    animations: Mapping[str, AnimationFile] | None = None,
 ) -> list[Block]:
-    """Every block of the report, in order."""
+    """Every block of the report, in order; a link to each animation page written, by file name."""
     c = r.config
     fig = {name: FigureBlock(f) for name, f in figures.items()}
+    pages = animations or {}
+
+    def watch(name: str) -> list[Block]:
+        return [AnimationBlock(pages[name])] if name in pages else []
+
     blocks: list[Block] = [
         Heading(1, "PID vs sliding mode control on the paper's two-link arm, rebuilt on Pinocchio"),
         Paragraph(
@@ -58,10 +75,12 @@ def report_blocks(
         Heading(2, "3. Results"),
         Heading(3, "A. The uncompensated arm (paper's Fig. 2)"),
         Paragraph(_a_text(r)),
+        *watch("animation_A_uncompensated.html"),
         TableBlock(tables["uncompensated"]),
         fig["fig2_uncompensated.png"],
         Heading(3, "B. Pick-and-place regulation by steps (Figs. 3–6, Table 2)"),
         Paragraph(_b_text(r)),
+        *watch("animation_B_pid_vs_smc.html"),
         TableBlock(tables["table2"]),
         TableBlock(tables["regulation"]),
         fig["fig3_5_error_joint1.png"],
@@ -69,6 +88,7 @@ def report_blocks(
         fig["figB_torque.png"],
         Heading(3, "C. Sinusoidal tracking (Figs. 7–8)"),
         Paragraph(_c_text(r)),
+        *watch("animation_C_sine.html"),
         TableBlock(tables["tracking"]),
         fig["fig7_sine_joint1.png"],
         fig["fig8_sine_joint2.png"],
@@ -79,6 +99,7 @@ def report_blocks(
         fig["figD_chattering_index.png"],
         Heading(3, "E. Beyond the paper: robustness and fairness"),
         Paragraph(_e1_text(r)),
+        *watch("animation_E_robustness.html"),
         TableBlock(tables["robustness"]),
         fig["figE1_robustness.png"],
         Paragraph(_e2_text(r)),

@@ -1,8 +1,10 @@
-"""Write the study's outputs: report.md, a self-contained report.html, metrics.json, config.toml.
+"""Write the study's outputs: report.md, a self-contained report.html, metrics.json, config.toml,
+and (with ``[output] animations``) the experiments' animation pages.
 
-The report is a list of blocks (headings, paragraphs, bullet lists, tables, figures) that render to
-Markdown and to HTML alike; the HTML embeds every figure as a base64 ``data:`` URI, so the one file
-can be mailed or opened offline.
+The report is a list of blocks (headings, paragraphs, bullet lists, tables, figures, links to the
+animations) that render to Markdown and to HTML alike; the HTML embeds every figure as a base64
+``data:`` URI, so the one file can be mailed or opened offline. The animations are separate pages
+next to it, linked by relative file names.
 """
 
 from __future__ import annotations
@@ -14,6 +16,7 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
+from pinarm.study.animations import ANIMATIONS, AnimationFile, write_animations
 from pinarm.study.config_io import save_config
 from pinarm.study.figures import FigureFile, write_figures
 from pinarm.study.runner import StudyResults
@@ -21,7 +24,8 @@ from pinarm.study.summary import build_tables, metrics_document
 from pinarm.study.tables import Table, format_value
 
 OUTPUTS = ("report.md", "report.html", "metrics.json", "config.toml")
-"""The files every run writes, besides one PNG per figure."""
+"""The files every run writes, besides one PNG per figure and, with ``[output] animations``
+(the default), the pages of :data:`~pinarm.study.animations.ANIMATIONS`."""
 
 
 @dataclass(frozen=True)
@@ -50,23 +54,34 @@ class FigureBlock:
     figure: FigureFile
 
 
-Block = Heading | Paragraph | Bullets | TableBlock | FigureBlock
+@dataclass(frozen=True)
+class AnimationBlock:
+    animation: AnimationFile
+
+
+Block = Heading | Paragraph | Bullets | TableBlock | FigureBlock | AnimationBlock
 
 
 def write_outputs(results: StudyResults, out: str | Path) -> dict[str, Path]:
     """Write every output of a study into the folder ``out`` (created if needed).
 
     Returns:
-        The path of each file written, by name (the names of :data:`OUTPUTS` and the PNGs).
+        The path of each file written, by name (the names of :data:`OUTPUTS`, the PNGs and the
+        animation pages).
     """
     from pinarm.study.narrative import report_blocks
 
     folder = Path(out)
     folder.mkdir(parents=True, exist_ok=True)
     figures = write_figures(results, folder)
+    for stale in ANIMATIONS:  # an earlier run's pages must not outlive the links to them
+        (folder / stale).unlink(missing_ok=True)
+    animations = write_animations(results, folder) if results.config.output.animations else []
     tables = build_tables(results)
-    blocks = report_blocks(results, tables, {f.name: f for f in figures})
-    paths = {f.name: f.path for f in figures}
+    blocks = report_blocks(
+        results, tables, {f.name: f for f in figures}, {a.name: a for a in animations}
+    )
+    paths = {f.name: f.path for f in figures} | {a.name: a.path for a in animations}
     paths["report.md"] = folder / "report.md"
     paths["report.md"].write_text(to_markdown(blocks), encoding="utf-8")
     paths["report.html"] = folder / "report.html"
@@ -104,6 +119,9 @@ def to_markdown(blocks: list[Block]) -> str:
             lines += ["| " + " | ".join(map(_cell, header)) + " |", "|" + "---|" * len(header)]
             lines += ["| " + " | ".join(map(_cell, row)) + " |" for row in body]
             lines += [""] + ([f"*{b.table.note}*", ""] if b.table.note else [])
+        elif isinstance(b, AnimationBlock):
+            a = b.animation
+            lines += [f"▶ Animation: [{_link_text(a.title)}]({a.name}) — {a.caption}", ""]
         else:
             f = b.figure
             lines += [f"![{f.title}]({f.name})", "", f"*{f.title}.* {f.caption}", ""]
@@ -113,6 +131,11 @@ def to_markdown(blocks: list[Block]) -> str:
 def _cell(text: str) -> str:
     """A Markdown table cell: a literal ``|`` (as in |τ|) must be escaped."""
     return text.replace("|", "\\|")
+
+
+def _link_text(text: str) -> str:
+    """Markdown link text: brackets and backslashes escaped."""
+    return re.sub(r"([\\\[\]])", r"\\\1", text)
 
 
 def _inline(text: str) -> str:
@@ -134,6 +157,7 @@ caption { caption-side: top; font-weight: bold; text-align: left; padding-bottom
 figure { margin: 1em 0 2em; } figure img { max-width: 100%; border: 1px solid #ddd; }
 figcaption { font-size: 0.9em; color: #444; } code { background: #f3f3f3; padding: 0 0.2em; }
 .note { font-size: 0.85em; color: #555; margin-top: -1em; }
+.animation { background: #f3f6fa; border-left: 3px solid #1f77b4; padding: 0.3em 0.6em; }
 """
 
 
@@ -166,6 +190,12 @@ def to_html(blocks: list[Block]) -> str:
             )
             if b.table.note:
                 parts.append(f'<p class="note">{_inline(b.table.note)}</p>')
+        elif isinstance(b, AnimationBlock):
+            a = b.animation
+            parts.append(
+                f'<p class="animation">▶ Animation: <a href="{html.escape(a.name)}">'
+                f"{html.escape(a.title)}</a> — {_inline(a.caption)}</p>"
+            )
         else:
             f = b.figure
             data = base64.b64encode(f.path.read_bytes()).decode("ascii")
