@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: demo test lint venv clean bench notebook
+.PHONY: demo test lint venv clean bench notebook figure
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -32,6 +32,11 @@ test: lint
 ## make bench: closed-loop simulation speed against the same loop in bare Pinocchio.
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_simulate.py
+
+## make figure: regenerate the README's picture from the study.
+figure: $(STAMP)
+	$(BIN)/pinarm compare --out out/compare
+	cp out/compare/fig3_5_error_joint1.png docs/pid_vs_smc.png
 
 ## make notebook: JupyterLab on notebooks/ in the project's environment.
 notebook: $(STAMP)

@@ -21,6 +21,18 @@ from pinarm.simulation import SimulationResult, simulate
 
 __version__ = "0.1.0"
 
+_LAZY = ("analytic", "study", "viz")
+"""Subpackages imported on first use (``pinarm.viz`` loads meshcat, ``pinarm.study`` matplotlib)."""
+
+
+def __getattr__(name: str) -> object:
+    if name in _LAZY:
+        import importlib
+
+        return importlib.import_module(f"pinarm.{name}")
+    raise AttributeError(f"module 'pinarm' has no attribute {name!r}")
+
+
 __all__ = [  # noqa: RUF022 (plain sorted(), as tests/test_smoke.py checks)
     "Arm",
     "ComputedTorquePD",

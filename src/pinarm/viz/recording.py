@@ -64,8 +64,9 @@ class Recording:
         )
 
     def save(self, path: str | os.PathLike[str]) -> Path:
-        """Write :meth:`html` to ``path`` (UTF-8) and return the path."""
+        """Write :meth:`html` to ``path`` (UTF-8), creating its folder, and return the path."""
         out = Path(path)
+        out.parent.mkdir(parents=True, exist_ok=True)
         out.write_text(self.html(), encoding="utf-8")
         return out
 
