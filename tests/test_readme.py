@@ -39,7 +39,7 @@ def test_python_snippets_run(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) ->
     blocks = _blocks("python")
     assert blocks
     for block in blocks:
-        exec(compile(block, "README.md", "exec"), namespace)  # noqa: S102
+        exec(compile(block, "README.md", "exec"), namespace)
     assert (tmp_path / "out" / "smc_step.html").stat().st_size > 0
 
 
