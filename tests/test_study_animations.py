@@ -11,6 +11,7 @@ import re
 import numpy as np
 import pinocchio as pin
 import pytest
+from matplotlib.colors import to_rgb
 
 import pinarm
 from pinarm.study import ANIMATIONS, write_outputs
@@ -90,6 +91,22 @@ def test_pages_label_their_runs(short_run):
     assert legends[ANIMATIONS[0]] == ["zero torque"]
     assert legends[ANIMATIONS[1]] == legends[ANIMATIONS[2]] == ["PID", smc]
     assert legends[ANIMATIONS[3]] == [f"PID, plant {payload}", f"{smc}, plant {payload}"]
+
+
+def test_comparison_pages_use_the_figures_colors(short_run):
+    """B, C and E1 draw the PID red and the SMC blue, like the report's figures (matplotlib's
+    tab:red and tab:blue), in the legend and the end-effector paths."""
+    _, out = short_run
+    expected = [to_rgb("tab:red"), to_rgb("tab:blue")]
+    for name in ANIMATIONS[1:]:
+        page = (out / name).read_text(encoding="utf-8")
+        swatches = re.findall(r'class="swatch" style="background:rgb\((\d+),(\d+),(\d+)\)"', page)
+        np.testing.assert_allclose(np.array(swatches, dtype=float) / 255, expected, atol=1 / 255)
+        objects = {c["path"]: c["object"] for c in page_commands(page) if c["type"] == "set_object"}
+        for i, rgb in enumerate(expected):
+            got = objects[f"/meshcat/run{i}/ee_path"]["materials"][0]["color"]
+            shown = np.array([(got >> 16) & 255, (got >> 8) & 255, got & 255]) / 255
+            np.testing.assert_allclose(shown, rgb, atol=1 / 255)
 
 
 def test_b_page_poses_match_forward_kinematics_of_both_runs(short_run):

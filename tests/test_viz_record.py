@@ -167,6 +167,30 @@ def test_reference_marker_and_paths_follow_forward_kinematics(arm: pinarm.Arm) -
     assert not [c for c in no_ref if "reference" in c["path"]]
 
 
+def test_comparison_colors_tint_each_run(arm: pinarm.Arm) -> None:
+    """Given colors become each run's legend color, path color and the dominant share of its
+    visuals' colors; a wrong number of colors is refused."""
+    t = np.linspace(0, 1, 11)
+    run = SimpleNamespace(t=t, q=swing(t))
+    colors = [(0.8, 0.1, 0.1), (0.1, 0.2, 0.9)]
+    rec = viz.record_comparison([(arm, run, "a"), (arm, run, "b")], colors=colors)
+    assert [e.color for e in rec.legend] == colors
+    cmds = page_commands(rec.html())
+    objects = {c["path"]: c["object"] for c in by_type(cmds, "set_object")}
+    for i, rgb in enumerate(colors):
+        hex_rgb = int("".join(f"{round(255 * c):02x}" for c in rgb), 16)
+        assert objects[f"/meshcat/run{i}/ee_path"]["materials"][0]["color"] == hex_rgb
+        for g in arm.visual_model.geometryObjects:
+            node = f"/meshcat/run{i}/arm/visuals/{node_name(g.name)}/geometry"
+            got = objects[node]["materials"][0]["color"]
+            shown = np.array([(got >> 16) & 255, (got >> 8) & 255, got & 255]) / 255
+            np.testing.assert_allclose(
+                shown, 0.2 * g.meshColor[:3] + 0.8 * np.array(rgb), atol=1 / 255
+            )
+    with pytest.raises(ShapeError, match=r"colors: expected shape \(2, 3\), got \(1, 3\)"):
+        viz.record_comparison([(arm, run, "a"), (arm, run, "b")], colors=colors[:1])
+
+
 def test_ten_seconds_of_the_paper_arm_stay_under_two_megabytes(
     arm: pinarm.Arm, tmp_path: Path
 ) -> None:

@@ -3,7 +3,7 @@
 Each page is a :mod:`pinarm.viz` recording of the very runs the report's figures show, written next
 to ``report.html`` and linked from it; it plays offline from ``file://`` like the report (meshcat's
 viewer is inlined). The comparisons show the paper's pair, PID and SMC, side by side on one clock
-(PID left). Every page plays in real time at ``[output] fps``; a 20 s two-arm page of the paper's
+(PID left), in the colors of the report's figures. Every page plays in real time at ``[output] fps``; a 20 s two-arm page of the paper's
 arm is about 1.7 MB. ``[output] animations = false`` (or ``pinarm compare --no-animations``)
 writes none.
 """
@@ -17,6 +17,7 @@ from typing import Any
 
 from pinarm.arm import Arm
 from pinarm.loading import load_arm
+from pinarm.study.figures import STYLE
 from pinarm.study.runner import StudyResults
 
 ANIMATIONS = (
@@ -50,7 +51,15 @@ class _Page:
     title: str
     caption: str
     runs: list[tuple[Arm, Any, str]]
+    controllers: tuple[str, ...] = ()
     reference: bool = True
+
+    @property
+    def colors(self) -> list[tuple[float, float, float]]:
+        """Each run's color in the report's figures (PID red, SMC blue)."""
+        from matplotlib.colors import to_rgb
+
+        return [to_rgb(STYLE[name.split(" ")[0]]["color"]) for name in self.controllers]
 
 
 def _pair(runs: dict[str, Any]) -> list[tuple[str, Any]]:
@@ -79,6 +88,7 @@ def _regulation(r: StudyResults, arm: Arm) -> _Page:
         caption="the two controllers side by side on one clock, with the desired end-effector "
         "position (green) and each end effector's path.",
         runs=[(arm, run, name) for name, run in pair],
+        controllers=tuple(name for name, _ in pair),
     )
 
 
@@ -90,6 +100,7 @@ def _tracking(r: StudyResults, arm: Arm) -> _Page:
         + " vs ".join(name for name, _ in pair),
         caption=f"{c.duration:g} s of tracking from rest on the reference, side by side.",
         runs=[(arm, run, name) for name, run in pair],
+        controllers=tuple(name for name, _ in pair),
     )
 
 
@@ -104,6 +115,7 @@ def _robustness(r: StudyResults, arm: Arm) -> _Page:
         caption="the plant carries the payload at the end effector (not drawn; the controllers' "
         "model lacks it).",
         runs=[(plant, run, f"{name}, plant +{c.payload:g} kg") for name, run in pair],
+        controllers=tuple(name for name, _ in pair),
     )
 
 
@@ -133,7 +145,7 @@ def write_animations(results: StudyResults, folder: str | Path) -> list[Animatio
             )
         else:
             recording = viz.record_comparison(
-                page.runs, fps=fps, reference=page.reference, title=page.title
+                page.runs, fps=fps, reference=page.reference, title=page.title, colors=page.colors
             )
         path = recording.save(Path(folder) / name)
         written.append(AnimationFile(name=name, title=page.title, caption=page.caption, path=path))

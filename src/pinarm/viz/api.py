@@ -58,6 +58,7 @@ def record_comparison(
     speed: float = 1.0,
     reference: bool = True,
     title: str | None = None,
+    colors: Sequence[Sequence[float]] | None = None,
 ) -> Recording:
     """Record several runs side by side on one clock: offset along x, tinted and labelled.
 
@@ -68,10 +69,13 @@ def record_comparison(
         speed: simulated seconds per displayed second.
         reference: show each run's reference marker and path (from its ``q_ref``).
         title: the page title (default: the labels joined by " vs ").
+        colors: one RGB color in [0, 1] per run, for its tint, path and legend swatch (e.g. to
+            match the colors of plots); default a fixed palette.
     """
     fps, speed = check_rate(fps, speed)
     if not runs:
         raise ConfigurationError("runs: give at least one (arm, result, label)")
+    tints = _colors(colors, len(runs))
     checked = []
     for i, item in enumerate(runs):
         if len(item) != 3:
@@ -80,9 +84,21 @@ def record_comparison(
             )
         arm, result, label = item
         ref = None if reference else False
-        checked.append(_run(arm, result, None, ref, str(label), tint=TINTS[i % len(TINTS)]))
+        checked.append(_run(arm, result, None, ref, str(label), tint=tints[i]))
     name = title or " vs ".join(r.label for r in checked)
     return build(checked, fps=fps, speed=speed, title=name)
+
+
+def _colors(colors: Sequence[Sequence[float]] | None, n: int) -> list[tuple[float, float, float]]:
+    """One RGB tint per run: the given colors, checked, or the default palette."""
+    if colors is None:
+        return [TINTS[i % len(TINTS)] for i in range(n)]
+    rgb = np.asarray(colors, dtype=float)
+    if rgb.shape != (n, 3):
+        raise ShapeError("colors", (n, 3), rgb.shape)
+    if not np.isfinite(rgb).all() or rgb.min() < 0 or rgb.max() > 1:
+        raise ConfigurationError(f"colors: expected RGB values in [0, 1], got {rgb.tolist()}")
+    return [(float(r), float(g), float(b)) for r, g, b in rgb]
 
 
 def _run(

@@ -22,6 +22,8 @@ import pinocchio as pin
 from pinarm.arm import Arm
 
 GEOMETRY_CHILD = "geometry"
+TINT_WEIGHT = 0.8
+"""The share of a tint in a tinted visual's color."""
 DIVISION_SLASH = "\u2215"
 
 
@@ -89,7 +91,8 @@ class ArmScene:
         arm: the arm; only its visual model is shown (no collision geometry).
         viewer: a ``meshcat.Visualizer`` (on a :class:`~pinarm.viz.recorder.Recorder` or a server)
             at the path under which the arm goes.
-        tint: an RGB color in [0, 1] blended half-and-half into every visual's color, or ``None``.
+        tint: an RGB color in [0, 1] that replaces 80 % of every visual's color (so the arm reads
+            as its legend's color while its parts stay distinct), or ``None``.
 
     Attributes:
         nodes: the scene path of every visual, in the visual model's order.
@@ -134,7 +137,7 @@ def _tinted(visual_model: Any, tint: Sequence[float] | None) -> Any:
     out = visual_model.copy()
     for g in out.geometryObjects:
         rgba = np.array(g.meshColor, dtype=float)
-        rgba[:3] = 0.5 * rgba[:3] + 0.5 * color
+        rgba[:3] = (1 - TINT_WEIGHT) * rgba[:3] + TINT_WEIGHT * color
         g.meshColor = rgba
         g.overrideMaterial = True
     return out
