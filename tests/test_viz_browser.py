@@ -131,6 +131,20 @@ def test_paper_arm_plays_moves_and_matches_forward_kinematics(page: Any, tmp_pat
     assert page.events == {"dialog": [], "error": []}
 
 
+def test_clock_shows_the_simulation_time_on_screen(page: Any, tmp_path: Path) -> None:
+    """Seeked to a display time, the legend's clock reads t0 + speed · that time [s]."""
+    arm = pinarm.load_arm()
+    t = np.linspace(1.5, 5.5, 41)
+    rec = viz.record(arm, t, np.stack([np.sin(t), np.cos(t)], axis=1), fps=40, speed=2.0)
+    open_page(page, rec.save(tmp_path / "clock.html"))
+    for shown in (0.25, 1.5):
+        seek(page, shown)
+        assert page.inner_text("#pinarm-clock") == f"t = {1.5 + 2.0 * shown:.2f} s"
+    seek(page, 0.0)
+    assert page.inner_text("#pinarm-clock") == "t = 1.50 s"
+    assert page.events == {"dialog": [], "error": []}
+
+
 def test_scaled_mesh_world_matrix_in_the_browser(page: Any, tmp_path: Path) -> None:
     """A mesh with scale (2, 0.5, 3): three.js's world matrix equals oMg · diag(scale)."""
     stl = write_stl(tmp_path / "tet.stl")

@@ -59,6 +59,7 @@ def page(
     title: str = "pinarm",
     legend: Sequence[LegendEntry] = (),
     reference: Sequence[float] | None = None,
+    clock: tuple[float, float] | None = None,
 ) -> str:
     """The page that plays ``commands`` in meshcat's viewer.
 
@@ -67,20 +68,32 @@ def page(
         title: the page's title, as text.
         legend: entries with ``label`` and ``color`` (RGB in [0, 1]) shown top left, as text.
         reference: the reference marker's color, to explain it in the legend, or ``None``.
+        clock: ``(t0, speed)``: the legend shows the simulation time t0 + speed · (display
+            time) [s] of the frame on screen; ``None`` shows no clock.
     """
     nonce = secrets.token_urlsafe(16)
     blobs = ",\n".join(f'"{base64.b64encode(c.data).decode("ascii")}"' for c in commands)
     return _TEMPLATE.format(
         nonce=nonce,
         title=html.escape(title),
-        legend=_legend(title, legend, reference),
+        legend=_legend(title, legend, reference, clock),
         viewer=viewer_script(),
         commands=blobs,
     )
 
 
-def _legend(title: str, entries: Sequence[LegendEntry], reference: Sequence[float] | None) -> str:
+def _legend(
+    title: str,
+    entries: Sequence[LegendEntry],
+    reference: Sequence[float] | None,
+    clock: tuple[float, float] | None,
+) -> str:
     rows = [f'<div class="pinarm-title">{html.escape(title)}</div>']
+    if clock is not None:
+        t0, speed = (float(x) for x in clock)
+        rows.append(
+            f'<div id="pinarm-clock" data-t0="{t0!r}" data-speed="{speed!r}">t = {t0:.2f} s</div>'
+        )
     for entry in entries:
         swatch = f'<span class="swatch" style="background:{_css(entry.color)}"></span>'
         rows.append(f"<div>{swatch}{html.escape(entry.label)}</div>")
@@ -107,7 +120,9 @@ _TEMPLATE = """<!DOCTYPE html>
 body {{ margin: 0; }}
 #meshcat-pane {{ width: 100vw; height: 100vh; overflow: hidden; }}
 #pinarm-legend {{ position: absolute; left: 8px; top: 8px; padding: 6px 10px; font: 13px/1.5 sans-serif;
-  background: rgba(255,255,255,0.85); border-radius: 4px; color: #222; pointer-events: none; }}
+  background: rgba(255,255,255,0.85); border-radius: 4px; color: #222; pointer-events: none;
+  max-width: min(34em, calc(100vw - 260px)); }}
+#pinarm-clock {{ font-variant-numeric: tabular-nums; }}
 #pinarm-legend .pinarm-title {{ font-weight: bold; }}
 #pinarm-legend .swatch {{ display: inline-block; width: 14px; height: 10px; margin-right: 6px; }}
 #pinarm-legend .dot {{ border-radius: 50%; width: 10px; }}
@@ -159,6 +174,18 @@ body {{ margin: 0; }}
       }});
     }});
   }}
+  var clock = document.getElementById("pinarm-clock");
+  function tick() {{
+    var actions = viewer.animator.actions;
+    if (clock && actions.length > 0) {{
+      var a = actions[0];
+      var shown = Math.max(0, Math.min(a.time, a.getClip().duration));
+      var t = Number(clock.dataset.t0) + Number(clock.dataset.speed) * shown;
+      clock.textContent = "t = " + t.toFixed(2) + " s";
+    }}
+    requestAnimationFrame(tick);
+  }}
+  if (clock) requestAnimationFrame(tick);
   if (document.readyState === "complete") start(); else window.addEventListener("load", start);
 }})();
 </script>

@@ -60,7 +60,11 @@ class Recording:
         from pinarm.viz.html import page
 
         return page(
-            self.commands, title=self.title, legend=self.legend, reference=self.reference_color
+            self.commands,
+            title=self.title,
+            legend=self.legend,
+            reference=self.reference_color,
+            clock=(self.t0, self.speed),
         )
 
     def save(self, path: str | os.PathLike[str]) -> Path:
