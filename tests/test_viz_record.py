@@ -261,8 +261,8 @@ def test_jupyter_iframe_srcdoc_is_the_page_escaped(
     rec = viz.record(arm, [0.0, 1.0], [[0.0, 0.0], [1.0, 1.0]], title=f'"{HOSTILE}&amp;')
     shown = []
     monkeypatch.setattr("IPython.display.display", shown.append)
-    obj = viz.show(rec)
-    assert shown == [obj]
+    assert viz.show(rec) is None
+    (obj,) = shown
     parser = _Iframe()
     parser.feed(obj.data)
     nonce = re.compile(r"nonce-?[A-Za-z0-9_-]+|nonce=\"[A-Za-z0-9_-]+")

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import html as _html
 import warnings
-from typing import Any
 
 from pinarm.viz.recording import Recording
 
@@ -18,8 +17,9 @@ def iframe(page: str, *, height: int = 480) -> str:
     )
 
 
-def show(recording: Recording, *, height: int = 480) -> Any:
-    """Display ``recording`` in the running notebook and return the IPython ``HTML`` object.
+def show(recording: Recording, *, height: int = 480) -> None:
+    """Display ``recording`` once in the running notebook (returns nothing, so a bare
+    ``show(rec)`` as a cell's last line does not render it a second time).
 
     Args:
         recording: from :func:`pinarm.viz.record` or :func:`pinarm.viz.record_comparison`.
@@ -31,4 +31,3 @@ def show(recording: Recording, *, height: int = 480) -> Any:
         warnings.simplefilter("ignore", UserWarning)  # "Consider using IPython.display.IFrame"
         obj = HTML(iframe(recording.html(), height=height))
     display(obj)
-    return obj
