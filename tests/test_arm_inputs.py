@@ -140,3 +140,14 @@ def test_bad_mass_scale(arm: pinarm.Arm) -> None:
         arm.with_scaled_masses([1.0, 1.0, 1.0])
     with pytest.raises(ConfigurationError, match="scale: every entry must be >= 0"):
         arm.with_scaled_masses(-1.0)
+
+
+def test_a_repeated_frame_name_resolves_to_the_body_frame() -> None:
+    """Where a link and a joint share a name (Z1's gripperStator), the name means the link."""
+    import pinocchio as pin
+
+    arm = pinarm.load_arm("z1")
+    names = [f.name for f in arm.model.frames]
+    assert names.count("gripperStator") == 2
+    frame = arm.model.frames[arm.frame_id("gripperStator")]
+    assert frame.type == pin.FrameType.BODY

@@ -335,15 +335,14 @@ class Arm:
 def _frame_index(model: Any) -> dict[str, int]:
     """Frame name to index; where a name repeats (a link and a joint), the first body frame wins."""
     index: dict[str, int] = {}
+    bodies: set[str] = set()
     for i, frame in enumerate(model.frames):
-        is_body = frame.type == pin.FrameType.BODY
-        if frame.name not in index or (is_body and frame.name not in _bodies(model, index)):
+        if frame.type == pin.FrameType.BODY and frame.name not in bodies:
             index[frame.name] = i
+            bodies.add(frame.name)
+        else:
+            index.setdefault(frame.name, i)
     return index
-
-
-def _bodies(model: Any, index: dict[str, int]) -> set[str]:
-    return {n for n, i in index.items() if model.frames[i].type == pin.FrameType.BODY}
 
 
 def _default_ee_frame(model: Any) -> str:
