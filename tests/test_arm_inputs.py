@@ -151,3 +151,33 @@ def test_a_repeated_frame_name_resolves_to_the_body_frame() -> None:
     assert names.count("gripperStator") == 2
     frame = arm.model.frames[arm.frame_id("gripperStator")]
     assert frame.type == pin.FrameType.BODY
+
+
+def test_link_masses_follow_payload_and_scaling() -> None:
+    """link_masses lists the payload and the scaled masses, and always sums to total_mass."""
+    arm = pinarm.load_arm()
+    heavy = arm.with_payload(1.5).with_payload(0.5)
+    assert heavy.link_masses["payload at ee"] == 2.0
+    scaled = arm.with_scaled_masses([2.0, 0.5])
+    assert scaled.link_masses["link1"] == 1.0 and scaled.link_masses["link2"] == 0.25
+    for a in (arm, heavy, scaled, scaled.with_payload(0.3)):
+        assert sum(a.link_masses.values()) == pytest.approx(a.total_mass, abs=1e-12)
+
+
+def test_scale_of_the_wrong_type_is_a_clear_error() -> None:
+    """A mapping given as scale is refused with a message naming the parameter."""
+    with pytest.raises(ConfigurationError, match="scale: expected a number or one number per"):
+        pinarm.load_arm().with_scaled_masses({"link1": 2.0})  # type: ignore[arg-type]
+
+
+def test_frame_must_be_a_name() -> None:
+    """frame_position takes frame names; an index is refused with the list of names."""
+    arm = pinarm.load_arm()
+    with pytest.raises(ConfigurationError, match="expected a frame name"):
+        arm.frame_position([0.0, 0.0], 3)  # type: ignore[arg-type]
+
+
+def test_package_dirs_may_be_one_folder(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    """A single folder given as package_dirs is one folder, not a sequence of characters."""
+    arm = pinarm.load_arm("ur5", package_dirs=str(tmp_path))
+    assert arm.nv == 6

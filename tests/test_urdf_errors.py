@@ -109,3 +109,17 @@ def test_fixed_world_link_inertia_is_not_checked(tmp_path: Path) -> None:
     path = tmp_path / "base_inertia.urdf"
     path.write_text(text)
     assert pinarm.load_arm(path).nv == 1
+
+
+def test_absurd_mass_overflows_into_a_clear_error(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    """A mass so large that M overflows is refused instead of giving NaN dynamics."""
+    from pathlib import Path
+
+    import pinarm
+    from pinarm.robots import default_urdf
+
+    text = Path(default_urdf()).read_text().replace('<mass value="0.5"/>', '<mass value="1e308"/>')
+    path = tmp_path / "huge.urdf"
+    path.write_text(text)
+    with pytest.raises(pinarm.URDFError, match="overflows"):
+        pinarm.load_arm(path)

@@ -49,7 +49,12 @@ def per_joint(value: npt.ArrayLike, n: int, name: str, *, positive: bool = False
         name: the parameter's name, for error messages.
         positive: require every entry > 0 instead of >= 0.
     """
-    arr = np.asarray(value, dtype=np.float64)
+    try:
+        arr = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError) as err:
+        raise ConfigurationError(
+            f"{name}: expected a number or one number per joint ({n}), got {type(value).__name__}"
+        ) from err
     if arr.ndim == 0:
         arr = np.full(n, float(arr))
     arr = vector(arr, n, name).copy()

@@ -42,8 +42,9 @@ class Arm:
         joint_names: the names of the moving joints, in model order.
         ee_frame: the name of the end-effector frame.
         joint_axes: every moving joint's URDF type and axis, by name.
-        link_masses: the mass of every URDF link as read from the file [kg] (not updated by
-            :meth:`with_payload` or :meth:`with_scaled_masses`).
+        link_masses: the mass of every URDF link [kg], as read from the file, scaled by
+            :meth:`with_scaled_masses`, with an entry ``"payload at FRAME"`` per
+            :meth:`with_payload`.
     """
 
     def __init__(
@@ -122,6 +123,11 @@ class Arm:
 
     def frame_id(self, frame: str) -> int:
         """The index of a frame in ``model.frames``; raises :class:`FrameNotFound`."""
+        if not isinstance(frame, str):
+            raise ConfigurationError(
+                f"frame: expected a frame name (str), got {type(frame).__name__} {frame!r}; "
+                f"the arm's frames are: {', '.join(self.frame_names)}"
+            )
         try:
             return self._frame_ids[frame]
         except KeyError:
@@ -298,7 +304,10 @@ class Arm:
         f = model.frames[fid]
         payload = pin.Inertia(mass, np.array(f.placement.translation), np.zeros((3, 3)))
         model.inertias[f.parentJoint] = model.inertias[f.parentJoint] + payload
-        arm = self._with_model(model, self.link_masses)
+        frame_name = model.frames[fid].name
+        key = f"payload at {frame_name}"
+        masses = {**self.link_masses, key: self.link_masses.get(key, 0.0) + mass}
+        arm = self._with_model(model, masses)
         arm.name = f"{self.name}+{mass:g}kg"
         return arm
 
@@ -316,7 +325,13 @@ class Arm:
             model.inertias[i] = pin.Inertia(
                 inertia.mass * s, np.array(inertia.lever), np.array(inertia.inertia) * s
             )
-        return self._with_model(model, self.link_masses)
+        masses = {}
+        for link, m in self.link_masses.items():
+            joint = (
+                model.frames[self._frame_ids[link]].parentJoint if link in self._frame_ids else 0
+            )
+            masses[link] = m * float(factors[joint - 1]) if joint > 0 else m
+        return self._with_model(model, masses)
 
     def _with_model(self, model: Any, link_masses: dict[str, float]) -> Arm:
         arm = Arm(

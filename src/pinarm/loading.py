@@ -25,7 +25,7 @@ PathLike = str | os.PathLike[str]
 def load_arm(
     source: PathLike | None = None,
     *,
-    package_dirs: Sequence[PathLike] | None = None,
+    package_dirs: PathLike | Sequence[PathLike] | None = None,
     gravity: float = 9.81,
 ) -> Arm:
     """Load a fixed-base arm from a URDF.
@@ -152,13 +152,15 @@ def _resolve_source(source: PathLike | None) -> tuple[Path, str | None]:
     return urdf, entry.ee_frame if entry.name in ROBOTS else None
 
 
-def _search_dirs(urdf: Path, extra: Sequence[PathLike] | None) -> list[Path]:
+def _search_dirs(urdf: Path, extra: PathLike | Sequence[PathLike] | None) -> list[Path]:
     dirs: list[Path] = []
     folder = urdf.parent
     dirs.extend([folder, *folder.parents])
     share = example_robot_data_share()
     if share is not None:
         dirs.append(share)
+    if isinstance(extra, (str, os.PathLike)):
+        extra = [extra]
     for d in extra or ():
         p = Path(os.fspath(d)).expanduser()
         if not p.is_dir():
@@ -176,6 +178,15 @@ def _check_mass_matrix(model: Any, path: str) -> None:
         q = pin.integrate(model, q0, rng.uniform(-1.0, 1.0, model.nv))
         M = pin.crba(model, data, q)
         M = np.triu(M) + np.triu(M, 1).T
+        if (
+            not np.isfinite(M).all()
+            or not np.isfinite(pin.computeGeneralizedGravity(model, data, q)).all()
+        ):
+            raise URDFError(
+                path,
+                "the mass matrix or the gravity torque overflows (not finite): some mass, inertia "
+                "or length is far too large; check the units (kg, kg·m², m)",
+            )
         eig = np.linalg.eigvalsh(M)
         if eig.min() > 1e-12 * max(eig.max(), 1e-300):
             return

@@ -261,11 +261,17 @@ def _check_joints(root: etree._Element, path: str, masses: dict[str, float]) -> 
         if jtype in MOVABLE:
             _check_movable(joint, jtype, path, where)
     roots = [name for name in masses if name not in parent_of]
-    if len(roots) != 1:
+    if not roots:
         raise URDFError(
             path,
-            f"the links form {len(roots)} separate trees (roots: {', '.join(roots) or 'none'}); "
-            "a URDF arm must have exactly one root link (joints must connect every link, no cycles)",
+            "every link is the child of a joint, so the joints form a cycle; a URDF must be a "
+            "tree with one root link (the base) that no joint has as its child",
+        )
+    if len(roots) > 1:
+        raise URDFError(
+            path,
+            f"the links form {len(roots)} separate trees (roots: {', '.join(roots)}); "
+            "a URDF arm must have exactly one root link: connect the others with joints",
         )
     subtree_mass = _subtree_masses(roots[0], children, masses, path)
     movable = [
