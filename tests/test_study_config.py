@@ -106,6 +106,23 @@ def test_explicit_gains_override_the_rules(arm):
         ({"tracking": {"transient": 20.0}}, ["[tracking] transient", "shorter than duration"]),
         ({"output": {"animations": "yes"}}, ["[output] animations", "true or false"]),
         ({"output": {"fps": 24}}, ["[output] fps", "from 30 to 60"]),
+        ({"poses": {"pick": [-np.pi / 2, 0.0]}}, ["[poses] pick", "joint 1", "rest → pick"]),
+        ({"poses": {"place": [-0.6, 1.2]}}, ["[poses] place", "joint 1", "pick → place"]),
+        ({"poses": {"place": [0.5, 1.2]}}, ["[poses] place", "joint 2", "more than"]),
+        (
+            {"robustness": {"disturbance_time": 50.0}},
+            ["[robustness] disturbance_time", "shorter than duration"],
+        ),
+        ({"robustness": {"disturbance_time": 0.0}}, ["[robustness] disturbance_time", "> 0"]),
+        ({"chattering": {"control_dt": 0.0015}}, ["[chattering] control_dt", "multiple of dt"]),
+        ({"simulation": {"control_dt": 0.0025}}, ["[simulation] control_dt", "multiple of dt"]),
+        ({"metrics": {"settling_band": 2}}, ["[metrics] settling_band", "(0, 1)"]),
+        ({"metrics": {"settling_band": 0}}, ["[metrics] settling_band", "> 0"]),
+        ({"regulation": {"move_duration": 0}}, ["[regulation] move_duration", "> 0"]),
+        ({"simulation": {"dt": -1e-3}}, ["[simulation] dt", "> 0"]),
+        ({"fairness": {"torque_limit": [10.0, 0.0]}}, ["[fairness] torque_limit", "> 0"]),
+        ({"pid": {"kp": "5"}}, ["[pid] kp", "list of 2 numbers"]),
+        ({"smc": {"phi": 0.0}}, ["[smc] phi", "> 0"]),
     ],
 )
 def test_bad_config_names_the_key(arm, data, words):
@@ -136,3 +153,39 @@ def test_cli_rejects_invalid_toml(tmp_path, capsys):
     assert main(["compare", "--config", str(bad)]) == 2
     err = capsys.readouterr().err
     assert "not valid TOML" in err and err.count("\n") == 1
+
+
+def test_scalar_gain_is_used_for_both_joints(arm, tmp_path):
+    """A gain or torque limit given as one number in TOML is the same per-joint value for both
+    joints, exactly as the two-entry list would be."""
+    path = tmp_path / "scalar.toml"
+    path.write_text("[pid]\nkp = 5.0\n[smc]\nphi = 0.2\n[fairness]\ntorque_limit = 30\n")
+    scalar = load_config(path, arm=arm)
+    listed = config_from_dict(
+        {
+            "pid": {"kp": [5.0, 5.0]},
+            "smc": {"phi": [0.2, 0.2]},
+            "fairness": {"torque_limit": [30, 30]},
+        },
+        arm=arm,
+    )
+    assert scalar == listed
+    assert scalar.pid.kp == (5.0, 5.0)
+
+
+def test_multiple_of_dt_accepts_whole_ratios(arm):
+    """A control period of exactly 5 plant steps (a ratio not exact in binary) is accepted."""
+    cfg = config_from_dict({"chattering": {"dt": 2e-4, "control_dt": 1e-3}}, arm=arm)
+    assert cfg.chattering.control_dt == 1e-3
+
+
+def test_cli_rejects_a_file_as_output_folder_before_running(tmp_path, capsys):
+    """`pinarm compare --out FILE` exits with status 2 and one line on stderr, before any run
+    (nothing is printed on stdout and the file is unchanged)."""
+    target = tmp_path / "a_file"
+    target.write_text("keep me")
+    assert main(["compare", "--no-animations", "--out", str(target)]) == 2
+    captured = capsys.readouterr()
+    assert captured.err.count("\n") == 1 and "--out" in captured.err and "file" in captured.err
+    assert captured.out == ""
+    assert target.read_text() == "keep me"

@@ -37,8 +37,17 @@ class Checked:
         if getattr(self, name) is not None:
             self._number(name, positive=True)
 
-    def _vector(self, name: str, *, minimum: float | None = None, positive: bool = False) -> None:
+    def _vector(
+        self,
+        name: str,
+        *,
+        minimum: float | None = None,
+        positive: bool = False,
+        broadcast: bool = False,
+    ) -> None:
         value = getattr(self, name)
+        if broadcast and isinstance(value, (int, float)) and not isinstance(value, bool):
+            value = (value,) * NJOINTS  # one number for every joint
         if isinstance(value, (str, bytes)) or not hasattr(value, "__len__"):
             raise ConfigurationError(
                 f"{name}: expected a list of {NJOINTS} numbers (one per joint), got {value!r}"
@@ -53,6 +62,16 @@ class Checked:
         if minimum is not None and any(x < minimum for x in xs):
             raise ConfigurationError(f"{name}: every entry must be >= {minimum:g}, got {list(xs)}")
         self._set(name, xs)
+
+    def _multiple(self, name: str, base: str) -> None:
+        """Check that ``name`` is a whole multiple (≥ 1) of ``base`` (both already numbers)."""
+        value, unit = getattr(self, name), getattr(self, base)
+        ratio = value / unit
+        if round(ratio) < 1 or abs(ratio - round(ratio)) > 1e-9 * max(ratio, 1.0):
+            raise ConfigurationError(
+                f"{name}: must be a whole multiple of {base} = {unit:g} s, got {value:g} s "
+                f"(= {ratio:.6g} {base})"
+            )
 
     def _choice(self, name: str, options: tuple[str, ...]) -> None:
         value = getattr(self, name)

@@ -3,7 +3,8 @@
 One :class:`StudyConfig` fixes a run of ``pinarm compare`` completely: the same config gives the same
 numbers. Every section validates its values when it is built and raises a
 :class:`~pinarm.errors.ConfigurationError` naming the key. Per-joint values are tuples of two floats
-(joint 1, joint 2); angles are in [rad], times in [s], torques in [N·m].
+(joint 1, joint 2); a gain (``pid``, ``smc``, ``ctc``) or the torque limit may also be one number,
+used for both joints. Angles are in [rad], times in [s], torques in [N·m].
 
 The gain sections (``pid``, ``smc``, ``ctc``) and the fairness torque limit have no fixed defaults:
 :func:`pinarm.study.default_config` derives them from :class:`DesignSettings` by the rules of
@@ -49,7 +50,8 @@ class SimulationSettings(Checked):
     Attributes:
         dt: integration step [s].
         integrator: ``"rk4"``, ``"euler"`` (semi-implicit) or ``"adaptive"`` (scipy's RK45).
-        control_dt: control period [s] (torque held in between); ``None`` means ``dt``.
+        control_dt: control period [s] (torque held in between), a whole multiple of ``dt``;
+            ``None`` means ``dt``.
     """
 
     dt: float = 1e-3
@@ -60,6 +62,8 @@ class SimulationSettings(Checked):
         self._number("dt", positive=True)
         self._choice("integrator", ("rk4", "euler", "adaptive"))
         self._optional("control_dt")
+        if self.control_dt is not None:
+            self._multiple("control_dt", "dt")
 
     @property
     def control_period(self) -> float:
@@ -99,6 +103,10 @@ class DesignSettings(Checked):
         self._number("torque_factor", positive=True)
 
 
+MIN_STEP = 1e-3
+"""The smallest step [rad] each joint must make in rest → pick and pick → place."""
+
+
 @dataclass(frozen=True)
 class PoseSettings(Checked):
     """The joint configurations of the pick-and-place task [rad].
@@ -116,6 +124,15 @@ class PoseSettings(Checked):
     def __post_init__(self) -> None:
         for name in ("rest", "pick", "place"):
             self._vector(name)
+        for start, target in (("rest", "pick"), ("pick", "place")):
+            pairs = zip(getattr(self, start), getattr(self, target), strict=True)
+            for j, (a, b) in enumerate(pairs):
+                if not abs(b - a) > MIN_STEP:
+                    raise ConfigurationError(
+                        f"{target}: joint {j + 1} moves by {abs(b - a):g} rad in the step "
+                        f"{start} → {target}; every joint of each step must move by more than "
+                        f"{MIN_STEP:g} rad (settling time and overshoot are fractions of the step)"
+                    )
 
 
 @dataclass(frozen=True)
@@ -136,7 +153,7 @@ class PIDSettings(Checked):
 
     def __post_init__(self) -> None:
         for name in ("kp", "ki", "kd"):
-            self._vector(name, minimum=0.0)
+            self._vector(name, minimum=0.0, broadcast=True)
         self._choice("derivative", ("measurement", "error"))
 
 
@@ -158,9 +175,9 @@ class SMCSettings(Checked):
     switching: str = "sat"
 
     def __post_init__(self) -> None:
-        self._vector("lam", minimum=0.0)
-        self._vector("k", minimum=0.0)
-        self._vector("phi", positive=True)
+        self._vector("lam", minimum=0.0, broadcast=True)
+        self._vector("k", minimum=0.0, broadcast=True)
+        self._vector("phi", positive=True, broadcast=True)
         self._choice("switching", ("sat", "sign", "tanh"))
 
 
@@ -177,8 +194,8 @@ class CTCSettings(Checked):
     kd: Vec
 
     def __post_init__(self) -> None:
-        self._vector("kp", minimum=0.0)
-        self._vector("kd", minimum=0.0)
+        self._vector("kp", minimum=0.0, broadcast=True)
+        self._vector("kd", minimum=0.0, broadcast=True)
 
 
 @dataclass(frozen=True)

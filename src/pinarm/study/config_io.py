@@ -30,8 +30,9 @@ else:  # pragma: no cover - Python 3.10
 HEADER = """\
 # pinarm compare: every setting of the study. `pinarm compare --config THIS_FILE` reproduces it.
 # Units: angles [rad], times [s], frequencies [Hz], masses [kg], torques [N·m]; per-joint values are
-# [joint 1, joint 2]. Keys left out of a file keep their defaults; gains left out are derived from
-# [design] by the rules of pinarm.study.design.
+# [joint 1, joint 2] (a gain or torque_limit may be one number, used for both joints). Keys left out
+# of a file keep their defaults; gains left out are derived from [design] by the rules of
+# pinarm.study.design.
 
 """
 

@@ -82,7 +82,8 @@ class ChatteringSettings(Checked):
     Attributes:
         duration: simulated time [s].
         dt: integration step, finer than the control period so the plant is resolved [s].
-        control_dt: the digital controller's period (torque held in between) [s].
+        control_dt: the digital controller's period (torque held in between), a whole multiple of
+            ``dt`` [s].
         window_start: the chattering index is measured from this time on (the sliding phase) [s].
         cutoff: frequency above which torque power counts as chattering [Hz].
     """
@@ -97,6 +98,7 @@ class ChatteringSettings(Checked):
         for name in ("duration", "dt", "control_dt", "cutoff"):
             self._number(name, positive=True)
         self._number("window_start", minimum=0.0)
+        self._multiple("control_dt", "dt")
         if self.window_start >= self.duration:
             raise ConfigurationError(
                 f"window_start: must be shorter than duration ({self.duration:g} s), "
@@ -111,7 +113,8 @@ class RobustnessSettings(Checked):
     Attributes:
         payload: point mass at the end effector that the controllers' model lacks [kg].
         disturbance: external joint torque applied from ``disturbance_time`` on [N·m].
-        disturbance_time: [s].
+        disturbance_time: when the disturbance starts, 0 < disturbance_time < duration (the
+            step is measured before it) [s].
         duration: simulated time [s].
     """
 
@@ -123,8 +126,13 @@ class RobustnessSettings(Checked):
     def __post_init__(self) -> None:
         self._number("payload", minimum=0.0)
         self._vector("disturbance")
-        self._number("disturbance_time", minimum=0.0)
+        self._number("disturbance_time", positive=True)
         self._number("duration", positive=True)
+        if self.disturbance_time >= self.duration:
+            raise ConfigurationError(
+                f"disturbance_time: must be shorter than duration ({self.duration:g} s), "
+                f"got {self.disturbance_time:g}"
+            )
 
 
 @dataclass(frozen=True)
@@ -132,7 +140,7 @@ class FairnessSettings(Checked):
     """Experiment E2: rest → pick with every controller under the same torque limit.
 
     Attributes:
-        torque_limit: per-joint |τ| bound [N·m].
+        torque_limit: per-joint |τ| bound, > 0; one number means the same for both joints [N·m].
         duration: simulated time [s].
     """
 
@@ -140,7 +148,7 @@ class FairnessSettings(Checked):
     duration: float = 10.0
 
     def __post_init__(self) -> None:
-        self._vector("torque_limit", positive=True)
+        self._vector("torque_limit", positive=True, broadcast=True)
         self._number("duration", positive=True)
 
 
@@ -149,10 +157,14 @@ class MetricsSettings(Checked):
     """How step responses are measured.
 
     Attributes:
-        settling_band: the settling band as a fraction of the step size (0.02 = 2 %) [-].
+        settling_band: the settling band as a fraction of the step size (0.02 = 2 %), in (0, 1) [-].
     """
 
     settling_band: float = 0.02
 
     def __post_init__(self) -> None:
         self._number("settling_band", positive=True)
+        if not self.settling_band < 1.0:
+            raise ConfigurationError(
+                f"settling_band: must be a fraction of the step in (0, 1), got {self.settling_band:g}"
+            )

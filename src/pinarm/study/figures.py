@@ -11,6 +11,7 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
+from pinarm.simulation import SimulationResult
 from pinarm.study.runner import StudyResults
 
 DPI = 110
@@ -69,16 +70,21 @@ def fig_uncompensated(r: StudyResults) -> Figure:
     return fig
 
 
+def _error(run: SimulationResult, joint: int) -> np.ndarray:
+    """The joint's tracking error e = q − q_d [rad] (the sign of the README and the simulator)."""
+    return np.asarray(run.q[:, joint] - run.q_ref[:, joint])
+
+
 def _regulation_error(r: StudyResults, joint: int, paper: str) -> Figure:
     reg = r.regulation
     fig = Figure(figsize=(8, 4.5), layout="constrained")
     ax = fig.subplots()
     for name, run in reg.runs.items():
-        ax.plot(run.t, run.q_ref[:, joint] - run.q[:, joint], label=name, **_style(name))
+        ax.plot(run.t, _error(run, joint), label=name, **_style(name))
     for move in reg.moves[1:]:
         ax.axvline(move.t0, color="k", linewidth=0.8, linestyle=":")
     ax.axhline(0.0, color="k", linewidth=0.5)
-    _finish(ax, "time [s]", f"tracking error θ{joint + 1},d − θ{joint + 1} [rad]")
+    _finish(ax, "time [s]", f"tracking error e{joint + 1} = θ{joint + 1} − θ{joint + 1},d [rad]")
     names = " → ".join(["rest", *[m.name.split(" → ")[1] for m in reg.moves]])
     fig.suptitle(f"B. Joint {joint + 1} tracking error, steps {names} (paper's {paper})")
     return fig
@@ -106,13 +112,13 @@ def _tracking(r: StudyResults, joint: int, paper: str) -> Figure:
     )
     for name, run in c.runs.items():
         ax1.plot(run.t, run.q[:, joint], label=name, **_style(name))
-        ax2.plot(run.t, run.q_ref[:, joint] - run.q[:, joint], label=name, **_style(name))
+        ax2.plot(run.t, _error(run, joint), label=name, **_style(name))
     ax2.axvline(r.config.tracking.transient, color="k", linewidth=0.8, linestyle=":")
     _finish(ax1, "", f"θ{joint + 1} [rad]", "joint angle and reference")
     _finish(
         ax2,
         "time [s]",
-        f"error θ{joint + 1},d − θ{joint + 1} [rad]",
+        f"error e{joint + 1} = θ{joint + 1} − θ{joint + 1},d [rad]",
         "tracking error (dotted line: end of the transient)",
     )
     fig.suptitle(f"C. Sinusoidal tracking, joint {joint + 1} (paper's {paper})")
@@ -172,14 +178,14 @@ def fig_robustness(r: StudyResults) -> Figure:
     axes = fig.subplots(2, 1, sharex=True)
     for j, ax in enumerate(axes):
         for name, run in e.runs.items():
-            ax.plot(run.t, run.q_ref[:, j] - run.q[:, j], label=name, **_style(name))
+            ax.plot(run.t, _error(run, j), label=name, **_style(name))
         ax.axvline(c.disturbance_time, color="k", linewidth=0.8, linestyle=":")
         ax.axhline(0.0, color="k", linewidth=0.5)
         ax.set_ylim(-0.15, 0.15)
         _finish(
             ax,
             "time [s]" if j else "",
-            f"error θ{j + 1},d − θ{j + 1} [rad]",
+            f"error e{j + 1} = θ{j + 1} − θ{j + 1},d [rad]",
             f"joint {j + 1} (zoomed to ±0.15 rad; dotted: disturbance on)",
         )
     fig.suptitle(
@@ -196,14 +202,14 @@ def fig_fairness(r: StudyResults) -> Figure:
     axes = fig.subplots(2, 2, sharex=True)
     for j in range(2):
         for name, run in f.runs.items():
-            axes[j, 0].plot(run.t, run.q_ref[:, j] - run.q[:, j], label=name, **_style(name))
+            axes[j, 0].plot(run.t, _error(run, j), label=name, **_style(name))
             axes[j, 1].plot(run.t, run.tau[:, j], label=name, **_style(name))
         for sign in (-1, 1):
             axes[j, 1].axhline(sign * lim[j], color="k", linewidth=0.8, linestyle=":")
         _finish(
             axes[j, 0],
             "time [s]" if j else "",
-            f"error θ{j + 1},d − θ{j + 1} [rad]",
+            f"error e{j + 1} = θ{j + 1} − θ{j + 1},d [rad]",
             f"joint {j + 1} tracking error",
         )
         _finish(
@@ -226,13 +232,13 @@ FIGURES: tuple[tuple[str, str, str, Callable[[StudyResults], Figure]], ...] = (
     (
         "fig3_5_error_joint1.png",
         "Figs. 3 and 5 — joint 1 tracking error",
-        "Joint 1 error through both steps.",
+        "Joint 1 error e = q − q_d through both steps.",
         lambda r: _regulation_error(r, 0, "Figs. 3 and 5"),
     ),
     (
         "fig4_6_error_joint2.png",
         "Figs. 4 and 6 — joint 2 tracking error",
-        "Joint 2 error through both steps.",
+        "Joint 2 error e = q − q_d through both steps.",
         lambda r: _regulation_error(r, 1, "Figs. 4 and 6"),
     ),
     (
@@ -244,13 +250,13 @@ FIGURES: tuple[tuple[str, str, str, Callable[[StudyResults], Figure]], ...] = (
     (
         "fig7_sine_joint1.png",
         "Fig. 7 — sinusoidal tracking, joint 1",
-        "Joint 1 following the sinusoid.",
+        "Joint 1 following the sinusoid, and its error e = q − q_d.",
         lambda r: _tracking(r, 0, "Fig. 7"),
     ),
     (
         "fig8_sine_joint2.png",
         "Fig. 8 — sinusoidal tracking, joint 2",
-        "Joint 2 following the sinusoid.",
+        "Joint 2 following the sinusoid, and its error e = q − q_d.",
         lambda r: _tracking(r, 1, "Fig. 8"),
     ),
     (
@@ -268,13 +274,13 @@ FIGURES: tuple[tuple[str, str, str, Callable[[StudyResults], Figure]], ...] = (
     (
         "figE1_robustness.png",
         "Robustness: unknown payload and disturbance",
-        "Errors with a payload the controllers do not know.",
+        "Errors e = q − q_d with a payload the controllers do not know.",
         fig_robustness,
     ),
     (
         "figE2_fairness.png",
         "Fairness: a common torque limit",
-        "Errors and torques under the same limit.",
+        "Errors e = q − q_d and torques under the same limit.",
         fig_fairness,
     ),
 )
