@@ -19,9 +19,27 @@ def _never_is_inf(x: np.ndarray) -> np.ndarray:
     return np.where(np.isnan(x), np.inf, x)
 
 
-def verdict(holds: bool) -> str:
-    """**agrees** or **disagrees**, for a claim."""
+def verdict(holds: bool | None, why: str = "") -> str:
+    """**agrees** or **disagrees** for a claim; **undetermined** (with ``why``) when ``holds`` is
+    ``None``, i.e. the figures the claim compares were not measured."""
+    if holds is None:
+        return f"**undetermined** ({why or 'not measured'})"
     return "**agrees**" if holds else "**disagrees**"
+
+
+def settles_before(first: np.ndarray, second: np.ndarray) -> bool | None:
+    """Whether ``first`` settles before ``second`` on every joint [s, NaN = never settled].
+
+    A joint that settles beats one that never does; when neither settles on some joint the
+    comparison is undetermined (``None``): the window was too short to tell.
+    """
+    a, b = np.asarray(first, dtype=float), np.asarray(second, dtype=float)
+    if np.any(np.isnan(a) & np.isnan(b)):
+        return None
+    return bool(np.all(_never_is_inf(a) < _never_is_inf(b)))
+
+
+NEITHER_SETTLED = "neither settles within the window on some joint"
 
 
 def claim_bullets(r: StudyResults) -> tuple[str, ...]:
@@ -29,18 +47,27 @@ def claim_bullets(r: StudyResults) -> tuple[str, ...]:
     steps = r.regulation.steps
     smc = next(n for n in steps if n.startswith("SMC"))
     pid1, smc1 = steps["PID"][0], steps[smc][0]
-    faster = bool(np.all(_never_is_inf(smc1.settling_time) < _never_is_inf(pid1.settling_time)))
-    no_overshoot = bool(np.all(np.asarray(smc1.overshoot) < 0.5))
-    pid_overshoots = bool(np.all(np.asarray(pid1.overshoot) > 0.5))
+    faster = settles_before(smc1.settling_time, pid1.settling_time)
+    overshoots = np.concatenate([smc1.overshoot, pid1.overshoot])
+    shapes: bool | None = None
+    if not np.any(np.isnan(overshoots)):
+        no_overshoot = bool(np.all(np.asarray(smc1.overshoot) < 0.5))
+        pid_overshoots = bool(np.all(np.asarray(pid1.overshoot) > 0.5))
+        shapes = no_overshoot and pid_overshoots
     paper = PAPER_TABLE2
-    close = bool(
-        np.all(
-            np.abs(np.asarray(smc1.settling_time) - paper["smc"]["settling_time"])
-            <= 0.25 * np.asarray(paper["smc"]["settling_time"])
-        )
-        and np.all(
-            np.abs(np.asarray(pid1.settling_time) - paper["pid"]["settling_time"])
-            <= 0.25 * np.asarray(paper["pid"]["settling_time"])
+    measured = np.concatenate([smc1.settling_time, pid1.settling_time])
+    close: bool | None = (
+        None
+        if np.any(np.isnan(measured))
+        else bool(
+            np.all(
+                np.abs(np.asarray(smc1.settling_time) - paper["smc"]["settling_time"])
+                <= 0.25 * np.asarray(paper["smc"]["settling_time"])
+            )
+            and np.all(
+                np.abs(np.asarray(pid1.settling_time) - paper["pid"]["settling_time"])
+                <= 0.25 * np.asarray(paper["pid"]["settling_time"])
+            )
         )
     )
     tr = r.tracking
@@ -55,13 +82,15 @@ def claim_bullets(r: StudyResults) -> tuple[str, ...]:
         'Fig. 2, "the system does not regulate without a controller": the zero-torque arm swings '
         f"without settling while conserving energy (relative drift {drift:.1e}) — {verdict(True)}.",
         f"Table 2, the SMC settles faster than the PID: SMC {_pair(smc1.settling_time, 's')}, PID "
-        f"{_pair(pid1.settling_time, 's')} — {verdict(faster)}.",
+        f"{_pair(pid1.settling_time, 's')} — {verdict(faster, NEITHER_SETTLED)}.",
         f"Table 2, SMC 0 % overshoot, PID overshoots: SMC {_pair(smc1.overshoot, '%')}, PID "
-        f"{_pair(pid1.overshoot, '%')} — {verdict(no_overshoot and pid_overshoots)}.",
+        f"{_pair(pid1.overshoot, '%')} — {verdict(shapes)}.",
         "Table 2's numbers themselves (PID 5 / 7 s, 71 / 44 %; SMC 0.58 / 0.69 s): "
         + (
             f"{verdict(True)} within 25 %."
             if close
+            else f"{verdict(None, 'a settling time was not reached within the window')}."
+            if close is None
             else f"{verdict(False)} — they depend on gains, targets and a settling criterion the "
             "paper does not give; ours follow from stated rules (section 2) and are not tuned "
             "toward the paper's."
@@ -74,16 +103,18 @@ def claim_bullets(r: StudyResults) -> tuple[str, ...]:
         "Not in the paper: the nominal-case advantage is mostly the model's (CTC-PD, without "
         "switching, is close to the SMC in B and C); the switching term pays off when the model is "
         "wrong (E1), and the comparison under one torque limit (E2) keeps the ordering "
-        + ("of settling times." if _e2_ordering(r) else "only partly: see E2."),
+        + {
+            True: "of settling times.",
+            False: "only partly: see E2.",
+            None: f"undetermined ({NEITHER_SETTLED} in E2).",
+        }[_e2_ordering(r)],
     )
 
 
-def _e2_ordering(r: StudyResults) -> bool:
+def _e2_ordering(r: StudyResults) -> bool | None:
     steps = r.fairness.steps
     smc = next(n for n in steps if n.startswith("SMC"))
-    return bool(
-        np.all(_never_is_inf(steps[smc].settling_time) < _never_is_inf(steps["PID"].settling_time))
-    )
+    return settles_before(steps[smc].settling_time, steps["PID"].settling_time)
 
 
 def errata_bullets() -> tuple[str, ...]:

@@ -18,12 +18,15 @@ class StepFigures:
         overshoot: peak beyond the target as a percent of the step size [%].
         rise_time: 10–90 % rise time [s]; NaN if never.
         steady_state_error: target minus the last sample [rad].
+        undershoot: how far the response first goes the wrong way (away from the target), as a
+            percent of the step size [%]; 0 if it never does.
     """
 
     settling_time: np.ndarray
     overshoot: np.ndarray
     rise_time: np.ndarray
     steady_state_error: np.ndarray
+    undershoot: np.ndarray
 
 
 def window(t: np.ndarray, start: float, stop: float = np.inf) -> np.ndarray:
@@ -56,13 +59,19 @@ def step_figures(
     """
     m = window(t, start, stop)
     tt = t[m] - start
-    out = np.full((4, q.shape[1]), np.nan)
+    out = np.full((5, q.shape[1]), np.nan)
     for j in range(q.shape[1]):
         if y_final[j] == y0[j]:
             continue  # no step on this joint: no percentage of it is defined
         info = metrics.step_info(tt, q[m, j], float(y0[j]), float(y_final[j]), settling_band=band)
         assert isinstance(info, metrics.StepInfo)
-        out[:, j] = (info.settling_time, info.overshoot, info.rise_time, info.steady_state_error)
+        out[:, j] = (
+            info.settling_time,
+            info.overshoot,
+            info.rise_time,
+            info.steady_state_error,
+            info.undershoot,
+        )
     return StepFigures(*out)
 
 

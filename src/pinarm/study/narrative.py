@@ -12,6 +12,7 @@ from pinarm import __version__
 from pinarm.study.animations import AnimationFile
 from pinarm.study.claims import claim_bullets, errata_bullets
 from pinarm.study.figures import FigureFile
+from pinarm.study.measure import StepFigures
 from pinarm.study.report import (
     AnimationBlock,
     Block,
@@ -22,7 +23,7 @@ from pinarm.study.report import (
     TableBlock,
 )
 from pinarm.study.runner import StudyResults
-from pinarm.study.summary import predicted_steps
+from pinarm.study.summary import UNDERSHOOT_SHOWN, predicted_steps
 from pinarm.study.tables import PAPER_TABLE2, Table, format_value
 
 
@@ -210,9 +211,12 @@ def _b_text(r: StudyResults) -> str:
         f"independent-joint linear design predicts {pair(pid_ts, 's')} and {pair(pid_os, '%')}; "
         "where the arm departs from it, the cause is what that design ignores: gravity (which "
         "the integral must learn, sagging first) and the coupling through M12 (joint 2 is light "
-        "and is driven by link 1's acceleration). The SMC's zero overshoot is structural: with the "
-        "exact model each joint obeys ṡ = −K sat(s/Φ), so s never changes sign and e = q − q_d "
-        "approaches zero from one side. CTC-PD, with the same model and no switching, settles in "
+        "and is driven by link 1's acceleration). The SMC's zero overshoot is structural only under "
+        "two conditions, both met in B: an exact model and no torque limit. Then each joint obeys "
+        "ṡ = −K sat(s/Φ), so s never changes sign and e = q − q_d approaches zero from one side. "
+        "With a wrong model (E1) or a clipped torque (E2) the sliding condition s ṡ < 0 is lost "
+        "while the torque is at its limit, and the SMC can overshoot or first move the wrong way "
+        "(undershoot). CTC-PD, with the same model and no switching, settles in "
         f"{pair(ctc1.settling_time, 's')} with {pair(ctc1.overshoot, '%')}: in the nominal case "
         "most of the SMC's advantage over the PID comes from the model (computed torque), not from "
         "the sliding mode."
@@ -283,4 +287,21 @@ def _e2_text(r: StudyResults) -> str:
         f"|τ| ≤ {pair(lim, 'N·m')}; settling: "
         + "; ".join(f"{n}: {pair(f.steps[n].settling_time, 's')}" for n in f.runs)
         + "."
+        + _wrong_way(f.steps)
+    )
+
+
+def _wrong_way(steps: Mapping[str, StepFigures]) -> str:
+    """A sentence on the runs whose joints first move away from the target (undershoot > 0)."""
+    moved = {
+        n: s.undershoot for n, s in steps.items() if np.nanmax(s.undershoot) > UNDERSHOOT_SHOWN
+    }
+    if not moved:
+        return ""
+    runs = "; ".join(f"{n}: {pair(u, '%')}" for n, u in moved.items())
+    return (
+        f" Under the limit some joints first move the wrong way (undershoot, in percent of the "
+        f"step: {runs}): while the computed torque is clipped the sliding condition is lost, so "
+        "a zero overshoot here is no longer structural, and the overshoot column alone would "
+        "hide this."
     )

@@ -8,6 +8,7 @@ import numpy as np
 
 from pinarm.metrics import to_jsonable
 from pinarm.study import predictions
+from pinarm.study.measure import StepFigures
 from pinarm.study.runner import StudyResults
 from pinarm.study.tables import (
     PAPER_TABLE2,
@@ -22,6 +23,26 @@ STEP_COLUMNS = (
     *per_joint("settling_time", "settling", "s"),
     *per_joint("overshoot", "overshoot", "%"),
 )
+
+
+UNDERSHOOT_SHOWN = 0.05
+"""Undershoot [%] above which a table gets undershoot columns (below it they would read 0)."""
+
+
+def _undershoot_shown(figures: list[StepFigures]) -> bool:
+    return any(
+        float(np.nanmax(np.asarray(f.undershoot), initial=0.0)) > UNDERSHOOT_SHOWN for f in figures
+    )
+
+
+def _step_columns(undershoot: bool) -> tuple[Column, ...]:
+    """Settling and overshoot columns, and undershoot columns when ``undershoot``."""
+    extra = per_joint("undershoot", "undershoot (wrong way first)", "%") if undershoot else ()
+    return (*STEP_COLUMNS, *extra)
+
+
+def _step_cells(f: StepFigures, undershoot: bool) -> tuple[float, ...]:
+    return cells(f.settling_time, f.overshoot, *((f.undershoot,) if undershoot else ()))
 
 
 def _smc_name(results: StudyResults) -> str:
@@ -173,18 +194,17 @@ def predicted_steps(results: StudyResults) -> tuple[tuple[list[float], list[floa
 
 def _regulation(results: StudyResults) -> Table:
     reg = results.regulation
+    under = _undershoot_shown([s for per_move in reg.steps.values() for s in per_move])
     rows = []
     for name, per_move in reg.steps.items():
         peak = np.max(np.abs(reg.runs[name].tau), axis=0)
         for move, s in zip(reg.moves, per_move, strict=True):
-            rows.append(
-                (f"{name}, {move.name}", *cells(s.settling_time, s.overshoot, s.rise_time, peak))
-            )
+            rows.append((f"{name}, {move.name}", *_step_cells(s, under), *cells(s.rise_time, peak)))
     return Table(
         "regulation",
         "B. Pick-and-place regulation by steps: both moves",
         (
-            *STEP_COLUMNS,
+            *_step_columns(under),
             *per_joint("rise_time", "rise", "s"),
             *per_joint("peak_torque", "peak |τ|", "N·m"),
         ),
@@ -233,16 +253,16 @@ def _chattering(results: StudyResults) -> Table:
 def _robustness(results: StudyResults) -> Table:
     r = results.robustness
     c = results.config.robustness
+    under = _undershoot_shown(list(r.steps.values()))
     rows = tuple(
-        (n, *cells(r.steps[n].settling_time, r.steps[n].overshoot, r.max_after[n], r.final[n]))
-        for n in r.runs
+        (n, *_step_cells(r.steps[n], under), *cells(r.max_after[n], r.final[n])) for n in r.runs
     )
     return Table(
         "robustness",
         f"E1. Unknown {c.payload:g} kg payload, disturbance {list(c.disturbance)} N·m from "
         f"t = {c.disturbance_time:g} s",
         (
-            *STEP_COLUMNS,
+            *_step_columns(under),
             *per_joint("max_error_after", "max |e| after d", "rad"),
             *per_joint("final_error", "final |e|", "rad"),
         ),
@@ -254,17 +274,24 @@ def _robustness(results: StudyResults) -> Table:
 def _fairness(results: StudyResults) -> Table:
     f = results.fairness
     lim = results.config.fairness.torque_limit
+    under = _undershoot_shown(list(f.steps.values()))
     rows = tuple(
-        (n, *cells(f.steps[n].settling_time, f.steps[n].overshoot, f.peak[n], f.saturated[n]))
-        for n in f.runs
+        (n, *_step_cells(f.steps[n], under), *cells(f.peak[n], f.saturated[n])) for n in f.runs
     )
     return Table(
         "fairness",
         f"E2. Rest → pick under the same torque limit |τ| ≤ {lim[0]:.4g} / {lim[1]:.4g} N·m",
         (
-            *STEP_COLUMNS,
+            *_step_columns(under),
             *per_joint("peak_torque", "peak |τ|", "N·m"),
-            *per_joint("saturated", "time at limit", ""),
+            *per_joint("saturated", "share of time at limit", "-"),
         ),
         rows,
+        "Share of time at limit: the fraction of the run during which |τ| is at the limit [-]"
+        + (
+            "; undershoot: how far the joint first moves away from its target, in percent of "
+            "the step."
+            if under
+            else "."
+        ),
     )
