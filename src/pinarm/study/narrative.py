@@ -301,7 +301,7 @@ def _wrong_way(steps: Mapping[str, StepFigures]) -> str:
     runs = "; ".join(f"{n}: {pair(u, '%')}" for n, u in moved.items())
     return (
         f" Under the limit some joints first move the wrong way (undershoot, in percent of the "
-        f"step: {runs}): while the computed torque is clipped the sliding condition is lost, so "
-        "a zero overshoot here is no longer structural, and the overshoot column alone would "
-        "hide this."
+        f"step: {runs}). While the SMC's computed torque is clipped its sliding condition is lost, "
+        "so its zero overshoot is no longer structural here, and the overshoot column alone "
+        "would hide the wrong-way move."
     )
