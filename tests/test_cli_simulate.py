@@ -84,3 +84,93 @@ def test_bad_input_is_one_line_and_exit_2(
     assert main(["simulate", *args, "--duration", "0.01", "--out", str(tmp_path)]) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and words in err
+
+
+def test_a_run_that_blows_up_at_once_reports_and_still_writes(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A first-step blow-up exits 1, prints the FAILED message with time and joint, writes metrics."""
+    out = tmp_path / "run"
+    args = ["simulate", "--controller", "pid", "--kp", "1e12", "--duration", "0.05"]
+    assert main([*args, "--out", str(out)]) == 1
+    text = capsys.readouterr()
+    assert "FAILED" in text.out and "t = " in text.out and "joint" in text.out
+    assert "np.float64" not in text.out + text.err
+    with open(out / "metrics.json", encoding="utf-8") as fh:
+        m = json.load(fh)
+    assert m["success"] is False and "blew up" in m["message"]
+
+
+@pytest.mark.parametrize(
+    ("args", "words"),
+    [
+        (["--kp", "1,2,3", "--controller", "pid"], "--kp: has 3 entries, but the arm"),
+        (["--transient", "100"], "--transient"),
+        (["--transient", "-1"], "--transient"),
+        (["--dt", "1e-9", "--duration", "1e9"], "EiB of memory"),
+    ],
+)
+def test_inconsistent_options_are_named(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], args: list[str], words: str
+) -> None:
+    """Gains of the wrong size, a transient outside the run and a huge run are one-line errors."""
+    full = ["--duration", "0.5", *args] if "--duration" not in args else args
+    assert main(["simulate", *full, "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and words in err
+
+
+def test_an_output_path_that_is_a_file_is_a_user_error(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """--out naming a file, or a folder below a file, exits 2 with one line, before any run."""
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    for out in (blocker, blocker / "sub"):
+        assert main(["simulate", "--duration", "0.01", "--out", str(out)]) == 2
+        err = capsys.readouterr().err.strip()
+        assert len(err.splitlines()) == 1 and "--out" in err and "internal" not in err
+    assert blocker.read_text() == "x"
+
+
+def test_os_errors_are_user_errors(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """An OSError that escapes a command is one 'cannot write' line and exit 2, not a bug report."""
+    import pinarm.cli_simulate
+
+    def refuse(_args: object) -> int:
+        raise PermissionError(13, "Permission denied", "/nowhere/metrics.json")
+
+    monkeypatch.setattr(pinarm.cli_simulate, "run", refuse)
+    assert main(["simulate"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err == "pinarm simulate: error: cannot write /nowhere/metrics.json: Permission denied"
+
+
+def test_semi_implicit_integrator_name_and_plain_help(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """--integrator semi-implicit runs euler, and --help shows no reST markup."""
+    m = _run(tmp_path, "--integrator", "semi-implicit", "--duration", "0.05", "--transient", "0")
+    assert m["setup"]["integrator"] == "euler"
+    capsys.readouterr()
+    with pytest.raises(SystemExit):
+        main(["simulate", "--help"])
+    help_text = capsys.readouterr().out
+    assert "semi-implicit" in help_text and "pinarm.controllers.defaults" in help_text
+    assert "``" not in help_text and ":mod:" not in help_text
+
+
+def test_the_console_table_aligns_long_joint_names(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """With UR5's long joint names every row of the table has its columns at the header's places."""
+    out = tmp_path / "ur5"
+    args = ["simulate", "--arm", "ur5", "--duration", "0.02", "--transient", "0", "--out", str(out)]
+    assert main(args) == 0
+    lines = [ln for ln in capsys.readouterr().out.splitlines() if ln.startswith("  ")][:-1]
+    assert len(lines) == 7 and "shoulder_lift_joint" in lines[2]
+    assert len({len(ln) for ln in lines}) == 1  # right-aligned columns end together
+    first_col_end = lines[0].index("RMS") - 1
+    assert all(2 + len(ln.split()[0]) < first_col_end for ln in lines[1:])  # names fit the column

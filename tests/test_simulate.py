@@ -156,12 +156,14 @@ def test_a_non_finite_torque_is_reported() -> None:
 
 
 def test_result_shapes_times_and_immutability() -> None:
-    """t[i] = i·dt over ⌈duration/dt⌉ + 1 samples, arrays are (N, nv), and the result is read-only."""
+    """t[i] = i·dt over ⌊duration/dt⌋ + 1 samples (never past duration), arrays are (N, nv), and
+    the result is read-only."""
     r = simulate(ARM, SlidingMode(ARM, 1.0, 1.0, 0.1), Step(TARGET), 0.0105, dt=1e-3)
-    assert r.success and r.t.shape == (12,)
-    np.testing.assert_allclose(r.t, np.arange(12) * 1e-3)
+    assert r.success and r.t.shape == (11,) and r.t[-1] <= 0.0105
+    np.testing.assert_allclose(r.t, np.arange(11) * 1e-3)
     for name in ("q", "v", "a", "tau", "q_ref", "v_ref", "a_ref", "e", "s"):
-        assert getattr(r, name).shape == (12, 2), name
+        assert getattr(r, name).shape == (11, 2), name
+    assert simulate(ARM, ZeroTorque(), None, 0.3, dt=0.1).t.size == 4  # 0.3 / 0.1 = 2.9999...
     with pytest.raises(ValueError):
         r.q[0, 0] = 1.0
     assert r.tau_cmd is None and r.tau_ext is None
@@ -222,7 +224,11 @@ def test_continuous_joints_track_across_pi(tmp_path: Path) -> None:
         ({"reference": [1.0, 2.0]}, ConfigurationError, "reference"),
         ({"disturbance": lambda t: np.zeros(3)}, ShapeError, "disturbance"),
         ({"disturbance": 3.0}, ConfigurationError, "disturbance"),
-        ({"controller": lambda t, q, v, ref: q}, ConfigurationError, "controller"),
+        ({"controller": 3.0}, ConfigurationError, "controller"),
+        ({"duration": 5e-4}, ConfigurationError, "shorter than one step"),
+        ({"duration": 1e9, "dt": 1e-9}, ConfigurationError, r"1e\+18 samples.*EiB of memory"),
+        ({"reference": lambda t: ([0.0] * 3, [0.0] * 3, [0.0] * 3)}, ShapeError, "q_d"),
+        ({"reference": lambda t: [0.0, 0.0]}, ConfigurationError, "three vectors"),
         (
             {"controller": SlidingMode(pinarm.load_arm("ur5"), 1.0, 1.0, 1.0)},
             ConfigurationError,

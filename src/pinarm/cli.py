@@ -96,6 +96,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         except PinarmError as err:
             print(f"pinarm {args.command}: error: {err}", file=sys.stderr)
             return EXIT_ERROR
+        except OSError as err:  # a file the user named cannot be written or read
+            where = f" {err.filename}" if err.filename else ""
+            print(
+                f"pinarm {args.command}: error: cannot write{where}: {err.strerror or err}",
+                file=sys.stderr,
+            )
+            return EXIT_ERROR
         except KeyboardInterrupt:
             print(f"pinarm {args.command}: interrupted", file=sys.stderr)
             return 130

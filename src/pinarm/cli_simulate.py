@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
+import re
 from pathlib import Path
 from typing import Any
 
@@ -31,15 +33,22 @@ def numbers(text: str) -> float | list[float]:
     return values[0] if len(values) == 1 else values
 
 
+def plain(text: str) -> str:
+    """Docstring text without its reST markup (``x`` and :mod:`x` become x), for ``--help``."""
+    text = re.sub(r":\w+:`~?([^`]+)`", r"\1", text)
+    return text.replace("``", "")
+
+
 def add(sub: Any) -> None:
     """Register ``pinarm simulate``."""
     from pinarm.controllers.defaults import DEFAULT_BANDWIDTH, KINDS
-    from pinarm.simulation.simulate import INTEGRATORS
+    from pinarm.simulation.simulate import INTEGRATOR_ALIASES, INTEGRATORS
 
+    lines = (__doc__ or "").splitlines()
     p = sub.add_parser(
         "simulate",
         help="run one closed-loop experiment on an arm; write plots and metrics.json",
-        description=__doc__.splitlines()[0] + " " + " ".join(__doc__.splitlines()[2:]),
+        description=plain(lines[0] + " " + " ".join(lines[2:])),
     )
     p.add_argument(
         "--arm",
@@ -70,7 +79,11 @@ def add(sub: Any) -> None:
         "--reference", choices=REFERENCES, default="step", help="the task (default step)"
     )
     p.add_argument(
-        "--duration", type=float, default=None, help="[s] (default 5; pick-place: its length + 1)"
+        "--duration",
+        type=float,
+        default=None,
+        help="[s] (default 5; pick-place: its length + 1); the run ends at the last multiple of "
+        "dt that is <= duration",
     )
     p.add_argument("--dt", type=float, default=1e-3, help="integration step [s] (default 1e-3)")
     p.add_argument(
@@ -79,7 +92,13 @@ def add(sub: Any) -> None:
         default=None,
         help="control period [s], a multiple of dt (default dt)",
     )
-    p.add_argument("--integrator", choices=INTEGRATORS, default="rk4")
+    p.add_argument(
+        "--integrator",
+        choices=(*INTEGRATORS, *INTEGRATOR_ALIASES),
+        default="rk4",
+        help="rk4 (default), euler (semi-implicit Euler, also called semi-implicit or "
+        "semi-implicit-euler) or adaptive (scipy's RK45)",
+    )
     g = p.add_argument_group("poses and references (angles in rad, one number or one per joint)")
     g.add_argument("--start", type=numbers, default=None, help="initial pose (default neutral)")
     g.add_argument("--target", type=numbers, default=None, help="step target / pick pose")
@@ -135,8 +154,9 @@ def add(sub: Any) -> None:
     p.add_argument(
         "--transient",
         type=float,
-        default=1.0,
-        help="tracking metrics also after this time [s] (default 1)",
+        default=None,
+        help="tracking metrics also after this time [s], 0 <= transient < duration (default 1, "
+        "skipped for runs of 1 s or less)",
     )
     p.add_argument(
         "--out",
@@ -199,19 +219,28 @@ def run(args: argparse.Namespace) -> int:
     from pinarm.simulation import simulate
     from pinarm.simulation.report import experiment_metrics, write_plots
 
+    _prepare_out(args.out)
     model_arm = load_arm(args.arm, package_dirs=args.package_dir, gravity=args.gravity)
     plant = model_arm.with_payload(args.payload) if args.payload else model_arm
     reference, start = build_reference(model_arm, args)
     gains = default_gains(model_arm, args.controller, args.bandwidth)
     for name in gains:
-        if getattr(args, name, None) is not None:
-            gains[name] = getattr(args, name)
+        value = getattr(args, name, None)
+        if value is not None:
+            _check_gain_size(model_arm, value, name)
+            gains[name] = value
     extra = {"switching": args.switching} if args.controller == "smc" else {}
     extra = {"derivative": args.derivative} if args.controller == "pid" else extra
     controller = make_controller(args.controller, model_arm, **gains, **extra)
     duration = args.duration
     if duration is None:
         duration = reference.duration + 1.0 if args.reference == "pick-place" else 5.0
+    transient = 1.0 if args.transient is None else args.transient
+    if args.transient is not None and not 0.0 <= transient < duration:
+        raise ConfigurationError(
+            f"--transient: must be >= 0 s and shorter than the duration {duration:g} s, "
+            f"got {transient:g} s"
+        )
     limit = args.torque_limit
     if limit is not None and limit != "urdf":
         try:
@@ -229,8 +258,7 @@ def run(args: argparse.Namespace) -> int:
         control_dt=args.control_dt,
         torque_limit=limit,
     )
-    args.out.mkdir(parents=True, exist_ok=True)
-    metrics = experiment_metrics(result, reference, start, args.transient)
+    metrics = experiment_metrics(result, reference, start, transient)
     metrics["setup"] = {
         "arm": model_arm.name,
         "source": str(model_arm.urdf_path),
@@ -244,7 +272,7 @@ def run(args: argparse.Namespace) -> int:
         "duration": duration,
         "dt": args.dt,
         "control_dt": result.control_dt,
-        "integrator": args.integrator,
+        "integrator": result.integrator,
         "torque_limit": limit,
     }
     with open(args.out / "metrics.json", "w", encoding="utf-8") as fh:
@@ -254,13 +282,39 @@ def run(args: argparse.Namespace) -> int:
     return 0 if result.success else 1
 
 
+def _prepare_out(out: Path) -> None:
+    """Create the output folder up front; a file in the way or no permission is a user error."""
+    if out.exists() and not out.is_dir():
+        raise ConfigurationError(f"--out: {out} is a file, not a folder; give a folder to write to")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as err:
+        raise ConfigurationError(
+            f"--out: cannot create the folder {out} ({err.strerror or err}); give a writable folder"
+        ) from None
+    if not os.access(out, os.W_OK | os.X_OK):
+        raise ConfigurationError(f"--out: cannot write to the folder {out}; give a writable folder")
+
+
+def _check_gain_size(arm: Any, value: float | list[float], name: str) -> None:
+    """A per-joint gain must have one entry per joint of the arm."""
+    if isinstance(value, list) and len(value) != arm.nv:
+        raise ConfigurationError(
+            f"--{name}: has {len(value)} entries, but the arm {arm.name!r} has {arm.nv} joints; "
+            f"give 1 number or {arm.nv} (one per joint)"
+        )
+
+
 def _print_summary(result: Any, metrics: dict[str, Any], out: Path) -> None:
     status = "ok" if result.success else "FAILED"
     print(f"{result.controller}: {status} — {result.message}")
-    track, torque = metrics["tracking"], metrics["torque"]
-    print(f"  {'joint':<16} {'RMS e [rad]':>12} {'max |e| [rad]':>14} {'peak |τ| [N·m]':>15}")
-    for j, name in enumerate(metrics["joints"]):
-        row = (track["rms"][j], track["max"][j], torque["peak"][j])
+    track, torque = metrics["tracking"] or {}, metrics["torque"]
+    names = metrics["joints"]
+    w = max(5, *(len(n) for n in names)) if names else 5
+    print(f"  {'joint':<{w}} {'RMS e [rad]':>12} {'max |e| [rad]':>14} {'peak |τ| [N·m]':>15}")
+    for j, name in enumerate(names):
+        row = [track.get(key, [None] * len(names))[j] for key in ("rms", "max")]
+        row.append((torque["peak"] or [None] * len(names))[j])
         cells = ["-" if x is None else f"{x:.4g}" for x in row]
-        print(f"  {name:<16} {cells[0]:>12} {cells[1]:>14} {cells[2]:>15}")
+        print(f"  {name:<{w}} {cells[0]:>12} {cells[1]:>14} {cells[2]:>15}")
     print(f"  wrote {out}/metrics.json, tracking.png, error.png, torque.png")

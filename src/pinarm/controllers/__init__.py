@@ -2,6 +2,7 @@
 
 from pinarm.controllers.base import Controller, ModelBasedController
 from pinarm.controllers.computed_torque import ComputedTorquePD
+from pinarm.controllers.function import FunctionController
 from pinarm.controllers.pid import PID
 from pinarm.controllers.sliding_mode import SlidingMode
 from pinarm.controllers.zero import ZeroTorque
@@ -9,6 +10,7 @@ from pinarm.controllers.zero import ZeroTorque
 __all__ = [  # noqa: RUF022 (plain sorted())
     "ComputedTorquePD",
     "Controller",
+    "FunctionController",
     "ModelBasedController",
     "PID",
     "SlidingMode",

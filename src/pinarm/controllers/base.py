@@ -8,6 +8,11 @@ A controller is called with the time, the measured state and the reference sampl
   calls every control step: no checks, and the result may be an internal buffer that the next
   call overwrites.
 
+A subclass implements either: ``compute`` (then ``__call__`` checks the inputs and calls it), or
+its own ``__call__(t, q, v, ref)`` (then ``compute`` calls it); a subclass with neither cannot
+be instantiated. Functions and objects that are not Controllers are wrapped by
+:class:`~pinarm.controllers.FunctionController`.
+
 Before a run, :func:`pinarm.simulate` calls :meth:`Controller.bind` once with the plant and the
 actuators' torque limit: the controller checks its sizes against the arm and learns the limit
 (the :class:`~pinarm.PID` uses it for integral anti-windup). Then it calls :meth:`reset`.
@@ -20,7 +25,6 @@ angles to a configuration, ``q_d ↦ integrate(neutral, q_d)``, and takes Pinocc
 
 from __future__ import annotations
 
-from abc import ABC, abstractmethod
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -34,7 +38,7 @@ if TYPE_CHECKING:
     from pinarm.arm import Arm
 
 
-class Controller(ABC):
+class Controller:
     """Base class of the controllers: sizes, binding to an arm, input checks, joint errors.
 
     Attributes:
@@ -47,6 +51,15 @@ class Controller(ABC):
     """
 
     name: str = "controller"
+
+    def __new__(cls, *args: Any, **kwargs: Any) -> Controller:
+        if cls.compute is Controller.compute and cls.__call__ is Controller.__call__:
+            raise TypeError(
+                f"{cls.__name__} is a Controller without a control law: implement "
+                "compute(self, t, q, v, q_d, qd_d, qdd_d) -> tau (the fast path) or "
+                "__call__(self, t, q, v, ref) -> tau"
+            )
+        return super().__new__(cls)
 
     def __init__(self, nq: int | None = None, nv: int | None = None) -> None:
         self.nq = nq
@@ -94,7 +107,7 @@ class Controller(ABC):
         self._setup(self.nv)
         self._ready = True
 
-    def _setup(self, nv: int) -> None:  # noqa: B027 (optional hook)
+    def _setup(self, nv: int) -> None:
         """Hook: broadcast the gains to ``nv`` joints and allocate buffers."""
 
     def reset(self) -> None:
@@ -140,7 +153,6 @@ class Controller(ABC):
         qdd_d = vector(ref[2], self.nv, "qdd_d")
         return np.array(self.compute(float(t), q, v, q_d, qd_d, qdd_d))
 
-    @abstractmethod
     def compute(
         self,
         t: float,
@@ -161,9 +173,11 @@ class Controller(ABC):
             qdd_d: desired acceleration, shape (nv,).
 
         Returns:
-            τ, a float64 array of shape (nv,) [N·m]; it may be an internal buffer that the next
-            call overwrites (:func:`pinarm.simulate` checks the shape once before the run).
+            τ, a float64 numpy array of shape (nv,) [N·m]; it may be an internal buffer that the
+            next call overwrites (:func:`pinarm.simulate` checks the type and shape once before
+            the run). The default calls a subclass's own ``__call__(t, q, v, ref)``.
         """
+        return np.asarray(self(t, q, v, (q_d, qd_d, qdd_d)), dtype=np.float64)
 
     def error(self, q: np.ndarray, q_d: np.ndarray) -> np.ndarray:
         """The position error e = q ⊖ q_d, shape (nv,): ``q − q_d``, or Pinocchio's

@@ -23,7 +23,7 @@ def time_vector(t: npt.ArrayLike, *, min_samples: int = 2) -> np.ndarray:
     if (steps <= 0).any():
         k = int(np.argmax(steps <= 0))
         raise ConfigurationError(
-            f"t: must be strictly increasing, but t[{k + 1}] = {arr[k + 1]!r} <= t[{k}] = {arr[k]!r}"
+            f"t: must be strictly increasing, but t[{k + 1}] = {arr[k + 1]:g} <= t[{k}] = {arr[k]:g}"
         )
     return arr
 
@@ -57,8 +57,9 @@ def window(
     keep = t >= after
     count = int(keep.sum())
     if count < min_samples:
+        end = f"which ends at {t[-1]:g} s" if t.size else "which is empty"
         raise ConfigurationError(
-            f"after: {after!r} s leaves {count} sample(s) of t (which ends at {t[-1]!r} s), "
+            f"after: {after:g} s leaves {count} sample(s) of t ({end}), "
             f"at least {min_samples} are needed; choose an earlier time"
         )
     return t[keep], x[keep]

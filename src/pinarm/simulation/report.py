@@ -18,12 +18,16 @@ def experiment_metrics(
     from pinarm import metrics as m
 
     t, e, tau = result.t, result.e, result.tau
+    enough = t.size >= 2  # a run that failed on its first steps has no metrics, only a message
     out: dict[str, Any] = {
         "success": result.success,
         "message": result.message,
         "joints": list(result.joint_names),
-        "tracking": m.tracking_metrics(t, e).as_dict(),
-        "torque": {"peak": m.peak_torque(t, tau).tolist(), "rms": m.rms_torque(t, tau).tolist()},
+        "tracking": m.tracking_metrics(t, e).as_dict() if enough else None,
+        "torque": {
+            "peak": m.peak_torque(t, tau).tolist() if enough else None,
+            "rms": m.rms_torque(t, tau).tolist() if enough else None,
+        },
         "units": {
             "error": "rad (m for prismatic)",
             "torque": "N*m (N)",
@@ -31,7 +35,7 @@ def experiment_metrics(
             "overshoot": "%",
         },
     }
-    if t.size and t[-1] > transient:
+    if enough and t[-1] > transient:
         out["tracking_after_transient"] = m.tracking_metrics(t, e, after=transient).as_dict()
     if t.size >= 4 and result.dt > 0:
         cutoff = min(10.0, 0.4 / result.dt)

@@ -13,21 +13,30 @@ import pinocchio as pin
 from pinarm._checks import vector
 from pinarm.arm import Arm
 from pinarm.controllers.base import Controller
+from pinarm.controllers.function import FunctionController
 from pinarm.errors import ConfigurationError, ShapeError
 from pinarm.references.base import Reference
+from pinarm.references.function import FunctionReference
 from pinarm.references.step import Step
 from pinarm.simulation.loops import VELOCITY_BOUND, Failure, Plan, Record, run_adaptive, run_fixed
 from pinarm.simulation.result import SimulationResult
 
 INTEGRATORS = ("rk4", "euler", "adaptive")
+"""The integrators' canonical names (the result's ``integrator`` is one of these)."""
+
+INTEGRATOR_ALIASES = {"semi-implicit": "euler", "semi-implicit-euler": "euler"}
+"""Other accepted names: the issue's "semi-implicit Euler" is ``"euler"``."""
+
+MAX_SAMPLES = 50_000_000
+"""The most samples a run may record (⌊duration / dt⌋ + 1); more is refused before allocating."""
 
 Disturbance = Callable[[float], npt.ArrayLike]
 
 
 def simulate(
     arm: Arm,
-    controller: Controller,
-    reference: Reference | None,
+    controller: Controller | Callable[..., Any],
+    reference: Reference | Callable[[float], Any] | None,
     duration: float,
     dt: float = 1e-3,
     q0: npt.ArrayLike | None = None,
@@ -53,16 +62,22 @@ def simulate(
     Args:
         arm: the plant.
         controller: a :class:`~pinarm.controllers.Controller`; :func:`simulate` calls its
-            ``bind(arm, limit)`` and ``reset()`` first.
+            ``bind(arm, limit)`` and ``reset()`` first. Or any function
+            ``f(t, q, v, ref) -> tau`` with ``ref = (q_d, qd_d, qdd_d)``, or an object with such a
+            ``__call__`` and a ``reset()``: it is wrapped in a
+            :class:`~pinarm.controllers.FunctionController`.
         reference: the desired trajectory, with ``n == arm.nv``; ``None`` holds the start pose.
-        duration: simulated time [s], > 0; the run has ⌈duration / dt⌉ steps.
+            Any function ``ref(t) -> (q_d, qd_d, qdd_d)`` is wrapped in a
+            :class:`~pinarm.references.FunctionReference`.
+        duration: simulated time [s], ≥ dt; the run has ⌊duration / dt⌋ steps (up to a
+            rounding of 1e-9 steps), so it ends at the last multiple of dt that is ≤ duration.
         dt: integration and sampling step [s], > 0.
         q0: initial configuration, shape (nq,), or joint angles, shape (nv,); default: the
             reference's :attr:`~pinarm.references.Reference.start` (where it is just before
             t = 0: a Step's ``initial`` pose, a Quintic's ``start``, a PickAndPlace's home).
         v0: initial joint velocity, shape (nv,) [rad/s]; default zeros.
-        integrator: ``"rk4"`` (fixed step, default), ``"euler"`` (semi-implicit) or
-            ``"adaptive"`` (scipy's RK45 with ``rtol``/``atol`` over every sample interval, a
+        integrator: ``"rk4"`` (fixed step, default), ``"euler"`` (semi-implicit Euler; also
+            accepted as ``"semi-implicit"`` or ``"semi-implicit-euler"``) or ``"adaptive"`` (scipy's RK45 with ``rtol``/``atol`` over every sample interval, a
             cross-check).
         control_dt: control period [s], a whole multiple of ``dt``; default ``dt``.
         torque_limit: |τ_i| ≤ limit_i: a number, one per joint (``inf`` for none), or
@@ -77,29 +92,37 @@ def simulate(
         joint, and the arrays end at the last valid sample.
 
     Raises:
-        ConfigurationError: a bad option (step, integrator, limit, ...).
+        ConfigurationError: a bad option (step, integrator, limit, ...), or more than
+            :data:`MAX_SAMPLES` samples.
         ShapeError: a vector of the wrong size.
     """
     if not isinstance(arm, Arm):
         raise ConfigurationError(f"arm: expected a pinarm.Arm, got {type(arm).__name__}")
     if not isinstance(controller, Controller):
-        raise ConfigurationError(
-            f"controller: expected a pinarm Controller (PID, SlidingMode, ...), got "
-            f"{type(controller).__name__}"
-        )
+        if not callable(controller):
+            raise ConfigurationError(
+                f"controller: expected a pinarm Controller (PID, SlidingMode, ...) or a function "
+                f"(t, q, v, ref) -> tau, got {type(controller).__name__}"
+            )
+        controller = FunctionController(controller)
     dt = _positive(dt, "dt")
     duration = _positive(duration, "duration")
+    integrator = INTEGRATOR_ALIASES.get(integrator, integrator)
     if integrator not in INTEGRATORS:
+        names = (*INTEGRATORS, *INTEGRATOR_ALIASES)
         raise ConfigurationError(
-            f"integrator: expected one of {', '.join(map(repr, INTEGRATORS))}, got {integrator!r}"
+            f"integrator: expected one of {', '.join(map(repr, names))}, got {integrator!r}"
         )
     ratio = _ratio(control_dt, dt)
+    n_steps = _step_count(arm, duration, dt)
     if reference is not None:
         if not isinstance(reference, Reference):
-            raise ConfigurationError(
-                f"reference: expected a pinarm Reference (Step, Sinusoid, ...), got "
-                f"{type(reference).__name__}"
-            )
+            if not callable(reference):
+                raise ConfigurationError(
+                    f"reference: expected a pinarm Reference (Step, Sinusoid, ...) or a function "
+                    f"t -> (q_d, qd_d, qdd_d), got {type(reference).__name__}"
+                )
+            reference = FunctionReference(reference, arm.nv)
         if reference.n != arm.nv:
             raise ShapeError("reference (its n, one entry per joint)", (arm.nv,), (reference.n,))
     q_start = _initial_configuration(arm, reference, q0)
@@ -112,7 +135,6 @@ def simulate(
     controller.bind(arm, limit)
     _check_controller_output(controller, reference, q_start, v_start)
     controller.reset()
-    n_steps = max(1, math.ceil(duration / dt - 1e-9))
     plan = Plan(
         arm.model, controller, reference, n_steps, dt, ratio, q_start, v_start, limit,
         disturbance, integrator, rtol, atol,
@@ -130,6 +152,33 @@ def _positive(x: float, name: str) -> float:
     if not (math.isfinite(value) and value > 0):
         raise ConfigurationError(f"{name}: must be a finite time > 0 s, got {value}")
     return value
+
+
+def _step_count(arm: Arm, duration: float, dt: float) -> int:
+    """⌊duration / dt⌋ (within 1e-9 steps), at least 1, and at most MAX_SAMPLES − 1."""
+    steps = math.floor(duration / dt + 1e-9)
+    if steps < 1:
+        raise ConfigurationError(
+            f"duration: {duration:g} s is shorter than one step dt = {dt:g} s; give duration >= dt"
+        )
+    if steps + 1 > MAX_SAMPLES:
+        columns = 1 + arm.nq + 9 * arm.nv  # t, q, and (at most) nine (N, nv) arrays
+        size = 8.0 * (steps + 1) * columns
+        raise ConfigurationError(
+            f"duration / dt = {duration:g} s / {dt:g} s gives {steps + 1:.3g} samples, more than "
+            f"the {MAX_SAMPLES:.0e} a run may record (they would take {_bytes(size)} of memory); "
+            "use a larger dt or a shorter duration"
+        )
+    return int(steps)
+
+
+def _bytes(size: float) -> str:
+    """A byte count with a binary prefix, e.g. ``"6.94 EiB"``."""
+    for unit in ("B", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB"):
+        if size < 1024.0 or unit == "EiB":
+            return f"{size:.3g} {unit}"
+        size /= 1024.0
+    raise AssertionError("unreachable")
 
 
 def _ratio(control_dt: float | None, dt: float) -> int:
@@ -217,9 +266,21 @@ def _check_controller_output(
     """One probe call of the fast path at the start state (the caller resets afterwards)."""
     controller.reset()
     tau = controller.compute(0.0, q.copy(), v.copy(), *reference(0.0))
-    if not isinstance(tau, np.ndarray) or tau.dtype != np.float64 or tau.shape != v.shape:
-        got = np.shape(tau)
-        raise ShapeError(f"torque returned by {controller.name}.compute()", v.shape, got)
+    where = (
+        f"torque returned by the controller function {controller.name!r}"
+        if isinstance(controller, FunctionController)
+        else f"torque returned by {type(controller).__name__}.compute()"
+    )
+    if np.shape(tau) != v.shape:
+        raise ShapeError(where, v.shape, np.shape(tau))
+    if not isinstance(tau, np.ndarray) or tau.dtype != np.float64:
+        kind = type(tau).__name__
+        kind += f" of {tau.dtype}" if isinstance(tau, np.ndarray) else ""
+        raise ConfigurationError(
+            f"{where}: must be a float64 numpy array of shape {v.shape}, got a {kind}; return "
+            "np.asarray(tau, dtype=float), or implement __call__(t, q, v, ref) instead, which "
+            "may return any array-like"
+        )
 
 
 def _allocate(arm: Arm, plan: Plan) -> Record:
