@@ -95,3 +95,14 @@ def test_bad_error_signals_raise() -> None:
         rms_error(t[::-1], np.zeros(5))
     with pytest.raises(NonFiniteError, match="after"):
         max_error(t, np.zeros(5), after=math.nan)
+
+
+def test_window_and_order_messages_print_plain_numbers() -> None:
+    """Error messages show times as plain numbers (1, 0.5), never as np.float64(...) reprs."""
+    t = np.linspace(0.0, 1.0, 11)
+    with pytest.raises(
+        ConfigurationError, match=r"after: 1 s leaves 1 sample\(s\) of t \(which ends at 1 s\)"
+    ):
+        rms_error(t, t, after=np.float64(1.0))
+    with pytest.raises(ConfigurationError, match=r"t\[2\] = 0.5 <= t\[1\] = 0.5"):
+        rms_error([0.0, 0.5, 0.5], [0.0, 0.0, 0.0])
