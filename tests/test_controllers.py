@@ -154,3 +154,12 @@ def test_binding_to_an_arm_of_another_size_raises() -> None:
     with pytest.raises(ConfigurationError, match="nv = 3"):
         PID([1.0, 1.0, 1.0], 0.0, 0.0).bind(ARM)
     PID(1.0, 0.0, 0.0).bind(ARM)  # scalar gains fit any arm
+
+
+def test_per_joint_gains_of_different_sizes_name_both() -> None:
+    """PID gains with 3 and 2 entries are refused with a message naming both gains and sizes."""
+    from pinarm import PID
+    from pinarm.errors import ShapeError
+
+    with pytest.raises(ShapeError, match=r"ki \(per-joint gains must agree, kp has 3\)"):
+        PID([1.0, 2.0, 3.0], [1.0, 2.0], 0.0)

@@ -217,7 +217,7 @@ def run(args: argparse.Namespace) -> int:
     from pinarm.controllers.defaults import default_gains, make_controller
     from pinarm.loading import load_arm
     from pinarm.simulation import simulate
-    from pinarm.simulation.report import experiment_metrics, write_plots
+    from pinarm.simulation.report import experiment_metrics, print_summary, write_plots
 
     _prepare_out(args.out)
     model_arm = load_arm(args.arm, package_dirs=args.package_dir, gravity=args.gravity)
@@ -278,7 +278,7 @@ def run(args: argparse.Namespace) -> int:
     with open(args.out / "metrics.json", "w", encoding="utf-8") as fh:
         json.dump(metrics, fh, indent=2, allow_nan=False)
     write_plots(result, args.out, f"{model_arm.name}: {controller.name}, {args.reference}")
-    _print_summary(result, metrics, args.out)
+    print_summary(result, metrics, args.out)
     return 0 if result.success else 1
 
 
@@ -303,18 +303,3 @@ def _check_gain_size(arm: Any, value: float | list[float], name: str) -> None:
             f"--{name}: has {len(value)} entries, but the arm {arm.name!r} has {arm.nv} joints; "
             f"give 1 number or {arm.nv} (one per joint)"
         )
-
-
-def _print_summary(result: Any, metrics: dict[str, Any], out: Path) -> None:
-    status = "ok" if result.success else "FAILED"
-    print(f"{result.controller}: {status} — {result.message}")
-    track, torque = metrics["tracking"] or {}, metrics["torque"]
-    names = metrics["joints"]
-    w = max(5, *(len(n) for n in names)) if names else 5
-    print(f"  {'joint':<{w}} {'RMS e [rad]':>12} {'max |e| [rad]':>14} {'peak |τ| [N·m]':>15}")
-    for j, name in enumerate(names):
-        row = [track.get(key, [None] * len(names))[j] for key in ("rms", "max")]
-        row.append((torque["peak"] or [None] * len(names))[j])
-        cells = ["-" if x is None else f"{x:.4g}" for x in row]
-        print(f"  {name:<{w}} {cells[0]:>12} {cells[1]:>14} {cells[2]:>15}")
-    print(f"  wrote {out}/metrics.json, tracking.png, error.png, torque.png")

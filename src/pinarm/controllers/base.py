@@ -211,12 +211,15 @@ def gains(value: npt.ArrayLike, name: str, *, positive: bool = False) -> np.ndar
 def gain_size(*arrays: tuple[str, np.ndarray]) -> int | None:
     """The joint count shared by the per-joint gains, ``None`` if all are scalars."""
     n: int | None = None
+    first = ""
     for name, arr in arrays:
         if arr.ndim == 1:
             if n is None:
-                n = arr.shape[0]
+                n, first = arr.shape[0], name
             elif arr.shape[0] != n:
-                raise ShapeError(name, (n,), arr.shape)
+                raise ShapeError(
+                    f"{name} (per-joint gains must agree, {first} has {n})", (n,), arr.shape
+                )
     return n
 
 

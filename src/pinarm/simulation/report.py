@@ -86,3 +86,19 @@ def write_plots(result: SimulationResult, out: Path, title: str) -> list[Path]:
         fig.savefig(path, dpi=110)
         paths.append(path)
     return paths
+
+
+def print_summary(result: SimulationResult, metrics: dict[str, Any], out: Path) -> None:
+    """The console summary: the outcome, then RMS e, max |e| and peak |τ| per joint."""
+    status = "ok" if result.success else "FAILED"
+    print(f"{result.controller}: {status} — {result.message}")
+    track, torque = metrics["tracking"] or {}, metrics["torque"]
+    names = metrics["joints"]
+    w = max(5, *(len(n) for n in names)) if names else 5
+    print(f"  {'joint':<{w}} {'RMS e [rad]':>12} {'max |e| [rad]':>14} {'peak |τ| [N·m]':>15}")
+    for j, name in enumerate(names):
+        row = [track.get(key, [None] * len(names))[j] for key in ("rms", "max")]
+        row.append((torque["peak"] or [None] * len(names))[j])
+        cells = ["-" if x is None else f"{x:.4g}" for x in row]
+        print(f"  {name:<{w}} {cells[0]:>12} {cells[1]:>14} {cells[2]:>15}")
+    print(f"  wrote {out}/metrics.json, tracking.png, error.png, torque.png")

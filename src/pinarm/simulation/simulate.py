@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 from typing import Any
 
@@ -13,11 +12,22 @@ import pinocchio as pin
 from pinarm._checks import vector
 from pinarm.arm import Arm
 from pinarm.controllers.base import Controller
-from pinarm.controllers.function import FunctionController
-from pinarm.errors import ConfigurationError, ShapeError
+from pinarm.errors import ConfigurationError
 from pinarm.references.base import Reference
-from pinarm.references.function import FunctionReference
 from pinarm.references.step import Step
+from pinarm.simulation.checks import (
+    Disturbance,
+    angles,
+    as_controller,
+    as_reference,
+    check_controller_output,
+    check_disturbance,
+    control_ratio,
+    initial_configuration,
+    positive,
+    step_count,
+    torque_limit_vector,
+)
 from pinarm.simulation.loops import VELOCITY_BOUND, Failure, Plan, Record, run_adaptive, run_fixed
 from pinarm.simulation.result import SimulationResult
 
@@ -26,11 +36,6 @@ INTEGRATORS = ("rk4", "euler", "adaptive")
 
 INTEGRATOR_ALIASES = {"semi-implicit": "euler", "semi-implicit-euler": "euler"}
 """Other accepted names: the issue's "semi-implicit Euler" is ``"euler"``."""
-
-MAX_SAMPLES = 50_000_000
-"""The most samples a run may record (⌊duration / dt⌋ + 1); more is refused before allocating."""
-
-Disturbance = Callable[[float], npt.ArrayLike]
 
 
 def simulate(
@@ -93,47 +98,33 @@ def simulate(
 
     Raises:
         ConfigurationError: a bad option (step, integrator, limit, ...), or more than
-            :data:`MAX_SAMPLES` samples.
+            :data:`~pinarm.simulation.checks.MAX_SAMPLES` samples.
         ShapeError: a vector of the wrong size.
     """
     if not isinstance(arm, Arm):
         raise ConfigurationError(f"arm: expected a pinarm.Arm, got {type(arm).__name__}")
-    if not isinstance(controller, Controller):
-        if not callable(controller):
-            raise ConfigurationError(
-                f"controller: expected a pinarm Controller (PID, SlidingMode, ...) or a function "
-                f"(t, q, v, ref) -> tau, got {type(controller).__name__}"
-            )
-        controller = FunctionController(controller)
-    dt = _positive(dt, "dt")
-    duration = _positive(duration, "duration")
+    controller = as_controller(controller)
+    dt = positive(dt, "dt")
+    duration = positive(duration, "duration")
     integrator = INTEGRATOR_ALIASES.get(integrator, integrator)
     if integrator not in INTEGRATORS:
         names = (*INTEGRATORS, *INTEGRATOR_ALIASES)
         raise ConfigurationError(
             f"integrator: expected one of {', '.join(map(repr, names))}, got {integrator!r}"
         )
-    ratio = _ratio(control_dt, dt)
-    n_steps = _step_count(arm, duration, dt)
+    ratio = control_ratio(control_dt, dt)
+    n_steps = step_count(arm, duration, dt)
     if reference is not None:
-        if not isinstance(reference, Reference):
-            if not callable(reference):
-                raise ConfigurationError(
-                    f"reference: expected a pinarm Reference (Step, Sinusoid, ...) or a function "
-                    f"t -> (q_d, qd_d, qdd_d), got {type(reference).__name__}"
-                )
-            reference = FunctionReference(reference, arm.nv)
-        if reference.n != arm.nv:
-            raise ShapeError("reference (its n, one entry per joint)", (arm.nv,), (reference.n,))
-    q_start = _initial_configuration(arm, reference, q0)
+        reference = as_reference(reference, arm.nv)
+    q_start = initial_configuration(arm, reference, q0)
     if reference is None:
-        reference = Step(_angles(arm, q_start))
+        reference = Step(angles(arm, q_start))
     v_start = np.zeros(arm.nv) if v0 is None else vector(v0, arm.nv, "v0").copy()
-    limit = _torque_limit(arm, torque_limit)
+    limit = torque_limit_vector(arm, torque_limit)
     if disturbance is not None:
-        _check_disturbance(disturbance, arm.nv)
+        check_disturbance(disturbance, arm.nv)
     controller.bind(arm, limit)
-    _check_controller_output(controller, reference, q_start, v_start)
+    check_controller_output(controller, reference, q_start, v_start)
     controller.reset()
     plan = Plan(
         arm.model, controller, reference, n_steps, dt, ratio, q_start, v_start, limit,
@@ -142,145 +133,6 @@ def simulate(
     record = _allocate(arm, plan)
     n, failure = (run_adaptive if integrator == "adaptive" else run_fixed)(plan, record)
     return _result(arm, plan, record, n, failure)
-
-
-def _positive(x: float, name: str) -> float:
-    try:
-        value = float(x)
-    except (TypeError, ValueError) as err:
-        raise ConfigurationError(f"{name}: expected a number of seconds, got {x!r}") from err
-    if not (math.isfinite(value) and value > 0):
-        raise ConfigurationError(f"{name}: must be a finite time > 0 s, got {value}")
-    return value
-
-
-def _step_count(arm: Arm, duration: float, dt: float) -> int:
-    """⌊duration / dt⌋ (within 1e-9 steps), at least 1, and at most MAX_SAMPLES − 1."""
-    steps = math.floor(duration / dt + 1e-9)
-    if steps < 1:
-        raise ConfigurationError(
-            f"duration: {duration:g} s is shorter than one step dt = {dt:g} s; give duration >= dt"
-        )
-    if steps + 1 > MAX_SAMPLES:
-        columns = 1 + arm.nq + 9 * arm.nv  # t, q, and (at most) nine (N, nv) arrays
-        size = 8.0 * (steps + 1) * columns
-        raise ConfigurationError(
-            f"duration / dt = {duration:g} s / {dt:g} s gives {steps + 1:.3g} samples, more than "
-            f"the {MAX_SAMPLES:.0e} a run may record (they would take {_bytes(size)} of memory); "
-            "use a larger dt or a shorter duration"
-        )
-    return int(steps)
-
-
-def _bytes(size: float) -> str:
-    """A byte count with a binary prefix, e.g. ``"6.94 EiB"``."""
-    for unit in ("B", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB"):
-        if size < 1024.0 or unit == "EiB":
-            return f"{size:.3g} {unit}"
-        size /= 1024.0
-    raise AssertionError("unreachable")
-
-
-def _ratio(control_dt: float | None, dt: float) -> int:
-    if control_dt is None:
-        return 1
-    cdt = _positive(control_dt, "control_dt")
-    ratio = cdt / dt
-    whole = round(ratio)
-    if whole < 1 or abs(ratio - whole) > 1e-9 * max(ratio, 1.0):
-        raise ConfigurationError(
-            f"control_dt: must be a whole multiple of dt = {dt:g} s, got {cdt:g} s "
-            f"(= {ratio:.6g} dt); choose dt that divides the control period"
-        )
-    return int(whole)
-
-
-def _angles(arm: Arm, q: np.ndarray) -> np.ndarray:
-    """Joint angles of a configuration, measured from the neutral pose."""
-    if arm.nq == arm.nv:
-        return q.copy()
-    return np.array(pin.difference(arm.model, pin.neutral(arm.model), q))
-
-
-def _initial_configuration(
-    arm: Arm, reference: Reference | None, q0: npt.ArrayLike | None
-) -> np.ndarray:
-    if q0 is None:
-        if reference is None:
-            return arm.neutral()
-        q = vector(reference.start, arm.nv, "reference.start")
-    else:
-        q = np.asarray(q0, dtype=np.float64)
-        if q.shape != (arm.nq,) and q.shape != (arm.nv,):
-            raise ShapeError("q0", (arm.nq,), q.shape)
-        q = vector(q, q.shape[0], "q0")
-        if q.shape == (arm.nq,):
-            return q.copy()
-    if arm.nq == arm.nv:
-        return q.copy()
-    return np.array(pin.integrate(arm.model, pin.neutral(arm.model), q))
-
-
-def _torque_limit(arm: Arm, value: float | npt.ArrayLike | str | None) -> np.ndarray | None:
-    if value is None:
-        return None
-    if isinstance(value, str):
-        if value != "urdf":
-            raise ConfigurationError(
-                f"torque_limit: expected a number, one number per joint or 'urdf', got {value!r}"
-            )
-        limit = arm.effort_limit
-        bad = [n for n, x in zip(arm.joint_names, limit, strict=False) if not x > 0]
-        if bad:
-            raise ConfigurationError(
-                f"torque_limit='urdf': the URDF gives no positive effort limit for joint(s) "
-                f"{', '.join(bad)}; pass the limits as numbers instead"
-            )
-        return limit
-    try:
-        arr = np.array(value, dtype=np.float64)
-    except (TypeError, ValueError) as err:
-        raise ConfigurationError("torque_limit: expected numbers [N·m]") from err
-    if arr.ndim == 0:
-        arr = np.full(arm.nv, float(arr))
-    if arr.shape != (arm.nv,):
-        raise ShapeError("torque_limit", (arm.nv,), arr.shape)
-    if np.isnan(arr).any() or (arr <= 0).any():
-        raise ConfigurationError(
-            f"torque_limit: every entry must be > 0 N·m (inf for none), got {arr.tolist()}"
-        )
-    return arr
-
-
-def _check_disturbance(disturbance: Disturbance, nv: int) -> None:
-    if not callable(disturbance):
-        raise ConfigurationError(
-            f"disturbance: expected a function t -> tau_ext, got {type(disturbance).__name__}"
-        )
-    vector(disturbance(0.0), nv, "disturbance(0)")
-
-
-def _check_controller_output(
-    controller: Controller, reference: Reference, q: np.ndarray, v: np.ndarray
-) -> None:
-    """One probe call of the fast path at the start state (the caller resets afterwards)."""
-    controller.reset()
-    tau = controller.compute(0.0, q.copy(), v.copy(), *reference(0.0))
-    where = (
-        f"torque returned by the controller function {controller.name!r}"
-        if isinstance(controller, FunctionController)
-        else f"torque returned by {type(controller).__name__}.compute()"
-    )
-    if np.shape(tau) != v.shape:
-        raise ShapeError(where, v.shape, np.shape(tau))
-    if not isinstance(tau, np.ndarray) or tau.dtype != np.float64:
-        kind = type(tau).__name__
-        kind += f" of {tau.dtype}" if isinstance(tau, np.ndarray) else ""
-        raise ConfigurationError(
-            f"{where}: must be a float64 numpy array of shape {v.shape}, got a {kind}; return "
-            "np.asarray(tau, dtype=float), or implement __call__(t, q, v, ref) instead, which "
-            "may return any array-like"
-        )
 
 
 def _allocate(arm: Arm, plan: Plan) -> Record:
