@@ -18,12 +18,16 @@ def experiment_metrics(
     from pinarm import metrics as m
 
     t, e, tau = result.t, result.e, result.tau
+    enough = t.size >= 2  # a run that failed on its first steps has no metrics, only a message
     out: dict[str, Any] = {
         "success": result.success,
         "message": result.message,
         "joints": list(result.joint_names),
-        "tracking": m.tracking_metrics(t, e).as_dict(),
-        "torque": {"peak": m.peak_torque(t, tau).tolist(), "rms": m.rms_torque(t, tau).tolist()},
+        "tracking": m.tracking_metrics(t, e).as_dict() if enough else None,
+        "torque": {
+            "peak": m.peak_torque(t, tau).tolist() if enough else None,
+            "rms": m.rms_torque(t, tau).tolist() if enough else None,
+        },
         "units": {
             "error": "rad (m for prismatic)",
             "torque": "N*m (N)",
@@ -31,7 +35,7 @@ def experiment_metrics(
             "overshoot": "%",
         },
     }
-    if t.size and t[-1] > transient:
+    if enough and t[-1] > transient:
         out["tracking_after_transient"] = m.tracking_metrics(t, e, after=transient).as_dict()
     if t.size >= 4 and result.dt > 0:
         cutoff = min(10.0, 0.4 / result.dt)
@@ -82,3 +86,19 @@ def write_plots(result: SimulationResult, out: Path, title: str) -> list[Path]:
         fig.savefig(path, dpi=110)
         paths.append(path)
     return paths
+
+
+def print_summary(result: SimulationResult, metrics: dict[str, Any], out: Path) -> None:
+    """The console summary: the outcome, then RMS e, max |e| and peak |τ| per joint."""
+    status = "ok" if result.success else "FAILED"
+    print(f"{result.controller}: {status} — {result.message}")
+    track, torque = metrics["tracking"] or {}, metrics["torque"]
+    names = metrics["joints"]
+    w = max(5, *(len(n) for n in names)) if names else 5
+    print(f"  {'joint':<{w}} {'RMS e [rad]':>12} {'max |e| [rad]':>14} {'peak |τ| [N·m]':>15}")
+    for j, name in enumerate(names):
+        row = [track.get(key, [None] * len(names))[j] for key in ("rms", "max")]
+        row.append((torque["peak"] or [None] * len(names))[j])
+        cells = ["-" if x is None else f"{x:.4g}" for x in row]
+        print(f"  {name:<{w}} {cells[0]:>12} {cells[1]:>14} {cells[2]:>15}")
+    print(f"  wrote {out}/metrics.json, tracking.png, error.png, torque.png")

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 from typing import Any
 
@@ -13,21 +12,36 @@ import pinocchio as pin
 from pinarm._checks import vector
 from pinarm.arm import Arm
 from pinarm.controllers.base import Controller
-from pinarm.errors import ConfigurationError, ShapeError
+from pinarm.errors import ConfigurationError
 from pinarm.references.base import Reference
 from pinarm.references.step import Step
+from pinarm.simulation.checks import (
+    Disturbance,
+    angles,
+    as_controller,
+    as_reference,
+    check_controller_output,
+    check_disturbance,
+    control_ratio,
+    initial_configuration,
+    positive,
+    step_count,
+    torque_limit_vector,
+)
 from pinarm.simulation.loops import VELOCITY_BOUND, Failure, Plan, Record, run_adaptive, run_fixed
 from pinarm.simulation.result import SimulationResult
 
 INTEGRATORS = ("rk4", "euler", "adaptive")
+"""The integrators' canonical names (the result's ``integrator`` is one of these)."""
 
-Disturbance = Callable[[float], npt.ArrayLike]
+INTEGRATOR_ALIASES = {"semi-implicit": "euler", "semi-implicit-euler": "euler"}
+"""Other accepted names: the issue's "semi-implicit Euler" is ``"euler"``."""
 
 
 def simulate(
     arm: Arm,
-    controller: Controller,
-    reference: Reference | None,
+    controller: Controller | Callable[..., Any],
+    reference: Reference | Callable[[float], Any] | None,
     duration: float,
     dt: float = 1e-3,
     q0: npt.ArrayLike | None = None,
@@ -53,16 +67,22 @@ def simulate(
     Args:
         arm: the plant.
         controller: a :class:`~pinarm.controllers.Controller`; :func:`simulate` calls its
-            ``bind(arm, limit)`` and ``reset()`` first.
+            ``bind(arm, limit)`` and ``reset()`` first. Or any function
+            ``f(t, q, v, ref) -> tau`` with ``ref = (q_d, qd_d, qdd_d)``, or an object with such a
+            ``__call__`` and a ``reset()``: it is wrapped in a
+            :class:`~pinarm.controllers.FunctionController`.
         reference: the desired trajectory, with ``n == arm.nv``; ``None`` holds the start pose.
-        duration: simulated time [s], > 0; the run has ⌈duration / dt⌉ steps.
+            Any function ``ref(t) -> (q_d, qd_d, qdd_d)`` is wrapped in a
+            :class:`~pinarm.references.FunctionReference`.
+        duration: simulated time [s], ≥ dt; the run has ⌊duration / dt⌋ steps (up to a
+            rounding of 1e-9 steps), so it ends at the last multiple of dt that is ≤ duration.
         dt: integration and sampling step [s], > 0.
         q0: initial configuration, shape (nq,), or joint angles, shape (nv,); default: the
             reference's :attr:`~pinarm.references.Reference.start` (where it is just before
             t = 0: a Step's ``initial`` pose, a Quintic's ``start``, a PickAndPlace's home).
         v0: initial joint velocity, shape (nv,) [rad/s]; default zeros.
-        integrator: ``"rk4"`` (fixed step, default), ``"euler"`` (semi-implicit) or
-            ``"adaptive"`` (scipy's RK45 with ``rtol``/``atol`` over every sample interval, a
+        integrator: ``"rk4"`` (fixed step, default), ``"euler"`` (semi-implicit Euler; also
+            accepted as ``"semi-implicit"`` or ``"semi-implicit-euler"``) or ``"adaptive"`` (scipy's RK45 with ``rtol``/``atol`` over every sample interval, a
             cross-check).
         control_dt: control period [s], a whole multiple of ``dt``; default ``dt``.
         torque_limit: |τ_i| ≤ limit_i: a number, one per joint (``inf`` for none), or
@@ -77,42 +97,35 @@ def simulate(
         joint, and the arrays end at the last valid sample.
 
     Raises:
-        ConfigurationError: a bad option (step, integrator, limit, ...).
+        ConfigurationError: a bad option (step, integrator, limit, ...), or more than
+            :data:`~pinarm.simulation.checks.MAX_SAMPLES` samples.
         ShapeError: a vector of the wrong size.
     """
     if not isinstance(arm, Arm):
         raise ConfigurationError(f"arm: expected a pinarm.Arm, got {type(arm).__name__}")
-    if not isinstance(controller, Controller):
-        raise ConfigurationError(
-            f"controller: expected a pinarm Controller (PID, SlidingMode, ...), got "
-            f"{type(controller).__name__}"
-        )
-    dt = _positive(dt, "dt")
-    duration = _positive(duration, "duration")
+    controller = as_controller(controller)
+    dt = positive(dt, "dt")
+    duration = positive(duration, "duration")
+    integrator = INTEGRATOR_ALIASES.get(integrator, integrator)
     if integrator not in INTEGRATORS:
+        names = (*INTEGRATORS, *INTEGRATOR_ALIASES)
         raise ConfigurationError(
-            f"integrator: expected one of {', '.join(map(repr, INTEGRATORS))}, got {integrator!r}"
+            f"integrator: expected one of {', '.join(map(repr, names))}, got {integrator!r}"
         )
-    ratio = _ratio(control_dt, dt)
+    ratio = control_ratio(control_dt, dt)
+    n_steps = step_count(arm, duration, dt)
     if reference is not None:
-        if not isinstance(reference, Reference):
-            raise ConfigurationError(
-                f"reference: expected a pinarm Reference (Step, Sinusoid, ...), got "
-                f"{type(reference).__name__}"
-            )
-        if reference.n != arm.nv:
-            raise ShapeError("reference (its n, one entry per joint)", (arm.nv,), (reference.n,))
-    q_start = _initial_configuration(arm, reference, q0)
+        reference = as_reference(reference, arm.nv)
+    q_start = initial_configuration(arm, reference, q0)
     if reference is None:
-        reference = Step(_angles(arm, q_start))
+        reference = Step(angles(arm, q_start))
     v_start = np.zeros(arm.nv) if v0 is None else vector(v0, arm.nv, "v0").copy()
-    limit = _torque_limit(arm, torque_limit)
+    limit = torque_limit_vector(arm, torque_limit)
     if disturbance is not None:
-        _check_disturbance(disturbance, arm.nv)
+        check_disturbance(disturbance, arm.nv)
     controller.bind(arm, limit)
-    _check_controller_output(controller, reference, q_start, v_start)
+    check_controller_output(controller, reference, q_start, v_start)
     controller.reset()
-    n_steps = max(1, math.ceil(duration / dt - 1e-9))
     plan = Plan(
         arm.model, controller, reference, n_steps, dt, ratio, q_start, v_start, limit,
         disturbance, integrator, rtol, atol,
@@ -120,106 +133,6 @@ def simulate(
     record = _allocate(arm, plan)
     n, failure = (run_adaptive if integrator == "adaptive" else run_fixed)(plan, record)
     return _result(arm, plan, record, n, failure)
-
-
-def _positive(x: float, name: str) -> float:
-    try:
-        value = float(x)
-    except (TypeError, ValueError) as err:
-        raise ConfigurationError(f"{name}: expected a number of seconds, got {x!r}") from err
-    if not (math.isfinite(value) and value > 0):
-        raise ConfigurationError(f"{name}: must be a finite time > 0 s, got {value}")
-    return value
-
-
-def _ratio(control_dt: float | None, dt: float) -> int:
-    if control_dt is None:
-        return 1
-    cdt = _positive(control_dt, "control_dt")
-    ratio = cdt / dt
-    whole = round(ratio)
-    if whole < 1 or abs(ratio - whole) > 1e-9 * max(ratio, 1.0):
-        raise ConfigurationError(
-            f"control_dt: must be a whole multiple of dt = {dt:g} s, got {cdt:g} s "
-            f"(= {ratio:.6g} dt); choose dt that divides the control period"
-        )
-    return int(whole)
-
-
-def _angles(arm: Arm, q: np.ndarray) -> np.ndarray:
-    """Joint angles of a configuration, measured from the neutral pose."""
-    if arm.nq == arm.nv:
-        return q.copy()
-    return np.array(pin.difference(arm.model, pin.neutral(arm.model), q))
-
-
-def _initial_configuration(
-    arm: Arm, reference: Reference | None, q0: npt.ArrayLike | None
-) -> np.ndarray:
-    if q0 is None:
-        if reference is None:
-            return arm.neutral()
-        q = vector(reference.start, arm.nv, "reference.start")
-    else:
-        q = np.asarray(q0, dtype=np.float64)
-        if q.shape != (arm.nq,) and q.shape != (arm.nv,):
-            raise ShapeError("q0", (arm.nq,), q.shape)
-        q = vector(q, q.shape[0], "q0")
-        if q.shape == (arm.nq,):
-            return q.copy()
-    if arm.nq == arm.nv:
-        return q.copy()
-    return np.array(pin.integrate(arm.model, pin.neutral(arm.model), q))
-
-
-def _torque_limit(arm: Arm, value: float | npt.ArrayLike | str | None) -> np.ndarray | None:
-    if value is None:
-        return None
-    if isinstance(value, str):
-        if value != "urdf":
-            raise ConfigurationError(
-                f"torque_limit: expected a number, one number per joint or 'urdf', got {value!r}"
-            )
-        limit = arm.effort_limit
-        bad = [n for n, x in zip(arm.joint_names, limit, strict=False) if not x > 0]
-        if bad:
-            raise ConfigurationError(
-                f"torque_limit='urdf': the URDF gives no positive effort limit for joint(s) "
-                f"{', '.join(bad)}; pass the limits as numbers instead"
-            )
-        return limit
-    try:
-        arr = np.array(value, dtype=np.float64)
-    except (TypeError, ValueError) as err:
-        raise ConfigurationError("torque_limit: expected numbers [N·m]") from err
-    if arr.ndim == 0:
-        arr = np.full(arm.nv, float(arr))
-    if arr.shape != (arm.nv,):
-        raise ShapeError("torque_limit", (arm.nv,), arr.shape)
-    if np.isnan(arr).any() or (arr <= 0).any():
-        raise ConfigurationError(
-            f"torque_limit: every entry must be > 0 N·m (inf for none), got {arr.tolist()}"
-        )
-    return arr
-
-
-def _check_disturbance(disturbance: Disturbance, nv: int) -> None:
-    if not callable(disturbance):
-        raise ConfigurationError(
-            f"disturbance: expected a function t -> tau_ext, got {type(disturbance).__name__}"
-        )
-    vector(disturbance(0.0), nv, "disturbance(0)")
-
-
-def _check_controller_output(
-    controller: Controller, reference: Reference, q: np.ndarray, v: np.ndarray
-) -> None:
-    """One probe call of the fast path at the start state (the caller resets afterwards)."""
-    controller.reset()
-    tau = controller.compute(0.0, q.copy(), v.copy(), *reference(0.0))
-    if not isinstance(tau, np.ndarray) or tau.dtype != np.float64 or tau.shape != v.shape:
-        got = np.shape(tau)
-        raise ShapeError(f"torque returned by {controller.name}.compute()", v.shape, got)
 
 
 def _allocate(arm: Arm, plan: Plan) -> Record:
