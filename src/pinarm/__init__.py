@@ -2,7 +2,14 @@
 
 from pinarm import metrics
 from pinarm.arm import Arm
-from pinarm.controllers import PID, ComputedTorquePD, Controller, SlidingMode, ZeroTorque
+from pinarm.controllers import (
+    PID,
+    ComputedTorquePD,
+    Controller,
+    FunctionController,
+    SlidingMode,
+    ZeroTorque,
+)
 from pinarm.errors import (
     ConfigurationError,
     FrameNotFound,
@@ -15,7 +22,7 @@ from pinarm.errors import (
     URDFError,
 )
 from pinarm.loading import load_arm
-from pinarm.references import PickAndPlace, Quintic, Reference, Sinusoid, Step
+from pinarm.references import FunctionReference, PickAndPlace, Quintic, Reference, Sinusoid, Step
 from pinarm.robots import robot_names
 from pinarm.simulation import SimulationResult, simulate
 
@@ -39,6 +46,8 @@ __all__ = [  # noqa: RUF022 (plain sorted(), as tests/test_smoke.py checks)
     "ConfigurationError",
     "Controller",
     "FrameNotFound",
+    "FunctionController",
+    "FunctionReference",
     "MeshNotFoundWarning",
     "NonFiniteError",
     "PID",
