@@ -146,7 +146,8 @@ def test_clock_shows_the_simulation_time_on_screen(page: Any, tmp_path: Path) ->
 
 
 def test_scaled_mesh_world_matrix_in_the_browser(page: Any, tmp_path: Path) -> None:
-    """A mesh with scale (2, 0.5, 3): three.js's world matrix equals oMg · diag(scale)."""
+    """A mesh with scale (2, 0.5, 3): three.js draws its 4 triangles with the bounding box of the
+    STL file's corners under oMg · diag(scale)."""
     stl = write_stl(tmp_path / "tet.stl")
     visual = (
         '<visual><origin xyz="0.3 0.1 -0.05" rpy="0.4 0.2 0.1"/>'
@@ -159,13 +160,19 @@ def test_scaled_mesh_world_matrix_in_the_browser(page: Any, tmp_path: Path) -> N
     open_page(page, viz.record(arm, [0.0, 1.0], q).save(tmp_path / "scaled.html"))
     seek(page, 1.0)
     (g,) = arm.visual_model.geometryObjects
-    mesh = split(f"/meshcat/run0/arm/visuals/{node_name(g.name)}/geometry/<object>")
-    got = page.evaluate(READ, [["meshcat", "run0"], [mesh], [0, 0, 0]])
+    node = split(f"/meshcat/run0/arm/visuals/{node_name(g.name)}")
+    ((count, low, high),) = page.evaluate(DRAWN, [["meshcat", "run0"], [node]])
     data, gdata = arm.model.createData(), arm.visual_model.createData()
     pin.forwardKinematics(arm.model, data, q[1])
     pin.updateGeometryPlacements(arm.model, data, arm.visual_model, gdata)
     expected = gdata.oMg[0].homogeneous @ np.diag([2.0, 0.5, 3.0, 1.0])
-    np.testing.assert_allclose(column_major(got["poses"][0]), expected, atol=1e-5)
+    corners = np.array(
+        [[0, 0, 0, 1], [0.1, 0, 0, 1], [0, 0.1, 0, 1], [0, 0, 0.1, 1]]
+    )  # write_stl's
+    want = (expected @ corners.T).T[:, :3]
+    assert count == 4
+    np.testing.assert_allclose(low, want.min(axis=0), atol=1e-5)
+    np.testing.assert_allclose(high, want.max(axis=0), atol=1e-5)
 
 
 def test_hostile_names_run_nothing_and_show_as_text(page: Any, tmp_path: Path) -> None:
@@ -209,3 +216,61 @@ def test_live_viewer_page_receives_the_scene(page: Any) -> None:
         page.wait_for_function("() => viewer.animator.actions.length > 0", timeout=30_000)
         path = split("/meshcat/run0/arm/visuals/" + node_name("link2_1") + "/geometry/<object>")
         assert page.evaluate("(p) => viewer.scene_tree.find(p).object.type", path) == "Mesh"
+
+
+# Per visual node: the triangles three.js can draw (a group whose material slot holds a Material)
+# in the run's root frame, as [count, min corner, max corner].
+DRAWN = """([run, nodes]) => {
+  const T = MeshCat.THREE;
+  viewer.scene.updateMatrixWorld(true);
+  const inv = new T.Matrix4().copy(viewer.scene_tree.find(run).object.matrixWorld).invert();
+  return nodes.map(path => {
+    let count = 0;
+    const box = new T.Box3();
+    viewer.scene_tree.find(path).object.traverse(o => {
+      if (!o.isMesh) return;
+      const g = o.geometry, pos = g.attributes.position;
+      const M = new T.Matrix4().multiplyMatrices(inv, o.matrixWorld);
+      const n = g.index ? g.index.count : pos.count;
+      const groups = g.groups.length ? g.groups : [{start: 0, count: n, materialIndex: 0}];
+      for (const grp of groups) {
+        const m = Array.isArray(o.material) ? o.material[grp.materialIndex] : o.material;
+        if (!(m && m.isMaterial && m.visible)) continue;
+        for (let i = grp.start; i < Math.min(grp.start + grp.count, n); i++) {
+          const v = new T.Vector3().fromBufferAttribute(pos, g.index ? g.index.getX(i) : i);
+          box.expandByPoint(v.applyMatrix4(M));
+        }
+        count += Math.min(grp.count, n - grp.start) / 3;
+      }
+    });
+    return [count, box.min.toArray(), box.max.toArray()];
+  });
+}"""
+
+
+def test_ur5_draws_every_triangle_pinocchio_loaded_where_pinocchio_puts_it(
+    page: Any, tmp_path: Path
+) -> None:
+    """UR5 (multi-material .dae meshes): each visual draws as many triangles as Pinocchio loaded,
+    with a material, and their bounding box equals that of the vertices of Pinocchio's triangles
+    under oMg (1e-3 m)."""
+    arm = pinarm.load_arm("ur5")
+    q = np.array([0.3, -1.0, 1.2, -0.5, 0.8, 0.2])
+    rec = viz.record(arm, [0.0, 1.0], np.stack([q, q]), reference=False)
+    open_page(page, rec.save(tmp_path / "ur5.html"))
+    seek(page, 0.0)
+    geoms = arm.visual_model.geometryObjects
+    nodes = [split("/meshcat/run0/arm/visuals/" + node_name(g.name)) for g in geoms]
+    drawn = page.evaluate(DRAWN, [["meshcat", "run0"], nodes])
+    data, gdata = arm.model.createData(), arm.visual_model.createData()
+    pin.forwardKinematics(arm.model, data, q)
+    pin.updateGeometryPlacements(arm.model, data, arm.visual_model, gdata)
+    for g, placement, (count, low, high) in zip(geoms, gdata.oMg, drawn, strict=True):
+        mesh = g.geometry
+        triangles = [mesh.tri_indices(k) for k in range(mesh.num_tris)]
+        used = sorted({int(t[j]) for t in triangles for j in range(3)})
+        vertices = np.asarray(mesh.vertices())[used] @ placement.rotation.T + placement.translation
+        assert count == mesh.num_tris, g.name
+        np.testing.assert_allclose(low, vertices.min(axis=0), atol=1e-3, err_msg=g.name)
+        np.testing.assert_allclose(high, vertices.max(axis=0), atol=1e-3, err_msg=g.name)
+    assert page.events == {"dialog": [], "error": []}

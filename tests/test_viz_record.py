@@ -82,8 +82,10 @@ def test_animated_poses_equal_pinocchio_geometry_placements(arm: pinarm.Arm) -> 
 
 
 def test_scaled_mesh_sits_where_pinocchio_puts_it(tmp_path: Path) -> None:
-    """A mesh with scale != 1: node pose × fixed scale child = oMg · diag(scale), rotation unscaled."""
+    """A mesh with scale != 1: the sent vertices under node pose × fixed child are the STL file's
+    corners under oMg · diag(scale), and the node's rotation is unscaled."""
     stl = write_stl(tmp_path / "tet.stl")
+    corners = np.array([[0, 0, 0], [0.1, 0, 0], [0, 0.1, 0], [0, 0, 0.1]])  # write_stl's
     visual = (
         '<visual><origin xyz="0.3 0.1 -0.05" rpy="0.4 0.2 0.1"/>'
         f'<geometry><mesh filename="{stl}" scale="2 0.5 3"/></geometry></visual>'
@@ -102,10 +104,15 @@ def test_scaled_mesh_sits_where_pinocchio_puts_it(tmp_path: Path) -> None:
         T = pose(clips[node], 30)
         np.testing.assert_allclose(T[:3, :3] @ T[:3, :3].T, np.eye(3), atol=1e-9)
         S = transform(cmds, node + "/geometry")
-        pinocchio_matrix = applyScalingOnHomegeneousTransform(expected[i], g.meshScale)
-        np.testing.assert_allclose(T @ S, pinocchio_matrix, atol=1e-6)
         (obj,) = [c for c in by_type(cmds, "set_object") if c["path"] == node + "/geometry"]
-        assert obj["object"]["geometries"][0]["format"] == "stl"
+        position = obj["object"]["geometries"][0]["data"]["attributes"]["position"]
+        sent = np.frombuffer(position["array"].data, dtype=np.float32).reshape(-1, 3)
+        drawn = (T @ S @ np.c_[sent, np.ones(len(sent))].T).T[:, :3]
+        pinocchio_matrix = applyScalingOnHomegeneousTransform(expected[i], g.meshScale)
+        want = (pinocchio_matrix @ np.c_[corners, np.ones(4)].T).T[:, :3]
+        assert len(drawn) == 4
+        for p in want:
+            assert np.linalg.norm(drawn - p, axis=1).min() < 1e-6
 
 
 def test_frames_follow_the_time_base_with_a_speed_factor(arm: pinarm.Arm) -> None:
@@ -214,7 +221,7 @@ def test_page_embeds_meshcat_0_3_2_viewer_and_fetches_nothing(arm: pinarm.Arm) -
 
 
 def test_only_visual_meshes_are_embedded_for_ur5() -> None:
-    """UR5: one node per visual .dae mesh, its file embedded, and no collision geometry."""
+    """UR5: one node per visual .dae mesh, holding Pinocchio's triangles, no collision geometry."""
     ur5 = pinarm.load_arm("ur5")
     cmds = page_commands(viz.record(ur5, [0.0, 0.1], np.zeros((2, 6))).html())
     objects = [c for c in by_type(cmds, "set_object") if c["path"].startswith(VISUALS)]
@@ -222,8 +229,10 @@ def test_only_visual_meshes_are_embedded_for_ur5() -> None:
     assert len(objects) == len(visuals) == 7
     for c, g in zip(objects, visuals, strict=True):
         assert c["path"] == VISUALS + node_name(g.name) + "/geometry"
-        assert c["object"]["object"]["format"] == "dae"
-        assert c["object"]["object"]["data"] == Path(g.meshPath).read_text()
+        data = c["object"]["geometries"][0]["data"]
+        n = len(data["attributes"]["position"]["array"].data) // 12  # float32 x, y, z
+        assert n == len(g.geometry.vertices())
+        assert len(data["index"]["array"].data) // 4 == 3 * g.geometry.num_tris  # uint32
     assert not [c for c in cmds if "collision" in c["path"] and c["type"] != "set_property"]
 
 

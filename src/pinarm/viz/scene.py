@@ -1,6 +1,7 @@
 """An arm's visual geometry in a meshcat scene: loaded by Pinocchio's ``MeshcatVisualizer``.
 
-Each visual gets two scene nodes: ``.../visuals/<name>`` carries the rigid placement ``oMg`` that
+A mesh is sent as the triangles Pinocchio loaded (see ``_Loader.loadMeshFromFile``), so the page
+draws exactly the geometry Pinocchio computes with. Each visual gets two scene nodes: ``.../visuals/<name>`` carries the rigid placement ``oMg`` that
 ``pinocchio.updateGeometryPlacements`` computes (the node the animation moves), and its child
 ``.../visuals/<name>/geometry`` holds the mesh or primitive with the URDF's mesh scale as a fixed
 transform. Pinocchio's own ``updatePlacements`` bakes the scale into the placement it sends; a
@@ -71,9 +72,15 @@ def _loader_class() -> type:
             node.set_transform(np.diag([*scale, 1.0]))
 
         def loadMeshFromFile(self, geometry_object: Any) -> Any:
-            """A tinted mesh is sent as Pinocchio's triangles (already scaled): meshcat's viewer
-            keeps a ``.dae`` file's own materials and ignores the tint."""
-            if self.tinted and isinstance(geometry_object.geometry, coal.BVHModelBase):
+            """Every mesh is sent as Pinocchio's triangles (already scaled), never as its file.
+
+            meshcat 0.3.2's viewer merges a ``.dae`` file's nodes into one geometry with one
+            material slot per node; a node whose mesh has several materials gets its material
+            *array* in one slot, which three.js cannot draw, so those triangles vanish (UR5's
+            grey tubes and black rings). Triangles are what Pinocchio computes with, one color
+            each (the URDF's, or the tint), and smaller than the file's text.
+            """
+            if isinstance(geometry_object.geometry, coal.BVHModelBase):
                 self.prescaled.add(geometry_object.name)
                 return load_mesh(geometry_object.geometry)
             return super().loadMeshFromFile(geometry_object)
@@ -107,7 +114,6 @@ class ArmScene:
         self.visual_data = self.visual_model.createData()
         loader = _loader_class()(self.model, None, self.visual_model, data=self.data)
         loader.skipped = []
-        loader.tinted = tint is not None
         loader.prescaled = set()
         loader.initViewer(viewer=viewer)
         loader.loadViewerModel(rootNodeName="arm")
