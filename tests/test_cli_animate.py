@@ -55,3 +55,48 @@ def test_animate_live_serves_until_enter(
     monkeypatch.setattr("sys.stdin", io.StringIO("\n"))
     assert main(["animate", "--duration", "1", "--live", "--out", str(tmp_path / "a.html")]) == 0
     assert "live viewer: http://127.0.0.1:" in capsys.readouterr().out
+
+
+def _hex(rgb: tuple[float, float, float]) -> int:
+    r, g, b = (round(255 * c) for c in rgb)
+    return (r << 16) | (g << 8) | b
+
+
+def test_animate_compare_uses_the_study_figures_colors(tmp_path: Path) -> None:
+    """--compare pid,smc,ctc: each run's path, legend swatch and tint are matplotlib's color of
+    that controller in the study's figures (STYLE), and the open-loop run is a gray."""
+    from matplotlib.colors import to_rgb
+
+    from pinarm.study.figures import STYLE
+
+    out = tmp_path / "cmp.html"
+    argv = ["animate", "--compare", "pid,smc,ctc,none", "--duration", "0.5", "--out", str(out)]
+    assert main(argv) in (0, 1)
+    page = out.read_text()
+    objects = {c["path"]: c["object"] for c in by_type(page_commands(page), "set_object")}
+    legend = page.split('id="pinarm-legend"')[1]
+    for i, name in enumerate(["PID", "SMC", "CTC-PD", None]):
+        color = objects[f"/meshcat/run{i}/ee_path"]["materials"][0]["color"]
+        r, g, b = (color >> 16) & 255, (color >> 8) & 255, color & 255
+        if name is None:
+            assert max(r, g, b) - min(r, g, b) < 20  # a neutral
+            continue
+        want = to_rgb(STYLE[name]["color"])
+        assert color == _hex(want)
+        assert f"background:rgb({r},{g},{b})" in legend
+
+
+def test_animate_single_run_legend_has_no_swatch_for_the_untinted_arm(tmp_path: Path) -> None:
+    """A single run shows the arm in its own colors: the only colored swatch in its legend
+    explains the end-effector path, in the path's color."""
+    out = tmp_path / "one.html"
+    assert main(["animate", "--duration", "0.5", "--out", str(out)]) in (0, 1)
+    page = out.read_text()
+    objects = {c["path"]: c["object"] for c in by_type(page_commands(page), "set_object")}
+    color = objects["/meshcat/run0/ee_path"]["materials"][0]["color"]
+    rgb = f"rgb({(color >> 16) & 255},{(color >> 8) & 255},{color & 255})"
+    legend = page.split('<div id="pinarm-legend">')[1].split("</div>\n<script")[0]
+    swatches = [row for row in legend.splitlines() if 'class="swatch' in row and "dot" not in row]
+    assert swatches == [
+        f'<div><span class="swatch line" style="background:{rgb}"></span>end-effector path</div>'
+    ]

@@ -97,6 +97,7 @@ def simulate_runs(args: argparse.Namespace) -> tuple[Any, list[tuple[str, Any]]]
 def run(args: argparse.Namespace) -> int:
     """Simulate, record, write the page (and play it live with ``--live``)."""
     from pinarm import viz
+    from pinarm.viz.palette import CONTROLLER_COLORS
 
     arm, runs = simulate_runs(args)
     if len(runs) == 1:
@@ -106,7 +107,10 @@ def run(args: argparse.Namespace) -> int:
     else:
         labelled = [(arm, result, result.controller) for _, result in runs]
         title = f"{arm.name}, {args.reference}: " + " vs ".join(k.upper() for k, _ in runs)
-        rec = viz.record_comparison(labelled, fps=args.fps, speed=args.speed, title=title)
+        colors = [CONTROLLER_COLORS[kind] for kind, _ in runs]  # the study's figures' colors
+        rec = viz.record_comparison(
+            labelled, fps=args.fps, speed=args.speed, title=title, colors=colors
+        )
     args.out.parent.mkdir(parents=True, exist_ok=True)
     path = rec.save(args.out)
     size = path.stat().st_size

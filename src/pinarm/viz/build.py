@@ -79,7 +79,7 @@ def build(runs: Sequence[Run], *, fps: float, speed: float, title: str) -> Recor
                 with animation.at_frame(root, k) as frame:
                     frame[_relative(node["reference/marker"], root)].set_transform(_translation(p))
             node["reference/marker"].set_transform(_translation(ref[0]))
-        legend.append(LegendEntry(run.label, color, scene.skipped))
+        legend.append(LegendEntry(run.label, color, scene.skipped, tinted=run.tint is not None))
     framing = frame_points(np.vstack(cloud))
     shift = _translation(-framing.center)
     root.set_transform(shift)

@@ -95,8 +95,13 @@ def _legend(
             f'<div id="pinarm-clock" data-t0="{t0!r}" data-speed="{speed!r}">t = {t0:.2f} s</div>'
         )
     for entry in entries:
-        swatch = f'<span class="swatch" style="background:{_css(entry.color)}"></span>'
-        rows.append(f"<div>{swatch}{html.escape(entry.label)}</div>")
+        if entry.tinted:
+            swatch = f'<span class="swatch" style="background:{_css(entry.color)}"></span>'
+            rows.append(f"<div>{swatch}{html.escape(entry.label)}</div>")
+        else:  # the arm in its own colors: no swatch that it would not match
+            rows.append(f"<div>{html.escape(entry.label)}</div>")
+            swatch = f'<span class="swatch line" style="background:{_css(entry.color)}"></span>'
+            rows.append(f"<div>{swatch}end-effector path</div>")
     if reference is not None:
         swatch = f'<span class="swatch dot" style="background:{_css(reference)}"></span>'
         rows.append(f"<div>{swatch}reference (desired end-effector position)</div>")
@@ -125,6 +130,7 @@ body {{ margin: 0; }}
 #pinarm-clock {{ font-variant-numeric: tabular-nums; }}
 #pinarm-legend .pinarm-title {{ font-weight: bold; }}
 #pinarm-legend .swatch {{ display: inline-block; width: 14px; height: 10px; margin-right: 6px; }}
+#pinarm-legend .line {{ height: 3px; vertical-align: middle; }}
 #pinarm-legend .dot {{ border-radius: 50%; width: 10px; }}
 #pinarm-legend .hint {{ color: #666; font-size: 11px; }}
 </style>

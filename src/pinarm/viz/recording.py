@@ -15,13 +15,16 @@ class LegendEntry:
 
     Attributes:
         label: the run's name (shown as text, never as markup).
-        color: the RGB color of its tint and end-effector path, in [0, 1].
+        color: the RGB color of its end-effector path (and of its tint), in [0, 1].
         skipped: warnings for visuals that could not be shown.
+        tinted: the arm is drawn in ``color``; ``False`` for an arm in its own colors, whose
+            legend row then has no swatch and ``color`` is explained as the path's.
     """
 
     label: str
     color: tuple[float, float, float]
     skipped: list[str] = field(default_factory=list)
+    tinted: bool = True
 
 
 @dataclass(frozen=True)
