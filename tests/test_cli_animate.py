@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import io
+import re
 from pathlib import Path
 
 import pytest
@@ -86,17 +87,24 @@ def test_animate_compare_uses_the_study_figures_colors(tmp_path: Path) -> None:
         assert f"background:rgb({r},{g},{b})" in legend
 
 
-def test_animate_single_run_legend_has_no_swatch_for_the_untinted_arm(tmp_path: Path) -> None:
-    """A single run shows the arm in its own colors: the only colored swatch in its legend
-    explains the end-effector path, in the path's color."""
+def test_animate_single_run_legend_shows_the_arm_in_its_own_colors(tmp_path: Path) -> None:
+    """A single run shows the arm in its own colors: its swatch is made of exactly the colors of
+    the arm's visuals (from the URDF), and the path's color has a row of its own."""
+    import pinarm
+
     out = tmp_path / "one.html"
     assert main(["animate", "--duration", "0.5", "--out", str(out)]) in (0, 1)
     page = out.read_text()
     objects = {c["path"]: c["object"] for c in by_type(page_commands(page), "set_object")}
     color = objects["/meshcat/run0/ee_path"]["materials"][0]["color"]
-    rgb = f"rgb({(color >> 16) & 255},{(color >> 8) & 255},{color & 255})"
+    path_rgb = f"rgb({(color >> 16) & 255},{(color >> 8) & 255},{color & 255})"
     legend = page.split('<div id="pinarm-legend">')[1].split("</div>\n<script")[0]
-    swatches = [row for row in legend.splitlines() if 'class="swatch' in row and "dot" not in row]
-    assert swatches == [
-        f'<div><span class="swatch line" style="background:{rgb}"></span>end-effector path</div>'
-    ]
+    (arm_row,) = [r for r in legend.splitlines() if r.endswith("two_link: SMC (sat)</div>")]
+    shown = set(re.findall(r"rgb\(\d+,\d+,\d+\)", arm_row))
+    visuals = pinarm.load_arm().visual_model.geometryObjects
+    urdf = {"rgb({},{},{})".format(*(round(255 * c) for c in g.meshColor[:3])) for g in visuals}
+    assert shown == urdf and path_rgb not in shown
+    assert (
+        f'<div><span class="swatch line" style="background:{path_rgb}"></span>'
+        "end-effector path</div>" in legend
+    )

@@ -79,7 +79,8 @@ def build(runs: Sequence[Run], *, fps: float, speed: float, title: str) -> Recor
                 with animation.at_frame(root, k) as frame:
                     frame[_relative(node["reference/marker"], root)].set_transform(_translation(p))
             node["reference/marker"].set_transform(_translation(ref[0]))
-        legend.append(LegendEntry(run.label, color, scene.skipped, tinted=run.tint is not None))
+        own = () if run.tint is not None else _own_colors(scene)
+        legend.append(LegendEntry(run.label, color, scene.skipped, own_colors=own))
     framing = frame_points(np.vstack(cloud))
     shift = _translation(-framing.center)
     root.set_transform(shift)
@@ -147,6 +148,16 @@ def _animate_arm(
         with animation.at_frame(root, k) as frame:
             for j, target in zip(scene.moving, targets, strict=True):
                 frame[target].set_transform(placements[j])
+
+
+def _own_colors(scene: ArmScene) -> tuple[tuple[float, float, float], ...]:
+    """The distinct colors of an arm's visuals, in model order (at most four), for its swatch."""
+    colors: list[tuple[float, float, float]] = []
+    for g in scene.visual_model.geometryObjects:
+        r, g_, b = (round(float(c), 3) for c in np.asarray(g.meshColor)[:3])
+        if (r, g_, b) not in colors:
+            colors.append((r, g_, b))
+    return tuple(colors[:4])
 
 
 def _relative(vis: meshcat.Visualizer, root: meshcat.Visualizer) -> str:

@@ -95,11 +95,10 @@ def _legend(
             f'<div id="pinarm-clock" data-t0="{t0!r}" data-speed="{speed!r}">t = {t0:.2f} s</div>'
         )
     for entry in entries:
-        if entry.tinted:
-            swatch = f'<span class="swatch" style="background:{_css(entry.color)}"></span>'
-            rows.append(f"<div>{swatch}{html.escape(entry.label)}</div>")
-        else:  # the arm in its own colors: no swatch that it would not match
-            rows.append(f"<div>{html.escape(entry.label)}</div>")
+        look = _bands(entry.own_colors) if entry.own_colors else _css(entry.color)
+        swatch = f'<span class="swatch" style="background:{look}"></span>'
+        rows.append(f"<div>{swatch}{html.escape(entry.label)}</div>")
+        if entry.own_colors:  # the arm is in its own colors: say what the path's color is
             swatch = f'<span class="swatch line" style="background:{_css(entry.color)}"></span>'
             rows.append(f"<div>{swatch}end-effector path</div>")
     if reference is not None:
@@ -107,6 +106,13 @@ def _legend(
         rows.append(f"<div>{swatch}reference (desired end-effector position)</div>")
     rows.append('<div class="hint">Open Controls → Animations: play, pause, drag time</div>')
     return "\n".join(rows)
+
+
+def _bands(colors: Sequence[Sequence[float]]) -> str:
+    """A CSS gradient of equal, hard-edged bands, one per color."""
+    n = len(colors)
+    stops = [f"{_css(c)} {100 * i / n:.0f}% {100 * (i + 1) / n:.0f}%" for i, c in enumerate(colors)]
+    return f"linear-gradient(90deg, {', '.join(stops)})"
 
 
 def _css(rgb: Sequence[float]) -> str:

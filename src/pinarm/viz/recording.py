@@ -17,14 +17,15 @@ class LegendEntry:
         label: the run's name (shown as text, never as markup).
         color: the RGB color of its end-effector path (and of its tint), in [0, 1].
         skipped: warnings for visuals that could not be shown.
-        tinted: the arm is drawn in ``color``; ``False`` for an arm in its own colors, whose
-            legend row then has no swatch and ``color`` is explained as the path's.
+        own_colors: for an arm drawn in its own colors (not tinted), those colors (RGB in
+            [0, 1], at most four), which its swatch shows as bands, and ``color`` gets a row of
+            its own as the path's; empty for a tinted arm, drawn in ``color``.
     """
 
     label: str
     color: tuple[float, float, float]
     skipped: list[str] = field(default_factory=list)
-    tinted: bool = True
+    own_colors: tuple[tuple[float, float, float], ...] = ()
 
 
 @dataclass(frozen=True)
