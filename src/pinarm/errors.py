@@ -23,6 +23,11 @@ class MeshNotFoundWarning(PinarmWarning):
     """A mesh named by a URDF could not be found; the model loads, the visual is skipped."""
 
 
+class MeshLoadWarning(PinarmWarning):
+    """A mesh file named by a URDF exists but cannot be loaded (corrupt, not a mesh); the model
+    loads, that visual or collision geometry is skipped."""
+
+
 class URDFError(PinarmError, ValueError):
     """A URDF file is unreadable, malformed, unsafe or physically implausible.
 

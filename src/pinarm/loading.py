@@ -11,10 +11,12 @@ from typing import Any
 
 import numpy as np
 import pinocchio as pin
+from lxml import etree
 
 from pinarm._cpp_output import captured_stderr
 from pinarm.arm import Arm
 from pinarm.errors import PinarmError, PinarmWarning, URDFError
+from pinarm.mesh_files import drop_meshes_coal_rejects, drop_unloadable_meshes
 from pinarm.meshes import resolve_meshes
 from pinarm.robots import ROBOTS, default_urdf, example_robot_data_share, registry_path
 from pinarm.urdf import URDFDocument, parse_urdf
@@ -54,6 +56,7 @@ def load_arm(
     doc = parse_urdf(data, path)
     dirs = _search_dirs(path, package_dirs)
     resolve_meshes(doc, dirs)
+    drop_unloadable_meshes(doc)
     return arm_from_document(doc, gravity=g, ee_frame=ee_frame, package_dirs=dirs)
 
 
@@ -73,11 +76,21 @@ def arm_from_document(
     dirs = [str(d) for d in package_dirs]
 
     def load_geometry(m: Any, geom_type: Any) -> Any:
-        return _call_parser(
-            doc.path,
-            "load the geometry",
-            lambda: pin.buildGeomFromUrdfString(m, xml, geom_type, package_dirs=dirs),
-        )
+        def build(text: str) -> Any:
+            return _call_parser(
+                doc.path,
+                "load the geometry",
+                lambda: pin.buildGeomFromUrdfString(m, text, geom_type, package_dirs=dirs),
+            )
+
+        try:
+            return build(xml)
+        except URDFError:  # a mesh coal cannot read? drop it (warning) and load the rest
+            root = etree.fromstring(xml.encode())
+            element = "visual" if geom_type == pin.GeometryType.VISUAL else "collision"
+            if not drop_meshes_coal_rejects(root, doc.path, element):
+                raise
+            return build(etree.tostring(root, encoding="unicode"))
 
     if ee_frame is not None and not any(f.name == ee_frame for f in model.frames):
         ee_frame = None
