@@ -6,6 +6,7 @@ from pinarm.controllers import PID, ComputedTorquePD, Controller, SlidingMode, Z
 from pinarm.errors import (
     ConfigurationError,
     FrameNotFound,
+    MeshLoadWarning,
     MeshNotFoundWarning,
     NonFiniteError,
     PinarmError,
@@ -39,6 +40,7 @@ __all__ = [  # noqa: RUF022 (plain sorted(), as tests/test_smoke.py checks)
     "ConfigurationError",
     "Controller",
     "FrameNotFound",
+    "MeshLoadWarning",
     "MeshNotFoundWarning",
     "NonFiniteError",
     "PID",
