@@ -108,3 +108,52 @@ def test_animate_single_run_legend_shows_the_arm_in_its_own_colors(tmp_path: Pat
         f'<div><span class="swatch line" style="background:{path_rgb}"></span>'
         "end-effector path</div>" in legend
     )
+
+
+@pytest.mark.parametrize("name", ["page.txt", "passwd", "page.html.bak"])
+def test_animate_out_must_be_an_html_file_name(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], name: str
+) -> None:
+    """--out without a .html/.htm suffix is one error line, exit status 2, and writes nothing."""
+    out = tmp_path / name
+    assert main(["animate", "--duration", "0.2", "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "--out: expected a .html file name" in err
+    assert not out.exists()
+
+
+def test_animate_refuses_to_overwrite_a_file_pinarm_did_not_write(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """An existing foreign .html is kept byte for byte (exit 2, one line) unless --force; a page
+    pinarm wrote is overwritten without --force."""
+    foreign = tmp_path / "notes.html"
+    foreign.write_text("<html><body>my notes</body></html>")
+    assert main(["animate", "--duration", "0.2", "--out", str(foreign)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "not a page pinarm wrote" in err and "--force" in err
+    assert foreign.read_text() == "<html><body>my notes</body></html>"
+    assert main(["animate", "--duration", "0.2", "--out", str(foreign), "--force"]) == 0
+    assert "my notes" not in foreign.read_text()
+    foreign.write_text(foreign.read_text().replace("</body>", "<!-- old --></body>"))
+    assert main(["animate", "--duration", "0.2", "--out", str(foreign)]) == 0
+    assert "<!-- old -->" not in foreign.read_text()
+
+
+@pytest.mark.parametrize("kind", ["folder", "proc"])
+def test_animate_unwritable_out_is_one_error_line(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], kind: str
+) -> None:
+    """--out naming a folder, or a file where none can be created (/proc), is one error line
+    with exit status 2, not an internal error."""
+    if kind == "folder":
+        out = tmp_path / "d.html"
+        out.mkdir()
+    else:
+        out = Path("/proc/pinarm-test/x.html")
+        if not Path("/proc/self").exists():
+            pytest.skip("no /proc")
+    assert main(["animate", "--duration", "0.2", "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith("pinarm animate: error: --out:")
+    assert "internal" not in err.lower()

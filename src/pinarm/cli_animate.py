@@ -13,7 +13,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from pinarm.errors import ConfigurationError
+from pinarm.errors import ConfigurationError, PinarmError
 
 REFERENCES = ("step", "sine", "pick-place")
 
@@ -44,8 +44,32 @@ def add(sub: Any) -> None:
     p.add_argument("--fps", type=float, default=30.0, help="display rate, 30–60 (default 30)")
     p.add_argument("--speed", type=float, default=1.0, help="1 = real time (default 1)")
     p.add_argument("--live", action="store_true", help="also play in a live viewer on 127.0.0.1")
-    p.add_argument("--out", type=Path, default=Path("out/animate.html"), help="the page to write")
+    p.add_argument(
+        "--out",
+        type=Path,
+        default=Path("out/animate.html"),
+        help="the page to write, a .html file (default out/animate.html)",
+    )
+    p.add_argument(
+        "--force", action="store_true", help="overwrite --out even if it is not a pinarm page"
+    )
     p.set_defaults(run=run)
+
+
+def check_out(path: Path, *, force: bool = False) -> None:
+    """Refuse an ``--out`` that is not a ``.html``/``.htm`` name, is a folder, or is an existing
+    file that is not a page pinarm wrote (unless ``force``)."""
+    from pinarm.viz.html import is_pinarm_page
+
+    if path.suffix.lower() not in (".html", ".htm"):
+        raise ConfigurationError(f"--out: expected a .html file name, got {str(path)!r}")
+    if path.is_dir():
+        raise ConfigurationError(f"--out: {path} is a folder; give a .html file name")
+    if path.exists() and not force and not is_pinarm_page(path):
+        raise ConfigurationError(
+            f"--out: {path} exists and is not a page pinarm wrote; refusing to overwrite it "
+            "(choose another name, or pass --force)"
+        )
 
 
 def _kinds(args: argparse.Namespace) -> list[str]:
@@ -99,6 +123,7 @@ def run(args: argparse.Namespace) -> int:
     from pinarm import viz
     from pinarm.viz.palette import CONTROLLER_COLORS
 
+    check_out(args.out, force=args.force)
     arm, runs = simulate_runs(args)
     if len(runs) == 1:
         kind, result = runs[0]
@@ -111,8 +136,10 @@ def run(args: argparse.Namespace) -> int:
         rec = viz.record_comparison(
             labelled, fps=args.fps, speed=args.speed, title=title, colors=colors
         )
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    path = rec.save(args.out)
+    try:
+        path = rec.save(args.out)
+    except OSError as err:
+        raise PinarmError(f"--out: cannot write {args.out}: {err.strerror or err}") from err
     size = path.stat().st_size
     print(f"wrote {path} ({size / 1e6:.2f} MB, {rec.duration:.1f} s at {rec.fps:g} fps)")
     for kind, result in runs:

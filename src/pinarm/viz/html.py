@@ -24,6 +24,18 @@ from pinarm.viz.recorder import Command
 from pinarm.viz.recording import LegendEntry
 
 MESHCAT_VERSION = "0.3.2"
+GENERATOR = '<meta name="generator" content="pinarm, meshcat viewer 0.3.2">'
+"""The marker every page carries in its head, by which :func:`is_pinarm_page` knows it."""
+
+
+def is_pinarm_page(path: Path) -> bool:
+    """Whether the file ``path`` is a page pinarm wrote (its first 4 kB hold :data:`GENERATOR`)."""
+    try:
+        with path.open("rb") as f:
+            head = f.read(4096)
+    except OSError:
+        return False
+    return GENERATOR.encode() in head
 
 
 def viewer_path() -> Path:
@@ -75,6 +87,7 @@ def page(
     blobs = ",\n".join(f'"{base64.b64encode(c.data).decode("ascii")}"' for c in commands)
     return _TEMPLATE.format(
         nonce=nonce,
+        generator=GENERATOR,
         title=html.escape(title),
         legend=_legend(title, legend, reference, clock),
         viewer=viewer_script(),
@@ -125,7 +138,7 @@ _TEMPLATE = """<!DOCTYPE html>
 <head>
 <meta charset="utf-8">
 <meta http-equiv="Content-Security-Policy" content="default-src 'none'; script-src 'nonce-{nonce}'; style-src 'unsafe-inline'; img-src data: blob:; worker-src blob:">
-<meta name="generator" content="pinarm, meshcat viewer 0.3.2">
+{generator}
 <title>{title}</title>
 <style>
 body {{ margin: 0; }}

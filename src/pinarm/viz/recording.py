@@ -72,7 +72,12 @@ class Recording:
         )
 
     def save(self, path: str | os.PathLike[str]) -> Path:
-        """Write :meth:`html` to ``path`` (UTF-8), creating its folder, and return the path."""
+        """Write :meth:`html` to ``path`` (UTF-8), creating its folder, and return the path.
+
+        Like ``Path.write_text``, this replaces whatever file is at ``path`` and raises
+        ``OSError`` when it cannot write there; ``pinarm animate --out`` is the guarded way (it
+        writes only ``.html`` files and overwrites only pages pinarm wrote, unless ``--force``).
+        """
         out = Path(path)
         out.parent.mkdir(parents=True, exist_ok=True)
         out.write_text(self.html(), encoding="utf-8")
