@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import html.parser
 import re
+import subprocess
+import sys
 from importlib import metadata
 from pathlib import Path
 from types import SimpleNamespace
@@ -15,7 +17,7 @@ from pinocchio.visualize.meshcat_visualizer import applyScalingOnHomegeneousTran
 
 import pinarm
 import pinarm.viz as viz
-from pinarm.errors import ConfigurationError, ShapeError
+from pinarm.errors import ConfigurationError, PinarmError, ShapeError
 from pinarm.viz.html import MESHCAT_VERSION
 from pinarm.viz.scene import node_name
 from viz_support import (
@@ -270,6 +272,7 @@ def test_jupyter_iframe_srcdoc_is_the_page_escaped(
     rec = viz.record(arm, [0.0, 1.0], [[0.0, 0.0], [1.0, 1.0]], title=f'"{HOSTILE}&amp;')
     shown = []
     monkeypatch.setattr("IPython.display.display", shown.append)
+    monkeypatch.setattr("pinarm.viz.jupyter.in_kernel", lambda: True)
     assert viz.show(rec) is None
     (obj,) = shown
     parser = _Iframe()
@@ -308,3 +311,29 @@ def test_bad_inputs_raise_clear_errors(arm: pinarm.Arm) -> None:
         viz.record(arm, t[::-1], q)
     with pytest.raises(ConfigurationError, match="q: required"):
         viz.record(arm, t)
+
+
+def test_show_outside_a_kernel_says_to_save(arm: pinarm.Arm) -> None:
+    """In a plain Python process (no Jupyter kernel), show() raises a PinarmError that points to
+    rec.save, and displays nothing."""
+    rec = viz.record(arm, [0.0, 1.0], [[0.0, 0.0], [1.0, 1.0]])
+    with pytest.raises(PinarmError, match=r"no Jupyter kernel.*rec\.save\('run\.html'\)"):
+        viz.show(rec)
+
+
+def test_show_in_a_terminal_ipython_says_to_save(arm: pinarm.Arm) -> None:
+    """In a terminal IPython shell (it has no kernel to display HTML), show() raises the same
+    PinarmError instead of printing '<IPython.core.display.HTML object>'."""
+    code = (
+        "import pinarm, pinarm.viz as viz\n"
+        "rec = viz.record(pinarm.load_arm(), [0.0, 1.0], [[0.0, 0.0], [1.0, 1.0]])\n"
+        "try:\n    viz.show(rec)\nexcept pinarm.PinarmError as e:\n    print('RAISED', e)\n"
+    )
+    done = subprocess.run(
+        [sys.executable, "-m", "IPython", "--quick", "--no-banner", "--colors=NoColor", "-c", code],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert "RAISED pinarm.viz.show: no Jupyter kernel" in done.stdout, done.stdout + done.stderr
+    assert "IPython.core.display.HTML object" not in done.stdout
