@@ -13,6 +13,7 @@ from pinarm.controllers import (
 from pinarm.errors import (
     ConfigurationError,
     FrameNotFound,
+    MeshLoadWarning,
     MeshNotFoundWarning,
     NonFiniteError,
     PinarmError,
@@ -48,6 +49,7 @@ __all__ = [  # noqa: RUF022 (plain sorted(), as tests/test_smoke.py checks)
     "FrameNotFound",
     "FunctionController",
     "FunctionReference",
+    "MeshLoadWarning",
     "MeshNotFoundWarning",
     "NonFiniteError",
     "PID",

@@ -24,6 +24,18 @@ from pinarm.viz.recorder import Command
 from pinarm.viz.recording import LegendEntry
 
 MESHCAT_VERSION = "0.3.2"
+GENERATOR = '<meta name="generator" content="pinarm, meshcat viewer 0.3.2">'
+"""The marker every page carries in its head, by which :func:`is_pinarm_page` knows it."""
+
+
+def is_pinarm_page(path: Path) -> bool:
+    """Whether the file ``path`` is a page pinarm wrote (its first 4 kB hold :data:`GENERATOR`)."""
+    try:
+        with path.open("rb") as f:
+            head = f.read(4096)
+    except OSError:
+        return False
+    return GENERATOR.encode() in head
 
 
 def viewer_path() -> Path:
@@ -75,6 +87,7 @@ def page(
     blobs = ",\n".join(f'"{base64.b64encode(c.data).decode("ascii")}"' for c in commands)
     return _TEMPLATE.format(
         nonce=nonce,
+        generator=GENERATOR,
         title=html.escape(title),
         legend=_legend(title, legend, reference, clock),
         viewer=viewer_script(),
@@ -95,13 +108,24 @@ def _legend(
             f'<div id="pinarm-clock" data-t0="{t0!r}" data-speed="{speed!r}">t = {t0:.2f} s</div>'
         )
     for entry in entries:
-        swatch = f'<span class="swatch" style="background:{_css(entry.color)}"></span>'
+        look = _bands(entry.own_colors) if entry.own_colors else _css(entry.color)
+        swatch = f'<span class="swatch" style="background:{look}"></span>'
         rows.append(f"<div>{swatch}{html.escape(entry.label)}</div>")
+        if entry.own_colors:  # the arm is in its own colors: say what the path's color is
+            swatch = f'<span class="swatch line" style="background:{_css(entry.color)}"></span>'
+            rows.append(f"<div>{swatch}end-effector path</div>")
     if reference is not None:
         swatch = f'<span class="swatch dot" style="background:{_css(reference)}"></span>'
         rows.append(f"<div>{swatch}reference (desired end-effector position)</div>")
     rows.append('<div class="hint">Open Controls → Animations: play, pause, drag time</div>')
     return "\n".join(rows)
+
+
+def _bands(colors: Sequence[Sequence[float]]) -> str:
+    """A CSS gradient of equal, hard-edged bands, one per color."""
+    n = len(colors)
+    stops = [f"{_css(c)} {100 * i / n:.0f}% {100 * (i + 1) / n:.0f}%" for i, c in enumerate(colors)]
+    return f"linear-gradient(90deg, {', '.join(stops)})"
 
 
 def _css(rgb: Sequence[float]) -> str:
@@ -114,7 +138,7 @@ _TEMPLATE = """<!DOCTYPE html>
 <head>
 <meta charset="utf-8">
 <meta http-equiv="Content-Security-Policy" content="default-src 'none'; script-src 'nonce-{nonce}'; style-src 'unsafe-inline'; img-src data: blob:; worker-src blob:">
-<meta name="generator" content="pinarm, meshcat viewer 0.3.2">
+{generator}
 <title>{title}</title>
 <style>
 body {{ margin: 0; }}
@@ -125,6 +149,7 @@ body {{ margin: 0; }}
 #pinarm-clock {{ font-variant-numeric: tabular-nums; }}
 #pinarm-legend .pinarm-title {{ font-weight: bold; }}
 #pinarm-legend .swatch {{ display: inline-block; width: 14px; height: 10px; margin-right: 6px; }}
+#pinarm-legend .line {{ height: 3px; vertical-align: middle; }}
 #pinarm-legend .dot {{ border-radius: 50%; width: 10px; }}
 #pinarm-legend .hint {{ color: #666; font-size: 11px; }}
 </style>

@@ -15,13 +15,17 @@ class LegendEntry:
 
     Attributes:
         label: the run's name (shown as text, never as markup).
-        color: the RGB color of its tint and end-effector path, in [0, 1].
+        color: the RGB color of its end-effector path (and of its tint), in [0, 1].
         skipped: warnings for visuals that could not be shown.
+        own_colors: for an arm drawn in its own colors (not tinted), those colors (RGB in
+            [0, 1], at most four), which its swatch shows as bands, and ``color`` gets a row of
+            its own as the path's; empty for a tinted arm, drawn in ``color``.
     """
 
     label: str
     color: tuple[float, float, float]
     skipped: list[str] = field(default_factory=list)
+    own_colors: tuple[tuple[float, float, float], ...] = ()
 
 
 @dataclass(frozen=True)
@@ -68,7 +72,12 @@ class Recording:
         )
 
     def save(self, path: str | os.PathLike[str]) -> Path:
-        """Write :meth:`html` to ``path`` (UTF-8), creating its folder, and return the path."""
+        """Write :meth:`html` to ``path`` (UTF-8), creating its folder, and return the path.
+
+        Like ``Path.write_text``, this replaces whatever file is at ``path`` and raises
+        ``OSError`` when it cannot write there; ``pinarm animate --out`` is the guarded way (it
+        writes only ``.html`` files and overwrites only pages pinarm wrote, unless ``--force``).
+        """
         out = Path(path)
         out.parent.mkdir(parents=True, exist_ok=True)
         out.write_text(self.html(), encoding="utf-8")
