@@ -8,7 +8,7 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from pinarm.errors import ConfigurationError
+from pinarm._checks import output_folder
 
 
 def add_compare(sub: Any) -> None:
@@ -48,7 +48,7 @@ def run_compare(args: argparse.Namespace) -> int:
     config = study.load_config(args.config) if args.config else study.default_config()
     if args.no_animations:
         config = replace(config, output=replace(config.output, animations=False))
-    _output_folder(Path(args.out))
+    output_folder(Path(args.out))
     progress = TerminalProgress(study.RUNS)
     results = study.run_study(config, progress=progress)
     paths = study.write_outputs(results, args.out)
@@ -71,13 +71,3 @@ def run_compare(args: argparse.Namespace) -> int:
 
 def _fmt(values: list[float | None]) -> str:
     return " / ".join("never" if v is None else f"{v:.3g}" for v in values)
-
-
-def _output_folder(out: Path) -> None:
-    """Create the output folder before the study runs, so that a bad ``--out`` fails at once."""
-    if out.exists() and not out.is_dir():
-        raise ConfigurationError(f"--out {out}: is a file, not a folder; give a folder to write to")
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as err:
-        raise ConfigurationError(f"--out {out}: cannot create the folder ({err.strerror})") from err

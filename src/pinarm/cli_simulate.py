@@ -10,13 +10,13 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import re
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from pinarm._checks import output_folder
 from pinarm.errors import ConfigurationError
 
 REFERENCES = ("step", "sine", "pick-place")
@@ -219,7 +219,7 @@ def run(args: argparse.Namespace) -> int:
     from pinarm.simulation import simulate
     from pinarm.simulation.report import experiment_metrics, print_summary, write_plots
 
-    _prepare_out(args.out)
+    output_folder(args.out)
     model_arm = load_arm(args.arm, package_dirs=args.package_dir, gravity=args.gravity)
     plant = model_arm.with_payload(args.payload) if args.payload else model_arm
     reference, start = build_reference(model_arm, args)
@@ -280,20 +280,6 @@ def run(args: argparse.Namespace) -> int:
     write_plots(result, args.out, f"{model_arm.name}: {controller.name}, {args.reference}")
     print_summary(result, metrics, args.out)
     return 0 if result.success else 1
-
-
-def _prepare_out(out: Path) -> None:
-    """Create the output folder up front; a file in the way or no permission is a user error."""
-    if out.exists() and not out.is_dir():
-        raise ConfigurationError(f"--out: {out} is a file, not a folder; give a folder to write to")
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as err:
-        raise ConfigurationError(
-            f"--out: cannot create the folder {out} ({err.strerror or err}); give a writable folder"
-        ) from None
-    if not os.access(out, os.W_OK | os.X_OK):
-        raise ConfigurationError(f"--out: cannot write to the folder {out}; give a writable folder")
 
 
 def _check_gain_size(arm: Any, value: float | list[float], name: str) -> None:

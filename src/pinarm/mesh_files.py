@@ -9,13 +9,13 @@ those that fail, so that one bad file costs its visual, not the whole geometry.
 
 from __future__ import annotations
 
-import warnings
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from pinarm.errors import MeshLoadWarning
+from pinarm.meshes import drop_geometry
 
 MESH_SUFFIXES = frozenset(
     ".stl .dae .obj .ply .3ds .fbx .gltf .glb .off .x .blend .ase .lwo .lws .ms3d .ac .dxf .3mf "
@@ -88,16 +88,10 @@ def _reason(message: str) -> str:
 
 
 def _drop(path: str, mesh: Any, problem: str) -> None:
-    geometry = mesh.getparent()
-    element = geometry.getparent() if geometry is not None else None
-    owner = element.getparent() if element is not None else None
-    link = owner.get("name") if owner is not None else "?"
-    kind = element.tag if element is not None else "geometry"
-    warnings.warn(
-        f"{path}: link '{link}': {kind} mesh {mesh.get('filename')!r} cannot be loaded: {problem}; "
-        "the model loads, this geometry is skipped.",
+    drop_geometry(
+        path,
+        mesh,
+        f"cannot be loaded: {problem}; the model loads, this geometry is skipped.",
         MeshLoadWarning,
-        stacklevel=4,
+        stacklevel=5,
     )
-    if element is not None and owner is not None:
-        owner.remove(element)

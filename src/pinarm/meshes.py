@@ -5,7 +5,7 @@ from __future__ import annotations
 import warnings
 from collections.abc import Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 from urllib.parse import unquote, urlparse
 
 from pinarm.errors import MeshNotFoundWarning
@@ -37,20 +37,34 @@ def resolve_meshes(doc: URDFDocument, search_dirs: Sequence[Path]) -> list[Path]
         if found is not None:
             mesh.set("filename", str(found))
             continue
-        geometry = mesh.getparent()
-        element = geometry.getparent() if geometry is not None else None
-        owner = element.getparent() if element is not None else None
-        link = owner.get("name") if owner is not None else "?"
-        warnings.warn(
-            f"{doc.path}: link '{link}': mesh {filename!r} not found (searched "
-            f"{', '.join(str(d) for d in dirs) or 'nowhere'}); the model loads for dynamics, "
-            "this geometry is skipped. Pass package_dirs=[...] with the folder that holds it.",
+        drop_geometry(
+            doc.path,
+            mesh,
+            f"not found (searched {', '.join(str(d) for d in dirs) or 'nowhere'}); the model "
+            "loads for dynamics, this geometry is skipped. Pass package_dirs=[...] with the "
+            "folder that holds it.",
             MeshNotFoundWarning,
-            stacklevel=3,
         )
-        if element is not None and owner is not None:
-            owner.remove(element)
     return dirs
+
+
+def drop_geometry(
+    path: str, mesh: Any, problem: str, category: type[Warning], stacklevel: int = 4
+) -> None:
+    """Warn that a ``<mesh>`` is unusable (naming the file, the link and ``problem``) and remove
+    its ``<visual>`` or ``<collision>`` element from the document."""
+    geometry = mesh.getparent()
+    element = geometry.getparent() if geometry is not None else None
+    owner = element.getparent() if element is not None else None
+    link = owner.get("name") if owner is not None else "?"
+    kind = f"{element.tag} " if element is not None else ""
+    warnings.warn(
+        f"{path}: link '{link}': {kind}mesh {mesh.get('filename')!r} {problem}",
+        category,
+        stacklevel=stacklevel,
+    )
+    if element is not None and owner is not None:
+        owner.remove(element)
 
 
 def _find_mesh(filename: str, dirs: Sequence[Path]) -> Path | None:
