@@ -137,12 +137,12 @@ def test_os_errors_are_user_errors(
     monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
     """An OSError that escapes a command is one 'cannot write' line and exit 2, not a bug report."""
-    import pinarm.cli_simulate
+    import pinarm.cli.simulate
 
     def refuse(_args: object) -> int:
         raise PermissionError(13, "Permission denied", "/nowhere/metrics.json")
 
-    monkeypatch.setattr(pinarm.cli_simulate, "run", refuse)
+    monkeypatch.setattr(pinarm.cli.simulate, "run", refuse)
     assert main(["simulate"]) == 2
     err = capsys.readouterr().err.strip()
     assert err == "pinarm simulate: error: cannot write /nowhere/metrics.json: Permission denied"

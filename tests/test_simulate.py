@@ -179,7 +179,9 @@ def test_default_start_is_the_reference_start() -> None:
 
 
 def _continuous_arm(tmp_path: Path) -> pinarm.Arm:
-    text = pinarm.robots.default_urdf().read_text().replace('type="revolute"', 'type="continuous"')
+    text = (
+        pinarm.arm.robots.default_urdf().read_text().replace('type="revolute"', 'type="continuous"')
+    )
     path = tmp_path / "two_link_continuous.urdf"
     path.write_text(text)
     return pinarm.load_arm(path, gravity=9.8)

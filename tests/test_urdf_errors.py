@@ -9,7 +9,7 @@ import pytest
 import pinarm
 from bad_urdfs import BAD_URDFS, VALID, BadURDF
 from pinarm import UnknownRobotError, URDFError
-from pinarm.urdf import parse_urdf
+from pinarm.arm.urdf import parse_urdf
 
 
 @pytest.mark.parametrize("bad", BAD_URDFS, ids=[b.id for b in BAD_URDFS])
@@ -116,7 +116,7 @@ def test_absurd_mass_overflows_into_a_clear_error(tmp_path) -> None:  # type: ig
     from pathlib import Path
 
     import pinarm
-    from pinarm.robots import default_urdf
+    from pinarm.arm.robots import default_urdf
 
     text = Path(default_urdf()).read_text().replace('<mass value="0.5"/>', '<mass value="1e308"/>')
     path = tmp_path / "huge.urdf"

@@ -1,7 +1,7 @@
 """pinarm: a robot arm's rigid-body dynamics to load, check, control, measure and watch."""
 
 from pinarm import metrics
-from pinarm.arm import Arm
+from pinarm.arm import Arm, load_arm, robot_names
 from pinarm.controllers import (
     PID,
     ComputedTorquePD,
@@ -22,9 +22,7 @@ from pinarm.errors import (
     UnknownRobotError,
     URDFError,
 )
-from pinarm.loading import load_arm
 from pinarm.references import FunctionReference, PickAndPlace, Quintic, Reference, Sinusoid, Step
-from pinarm.robots import robot_names
 from pinarm.simulation import SimulationResult, simulate
 
 __version__ = "0.1.0"

@@ -31,7 +31,7 @@ import numpy as np
 import numpy.typing as npt
 import pinocchio as pin
 
-from pinarm._checks import vector
+from pinarm._validate import vector
 from pinarm.errors import ConfigurationError, ShapeError
 
 if TYPE_CHECKING:

@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from pinarm._checks import vector
+from pinarm._validate import vector
 from pinarm.errors import ConfigurationError, ShapeError
 from pinarm.references.base import Reference, RefSample
 

@@ -10,7 +10,7 @@ import numpy as np
 import numpy.typing as npt
 import pinocchio as pin
 
-from pinarm._checks import vector
+from pinarm._validate import vector
 from pinarm.arm import Arm
 from pinarm.controllers.base import Controller
 from pinarm.controllers.function import FunctionController

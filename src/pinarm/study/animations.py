@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from pinarm.arm import Arm
-from pinarm.loading import load_arm
+from pinarm.arm.load import load_arm
 from pinarm.study.figures import STYLE
 from pinarm.study.runner import StudyResults
 

@@ -17,8 +17,8 @@ from typing import Any
 import tomli_w
 
 from pinarm.arm import Arm
+from pinarm.arm.load import load_arm
 from pinarm.errors import ConfigurationError
-from pinarm.loading import load_arm
 from pinarm.study.config import DERIVED, SECTION_ORDER, StudyConfig
 from pinarm.study.design import design_gains
 

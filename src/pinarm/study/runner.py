@@ -5,7 +5,7 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 
-from pinarm.loading import load_arm
+from pinarm.arm.load import load_arm
 from pinarm.study.config import StudyConfig
 from pinarm.study.config_io import default_config
 from pinarm.study.design import GainDesign, design_gains

@@ -7,7 +7,7 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
-from pinarm.arm import Arm
+from pinarm.arm.arm import Arm
 
 
 def arm_summary(arm: Arm) -> dict[str, Any]:

@@ -73,7 +73,7 @@ def urdf_dir() -> Path:
     packaged = Path(str(resources.files("pinarm"))) / "urdf"
     if packaged.is_dir():
         return packaged
-    checkout = Path(__file__).resolve().parents[2] / "urdf"
+    checkout = Path(__file__).resolve().parents[3] / "urdf"
     if checkout.is_dir():
         return checkout
     raise PinarmError(

@@ -14,8 +14,8 @@ from typing import Any
 
 import numpy as np
 
+from pinarm.arm.meshes import drop_geometry
 from pinarm.errors import MeshLoadWarning
-from pinarm.meshes import drop_geometry
 
 MESH_SUFFIXES = frozenset(
     ".stl .dae .obj .ply .3ds .fbx .gltf .glb .off .x .blend .ase .lwo .lws .ms3d .ac .dxf .3mf "
@@ -49,7 +49,7 @@ def drop_unloadable_meshes(doc: Any) -> None:
     """Remove each ``<visual>``/``<collision>`` whose mesh :func:`mesh_problem` rejects, warning.
 
     Args:
-        doc: a :class:`~pinarm.urdf.URDFDocument` whose mesh names are resolved file paths
+        doc: a :class:`~pinarm.arm.urdf.URDFDocument` whose mesh names are resolved file paths
             (modified in place).
     """
     for mesh in list(doc.root.iter("mesh")):

@@ -89,9 +89,9 @@ def _kinds(args: argparse.Namespace) -> list[str]:
 
 def simulate_runs(args: argparse.Namespace) -> tuple[Any, list[tuple[str, Any]]]:
     """Load the arm and simulate the task once per controller kind; returns (arm, [(kind, result)])."""
-    from pinarm.cli_simulate import build_reference
+    from pinarm.arm.load import load_arm
+    from pinarm.cli.simulate import build_reference
     from pinarm.controllers.defaults import default_gains, make_controller
-    from pinarm.loading import load_arm
     from pinarm.simulation import simulate
 
     kinds = _kinds(args)

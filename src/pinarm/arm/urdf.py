@@ -4,7 +4,7 @@
 checks the kinematic structure, every value urdfdom would parse and the physical plausibility
 of every moving link, raising :class:`~pinarm.errors.URDFError` with the file, the element and
 the fix.
-Mesh paths are resolved by :func:`pinarm.meshes.resolve_meshes`.
+Mesh paths are resolved by :func:`pinarm.arm.meshes.resolve_meshes`.
 """
 
 from __future__ import annotations
@@ -16,9 +16,9 @@ from pathlib import Path
 import numpy as np
 from lxml import etree
 
+from pinarm.arm.meshes import resolve_meshes as resolve_meshes  # re-exported: it used to live here
+from pinarm.arm.urdf_attributes import check_values
 from pinarm.errors import URDFError
-from pinarm.meshes import resolve_meshes as resolve_meshes  # re-exported: it used to live here
-from pinarm.urdf_values import check_values
 
 MAX_URDF_BYTES = 64 * 1024 * 1024
 JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")

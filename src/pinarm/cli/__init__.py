@@ -7,7 +7,6 @@ on stderr and a non-zero exit status: no traceback reaches the user.
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 import warnings
 from collections.abc import Callable, Sequence
@@ -15,51 +14,14 @@ from typing import Any
 
 import numpy as np
 
-from pinarm.cli_animate import add as _add_animate
-from pinarm.cli_compare import add_compare
-from pinarm.cli_simulate import add as _add_simulate
+from pinarm.cli.animate import add as _add_animate
+from pinarm.cli.compare import add_compare
+from pinarm.cli.info import add as _add_info
+from pinarm.cli.simulate import add as _add_simulate
 from pinarm.errors import PinarmError
 
 EXIT_ERROR = 2
 EXIT_INTERNAL = 3
-
-
-def _add_info(sub: Any) -> None:
-    p = sub.add_parser(
-        "info",
-        help="print an arm's joints, links, masses, and M and g at the neutral configuration",
-        description="Print an arm: joints (type, axis, limits), links with masses, total mass, "
-        "nq/nv, gravity, and M(q) and g(q) at the neutral configuration.",
-    )
-    p.add_argument(
-        "source",
-        nargs="?",
-        default=None,
-        help="a URDF file or a robot name (default: the paper's two-link arm)",
-    )
-    p.add_argument("--json", action="store_true", help="print JSON instead of text")
-    p.add_argument("--gravity", type=float, default=9.81, help="gravity [m/s²] (default 9.81)")
-    p.add_argument(
-        "--package-dir",
-        action="append",
-        default=None,
-        metavar="DIR",
-        help="a folder to resolve package:// mesh paths in (repeatable)",
-    )
-    p.set_defaults(run=_run_info)
-
-
-def _run_info(args: argparse.Namespace) -> int:
-    from pinarm.info import arm_summary, format_summary
-    from pinarm.loading import load_arm
-
-    arm = load_arm(args.source, package_dirs=args.package_dir, gravity=args.gravity)
-    summary = arm_summary(arm)
-    if args.json:
-        print(json.dumps(summary, indent=2))
-    else:
-        print(format_summary(summary))
-    return 0
 
 
 COMMANDS: list[Callable[[Any], None]] = [_add_info, add_compare, _add_simulate, _add_animate]

@@ -19,7 +19,7 @@ import numpy as np
 import numpy.typing as npt
 import pinocchio as pin
 
-from pinarm._checks import per_joint, vector
+from pinarm._validate import per_joint, vector
 from pinarm.errors import ConfigurationError, FrameNotFound
 
 GeometryLoader = Callable[[Any, Any], Any]

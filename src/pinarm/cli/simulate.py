@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from pinarm._checks import output_folder
+from pinarm._validate import output_folder
 from pinarm.errors import ConfigurationError
 
 REFERENCES = ("step", "sine", "pick-place")
@@ -214,8 +214,8 @@ def build_reference(arm: Any, args: argparse.Namespace) -> tuple[Any, np.ndarray
 
 def run(args: argparse.Namespace) -> int:
     """Run the experiment, write the plots and metrics.json, print a summary."""
+    from pinarm.arm.load import load_arm
     from pinarm.controllers.defaults import default_gains, make_controller
-    from pinarm.loading import load_arm
     from pinarm.simulation import simulate
     from pinarm.simulation.report import experiment_metrics, print_summary, write_plots
 

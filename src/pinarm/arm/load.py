@@ -13,13 +13,13 @@ import numpy as np
 import pinocchio as pin
 from lxml import etree
 
-from pinarm._cpp_output import captured_stderr
-from pinarm.arm import Arm
+from pinarm.arm.arm import Arm
+from pinarm.arm.mesh_files import drop_meshes_coal_rejects, drop_unloadable_meshes
+from pinarm.arm.meshes import resolve_meshes
+from pinarm.arm.native import captured_stderr
+from pinarm.arm.robots import ROBOTS, default_urdf, example_robot_data_share, registry_path
+from pinarm.arm.urdf import URDFDocument, parse_urdf
 from pinarm.errors import PinarmError, PinarmWarning, URDFError
-from pinarm.mesh_files import drop_meshes_coal_rejects, drop_unloadable_meshes
-from pinarm.meshes import resolve_meshes
-from pinarm.robots import ROBOTS, default_urdf, example_robot_data_share, registry_path
-from pinarm.urdf import URDFDocument, parse_urdf
 
 PathLike = str | os.PathLike[str]
 
@@ -67,7 +67,7 @@ def arm_from_document(
     ee_frame: str | None = None,
     package_dirs: Sequence[Path] = (),
 ) -> Arm:
-    """Build an :class:`Arm` from a parsed, checked URDF (see :func:`pinarm.urdf.parse_urdf`)."""
+    """Build an :class:`Arm` from a parsed, checked URDF (see :func:`pinarm.arm.urdf.parse_urdf`)."""
     xml = doc.to_string()
     model = _call_parser(doc.path, "build the model", lambda: pin.buildModelFromXML(xml))
     model.name = doc.name

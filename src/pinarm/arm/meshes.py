@@ -11,7 +11,7 @@ from urllib.parse import unquote, urlparse
 from pinarm.errors import MeshNotFoundWarning
 
 if TYPE_CHECKING:
-    from pinarm.urdf import URDFDocument
+    from pinarm.arm.urdf import URDFDocument
 
 
 def resolve_meshes(doc: URDFDocument, search_dirs: Sequence[Path]) -> list[Path]:
