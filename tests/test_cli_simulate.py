@@ -158,7 +158,7 @@ def test_semi_implicit_integrator_name_and_plain_help(
     with pytest.raises(SystemExit):
         main(["simulate", "--help"])
     help_text = capsys.readouterr().out
-    assert "semi-implicit" in help_text and "pinarm.controllers.defaults" in help_text
+    assert "semi-implicit" in help_text and "pinarm.controllers.gains" in help_text
     assert "``" not in help_text and ":mod:" not in help_text
 
 

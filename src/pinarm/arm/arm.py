@@ -139,15 +139,51 @@ class Arm:
         """The neutral configuration, shape (nq,) (all joint angles zero)."""
         return np.array(pin.neutral(self.model))
 
+    def angles(self, q: npt.ArrayLike) -> np.ndarray:
+        """Joint coordinates of a configuration, measured from the neutral pose, shape (nv,).
+
+        For an arm of revolute and prismatic joints (nq = nv) this is ``q`` itself; a continuous
+        joint's (cos θ, sin θ) pair becomes its angle θ in (−π, π] [rad or m].
+        """
+        q = np.asarray(q, dtype=np.float64)
+        if self.nq == self.nv:
+            return q.copy()
+        return np.array(pin.difference(self.model, pin.neutral(self.model), q))
+
+    def configuration(self, angles: npt.ArrayLike) -> np.ndarray:
+        """The configuration of joint coordinates from the neutral pose, shape (nq,); the inverse
+        of :meth:`angles` (a continuous joint's angle becomes its (cos θ, sin θ) pair)."""
+        a = np.asarray(angles, dtype=np.float64)
+        if self.nq == self.nv:
+            return a.copy()
+        return np.array(pin.integrate(self.model, pin.neutral(self.model), a))
+
+    def joint_error(self, q: npt.ArrayLike, q_d: npt.ArrayLike) -> np.ndarray:
+        """The position error e = q ⊖ q_d, shape (nv,) [rad or m].
+
+        ``q − q_d`` for an arm with nq = nv; for continuous joints Pinocchio's ``difference``
+        (the angle wrapped to (−π, π]). ``q`` is a configuration (nq,); ``q_d`` is a
+        configuration (nq,) or joint coordinates (nv,).
+        """
+        q = np.asarray(q, dtype=np.float64)
+        q_d = np.asarray(q_d, dtype=np.float64)
+        if self.nq == self.nv:
+            return q - q_d
+        if q_d.shape == (self.nv,):
+            q_d = self.configuration(q_d)
+        return np.array(pin.difference(self.model, q_d, q))
+
     def random_configuration(self, rng: np.random.Generator) -> np.ndarray:
         """A configuration drawn uniformly within the joint limits, shape (nq,).
 
         Unbounded joints (continuous) are drawn in [−π, π]. Deterministic for a seeded ``rng``.
         """
-        lo, hi = self._tangent_limits()
+        lo, hi = self.tangent_limits()
         return np.array(pin.integrate(self.model, pin.neutral(self.model), rng.uniform(lo, hi)))
 
-    def _tangent_limits(self) -> tuple[np.ndarray, np.ndarray]:
+    def tangent_limits(self) -> tuple[np.ndarray, np.ndarray]:
+        """Lower and upper bounds of :meth:`angles`, shape (nv,) each: the joint limits clipped to
+        [−π, π], and [−π, π] for a joint without limits (the range random poses are drawn from)."""
         lo = np.full(self.nv, -np.pi)
         hi = np.full(self.nv, np.pi)
         for joint in self.model.joints[1:]:

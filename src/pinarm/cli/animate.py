@@ -20,7 +20,7 @@ REFERENCES = ("step", "sine", "pick-place")
 
 def add(sub: Any) -> None:
     """Register ``pinarm animate``."""
-    from pinarm.controllers.defaults import KINDS
+    from pinarm.controllers.factory import KINDS
 
     p = sub.add_parser(
         "animate",
@@ -73,7 +73,7 @@ def check_out(path: Path, *, force: bool = False) -> None:
 
 
 def _kinds(args: argparse.Namespace) -> list[str]:
-    from pinarm.controllers.defaults import KINDS
+    from pinarm.controllers.factory import KINDS
 
     if args.compare is None:
         return [args.controller]
@@ -91,7 +91,7 @@ def simulate_runs(args: argparse.Namespace) -> tuple[Any, list[tuple[str, Any]]]
     """Load the arm and simulate the task once per controller kind; returns (arm, [(kind, result)])."""
     from pinarm.arm.load import load_arm
     from pinarm.cli.simulate import build_reference
-    from pinarm.controllers.defaults import default_gains, make_controller
+    from pinarm.controllers.factory import default_gains, make_controller
     from pinarm.simulation import simulate
 
     kinds = _kinds(args)
@@ -113,7 +113,9 @@ def simulate_runs(args: argparse.Namespace) -> tuple[Any, list[tuple[str, Any]]]
     runs = []
     for kind in kinds:
         extra = {"switching": "sat"} if kind == "smc" else {}
-        controller = make_controller(kind, arm, **default_gains(arm, kind), **extra)
+        controller = make_controller(
+            kind, arm, **default_gains(arm, kind, rule="bandwidth"), **extra
+        )
         runs.append((kind, simulate(arm, controller, reference, duration, q0=start)))
     return arm, runs
 
@@ -121,7 +123,7 @@ def simulate_runs(args: argparse.Namespace) -> tuple[Any, list[tuple[str, Any]]]
 def run(args: argparse.Namespace) -> int:
     """Simulate, record, write the page (and play it live with ``--live``)."""
     from pinarm import viz
-    from pinarm.viz.palette import CONTROLLER_COLORS
+    from pinarm.style import CONTROLLER_COLORS
 
     check_out(args.out, force=args.force)
     arm, runs = simulate_runs(args)

@@ -3,7 +3,7 @@
 Defaults: the arm starts at rest at its neutral pose; the step target (and the pick pose) is the
 neutral pose + 0.5 rad on even joints and − 0.5 rad on odd ones, kept inside the joint limits
 (10 % of the range from each end); the place pose mirrors it. Gains come from one bandwidth ω
-(``--bandwidth``, see :mod:`pinarm.controllers.defaults`); any gain given explicitly wins.
+(``--bandwidth``, see :mod:`pinarm.controllers.gains`); any gain given explicitly wins.
 """
 
 from __future__ import annotations
@@ -41,7 +41,8 @@ def plain(text: str) -> str:
 
 def add(sub: Any) -> None:
     """Register ``pinarm simulate``."""
-    from pinarm.controllers.defaults import DEFAULT_BANDWIDTH, KINDS
+    from pinarm.controllers.factory import KINDS
+    from pinarm.controllers.gains import DEFAULT_BANDWIDTH
     from pinarm.simulation.simulate import INTEGRATOR_ALIASES, INTEGRATORS
 
     lines = (__doc__ or "").splitlines()
@@ -215,7 +216,7 @@ def build_reference(arm: Any, args: argparse.Namespace) -> tuple[Any, np.ndarray
 def run(args: argparse.Namespace) -> int:
     """Run the experiment, write the plots and metrics.json, print a summary."""
     from pinarm.arm.load import load_arm
-    from pinarm.controllers.defaults import default_gains, make_controller
+    from pinarm.controllers.factory import default_gains, make_controller
     from pinarm.simulation import simulate
     from pinarm.simulation.report import experiment_metrics, print_summary, write_plots
 
@@ -223,7 +224,7 @@ def run(args: argparse.Namespace) -> int:
     model_arm = load_arm(args.arm, package_dirs=args.package_dir, gravity=args.gravity)
     plant = model_arm.with_payload(args.payload) if args.payload else model_arm
     reference, start = build_reference(model_arm, args)
-    gains = default_gains(model_arm, args.controller, args.bandwidth)
+    gains = default_gains(model_arm, args.controller, args.bandwidth, rule="bandwidth")
     for name in gains:
         value = getattr(args, name, None)
         if value is not None:
