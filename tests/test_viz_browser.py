@@ -13,7 +13,7 @@ import pytest
 
 import pinarm
 import pinarm.viz as viz
-from pinarm.viz.jupyter import iframe
+from pinarm.viz.html import iframe
 from pinarm.viz.scene import node_name
 from viz_support import HOSTILE, SPHERE, chain_urdf, write_stl
 

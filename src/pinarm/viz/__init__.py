@@ -1,16 +1,28 @@
 """Watch the arm: meshcat recordings as self-contained HTML, a live viewer, Jupyter display.
 
->>> rec = pinarm.viz.record(arm, result)      # a SimulationResult, or t and q arrays
->>> rec.save("run.html")                      # one file, plays offline from file://
->>> pinarm.viz.show(rec)                      # inline in Jupyter
+Record sample times and configurations (or a ``SimulationResult``) and write one page that plays
+offline from ``file://``:
+
+>>> import tempfile, numpy as np, pinarm, pinarm.viz
+>>> arm = pinarm.load_arm()
+>>> t = np.linspace(0.0, 2.0, 21)  # [s]
+>>> rec = pinarm.viz.record(arm, t, np.c_[np.sin(t), 0.5 * t])  # q: shape (21, nq)
+>>> with tempfile.TemporaryDirectory() as folder:
+...     print(rec.save(f"{folder}/run.html").name)
+run.html
+
+In a notebook ``pinarm.viz.show(rec)`` shows it inline; ``pinarm.viz.live(rec)`` plays it in a
+meshcat server on 127.0.0.1.
 """
 
 from pinarm.viz import _quiet  # noqa: F401  (first: imports meshcat quietly)
 from pinarm.viz.api import record, record_comparison
+from pinarm.viz.command import Command
+from pinarm.viz.html import LegendEntry
 from pinarm.viz.jupyter import show
 from pinarm.viz.live import LiveViewer, live
-from pinarm.viz.recorder import Command, Recorder
-from pinarm.viz.recording import LegendEntry, Recording
+from pinarm.viz.recorder import Recorder
+from pinarm.viz.recording import Recording
 
 __all__ = [
     "Command",

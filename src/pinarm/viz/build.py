@@ -14,8 +14,9 @@ from meshcat.commands import SetAnimation
 
 from pinarm.arm import Arm
 from pinarm.viz.camera import FIELD_OF_VIEW_DEG, frame_points
+from pinarm.viz.html import LegendEntry
 from pinarm.viz.recorder import Recorder
-from pinarm.viz.recording import LegendEntry, Recording
+from pinarm.viz.recording import Recording
 from pinarm.viz.sampling import frame_times, interpolate
 from pinarm.viz.scene import ArmScene
 

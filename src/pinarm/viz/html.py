@@ -5,27 +5,46 @@ inlined, each command is its msgpack encoding in base64 (an alphabet that cannot
 and a Content-Security-Policy forbids every fetch, socket and script other than the page's own
 two. Text from the caller (title, labels) is HTML-escaped; no name from a URDF reaches markup.
 The animation starts once the scene is built, its textures are decoded and a first frame has been
-drawn, so a long mesh upload does not eat the first seconds.
+drawn, so a long mesh upload does not eat the first seconds. :func:`iframe` holds a page for a
+notebook cell.
 """
 
 from __future__ import annotations
 
 import base64
-import hashlib
 import html
 import secrets
 from collections.abc import Sequence
+from dataclasses import dataclass, field
 from functools import lru_cache
 from importlib import metadata
 from pathlib import Path
 
 from pinarm.errors import PinarmError
-from pinarm.viz.recorder import Command
-from pinarm.viz.recording import LegendEntry
+from pinarm.viz.command import Command
 
 MESHCAT_VERSION = "0.3.2"
 GENERATOR = '<meta name="generator" content="pinarm, meshcat viewer 0.3.2">'
 """The marker every page carries in its head, by which :func:`is_pinarm_page` knows it."""
+
+
+@dataclass(frozen=True)
+class LegendEntry:
+    """One arm of a recording, as the page's legend names it.
+
+    Attributes:
+        label: the run's name (shown as text, never as markup).
+        color: the RGB color of its end-effector path (and of its tint), in [0, 1].
+        skipped: warnings for visuals that could not be shown.
+        own_colors: for an arm drawn in its own colors (not tinted), those colors (RGB in
+            [0, 1], at most four), which its swatch shows as bands, and ``color`` gets a row of
+            its own as the path's; empty for a tinted arm, drawn in ``color``.
+    """
+
+    label: str
+    color: tuple[float, float, float]
+    skipped: list[str] = field(default_factory=list)
+    own_colors: tuple[tuple[float, float, float], ...] = ()
 
 
 def is_pinarm_page(path: Path) -> bool:
@@ -60,11 +79,6 @@ def viewer_script() -> str:
     return script
 
 
-def viewer_sha256() -> str:
-    """SHA-256 of the inlined viewer bundle (hex)."""
-    return hashlib.sha256(viewer_script().encode("utf-8")).hexdigest()
-
-
 def page(
     commands: Sequence[Command],
     *,
@@ -92,6 +106,15 @@ def page(
         legend=_legend(title, legend, reference, clock),
         viewer=viewer_script(),
         commands=blobs,
+    )
+
+
+def iframe(page: str, *, height: int = 480) -> str:
+    """An ``<iframe>`` element that holds ``page`` in its ``srcdoc`` attribute, HTML-escaped."""
+    return (
+        f'<iframe srcdoc="{html.escape(page, quote=True)}" '
+        f'style="width: 100%; height: {int(height)}px; border: none" '
+        'sandbox="allow-scripts" title="pinarm animation"></iframe>'
     )
 
 

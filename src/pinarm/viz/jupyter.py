@@ -2,21 +2,12 @@
 
 from __future__ import annotations
 
-import html as _html
 import sys
 import warnings
 
 from pinarm.errors import PinarmError
+from pinarm.viz.html import iframe
 from pinarm.viz.recording import Recording
-
-
-def iframe(page: str, *, height: int = 480) -> str:
-    """An ``<iframe>`` element that holds ``page`` in its ``srcdoc`` attribute, HTML-escaped."""
-    return (
-        f'<iframe srcdoc="{_html.escape(page, quote=True)}" '
-        f'style="width: 100%; height: {int(height)}px; border: none" '
-        'sandbox="allow-scripts" title="pinarm animation"></iframe>'
-    )
 
 
 def in_kernel() -> bool:

@@ -15,26 +15,8 @@ from typing import Any
 
 import umsgpack
 
-
-@dataclass(frozen=True)
-class Command:
-    """One meshcat command, encoded as meshcat's server receives it.
-
-    Attributes:
-        type: ``"set_object"``, ``"set_transform"``, ``"set_property"``, ``"set_animation"`` or
-            ``"delete"``.
-        path: the scene path, ``"/meshcat/..."`` (empty for an animation).
-        data: the msgpack encoding of the lowered command.
-    """
-
-    type: str
-    path: str
-    data: bytes
-
-    def decode(self) -> dict[str, Any]:
-        """The lowered command as a dictionary (meshcat's own msgpack decoding)."""
-        out: dict[str, Any] = umsgpack.unpackb(self.data)
-        return out
+from pinarm.viz.command import Command
+from pinarm.viz.html import page
 
 
 @dataclass
@@ -115,10 +97,6 @@ class Recorder:
             out.append(self._animation)
         return out
 
-    def node_paths(self) -> list[str]:
-        """Every path that holds an object, in tree order."""
-        return [c.path for c in self.commands() if c.type == "set_object"]
-
     # Visualizer methods that a window may be asked for; a recorder has no browser behind it.
     def wait(self) -> str:
         """Return at once: nothing connects to a recorder."""
@@ -126,6 +104,4 @@ class Recorder:
 
     def get_scene(self) -> str:
         """The self-contained static page of the scene (what ``Visualizer.static_html()`` returns)."""
-        from pinarm.viz.html import page
-
         return page(self.commands())

@@ -3,29 +3,11 @@
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
-from pinarm.viz.recorder import Command
-
-
-@dataclass(frozen=True)
-class LegendEntry:
-    """One arm of a recording, as the page's legend names it.
-
-    Attributes:
-        label: the run's name (shown as text, never as markup).
-        color: the RGB color of its end-effector path (and of its tint), in [0, 1].
-        skipped: warnings for visuals that could not be shown.
-        own_colors: for an arm drawn in its own colors (not tinted), those colors (RGB in
-            [0, 1], at most four), which its swatch shows as bands, and ``color`` gets a row of
-            its own as the path's; empty for a tinted arm, drawn in ``color``.
-    """
-
-    label: str
-    color: tuple[float, float, float]
-    skipped: list[str] = field(default_factory=list)
-    own_colors: tuple[tuple[float, float, float], ...] = ()
+from pinarm.viz.command import Command
+from pinarm.viz.html import LegendEntry, iframe, page
 
 
 @dataclass(frozen=True)
@@ -61,8 +43,6 @@ class Recording:
 
     def html(self) -> str:
         """The self-contained page: meshcat's viewer inline, the commands embedded, no URL."""
-        from pinarm.viz.html import page
-
         return page(
             self.commands,
             title=self.title,
@@ -84,6 +64,4 @@ class Recording:
         return out
 
     def _repr_html_(self) -> str:
-        from pinarm.viz.jupyter import iframe
-
         return iframe(self.html())

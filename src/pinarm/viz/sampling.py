@@ -8,9 +8,6 @@ along the circle for continuous ones).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import Any
-
 import numpy as np
 import numpy.typing as npt
 import pinocchio as pin
@@ -18,28 +15,6 @@ import pinocchio as pin
 from pinarm.errors import ConfigurationError, NonFiniteError, ShapeError
 
 FPS_RANGE = (30.0, 60.0)
-
-
-@dataclass(frozen=True)
-class Frames:
-    """Configurations sampled at a display rate.
-
-    Attributes:
-        fps: display rate [frames/s].
-        speed: simulated seconds per displayed second (1 is real time).
-        t: the simulation time of every frame, shape (K,) [s].
-        q: the configuration at every frame, shape (K, nq).
-    """
-
-    fps: float
-    speed: float
-    t: np.ndarray
-    q: np.ndarray
-
-    @property
-    def duration(self) -> float:
-        """How long the animation plays [s] at its own speed."""
-        return (len(self.t) - 1) / self.fps
 
 
 def check_rate(fps: float, speed: float) -> tuple[float, float]:
@@ -83,7 +58,7 @@ def frame_times(t0: float, t1: float, fps: float, speed: float) -> np.ndarray:
     return np.minimum(t0 + speed * np.arange(count) / fps, t1)
 
 
-def interpolate(model: Any, t: np.ndarray, q: np.ndarray, times: np.ndarray) -> np.ndarray:
+def interpolate(model: pin.Model, t: np.ndarray, q: np.ndarray, times: np.ndarray) -> np.ndarray:
     """The configuration at each of ``times`` [s], interpolated between the samples ``(t, q)``;
     held at the first and last sample outside their span."""
     out = np.empty((times.size, q.shape[1]))
@@ -95,10 +70,3 @@ def interpolate(model: Any, t: np.ndarray, q: np.ndarray, times: np.ndarray) -> 
     for k, (i, a) in enumerate(zip(idx, alpha, strict=True)):
         out[k] = pin.interpolate(model, q[i], q[i + 1], float(a))
     return out
-
-
-def sample(
-    model: Any, t: np.ndarray, q: np.ndarray, times: np.ndarray, fps: float, speed: float
-) -> Frames:
-    """The :class:`Frames` of a trajectory at the given frame times."""
-    return Frames(fps=fps, speed=speed, t=times, q=interpolate(model, t, q, times))
