@@ -7,7 +7,6 @@ from typing import Any
 
 import numpy as np
 import numpy.typing as npt
-import pinocchio as pin
 
 from pinarm.arm import Arm
 from pinarm.errors import ConfigurationError, ShapeError
@@ -45,6 +44,19 @@ def record(
 
     Returns:
         The :class:`Recording`; ``.save("arm.html")`` writes the page.
+
+    Examples:
+        One second of the paper's arm left to gravity, at 30 frames/s in real time:
+
+        >>> import tempfile, pinarm, pinarm.viz
+        >>> arm = pinarm.load_arm()
+        >>> result = pinarm.simulate(arm, pinarm.ZeroTorque(), None, duration=1.0)
+        >>> rec = pinarm.viz.record(arm, result)
+        >>> rec.frames, rec.duration, rec.legend[0].label
+        (31, 1.0, 'two_link: zero torque')
+        >>> with tempfile.TemporaryDirectory() as folder:
+        ...     print(rec.save(f"{folder}/fall.html").name)
+        fall.html
     """
     fps, speed = check_rate(fps, speed)
     run = _run(arm, trajectory_or_t, q, reference, label, tint=None)
@@ -71,6 +83,17 @@ def record_comparison(
         title: the page title (default: the labels joined by " vs ").
         colors: one RGB color in [0, 1] per run, for its tint, path and legend swatch (e.g. to
             match the colors of plots); default a fixed palette.
+
+    Examples:
+        The paper's arm left to gravity next to the same arm held by a PID, on one clock:
+
+        >>> import pinarm, pinarm.viz
+        >>> arm = pinarm.load_arm()
+        >>> fall = pinarm.simulate(arm, pinarm.ZeroTorque(), None, duration=1.0)
+        >>> held = pinarm.simulate(arm, pinarm.PID(kp=100.0, ki=0.0, kd=20.0), None, duration=1.0)
+        >>> rec = pinarm.viz.record_comparison([(arm, fall, "let go"), (arm, held, "PID")])
+        >>> rec.title, [entry.label for entry in rec.legend]
+        ('let go vs PID', ['let go', 'PID'])
     """
     fps, speed = check_rate(fps, speed)
     if not runs:
@@ -132,16 +155,16 @@ def _run(
     return Run(arm=arm, t=t, q=qs, q_ref=q_ref, label=label, tint=tint)
 
 
-def _reference(arm: Arm, reference: Any, n: int) -> np.ndarray:
-    """Reference configurations (n, nq); joint offsets (n, nv) are integrated from neutral."""
+def _reference(arm: Arm, reference: npt.ArrayLike, n: int) -> np.ndarray:
+    """Reference configurations (n, nq); joint coordinates (n, nv) become configurations by
+    :meth:`Arm.configuration`."""
     ref = np.asarray(reference, dtype=float)
     if ref.ndim == 1:
         ref = np.broadcast_to(ref, (n, ref.size))
     if ref.ndim == 2 and ref.shape == (n, arm.nq):
         out = np.array(ref)
     elif ref.ndim == 2 and ref.shape == (n, arm.nv):
-        q0 = pin.neutral(arm.model)
-        out = np.array([pin.integrate(arm.model, q0, r) for r in ref])
+        out = np.array([arm.configuration(r) for r in ref])
     else:
         raise ShapeError("reference", (n, arm.nq), ref.shape)
     _, out = trajectory(np.arange(n, dtype=float), out, arm.nq, "reference")

@@ -15,12 +15,15 @@ from __future__ import annotations
 
 import warnings
 from collections.abc import Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pinocchio as pin
 
 from pinarm.arm import Arm
+
+if TYPE_CHECKING:
+    import meshcat
 
 GEOMETRY_CHILD = "geometry"
 TINT_WEIGHT = 0.8
@@ -50,7 +53,9 @@ def _loader_class() -> type:
     class _Loader(MeshcatVisualizer):
         """Pinocchio's loader with encoded node names and the scale on a fixed child node."""
 
-        def getViewerNodeName(self, geometry_object: Any, geometry_type: Any) -> str:
+        def getViewerNodeName(
+            self, geometry_object: pin.GeometryObject, geometry_type: pin.GeometryType
+        ) -> str:
             group = (
                 self.viewerVisualGroupName
                 if geometry_type == pin.GeometryType.VISUAL
@@ -59,7 +64,10 @@ def _loader_class() -> type:
             return f"{group}/{node_name(geometry_object.name)}/{GEOMETRY_CHILD}"
 
         def loadViewerGeometryObject(
-            self, geometry_object: Any, geometry_type: Any, color: Any = None
+            self,
+            geometry_object: pin.GeometryObject,
+            geometry_type: pin.GeometryType,
+            color: Any = None,
         ) -> None:
             with warnings.catch_warnings(record=True) as caught:
                 warnings.simplefilter("always")
@@ -71,7 +79,7 @@ def _loader_class() -> type:
                 scale = np.ones(3)
             node.set_transform(np.diag([*scale, 1.0]))
 
-        def loadMeshFromFile(self, geometry_object: Any) -> Any:
+        def loadMeshFromFile(self, geometry_object: pin.GeometryObject) -> Any:
             """Every mesh is sent as Pinocchio's triangles (already scaled), never as its file.
 
             meshcat 0.3.2's viewer merges a ``.dae`` file's nodes into one geometry with one
@@ -85,7 +93,7 @@ def _loader_class() -> type:
                 return load_mesh(geometry_object.geometry)
             return super().loadMeshFromFile(geometry_object)
 
-        def updatePlacements(self, geometry_type: Any) -> None:
+        def updatePlacements(self, geometry_type: pin.GeometryType) -> None:
             """Placements are written by :class:`ArmScene`, unscaled."""
 
     return _Loader
@@ -106,7 +114,9 @@ class ArmScene:
         skipped: warnings for visuals that could not be shown.
     """
 
-    def __init__(self, arm: Arm, viewer: Any, *, tint: Sequence[float] | None = None) -> None:
+    def __init__(
+        self, arm: Arm, viewer: meshcat.Visualizer, *, tint: Sequence[float] | None = None
+    ) -> None:
         self.arm = arm
         self.model = arm.model
         self.data = arm.model.createData()
@@ -136,7 +146,7 @@ class ArmScene:
         return [np.array(m.homogeneous) for m in self.visual_data.oMg]
 
 
-def _tinted(visual_model: Any, tint: Sequence[float] | None) -> Any:
+def _tinted(visual_model: pin.GeometryModel, tint: Sequence[float] | None) -> pin.GeometryModel:
     if tint is None:
         return visual_model
     color = np.clip(np.asarray(tint, dtype=float).reshape(3), 0.0, 1.0)
