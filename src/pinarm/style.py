@@ -10,6 +10,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from pinarm.errors import ConfigurationError
+
 RGB = tuple[float, float, float]
 
 
@@ -50,9 +52,18 @@ def rgb(color: str) -> RGB:
     """``"#rrggbb"`` as RGB in [0, 1]."""
     h = color.lstrip("#")
     if len(h) != 6:
-        raise ValueError(f"expected a color as #rrggbb, got {color!r}")
+        raise ConfigurationError(f"color: expected #rrggbb, got {color!r}")
     return (int(h[0:2], 16) / 255, int(h[2:4], 16) / 255, int(h[4:6], 16) / 255)
 
 
 CONTROLLER_COLORS: dict[str, RGB] = {kind: s.rgb for kind, s in CONTROLLER_STYLES.items()}
 """RGB in [0, 1] by controller kind, for the animations."""
+
+
+RUN_TINTS: tuple[RGB, ...] = (
+    (0.12, 0.47, 0.71),  # tab:blue
+    (1.0, 0.50, 0.05),  # tab:orange
+    (0.58, 0.40, 0.74),  # tab:purple
+    (0.55, 0.34, 0.29),  # tab:brown
+)
+"""The default tints of the arms in a comparison of runs that are not named controllers."""

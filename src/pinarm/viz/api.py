@@ -10,7 +10,8 @@ import numpy.typing as npt
 
 from pinarm.arm import Arm
 from pinarm.errors import ConfigurationError, ShapeError
-from pinarm.viz.build import TINTS, Run, build
+from pinarm.style import RUN_TINTS as TINTS
+from pinarm.viz.build import Run, build
 from pinarm.viz.recording import Recording
 from pinarm.viz.sampling import check_rate, trajectory
 

@@ -22,7 +22,6 @@ from pinarm.viz.scene import ArmScene
 
 REFERENCE_COLOR = (0.17, 0.63, 0.17)
 PATH_COLOR = (0.84, 0.15, 0.16)
-TINTS = ((0.12, 0.47, 0.71), (1.0, 0.50, 0.05), (0.58, 0.40, 0.74), (0.55, 0.34, 0.29))
 BACKGROUND = ([0.98, 0.98, 0.98], [0.80, 0.83, 0.87])
 
 

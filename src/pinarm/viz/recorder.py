@@ -15,6 +15,7 @@ from typing import Any
 
 import umsgpack
 
+from pinarm.errors import PinarmError
 from pinarm.viz.command import Command
 from pinarm.viz.html import page
 
@@ -74,7 +75,10 @@ class Recorder:
         elif kind == "delete":
             self._delete(segments)
         else:
-            raise ValueError(f"meshcat command {kind!r} cannot be recorded")
+            raise PinarmError(
+                f"meshcat command {kind!r} cannot be recorded; this meshcat version is not "
+                "supported by pinarm.viz (it needs meshcat 0.3.2)"
+            )
 
     def _delete(self, segments: list[str]) -> None:
         if not segments:
