@@ -14,8 +14,7 @@ import pinocchio as pin
 from lxml import etree
 
 from pinarm.arm.arm import Arm
-from pinarm.arm.mesh_files import drop_meshes_coal_rejects, drop_unloadable_meshes
-from pinarm.arm.meshes import resolve_meshes
+from pinarm.arm.meshes import drop_meshes_coal_rejects, drop_unloadable_meshes, resolve_meshes
 from pinarm.arm.native import captured_stderr
 from pinarm.arm.robots import ROBOTS, default_urdf, example_robot_data_share, registry_path
 from pinarm.arm.urdf import URDFDocument, parse_urdf

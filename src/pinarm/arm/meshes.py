@@ -1,17 +1,33 @@
-"""Mesh paths in a URDF: ``package://`` and relative names resolved to files, missing ones dropped."""
+"""Mesh files in a URDF: paths resolved, and meshes that are missing or cannot be loaded dropped.
+
+:func:`resolve_meshes` rewrites ``package://`` and relative names to absolute paths and drops the
+geometry whose file is not found. :func:`drop_unloadable_meshes` then looks at each mesh file
+cheaply (its suffix, size and, for STL, its header), so that even commands that never load geometry
+(``pinarm info``) report a corrupt mesh. :func:`drop_meshes_coal_rejects` runs only after Pinocchio
+failed to load the geometry: it loads each mesh with coal's loader (the one Pinocchio uses) and
+drops those that fail, so that one bad file costs its visual, not the whole geometry. Each dropped
+``<visual>`` or ``<collision>`` is reported by a one-line warning (:func:`drop_geometry`).
+"""
 
 from __future__ import annotations
 
 import warnings
 from collections.abc import Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
 from urllib.parse import unquote, urlparse
 
-from pinarm.errors import MeshNotFoundWarning
+import numpy as np
+from lxml import etree
 
-if TYPE_CHECKING:
-    from pinarm.arm.urdf import URDFDocument
+from pinarm.arm.urdf import URDFDocument
+from pinarm.errors import MeshLoadWarning, MeshNotFoundWarning
+
+MESH_SUFFIXES = frozenset(
+    ".stl .dae .obj .ply .3ds .fbx .gltf .glb .off .x .blend .ase .lwo .lws .ms3d .ac .dxf .3mf "
+    ".amf .irrmesh .smd .md2 .md3 .md5mesh .mdl .nff .raw .ter .hmp .ogex .b3d .q3o .q3s .cob "
+    ".csm .xgl .zgl .ndo .iqm .bvh".split()
+)
+"""Suffixes of formats that assimp (Pinocchio's mesh reader, through coal) can read."""
 
 
 def resolve_meshes(doc: URDFDocument, search_dirs: Sequence[Path]) -> list[Path]:
@@ -48,8 +64,61 @@ def resolve_meshes(doc: URDFDocument, search_dirs: Sequence[Path]) -> list[Path]
     return dirs
 
 
+def mesh_problem(path: Path) -> str | None:
+    """Why the mesh file ``path`` cannot be loaded, from a cheap look at it, or ``None``."""
+    suffix = path.suffix.lower()
+    if suffix not in MESH_SUFFIXES:
+        return "not a mesh file (its name has no mesh format's suffix, such as .stl or .dae)"
+    try:
+        size = path.stat().st_size
+        with path.open("rb") as f:
+            head = f.read(84)
+    except OSError as err:
+        return f"cannot be read: {err.strerror or err}"
+    if size == 0:
+        return "the file is empty"
+    if suffix == ".stl" and not head.lstrip().lower().startswith(b"solid"):
+        triangles = int.from_bytes(head[80:84], "little") if len(head) == 84 else -1
+        if size != 84 + 50 * triangles:
+            return f"not an STL file ({size} bytes: neither ASCII nor binary STL)"
+    return None
+
+
+def drop_unloadable_meshes(doc: URDFDocument) -> None:
+    """Remove each ``<visual>``/``<collision>`` whose mesh :func:`mesh_problem` rejects, warning.
+
+    Args:
+        doc: the parsed URDF, its mesh names resolved file paths (modified in place).
+    """
+    for mesh in list(doc.root.iter("mesh")):
+        problem = mesh_problem(Path(mesh.get("filename") or ""))
+        if problem is not None:
+            _drop_unloadable(doc.path, mesh, problem)
+
+
+def drop_meshes_coal_rejects(root: etree._Element, path: str, element: str) -> bool:
+    """Remove each ``<element>`` (``"visual"`` or ``"collision"``) under ``root`` whose mesh
+    coal's loader fails on, warning; return whether any was removed."""
+    import coal
+
+    loader = coal.MeshLoader()
+    dropped = False
+    for mesh in list(root.iter("mesh")):
+        geometry = mesh.getparent()
+        owner = geometry.getparent() if geometry is not None else None
+        if owner is None or owner.tag != element:
+            continue
+        scale = np.array([float(s) for s in (mesh.get("scale") or "1 1 1").split()])
+        try:
+            loader.load(mesh.get("filename") or "", scale)
+        except (RuntimeError, ValueError) as err:
+            _drop_unloadable(path, mesh, _reason(str(err)))
+            dropped = True
+    return dropped
+
+
 def drop_geometry(
-    path: str, mesh: Any, problem: str, category: type[Warning], stacklevel: int = 4
+    path: str, mesh: etree._Element, problem: str, category: type[Warning], stacklevel: int = 4
 ) -> None:
     """Warn that a ``<mesh>`` is unusable (naming the file, the link and ``problem``) and remove
     its ``<visual>`` or ``<collision>`` element from the document."""
@@ -90,3 +159,21 @@ def _find_mesh(filename: str, dirs: Sequence[Path]) -> Path | None:
         if (d / candidate).is_file():
             return (d / candidate).resolve()
     return None
+
+
+def _reason(message: str) -> str:
+    """The lines of coal's multi-line message that say what is wrong, as one line."""
+    lines = [s.strip() for s in message.splitlines() if s.strip()]
+    start = next((i for i, s in enumerate(lines) if s.startswith("message:")), 0)
+    kept = [s.removeprefix("message:").strip() for s in lines[start:] if not s.startswith("Hint")]
+    return "; ".join(s for s in kept if s) or "coal could not load it"
+
+
+def _drop_unloadable(path: str, mesh: etree._Element, problem: str) -> None:
+    drop_geometry(
+        path,
+        mesh,
+        f"cannot be loaded: {problem}; the model loads, this geometry is skipped.",
+        MeshLoadWarning,
+        stacklevel=5,
+    )

@@ -16,7 +16,6 @@ from pathlib import Path
 import numpy as np
 from lxml import etree
 
-from pinarm.arm.meshes import resolve_meshes as resolve_meshes  # re-exported: it used to live here
 from pinarm.arm.urdf_attributes import check_values
 from pinarm.errors import URDFError
 
