@@ -4,8 +4,7 @@ from __future__ import annotations
 
 import math
 import os
-import warnings
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -15,10 +14,10 @@ from lxml import etree
 
 from pinarm.arm.arm import Arm
 from pinarm.arm.meshes import drop_meshes_coal_rejects, drop_unloadable_meshes, resolve_meshes
-from pinarm.arm.native import captured_stderr
+from pinarm.arm.native import call_parser, check_mass_matrix
 from pinarm.arm.robots import ROBOTS, default_urdf, example_robot_data_share, registry_path
 from pinarm.arm.urdf import URDFDocument, parse_urdf
-from pinarm.errors import PinarmError, PinarmWarning, URDFError
+from pinarm.errors import ConfigurationError, URDFError
 
 PathLike = str | os.PathLike[str]
 
@@ -68,15 +67,15 @@ def arm_from_document(
 ) -> Arm:
     """Build an :class:`Arm` from a parsed, checked URDF (see :func:`pinarm.arm.urdf.parse_urdf`)."""
     xml = doc.to_string()
-    model = _call_parser(doc.path, "build the model", lambda: pin.buildModelFromXML(xml))
+    model = call_parser(doc.path, "build the model", lambda: pin.buildModelFromXML(xml))
     model.name = doc.name
     model.gravity.linear = np.array([0.0, 0.0, -gravity])
-    _check_mass_matrix(model, doc.path)
+    check_mass_matrix(model, doc.path)
     dirs = [str(d) for d in package_dirs]
 
     def load_geometry(m: Any, geom_type: Any) -> Any:
         def build(text: str) -> Any:
-            return _call_parser(
+            return call_parser(
                 doc.path,
                 "load the geometry",
                 lambda: pin.buildGeomFromUrdfString(m, text, geom_type, package_dirs=dirs),
@@ -104,37 +103,15 @@ def arm_from_document(
     )
 
 
-def _call_parser(path: str, what: str, parse: Callable[[], Any]) -> Any:
-    """Run one of Pinocchio's URDF parsers with its C++ output caught.
-
-    An exception, or an ``Error`` line that urdfdom prints when it skips an element, becomes a
-    :class:`URDFError`; other output becomes a :class:`PinarmWarning`.
-    """
-    failure: Exception | None = None
-    with captured_stderr() as cpp:
-        try:
-            result = parse()
-        except (RuntimeError, ValueError) as err:
-            failure = err
-    if failure is not None or cpp.errors:
-        reason = "; ".join(cpp.errors) or str(failure)
-        raise URDFError(path, f"Pinocchio could not {what}: {reason}") from failure
-    if cpp.lines:
-        warnings.warn(
-            f"{path}: Pinocchio's URDF parser said: {' '.join(cpp.lines)}",
-            PinarmWarning,
-            stacklevel=4,
-        )
-    return result
-
-
 def _gravity(gravity: float) -> float:
     try:
         g = float(gravity)
     except (TypeError, ValueError) as err:
-        raise PinarmError(f"gravity must be a number [m/s²], got {gravity!r}") from err
+        raise ConfigurationError(f"gravity must be a number [m/s²], got {gravity!r}") from err
     if not math.isfinite(g) or g < 0:
-        raise PinarmError(f"gravity must be a finite magnitude >= 0 m/s² (along -z), got {g}")
+        raise ConfigurationError(
+            f"gravity must be a finite magnitude >= 0 m/s² (along -z), got {g}"
+        )
     return g
 
 
@@ -142,12 +119,12 @@ def _resolve_source(source: PathLike | None) -> tuple[Path, str | None]:
     if source is None:
         return default_urdf(), "ee"
     if not isinstance(source, (str, os.PathLike)):
-        raise PinarmError(
+        raise ConfigurationError(
             f"source must be None, a path to a URDF file or a robot name, got {type(source).__name__}"
         )
     text = os.fspath(source)
     if not text.strip():
-        raise PinarmError(
+        raise ConfigurationError(
             "source is empty: give a path to a URDF file, a robot name, or None for the paper's arm"
         )
     path = Path(text).expanduser()
@@ -176,37 +153,6 @@ def _search_dirs(urdf: Path, extra: PathLike | Sequence[PathLike] | None) -> lis
     for d in extra or ():
         p = Path(os.fspath(d)).expanduser()
         if not p.is_dir():
-            raise PinarmError(f"package_dirs: {p} is not a folder")
+            raise ConfigurationError(f"package_dirs: {p} is not a folder")
         dirs.append(p.resolve())
     return list(dict.fromkeys(dirs))
-
-
-def _check_mass_matrix(model: Any, path: str) -> None:
-    """Refuse a model whose mass matrix is singular at every one of a few configurations."""
-    data = model.createData()
-    rng = np.random.default_rng(0)
-    q0 = pin.neutral(model)
-    for _ in range(3):
-        q = pin.integrate(model, q0, rng.uniform(-1.0, 1.0, model.nv))
-        M = pin.crba(model, data, q)
-        M = np.triu(M) + np.triu(M, 1).T
-        if (
-            not np.isfinite(M).all()
-            or not np.isfinite(pin.computeGeneralizedGravity(model, data, q)).all()
-        ):
-            raise URDFError(
-                path,
-                "the mass matrix or the gravity torque overflows (not finite): some mass, inertia "
-                "or length is far too large; check the units (kg, kg·m², m)",
-            )
-        eig = np.linalg.eigvalsh(M)
-        if eig.min() > 1e-12 * max(eig.max(), 1e-300):
-            return
-    weak = int(np.argmin(np.abs(np.diag(M))))
-    raise URDFError(
-        path,
-        "the mass matrix is singular: some joint moves no mass or inertia (for example a point "
-        "mass on its own axis), so forward dynamics is undefined. Give the links beyond it "
-        "rotational inertia or move their masses off the axis.",
-        f"joint '{model.names[weak + 1]}'",
-    )

@@ -1,8 +1,10 @@
-"""Catch what C++ libraries (urdfdom, assimp) print on the process's stderr.
+"""Pinocchio's C++ URDF parsers, their stderr caught, and a sanity check of the model they build.
 
 urdfdom reports a malformed element by printing ``Error: …`` to file descriptor 2 and carrying on
-without it. pinarm catches that text around each call into Pinocchio's parsers, so that it becomes
-a :class:`~pinarm.errors.URDFError` or a warning instead of raw C++ output on the user's terminal.
+without it. :func:`call_parser` catches that text around each call into Pinocchio's parsers
+(:func:`captured_stderr`), so that it becomes a :class:`~pinarm.errors.URDFError` or a warning
+instead of raw C++ output on the user's terminal. :func:`check_mass_matrix` refuses a model whose
+mass matrix is singular or not finite.
 """
 
 from __future__ import annotations
@@ -11,8 +13,17 @@ import contextlib
 import os
 import sys
 import tempfile
-from collections.abc import Iterator
+import warnings
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
+from typing import TypeVar
+
+import numpy as np
+import pinocchio as pin
+
+from pinarm.errors import PinarmWarning, URDFError
+
+T = TypeVar("T")
 
 
 @dataclass
@@ -51,3 +62,58 @@ def captured_stderr() -> Iterator[Captured]:
             sink.seek(0)
             result.text = sink.read().decode(errors="replace")
             result.lines = [line.strip() for line in result.text.splitlines() if line.strip()]
+
+
+def call_parser(path: str, what: str, parse: Callable[[], T]) -> T:
+    """Run one of Pinocchio's URDF parsers with its C++ output caught.
+
+    An exception, or an ``Error`` line that urdfdom prints when it skips an element, becomes a
+    :class:`URDFError`; other output becomes a :class:`PinarmWarning`.
+    """
+    failure: Exception | None = None
+    with captured_stderr() as cpp:
+        try:
+            result = parse()
+        except (RuntimeError, ValueError) as err:
+            failure = err
+    if failure is not None or cpp.errors:
+        reason = "; ".join(cpp.errors) or str(failure)
+        raise URDFError(path, f"Pinocchio could not {what}: {reason}") from failure
+    if cpp.lines:
+        warnings.warn(
+            f"{path}: Pinocchio's URDF parser said: {' '.join(cpp.lines)}",
+            PinarmWarning,
+            stacklevel=4,
+        )
+    return result
+
+
+def check_mass_matrix(model: pin.Model, path: str) -> None:
+    """Refuse a model whose mass matrix is singular at every one of a few configurations."""
+    data = model.createData()
+    rng = np.random.default_rng(0)
+    q0 = pin.neutral(model)
+    for _ in range(3):
+        q = pin.integrate(model, q0, rng.uniform(-1.0, 1.0, model.nv))
+        M = pin.crba(model, data, q)
+        M = np.triu(M) + np.triu(M, 1).T
+        if (
+            not np.isfinite(M).all()
+            or not np.isfinite(pin.computeGeneralizedGravity(model, data, q)).all()
+        ):
+            raise URDFError(
+                path,
+                "the mass matrix or the gravity torque overflows (not finite): some mass, inertia "
+                "or length is far too large; check the units (kg, kg·m², m)",
+            )
+        eig = np.linalg.eigvalsh(M)
+        if eig.min() > 1e-12 * max(eig.max(), 1e-300):
+            return
+    weak = int(np.argmin(np.abs(np.diag(M))))
+    raise URDFError(
+        path,
+        "the mass matrix is singular: some joint moves no mass or inertia (for example a point "
+        "mass on its own axis), so forward dynamics is undefined. Give the links beyond it "
+        "rotational inertia or move their masses off the axis.",
+        f"joint '{model.names[weak + 1]}'",
+    )
