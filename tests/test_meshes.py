@@ -82,9 +82,9 @@ def test_relative_mesh_next_to_the_urdf_resolves(tmp_path: Path) -> None:
 
 
 def test_package_dirs_must_be_folders(tmp_path: Path) -> None:
-    """A package_dirs entry that is not a folder raises a PinarmError naming it."""
+    """A package_dirs entry that is not a folder raises a ConfigurationError naming it."""
     urdf = write(tmp_path / "arm.urdf", with_meshes())
-    with pytest.raises(pinarm.PinarmError, match="is not a folder") as info:
+    with pytest.raises(pinarm.ConfigurationError, match="is not a folder") as info:
         pinarm.load_arm(urdf, package_dirs=[tmp_path / "missing"])
     assert str(tmp_path / "missing") in str(info.value)
 

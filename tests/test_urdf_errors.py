@@ -87,15 +87,18 @@ def test_unknown_robot_name_lists_the_valid_names() -> None:
 
 
 def test_source_of_wrong_type() -> None:
-    """A source that is neither None, a path nor a name raises a PinarmError saying what is allowed."""
-    with pytest.raises(pinarm.PinarmError, match="source must be None, a path to a URDF file"):
+    """A source that is neither None, a path nor a name raises a ConfigurationError saying what
+    is allowed."""
+    with pytest.raises(
+        pinarm.ConfigurationError, match="source must be None, a path to a URDF file"
+    ):
         pinarm.load_arm(3)  # type: ignore[arg-type]
 
 
 @pytest.mark.parametrize("gravity", [-9.81, float("nan"), "down"])
 def test_bad_gravity(gravity: object) -> None:
-    """Gravity must be a finite magnitude >= 0 m/s²."""
-    with pytest.raises(pinarm.PinarmError, match="gravity must be"):
+    """Gravity must be a finite magnitude >= 0 m/s² (a ConfigurationError otherwise)."""
+    with pytest.raises(pinarm.ConfigurationError, match="gravity must be"):
         pinarm.load_arm(gravity=gravity)  # type: ignore[arg-type]
 
 

@@ -44,6 +44,8 @@ def load_arm(
     Raises:
         URDFError: the file is missing, unsafe, malformed or physically implausible.
         UnknownRobotError: ``source`` is neither a file nor a known robot name.
+        ConfigurationError: ``source`` is not a path or a name, ``gravity`` is not a finite
+            number >= 0, or a ``package_dirs`` entry is not a folder.
     """
     g = _gravity(gravity)
     path, ee_frame = _resolve_source(source)
