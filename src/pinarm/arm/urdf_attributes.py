@@ -3,12 +3,15 @@
 urdfdom does not stop at a malformed visual, material or inertial: it prints an error on stderr and
 drops the element, so a model would load with a visual missing or, worse, a link without its
 inertia. :func:`check_values` refuses such files first, with the file, the element and the fix.
+:func:`number` and :func:`floats` read one checked value or vector for the other checks (links'
+inertias in :mod:`pinarm.arm.urdf`, joints in :mod:`pinarm.arm.urdf_tree`).
 """
 
 from __future__ import annotations
 
 import math
 
+import numpy as np
 from lxml import etree
 
 from pinarm.errors import URDFError
@@ -56,6 +59,33 @@ def numbers(el: etree._Element, attr: str, n: int, path: str, *, required: bool 
     if len(values) != n or not all(math.isfinite(x) for x in values):
         count = "a finite number" if n == 1 else f"{n} finite numbers"
         raise URDFError(path, f'<{el.tag} {attr}="{raw}">: {attr} must be {count}', where)
+
+
+def floats(text: str | None, n: int, path: str, where: str, what: str) -> np.ndarray:
+    """``text`` as ``n`` finite numbers; ``what`` names the value in the message."""
+    try:
+        values = np.array([float(x) for x in (text or "").split()], dtype=float)
+    except ValueError as err:
+        raise URDFError(path, f"{what} must be {n} numbers, got {text!r}", where) from err
+    if values.shape != (n,) or not np.isfinite(values).all():
+        raise URDFError(path, f"{what} must be {n} finite numbers, got {text!r}", where)
+    return values
+
+
+def number(el: etree._Element, attr: str, path: str, where: str, default: float | None) -> float:
+    """``el``'s attribute as a finite number; ``default`` when absent (``None``: required)."""
+    raw = el.get(attr)
+    if raw is None:
+        if default is None:
+            raise URDFError(path, f'<{el.tag}> has no {attr} attribute; add {attr}="..."', where)
+        return default
+    try:
+        value = float(raw)
+    except ValueError as err:
+        raise URDFError(path, f'<{el.tag} {attr}="{raw}"> is not a number', where) from err
+    if not math.isfinite(value):
+        raise URDFError(path, f'<{el.tag} {attr}="{raw}"> must be finite', where)
+    return value
 
 
 def check_values(root: etree._Element, path: str) -> None:
