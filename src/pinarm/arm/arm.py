@@ -13,16 +13,17 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 import pinocchio as pin
 
-from pinarm._validate import per_joint, vector
+from pinarm._validate import vector
+from pinarm.arm import chart, variants
 from pinarm.errors import ConfigurationError, FrameNotFound
 
-GeometryLoader = Callable[[Any, Any], Any]
+GeometryLoader = Callable[[pin.Model, pin.GeometryType], pin.GeometryModel]
+"""Builds the visual or collision geometry of a model (see :func:`pinarm.arm.load.arm_from_document`)."""
 
 
 class Arm:
@@ -49,7 +50,7 @@ class Arm:
 
     def __init__(
         self,
-        model: Any,
+        model: pin.Model,
         *,
         name: str | None = None,
         urdf_path: str | Path | None = None,
@@ -65,12 +66,12 @@ class Arm:
         self.nq: int = int(model.nq)
         self.nv: int = int(model.nv)
         self.joint_names: tuple[str, ...] = tuple(model.names[1:])
-        self._frame_ids = _frame_index(model)
+        self._frame_ids = chart.frame_index(model)
         self._geometry_loader = geometry_loader
-        self._geometry: dict[str, Any] = {}
+        self._geometry: dict[str, pin.GeometryModel] = {}
         self.link_masses: dict[str, float] = dict(link_masses or {})
         self.joint_axes = dict(joint_axes or {})
-        self.ee_frame: str = ee_frame if ee_frame is not None else _default_ee_frame(model)
+        self.ee_frame: str = ee_frame if ee_frame is not None else chart.default_ee_frame(model)
         self._ee_id = self.frame_id(self.ee_frame)
 
     def __repr__(self) -> str:
@@ -145,33 +146,22 @@ class Arm:
         For an arm of revolute and prismatic joints (nq = nv) this is ``q`` itself; a continuous
         joint's (cos θ, sin θ) pair becomes its angle θ in (−π, π] [rad or m].
         """
-        q = np.asarray(q, dtype=np.float64)
-        if self.nq == self.nv:
-            return q.copy()
-        return np.array(pin.difference(self.model, pin.neutral(self.model), q))
+        return chart.angles(self.model, q)
 
     def configuration(self, angles: npt.ArrayLike) -> np.ndarray:
         """The configuration of joint coordinates from the neutral pose, shape (nq,); the inverse
         of :meth:`angles` (a continuous joint's angle becomes its (cos θ, sin θ) pair)."""
-        a = np.asarray(angles, dtype=np.float64)
-        if self.nq == self.nv:
-            return a.copy()
-        return np.array(pin.integrate(self.model, pin.neutral(self.model), a))
+        return chart.configuration(self.model, angles)
 
     def joint_error(self, q: npt.ArrayLike, q_d: npt.ArrayLike) -> np.ndarray:
         """The position error e = q ⊖ q_d, shape (nv,) [rad or m].
 
         ``q − q_d`` for an arm with nq = nv; for continuous joints Pinocchio's ``difference``
         (the angle wrapped to (−π, π]). ``q`` is a configuration (nq,); ``q_d`` is a
-        configuration (nq,) or joint coordinates (nv,).
+        configuration (nq,) or joint coordinates (nv,). Stacked rows (N, nq) of ``q`` and
+        ``q_d`` give one error per row, shape (N, nv).
         """
-        q = np.asarray(q, dtype=np.float64)
-        q_d = np.asarray(q_d, dtype=np.float64)
-        if self.nq == self.nv:
-            return q - q_d
-        if q_d.shape == (self.nv,):
-            q_d = self.configuration(q_d)
-        return np.array(pin.difference(self.model, q_d, q))
+        return chart.joint_error(self.model, q, q_d)
 
     def random_configuration(self, rng: np.random.Generator) -> np.ndarray:
         """A configuration drawn uniformly within the joint limits, shape (nq,).
@@ -179,22 +169,12 @@ class Arm:
         Unbounded joints (continuous) are drawn in [−π, π]. Deterministic for a seeded ``rng``.
         """
         lo, hi = self.tangent_limits()
-        return np.array(pin.integrate(self.model, pin.neutral(self.model), rng.uniform(lo, hi)))
+        return self.configuration(rng.uniform(lo, hi))
 
     def tangent_limits(self) -> tuple[np.ndarray, np.ndarray]:
         """Lower and upper bounds of :meth:`angles`, shape (nv,) each: the joint limits clipped to
         [−π, π], and [−π, π] for a joint without limits (the range random poses are drawn from)."""
-        lo = np.full(self.nv, -np.pi)
-        hi = np.full(self.nv, np.pi)
-        for joint in self.model.joints[1:]:
-            if joint.nq == joint.nv:
-                sl_q = slice(joint.idx_q, joint.idx_q + joint.nq)
-                sl_v = slice(joint.idx_v, joint.idx_v + joint.nv)
-                jl = np.array(self.model.lowerPositionLimit[sl_q])
-                ju = np.array(self.model.upperPositionLimit[sl_q])
-                lo[sl_v] = np.where(np.isfinite(jl), np.maximum(jl, -np.pi), -np.pi)
-                hi[sl_v] = np.where(np.isfinite(ju), np.minimum(ju, np.pi), np.pi)
-        return lo, hi
+        return chart.tangent_limits(self.model)
 
     # -- dynamics terms -------------------------------------------------------------------------
 
@@ -295,17 +275,17 @@ class Arm:
     # -- geometry -------------------------------------------------------------------------------
 
     @property
-    def visual_model(self) -> Any:
+    def visual_model(self) -> pin.GeometryModel:
         """Pinocchio's visual ``GeometryModel`` (built on first use; meshes that were not found
         are skipped)."""
         return self._geometry_model("visual")
 
     @property
-    def collision_model(self) -> Any:
+    def collision_model(self) -> pin.GeometryModel:
         """Pinocchio's collision ``GeometryModel`` (built on first use)."""
         return self._geometry_model("collision")
 
-    def _geometry_model(self, kind: str) -> Any:
+    def _geometry_model(self, kind: str) -> pin.GeometryModel:
         if kind not in self._geometry:
             if self._geometry_loader is None:
                 self._geometry[kind] = pin.GeometryModel()
@@ -332,18 +312,9 @@ class Arm:
         Returns:
             A new :class:`Arm`; this one is unchanged.
         """
-        mass = float(mass)
-        if not np.isfinite(mass) or mass < 0:
-            raise ConfigurationError(f"payload mass must be a finite number >= 0 kg, got {mass}")
+        mass = variants.payload_mass(mass)
         fid = self.frame_id(frame if frame is not None else self.ee_frame)
-        model = pin.Model(self.model)
-        f = model.frames[fid]
-        payload = pin.Inertia(mass, np.array(f.placement.translation), np.zeros((3, 3)))
-        model.inertias[f.parentJoint] = model.inertias[f.parentJoint] + payload
-        frame_name = model.frames[fid].name
-        key = f"payload at {frame_name}"
-        masses = {**self.link_masses, key: self.link_masses.get(key, 0.0) + mass}
-        arm = self._with_model(model, masses)
+        arm = self._with_model(*variants.add_payload(self.model, self.link_masses, fid, mass))
         arm.name = f"{self.name}+{mass:g}kg"
         return arm
 
@@ -353,23 +324,11 @@ class Arm:
         Args:
             scale: one factor for every body, or one per joint (shape (njoints,)), each ≥ 0.
         """
-        nb = self.model.njoints - 1
-        factors = per_joint(scale, nb, "scale")
-        model = pin.Model(self.model)
-        for i, s in enumerate(factors, start=1):
-            inertia = model.inertias[i]
-            model.inertias[i] = pin.Inertia(
-                inertia.mass * s, np.array(inertia.lever), np.array(inertia.inertia) * s
-            )
-        masses = {}
-        for link, m in self.link_masses.items():
-            joint = (
-                model.frames[self._frame_ids[link]].parentJoint if link in self._frame_ids else 0
-            )
-            masses[link] = m * float(factors[joint - 1]) if joint > 0 else m
-        return self._with_model(model, masses)
+        return self._with_model(
+            *variants.scale_masses(self.model, self.link_masses, self._frame_ids, scale)
+        )
 
-    def _with_model(self, model: Any, link_masses: dict[str, float]) -> Arm:
+    def _with_model(self, model: pin.Model, link_masses: dict[str, float]) -> Arm:
         arm = Arm(
             model,
             name=self.name,
@@ -381,23 +340,3 @@ class Arm:
         )
         arm._geometry = self._geometry
         return arm
-
-
-def _frame_index(model: Any) -> dict[str, int]:
-    """Frame name to index; where a name repeats (a link and a joint), the first body frame wins."""
-    index: dict[str, int] = {}
-    bodies: set[str] = set()
-    for i, frame in enumerate(model.frames):
-        if frame.type == pin.FrameType.BODY and frame.name not in bodies:
-            index[frame.name] = i
-            bodies.add(frame.name)
-        else:
-            index.setdefault(frame.name, i)
-    return index
-
-
-def _default_ee_frame(model: Any) -> str:
-    """The frame furthest down the last joint's chain: the last frame attached to the last joint."""
-    last_joint = model.njoints - 1
-    candidates = [f.name for f in model.frames if f.parentJoint == last_joint]
-    return candidates[-1] if candidates else model.frames[len(model.frames) - 1].name

@@ -6,7 +6,6 @@ import math
 import os
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 import pinocchio as pin
@@ -75,8 +74,8 @@ def arm_from_document(
     check_mass_matrix(model, doc.path)
     dirs = [str(d) for d in package_dirs]
 
-    def load_geometry(m: Any, geom_type: Any) -> Any:
-        def build(text: str) -> Any:
+    def load_geometry(m: pin.Model, geom_type: pin.GeometryType) -> pin.GeometryModel:
+        def build(text: str) -> pin.GeometryModel:
             return call_parser(
                 doc.path,
                 "load the geometry",
