@@ -1,8 +1,10 @@
-"""The Arm's methods check their inputs: wrong sizes and non-finite values raise a PinarmError."""
+"""The Arm's methods check their inputs (wrong sizes and non-finite values raise a PinarmError),
+and its chart maps configurations and joint coordinates both ways."""
 
 from __future__ import annotations
 
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -10,6 +12,7 @@ import pytest
 
 import pinarm
 from pinarm import ConfigurationError, FrameNotFound, NonFiniteError, ShapeError
+from pinarm.arm.robots import default_urdf
 
 
 @pytest.fixture(scope="module")
@@ -181,3 +184,53 @@ def test_package_dirs_may_be_one_folder(tmp_path) -> None:  # type: ignore[no-un
     """A single folder given as package_dirs is one folder, not a sequence of characters."""
     arm = pinarm.load_arm("ur5", package_dirs=str(tmp_path))
     assert arm.nv == 6
+
+
+def _variant_of_the_paper_arm(tmp_path: Path, old: str, new: str) -> pinarm.Arm:
+    """The paper's arm with ``old`` replaced by ``new`` in its URDF."""
+    path = tmp_path / "two_link_variant.urdf"
+    path.write_text(default_urdf().read_text().replace(old, new))
+    return pinarm.load_arm(path)
+
+
+def test_the_chart_of_continuous_joints(tmp_path: Path) -> None:
+    """For continuous joints (nq = 4, nv = 2) configuration() gives (cos θ, sin θ) pairs, angles()
+    inverts it, and joint_error() wraps the difference to (−π, π]."""
+    arm = _variant_of_the_paper_arm(tmp_path, 'type="revolute"', 'type="continuous"')
+    assert (arm.nq, arm.nv) == (4, 2)
+    a = np.array([0.3, -2.0])
+    q = arm.configuration(a)
+    np.testing.assert_allclose(q, [np.cos(0.3), np.sin(0.3), np.cos(-2.0), np.sin(-2.0)])
+    np.testing.assert_allclose(arm.angles(q), a, atol=1e-12)
+    near_pi = arm.configuration([np.pi - 0.1, 0.0])
+    np.testing.assert_allclose(arm.joint_error(near_pi, [-np.pi + 0.1, 0.0]), [-0.2, 0.0])
+    np.testing.assert_allclose(arm.joint_error(near_pi, near_pi), [0.0, 0.0], atol=1e-12)
+
+
+def test_joint_error_of_stacked_rows_is_the_error_of_each_row(tmp_path: Path) -> None:
+    """joint_error() of (N, nq) configurations and (N, nv) references equals the row-by-row errors,
+    for continuous (nq ≠ nv) and revolute (nq = nv) joints alike."""
+    rng = np.random.default_rng(1)
+    for arm in (
+        _variant_of_the_paper_arm(tmp_path, 'type="revolute"', 'type="continuous"'),
+        pinarm.load_arm(),
+    ):
+        q = np.array([arm.random_configuration(rng) for _ in range(5)])
+        q_d = rng.uniform(-np.pi, np.pi, (5, arm.nv))
+        rows = [arm.joint_error(qi, qdi) for qi, qdi in zip(q, q_d, strict=True)]
+        np.testing.assert_allclose(arm.joint_error(q, q_d), rows, atol=1e-12)
+        assert arm.joint_error(q[:0], q_d[:0]).shape == (0, arm.nv)
+
+
+def test_tangent_limits_are_the_urdf_limits_clipped_to_pi(tmp_path: Path) -> None:
+    """tangent_limits() are the URDF's joint limits within [−π, π], and [−π, π] without limits."""
+    limited = _variant_of_the_paper_arm(
+        tmp_path, 'lower="-3.141592653589793" upper=', 'lower="-1.0" upper='
+    )
+    lo, hi = limited.tangent_limits()
+    np.testing.assert_array_equal(lo, [-1.0, -1.0])
+    np.testing.assert_array_equal(hi, [np.pi, np.pi])
+    free = _variant_of_the_paper_arm(tmp_path, 'type="revolute"', 'type="continuous"')
+    lo, hi = free.tangent_limits()
+    np.testing.assert_array_equal(lo, [-np.pi, -np.pi])
+    np.testing.assert_array_equal(hi, [np.pi, np.pi])

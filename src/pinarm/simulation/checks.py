@@ -8,7 +8,6 @@ from typing import Any
 
 import numpy as np
 import numpy.typing as npt
-import pinocchio as pin
 
 from pinarm._validate import vector
 from pinarm.arm import Arm
@@ -101,13 +100,6 @@ def control_ratio(control_dt: float | None, dt: float) -> int:
     return int(whole)
 
 
-def angles(arm: Arm, q: np.ndarray) -> np.ndarray:
-    """Joint angles of a configuration, measured from the neutral pose."""
-    if arm.nq == arm.nv:
-        return q.copy()
-    return np.array(pin.difference(arm.model, pin.neutral(arm.model), q))
-
-
 def initial_configuration(
     arm: Arm, reference: Reference | None, q0: npt.ArrayLike | None
 ) -> np.ndarray:
@@ -122,9 +114,7 @@ def initial_configuration(
         q = vector(q, q.shape[0], "q0")
         if q.shape == (arm.nq,):
             return q.copy()
-    if arm.nq == arm.nv:
-        return q.copy()
-    return np.array(pin.integrate(arm.model, pin.neutral(arm.model), q))
+    return arm.configuration(q)
 
 
 def torque_limit_vector(arm: Arm, value: float | npt.ArrayLike | str | None) -> np.ndarray | None:

@@ -7,7 +7,6 @@ from typing import Any
 
 import numpy as np
 import numpy.typing as npt
-import pinocchio as pin
 
 from pinarm._validate import vector
 from pinarm.arm import Arm
@@ -17,7 +16,6 @@ from pinarm.references.base import Reference
 from pinarm.references.step import Step
 from pinarm.simulation.checks import (
     Disturbance,
-    angles,
     as_controller,
     as_reference,
     check_controller_output,
@@ -118,7 +116,7 @@ def simulate(
         reference = as_reference(reference, arm.nv)
     q_start = initial_configuration(arm, reference, q0)
     if reference is None:
-        reference = Step(angles(arm, q_start))
+        reference = Step(arm.angles(q_start))
     v_start = np.zeros(arm.nv) if v0 is None else vector(v0, arm.nv, "v0").copy()
     limit = torque_limit_vector(arm, torque_limit)
     if disturbance is not None:
@@ -161,16 +159,7 @@ def _result(arm: Arm, plan: Plan, r: Record, n: int, failure: Failure | None) ->
         return None if x is None else x[:n].copy()
 
     q, q_ref = r.q[:n].copy(), r.q_ref[:n].copy()
-    if arm.nq == arm.nv:
-        e = q - q_ref
-    else:
-        model, neutral = arm.model, pin.neutral(arm.model)
-        e = np.array(
-            [
-                pin.difference(model, pin.integrate(model, neutral, qr), qi)
-                for qi, qr in zip(q, q_ref, strict=True)
-            ]
-        ).reshape(n, arm.nv)
+    e = arm.joint_error(q, q_ref)
     t_end = plan.n_steps * plan.dt
     message = (
         f"reached t = {t_end:g} s"
