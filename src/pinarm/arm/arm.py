@@ -186,6 +186,14 @@ class Arm:
 
         Returns:
             M(q) [kg·m² for revolute joints].
+
+        Examples:
+            The paper's arm (m1 = m2 = 0.5 kg at the tips of l1 = 1 m, l2 = 0.8 m) stretched
+            out: M11 = m1 l1² + m2 (l1 + l2)², M12 = m2 (l2² + l1 l2), M22 = m2 l2².
+
+            >>> import pinarm
+            >>> pinarm.load_arm().mass_matrix([0.0, 0.0]).round(4).tolist()
+            [[2.12, 0.72], [0.72, 0.32]]
         """
         # Pinocchio's binding fills the lower triangle, which the C++ CRBA leaves untouched
         return pin.crba(self.model, self.data, vector(q, self.nq, "q"))
@@ -205,7 +213,19 @@ class Arm:
         return pin.nonLinearEffects(self.model, self.data, q, v)
 
     def gravity(self, q: npt.ArrayLike) -> np.ndarray:
-        """The generalized gravity torque g(q) = ∂P/∂q, shape (nv,) [N·m]."""
+        """The generalized gravity torque g(q) = ∂P/∂q, shape (nv,) [N·m].
+
+        Examples:
+            The paper's arm stretched out: g1 = (m1 l1 + m2 (l1 + l2)) g, g2 = m2 l2 g; both
+            halve when it is raised by 60°.
+
+            >>> import math, pinarm
+            >>> arm = pinarm.load_arm(gravity=9.8)
+            >>> arm.gravity([0.0, 0.0]).round(4).tolist()
+            [13.72, 3.92]
+            >>> arm.gravity([math.pi / 3, 0.0]).round(4).tolist()
+            [6.86, 1.96]
+        """
         q = vector(q, self.nq, "q")
         return pin.computeGeneralizedGravity(self.model, self.data, q)
 

@@ -45,6 +45,14 @@ def load_arm(
         UnknownRobotError: ``source`` is neither a file nor a known robot name.
         ConfigurationError: ``source`` is not a path or a name, ``gravity`` is not a finite
             number >= 0, or a ``package_dirs`` entry is not a folder.
+
+    Examples:
+        >>> import pinarm
+        >>> arm = pinarm.load_arm()  # the paper's arm: two links of 1 m and 0.8 m, 0.5 kg each
+        >>> arm
+        Arm(name='two_link', nq=2, nv=2, joints=['joint1', 'joint2'], gravity=9.81 m/s²)
+        >>> arm.ee_frame, arm.end_effector_position([0.0, 0.0]).round(4).tolist()
+        ('ee', [1.8, 0.0, 0.0])
     """
     g = _gravity(gravity)
     path, ee_frame = _resolve_source(source)

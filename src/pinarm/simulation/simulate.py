@@ -98,6 +98,17 @@ def simulate(
         ConfigurationError: a bad option (step, integrator, limit, ...), or more than
             :data:`~pinarm.simulation.checks.MAX_SAMPLES` samples.
         ShapeError: a vector of the wrong size.
+
+    Examples:
+        A sliding-mode controller takes the paper's arm from hanging at rest to a pick pose:
+
+        >>> import pinarm
+        >>> arm = pinarm.load_arm(gravity=9.8)
+        >>> smc = pinarm.SlidingMode(arm, lam=5.0, k=20.0, phi=0.2, switching="sat")
+        >>> step = pinarm.Step([0.8, 0.4], initial=[-1.5708, 0.0])
+        >>> result = pinarm.simulate(arm, smc, step, duration=3.0)
+        >>> result.message, result.q.shape, result.q[-1].round(3).tolist()
+        ('reached t = 3 s', (3001, 2), [0.8, 0.4])
     """
     if not isinstance(arm, Arm):
         raise ConfigurationError(f"arm: expected a pinarm.Arm, got {type(arm).__name__}")
