@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 import pinarm
-from pinarm.arm.robots import default_urdf
+from pinarm.arm import default_urdf
 
 WEIRD_VALUES = ("nan", "inf", "-1", "0", "1e308", "-1e-300", "", "abc", "1 2", "0 0 0 0", "&amp;")
 NUMBER = re.compile(r"-?\d+(\.\d+)?(e-?\d+)?")

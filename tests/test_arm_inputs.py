@@ -12,7 +12,7 @@ import pytest
 
 import pinarm
 from pinarm import ConfigurationError, FrameNotFound, NonFiniteError, ShapeError
-from pinarm.arm.robots import default_urdf
+from pinarm.arm import default_urdf
 
 
 @pytest.fixture(scope="module")

@@ -9,7 +9,7 @@ import pytest
 import pinarm
 from bad_urdfs import BAD_URDFS, VALID, BadURDF
 from pinarm import UnknownRobotError, URDFError
-from pinarm.arm.urdf import parse_urdf
+from pinarm.arm import parse_urdf
 
 
 @pytest.mark.parametrize("bad", BAD_URDFS, ids=[b.id for b in BAD_URDFS])
@@ -119,7 +119,7 @@ def test_absurd_mass_overflows_into_a_clear_error(tmp_path) -> None:  # type: ig
     from pathlib import Path
 
     import pinarm
-    from pinarm.arm.robots import default_urdf
+    from pinarm.arm import default_urdf
 
     text = Path(default_urdf()).read_text().replace('<mass value="0.5"/>', '<mass value="1e308"/>')
     path = tmp_path / "huge.urdf"

@@ -3,6 +3,17 @@
 from pinarm.arm.arm import Arm
 from pinarm.arm.describe import arm_summary, format_summary
 from pinarm.arm.load import arm_from_document, load_arm
-from pinarm.arm.robots import robot_names
+from pinarm.arm.robots import default_urdf, robot_names
+from pinarm.arm.urdf import URDFDocument, parse_urdf
 
-__all__ = ["Arm", "arm_from_document", "arm_summary", "format_summary", "load_arm", "robot_names"]
+__all__ = [
+    "Arm",
+    "URDFDocument",
+    "arm_from_document",
+    "arm_summary",
+    "default_urdf",
+    "format_summary",
+    "load_arm",
+    "parse_urdf",
+    "robot_names",
+]

@@ -74,7 +74,7 @@ def arm_from_document(
     ee_frame: str | None = None,
     package_dirs: Sequence[Path] = (),
 ) -> Arm:
-    """Build an :class:`Arm` from a parsed, checked URDF (see :func:`pinarm.arm.urdf.parse_urdf`)."""
+    """Build an :class:`Arm` from a parsed, checked URDF (see :func:`pinarm.arm.parse_urdf`)."""
     xml = doc.to_string()
     model = call_parser(doc.path, "build the model", lambda: pin.buildModelFromXML(xml))
     model.name = doc.name
