@@ -37,6 +37,19 @@ def test_valid_base_file_loads(tmp_path: Path) -> None:
     assert arm.joint_names == ("j1",)
 
 
+@pytest.mark.parametrize("tag", ["link", "joint"])
+def test_a_link_or_joint_without_a_name_is_refused(tag: str) -> None:
+    """A <link> or <joint> without a name attribute is refused, asking for a unique name."""
+    named = '<link name="l1">' if tag == "link" else '<joint name="j1" type="revolute">'
+    assert named in VALID
+    text = VALID.replace(named, named.replace(' name="l1"', "").replace(' name="j1"', ""))
+    with pytest.raises(URDFError) as info:
+        parse_urdf(text, "unnamed.urdf")
+    assert str(info.value) == (
+        f"unnamed.urdf: a <{tag}> has no name attribute; give every {tag} a unique name"
+    )
+
+
 @pytest.mark.parametrize(
     "hostile", ["external_entity", "entity_expansion_bomb", "parameter_entity"]
 )

@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 from lxml import etree
 
-from pinarm.arm.urdf_attributes import check_values, number
+from pinarm.arm.urdf_attributes import check_values, number, unique_name
 from pinarm.arm.urdf_tree import MOVABLE, check_tree
 from pinarm.errors import URDFError
 
@@ -118,12 +118,7 @@ def _check_links(root: etree._Element, path: str) -> tuple[dict[str, float], dic
     masses: dict[str, float] = {}
     principal: dict[str, np.ndarray] = {}
     for link in root.findall("link"):
-        lname = link.get("name")
-        if not lname:
-            raise URDFError(path, "a <link> has no name attribute; give every link a unique name")
-        where = f"link '{lname}'"
-        if lname in masses:
-            raise URDFError(path, "the link name is used twice; link names must be unique", where)
+        lname, where = unique_name(link, masses, path)
         masses[lname], moments = _check_inertial(link.find("inertial"), path, where)
         if moments is not None:
             principal[lname] = moments

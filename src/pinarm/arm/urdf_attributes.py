@@ -3,13 +3,15 @@
 urdfdom does not stop at a malformed visual, material or inertial: it prints an error on stderr and
 drops the element, so a model would load with a visual missing or, worse, a link without its
 inertia. :func:`check_values` refuses such files first, with the file, the element and the fix.
-:func:`number` and :func:`floats` read one checked value or vector for the other checks (links'
-inertias in :mod:`pinarm.arm.urdf`, joints in :mod:`pinarm.arm.urdf_tree`).
+:func:`unique_name`, :func:`number` and :func:`floats` read one checked name, value or vector for
+the other checks (links and inertias in :mod:`pinarm.arm.urdf`, joints in
+:mod:`pinarm.arm.urdf_tree`).
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Container
 
 import numpy as np
 from lxml import etree
@@ -59,6 +61,22 @@ def numbers(el: etree._Element, attr: str, n: int, path: str, *, required: bool 
     if len(values) != n or not all(math.isfinite(x) for x in values):
         count = "a finite number" if n == 1 else f"{n} finite numbers"
         raise URDFError(path, f'<{el.tag} {attr}="{raw}">: {attr} must be {count}', where)
+
+
+def unique_name(el: etree._Element, seen: Container[str], path: str) -> tuple[str, str]:
+    """A ``<link>``'s or ``<joint>``'s name, refused when missing or already in ``seen``, and the
+    element as messages name it (``"link 'name'"``)."""
+    name = el.get("name")
+    if not name:
+        raise URDFError(
+            path, f"a <{el.tag}> has no name attribute; give every {el.tag} a unique name"
+        )
+    where = f"{el.tag} '{name}'"
+    if name in seen:
+        raise URDFError(
+            path, f"the {el.tag} name is used twice; {el.tag} names must be unique", where
+        )
+    return name, where
 
 
 def floats(text: str | None, n: int, path: str, where: str, what: str) -> np.ndarray:

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 from lxml import etree
 
-from pinarm.arm.urdf_attributes import floats, number
+from pinarm.arm.urdf_attributes import floats, number, unique_name
 from pinarm.errors import URDFError
 
 JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
@@ -37,12 +37,7 @@ def check_tree(root: etree._Element, path: str, masses: dict[str, float]) -> lis
     children: dict[str, list[tuple[str, str, str]]] = {}
     names: set[str] = set()
     for joint in root.findall("joint"):
-        jname = joint.get("name")
-        if not jname:
-            raise URDFError(path, "a <joint> has no name attribute; give every joint a unique name")
-        where = f"joint '{jname}'"
-        if jname in names:
-            raise URDFError(path, "the joint name is used twice; joint names must be unique", where)
+        jname, where = unique_name(joint, names, path)
         names.add(jname)
         jtype = joint.get("type")
         if jtype not in JOINT_TYPES:
