@@ -23,7 +23,7 @@ from pinarm.arm import chart, variants
 from pinarm.errors import ConfigurationError, FrameNotFound
 
 GeometryLoader = Callable[[pin.Model, pin.GeometryType], pin.GeometryModel]
-"""Builds the visual or collision geometry of a model (see :func:`pinarm.arm.load.arm_from_document`)."""
+"""Builds a model's visual or collision geometry (:func:`~pinarm.arm.load.arm_from_document`)."""
 
 
 class Arm:

@@ -1,10 +1,11 @@
 """How an :class:`~pinarm.arm.Arm` addresses its Pinocchio model: joint coordinates and frames.
 
-The joint-coordinate chart maps configurations (nq) ↔ joint coordinates (nv). A revolute or prismatic joint has one configuration entry and one velocity entry; a continuous
-joint has two configuration entries (cos θ, sin θ) and one velocity entry. These functions map
-between a configuration ``q`` (nq,) and its joint coordinates, measured from the neutral pose
-(nv,), with Pinocchio's ``integrate`` and ``difference``; for nq = nv they are the identity. They
-are what :meth:`Arm.angles <pinarm.arm.Arm.angles>`, :meth:`~pinarm.arm.Arm.configuration`,
+The joint-coordinate chart maps configurations (nq) ↔ joint coordinates (nv). A revolute or
+prismatic joint has one configuration entry and one velocity entry; a continuous joint has two
+configuration entries (cos θ, sin θ) and one velocity entry. These functions map between a
+configuration ``q`` (nq,) and its joint coordinates, measured from the neutral pose (nv,), with
+Pinocchio's ``integrate`` and ``difference``; for nq = nv they are the identity. They are what
+:meth:`Arm.angles <pinarm.arm.Arm.angles>`, :meth:`~pinarm.arm.Arm.configuration`,
 :meth:`~pinarm.arm.Arm.joint_error` and :meth:`~pinarm.arm.Arm.tangent_limits` do.
 :func:`frame_index` and :func:`default_ee_frame` name the frames :meth:`~pinarm.arm.Arm.frame_id`
 looks up.
