@@ -9,7 +9,7 @@ import pytest
 import pinarm
 from bad_urdfs import BAD_URDFS, VALID, BadURDF
 from pinarm import UnknownRobotError, URDFError
-from pinarm.arm.urdf import parse_urdf
+from pinarm.arm import parse_urdf
 
 
 @pytest.mark.parametrize("bad", BAD_URDFS, ids=[b.id for b in BAD_URDFS])
@@ -35,6 +35,19 @@ def test_valid_base_file_loads(tmp_path: Path) -> None:
     path.write_text(VALID)
     arm = pinarm.load_arm(path)
     assert arm.joint_names == ("j1",)
+
+
+@pytest.mark.parametrize("tag", ["link", "joint"])
+def test_a_link_or_joint_without_a_name_is_refused(tag: str) -> None:
+    """A <link> or <joint> without a name attribute is refused, asking for a unique name."""
+    named = '<link name="l1">' if tag == "link" else '<joint name="j1" type="revolute">'
+    assert named in VALID
+    text = VALID.replace(named, named.replace(' name="l1"', "").replace(' name="j1"', ""))
+    with pytest.raises(URDFError) as info:
+        parse_urdf(text, "unnamed.urdf")
+    assert str(info.value) == (
+        f"unnamed.urdf: a <{tag}> has no name attribute; give every {tag} a unique name"
+    )
 
 
 @pytest.mark.parametrize(
@@ -87,15 +100,18 @@ def test_unknown_robot_name_lists_the_valid_names() -> None:
 
 
 def test_source_of_wrong_type() -> None:
-    """A source that is neither None, a path nor a name raises a PinarmError saying what is allowed."""
-    with pytest.raises(pinarm.PinarmError, match="source must be None, a path to a URDF file"):
+    """A source that is neither None, a path nor a name raises a ConfigurationError saying what
+    is allowed."""
+    with pytest.raises(
+        pinarm.ConfigurationError, match="source must be None, a path to a URDF file"
+    ):
         pinarm.load_arm(3)  # type: ignore[arg-type]
 
 
 @pytest.mark.parametrize("gravity", [-9.81, float("nan"), "down"])
 def test_bad_gravity(gravity: object) -> None:
-    """Gravity must be a finite magnitude >= 0 m/s²."""
-    with pytest.raises(pinarm.PinarmError, match="gravity must be"):
+    """Gravity must be a finite magnitude >= 0 m/s² (a ConfigurationError otherwise)."""
+    with pytest.raises(pinarm.ConfigurationError, match="gravity must be"):
         pinarm.load_arm(gravity=gravity)  # type: ignore[arg-type]
 
 
@@ -116,7 +132,7 @@ def test_absurd_mass_overflows_into_a_clear_error(tmp_path) -> None:  # type: ig
     from pathlib import Path
 
     import pinarm
-    from pinarm.arm.robots import default_urdf
+    from pinarm.arm import default_urdf
 
     text = Path(default_urdf()).read_text().replace('<mass value="0.5"/>', '<mass value="1e308"/>')
     path = tmp_path / "huge.urdf"
