@@ -63,12 +63,10 @@ def _hex(rgb: tuple[float, float, float]) -> int:
     return (r << 16) | (g << 8) | b
 
 
-def test_animate_compare_uses_the_study_figures_colors(tmp_path: Path) -> None:
-    """--compare pid,smc,ctc: each run's path, legend swatch and tint are matplotlib's color of
-    that controller in the study's figures (STYLE), and the open-loop run is a gray."""
-    from matplotlib.colors import to_rgb
-
-    from pinarm.study.figures import STYLE
+def test_animate_compare_uses_the_controllers_colors(tmp_path: Path) -> None:
+    """--compare pid,smc,ctc,none: each run's path and legend swatch are that controller's color
+    in pinarm.style (the one the study's figures use), and the open-loop run is a gray."""
+    from pinarm.style import CONTROLLER_STYLES
 
     out = tmp_path / "cmp.html"
     argv = ["animate", "--compare", "pid,smc,ctc,none", "--duration", "0.5", "--out", str(out)]
@@ -76,14 +74,13 @@ def test_animate_compare_uses_the_study_figures_colors(tmp_path: Path) -> None:
     page = out.read_text()
     objects = {c["path"]: c["object"] for c in by_type(page_commands(page), "set_object")}
     legend = page.split('id="pinarm-legend"')[1]
-    for i, name in enumerate(["PID", "SMC", "CTC-PD", None]):
+    for i, kind in enumerate(["pid", "smc", "ctc", "none"]):
         color = objects[f"/meshcat/run{i}/ee_path"]["materials"][0]["color"]
         r, g, b = (color >> 16) & 255, (color >> 8) & 255, color & 255
-        if name is None:
+        if kind == "none":
             assert max(r, g, b) - min(r, g, b) < 20  # a neutral
             continue
-        want = to_rgb(STYLE[name]["color"])
-        assert color == _hex(want)
+        assert color == _hex(CONTROLLER_STYLES[kind].rgb)
         assert f"background:rgb({r},{g},{b})" in legend
 
 

@@ -37,7 +37,7 @@ def test_ctc_step_settles_like_a_critically_damped_system(tmp_path: Path) -> Non
         "9.8",
     )
     assert m["success"] is True
-    assert m["setup"]["gains"] == {"kp": w * w, "kd": 2 * w}
+    assert m["setup"]["gains"] == {"kp": [w * w] * 2, "kd": [2 * w] * 2}
     t_settle = brentq(lambda t: (1 + w * t) * math.exp(-w * t) - 0.02, 0.1, 5.0)
     for info in m["step_info"]:
         assert info["overshoot"] == pytest.approx(0.0, abs=1e-6)
@@ -46,15 +46,59 @@ def test_ctc_step_settles_like_a_critically_damped_system(tmp_path: Path) -> Non
 
 
 def test_explicit_gains_override_the_defaults(tmp_path: Path) -> None:
-    """Gains given on the command line reach the controller; the others keep their defaults."""
+    """Gains given on the command line reach the controller; the others keep the named rule's."""
     m = _run(
         tmp_path, "--controller", "smc", "--lam", "3", "--k", "2,4", "--reference", "sine",
-        "--duration", "0.5", "--switching", "tanh",
+        "--duration", "0.5", "--switching", "tanh", "--gain-rule", "bandwidth",
     )  # fmt: skip
     gains = m["setup"]["gains"]
     assert gains["lam"] == 3.0 and gains["k"] == [2.0, 4.0] and gains["switching"] == "tanh"
-    assert gains["phi"] == pytest.approx(25.0 / 25.0)  # default Φ = ω²/(5ω) with ω = 5
+    assert gains["phi"] == pytest.approx([25.0 / 25.0] * 2)  # the rule's Φ = ω²/(5ω), ω = 5
+    assert m["setup"]["gain_rule"] == {"rule": "bandwidth", "bandwidth": 5.0, "given": ["lam", "k"]}
     assert m["setup"]["controller_name"] == "SMC (tanh)"
+
+
+def _paper_arm_extremes(g: float, payload: float, d: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """From the closed-form model (not Pinocchio): J_i = max M_ii and F_i = max |M⁻¹ Δg| +
+    |M⁻¹| d over the 73 × 73 grid on [−π, π]², Δg the gravity of a point payload at the tip."""
+    from pinarm import analytic
+
+    arm = analytic.TwoLinkParameters(g=g)
+    loaded = analytic.TwoLinkParameters(g=g, m2=arm.m2 + payload, lc2=arm.l2)
+    axis = np.linspace(-np.pi, np.pi, 73)
+    inertia, uncertainty = np.zeros(2), np.zeros(2)
+    for q in ((a, b) for a in axis for b in axis):
+        m_inv = np.linalg.inv(analytic.mass_matrix(q, arm))
+        inertia = np.maximum(inertia, np.diag(analytic.mass_matrix(q, arm)))
+        dg = analytic.gravity(q, loaded) - analytic.gravity(q, arm)
+        uncertainty = np.maximum(uncertainty, np.abs(m_inv @ dg) + np.abs(m_inv) @ d)
+    return inertia, uncertainty
+
+
+def test_default_gains_follow_the_design_rules(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """By default the gains are the study's design rules, checked against the closed-form arm:
+    PID K_p = 3Jω², K_i = Jω³, K_d = 3Jω with J = max M_ii; SMC Λ = ω, K = F + Λ|Δq|/t_r,
+    Φ = K T_c / r; the summary prints them."""
+    from pinarm.controllers.gains import DesignSpec
+
+    w, dt, spec = 4.0, 2e-3, DesignSpec()
+    d = np.full(2, spec.disturbance_bound)
+    inertia, uncertainty = _paper_arm_extremes(9.81, spec.payload_bound, d)
+    assert inertia == pytest.approx([2.12, 0.32])  # (m1 + m2) l1² + m2 l2² + 2 m2 l1 l2, m2 l2²
+    common = ["--bandwidth", str(w), "--duration", "0.05", "--transient", "0"]
+    pid = _run(tmp_path, "--controller", "pid", *common)["setup"]
+    assert pid["gain_rule"] == {"rule": "design", "bandwidth": w, "given": []}
+    expected = {"kp": 3 * inertia * w**2, "ki": inertia * w**3, "kd": 3 * inertia * w}
+    for name, value in expected.items():
+        assert pid["gains"][name] == pytest.approx(value, rel=1e-5), name
+    assert "gains by the design rule, ω = 4 rad/s" in capsys.readouterr().out
+    smc = _run(tmp_path, "--controller", "smc", "--dt", str(dt), *common)["setup"]["gains"]
+    k = uncertainty + w * 0.5 / spec.reaching_time  # the default step: ±0.5 rad
+    assert smc["lam"] == [w, w]
+    assert smc["k"] == pytest.approx(k, rel=1e-5)
+    assert smc["phi"] == pytest.approx(k * dt / spec.layer_rate, rel=1e-5)
 
 
 def test_torque_limit_and_payload_are_applied(tmp_path: Path) -> None:

@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import math
-import os
-from pathlib import Path
 
 import numpy as np
 import numpy.typing as npt
@@ -65,18 +63,3 @@ def per_joint(value: npt.ArrayLike, n: int, name: str, *, positive: bool = False
     if (arr < 0).any():
         raise ConfigurationError(f"{name}: every entry must be >= 0, got {arr.tolist()}")
     return arr
-
-
-def output_folder(out: Path) -> None:
-    """Create a command's output folder up front; a file in the way or no permission is a user
-    error (:class:`ConfigurationError`), raised before any work is done."""
-    if out.exists() and not out.is_dir():
-        raise ConfigurationError(f"--out: {out} is a file, not a folder; give a folder to write to")
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as err:
-        raise ConfigurationError(
-            f"--out: cannot create the folder {out} ({err.strerror or err}); give a writable folder"
-        ) from None
-    if not os.access(out, os.W_OK | os.X_OK):
-        raise ConfigurationError(f"--out: cannot write to the folder {out}; give a writable folder")

@@ -1,7 +1,9 @@
 """The ``pinarm`` command line.
 
 Every subcommand turns a :class:`~pinarm.errors.PinarmError` (and any other failure) into one line
-on stderr and a non-zero exit status: no traceback reaches the user.
+on stderr and a non-zero exit status: no traceback reaches the user. An unknown option is reported
+by the subcommand that got it, and the library's messages name flags (``--package-dir DIR``), not
+Python arguments (``package_dirs=[...]``).
 """
 
 from __future__ import annotations
@@ -14,6 +16,7 @@ from typing import Any
 
 import numpy as np
 
+from pinarm.cli._shared import CommandParser, speak_cli
 from pinarm.cli.animate import add as _add_animate
 from pinarm.cli.compare import add_compare
 from pinarm.cli.info import add as _add_info
@@ -36,7 +39,7 @@ def build_parser() -> argparse.ArgumentParser:
     from pinarm import __version__
 
     parser.add_argument("--version", action="version", version=f"pinarm {__version__}")
-    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=CommandParser)
     for add in COMMANDS:
         add(sub)
     return parser
@@ -56,7 +59,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         try:
             return int(args.run(args))
         except PinarmError as err:
-            print(f"pinarm {args.command}: error: {err}", file=sys.stderr)
+            print(f"pinarm {args.command}: error: {speak_cli(str(err))}", file=sys.stderr)
             return EXIT_ERROR
         except OSError as err:  # a file the user named cannot be written or read
             where = f" {err.filename}" if err.filename else ""
@@ -80,7 +83,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 def _format_warning(message: Any, category: Any, *_: Any, **__: Any) -> str:
-    return f"pinarm: warning: {message}\n"
+    return f"pinarm: warning: {speak_cli(str(message))}\n"
 
 
 if __name__ == "__main__":

@@ -1,9 +1,9 @@
 """``pinarm animate``: simulate, then write the animation as one self-contained HTML page.
 
-With no options: the paper's arm (gravity 9.8 m/s², as in the study), the pick-and-place task with
-the sliding mode controller, written to ``out/animate.html``. ``--compare pid,smc`` runs several
-controllers on the same task and shows them side by side; ``--live`` plays in a meshcat viewer on
-127.0.0.1 until Enter is pressed.
+With no options: the paper's arm (with the study's gravity), the pick-and-place task with the sliding
+mode controller, gains by the study's design rules, written to ``out/animate.html``. ``--compare
+pid,smc`` runs several controllers on the same task and shows them side by side; ``--live`` plays in
+a meshcat viewer on 127.0.0.1 until Enter is pressed.
 """
 
 from __future__ import annotations
@@ -13,9 +13,18 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from pinarm.cli._shared import (
+    STUDY_GRAVITY,
+    Deferred,
+    add_arm_flags,
+    add_gain_flags,
+    add_task_flags,
+    build_task,
+    default_of,
+    load,
+    task_gains,
+)
 from pinarm.errors import ConfigurationError, PinarmError
-
-REFERENCES = ("step", "sine", "pick-place")
 
 
 def add(sub: Any) -> None:
@@ -27,22 +36,27 @@ def add(sub: Any) -> None:
         help="simulate and write the arm's animation as a self-contained HTML page",
         description=" ".join(__doc__.split("\n\n")[1].split()),
     )
-    p.add_argument("--arm", default=None, metavar="SOURCE", help="URDF file or robot name")
-    p.add_argument("--package-dir", action="append", default=None, metavar="DIR")
-    p.add_argument("--gravity", type=float, default=9.8, help="[m/s²] (default 9.8, the study's)")
-    p.add_argument("--controller", choices=KINDS, default="smc", help="(default smc)")
-    p.add_argument(
-        "--reference", choices=REFERENCES, default="pick-place", help="(default pick-place)"
-    )
+    add_arm_flags(p, gravity=STUDY_GRAVITY)
+    p.add_argument("--controller", choices=KINDS, default="smc", help="(default %(default)s)")
+    add_task_flags(p, reference="pick-place")
     p.add_argument(
         "--compare",
         default=None,
         metavar="KINDS",
         help="comma-separated controllers to show side by side, e.g. pid,smc",
     )
-    p.add_argument("--duration", type=float, default=None, help="[s] (default: the task + 1 s)")
-    p.add_argument("--fps", type=float, default=30.0, help="display rate, 30–60 (default 30)")
-    p.add_argument("--speed", type=float, default=1.0, help="1 = real time (default 1)")
+    p.add_argument(
+        "--fps",
+        type=float,
+        default=_record_default("fps"),
+        help="display rate, 30–60 (default %(default)s)",
+    )
+    p.add_argument(
+        "--speed",
+        type=float,
+        default=_record_default("speed"),
+        help="1 = real time (default %(default)s)",
+    )
     p.add_argument("--live", action="store_true", help="also play in a live viewer on 127.0.0.1")
     p.add_argument(
         "--out",
@@ -53,7 +67,20 @@ def add(sub: Any) -> None:
     p.add_argument(
         "--force", action="store_true", help="overwrite --out even if it is not a pinarm page"
     )
+    add_gain_flags(p)
     p.set_defaults(run=run)
+
+
+def _record_default(name: str) -> Deferred:
+    """The default of :func:`pinarm.viz.record`'s ``name`` (read when needed: meshcat is slow
+    to import)."""
+
+    def read() -> Any:
+        from pinarm import viz
+
+        return default_of(viz.record, name)
+
+    return Deferred(read, "viz.record's")
 
 
 def check_out(path: Path, *, force: bool = False) -> None:
@@ -89,40 +116,24 @@ def _kinds(args: argparse.Namespace) -> list[str]:
 
 def simulate_runs(args: argparse.Namespace) -> tuple[Any, list[tuple[str, Any]]]:
     """Load the arm and simulate the task once per controller kind; returns (arm, [(kind, result)])."""
-    from pinarm.arm.load import load_arm
-    from pinarm.cli.simulate import build_reference
-    from pinarm.controllers.factory import default_gains, make_controller
+    from pinarm.controllers.factory import make_controller
     from pinarm.simulation import simulate
 
     kinds = _kinds(args)
-    arm = load_arm(args.arm, package_dirs=args.package_dir, gravity=args.gravity)
-    task = argparse.Namespace(
-        reference=args.reference,
-        start=None,
-        target=None,
-        place=None,
-        amplitude=0.3,
-        frequency=0.5,
-        move_time=2.0,
-        dwell_time=1.0,
-    )
-    reference, start = build_reference(arm, task)
-    duration = args.duration
-    if duration is None:
-        duration = reference.duration + 1.0 if args.reference == "pick-place" else 5.0
+    arm = load(args)
+    task = build_task(arm, args.reference, duration=args.duration)
+    dt = default_of(simulate, "dt")
     runs = []
     for kind in kinds:
-        extra = {"switching": "sat"} if kind == "smc" else {}
-        controller = make_controller(
-            kind, arm, **default_gains(arm, kind, rule="bandwidth"), **extra
-        )
-        runs.append((kind, simulate(arm, controller, reference, duration, q0=start)))
+        controller = make_controller(kind, arm, **task_gains(arm, kind, task, args, dt))
+        runs.append((kind, simulate(arm, controller, task.reference, task.duration, q0=task.start)))
     return arm, runs
 
 
 def run(args: argparse.Namespace) -> int:
     """Simulate, record, write the page (and play it live with ``--live``)."""
     from pinarm import viz
+    from pinarm.controllers.factory import label
     from pinarm.style import CONTROLLER_COLORS
 
     check_out(args.out, force=args.force)
@@ -133,8 +144,10 @@ def run(args: argparse.Namespace) -> int:
         rec = viz.record(arm, result, fps=args.fps, speed=args.speed, title=title)
     else:
         labelled = [(arm, result, result.controller) for _, result in runs]
-        title = f"{arm.name}, {args.reference}: " + " vs ".join(k.upper() for k, _ in runs)
-        colors = [CONTROLLER_COLORS[kind] for kind, _ in runs]  # the study's figures' colors
+        title = f"{arm.name}, {args.reference}: " + " vs ".join(label(k) for k, _ in runs)
+        colors = [
+            CONTROLLER_COLORS[kind] for kind, _ in runs
+        ]  # the study's figures' colors (pinarm.style)
         rec = viz.record_comparison(
             labelled, fps=args.fps, speed=args.speed, title=title, colors=colors
         )

@@ -8,7 +8,7 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from pinarm._validate import output_folder
+from pinarm.cli._shared import output_folder
 
 
 def add_compare(sub: Any) -> None:

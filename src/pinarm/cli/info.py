@@ -6,8 +6,12 @@ import argparse
 import json
 from typing import Any
 
+from pinarm.arm.load import load_arm
+from pinarm.cli._shared import add_load_flags, default_of, load
+
 
 def add(sub: Any) -> None:
+    """Register ``pinarm info``."""
     p = sub.add_parser(
         "info",
         help="print an arm's joints, links, masses, and M and g at the neutral configuration",
@@ -15,28 +19,22 @@ def add(sub: Any) -> None:
         "nq/nv, gravity, and M(q) and g(q) at the neutral configuration.",
     )
     p.add_argument(
-        "source",
+        "arm",
+        metavar="SOURCE",
         nargs="?",
-        default=None,
+        default=default_of(load_arm, "source"),
         help="a URDF file or a robot name (default: the paper's two-link arm)",
     )
     p.add_argument("--json", action="store_true", help="print JSON instead of text")
-    p.add_argument("--gravity", type=float, default=9.81, help="gravity [m/s²] (default 9.81)")
-    p.add_argument(
-        "--package-dir",
-        action="append",
-        default=None,
-        metavar="DIR",
-        help="a folder to resolve package:// mesh paths in (repeatable)",
-    )
+    add_load_flags(p)
     p.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
+    """Print the arm's summary, as text or JSON."""
     from pinarm.arm.describe import arm_summary, format_summary
-    from pinarm.arm.load import load_arm
 
-    arm = load_arm(args.source, package_dirs=args.package_dir, gravity=args.gravity)
+    arm = load(args)
     summary = arm_summary(arm)
     if args.json:
         print(json.dumps(summary, indent=2))

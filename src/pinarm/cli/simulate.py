@@ -3,7 +3,8 @@
 Defaults: the arm starts at rest at its neutral pose; the step target (and the pick pose) is the
 neutral pose + 0.5 rad on even joints and − 0.5 rad on odd ones, kept inside the joint limits
 (10 % of the range from each end); the place pose mirrors it. Gains come from one bandwidth ω
-(``--bandwidth``, see :mod:`pinarm.controllers.gains`); any gain given explicitly wins.
+(``--bandwidth``) by the study's design rules, or by the rule ``--gain-rule`` names (see
+:mod:`pinarm.controllers.gains`); any gain given explicitly wins.
 """
 
 from __future__ import annotations
@@ -14,23 +15,22 @@ import re
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
-from pinarm._validate import output_folder
+from pinarm.cli._shared import (
+    add_arm_flags,
+    add_gain_flags,
+    add_task_flags,
+    build_task,
+    check_per_joint,
+    default_of,
+    load,
+    output_folder,
+    parse_numbers,
+    task_gains,
+)
 from pinarm.errors import ConfigurationError
 
-REFERENCES = ("step", "sine", "pick-place")
-
-
-def numbers(text: str) -> float | list[float]:
-    """Parse ``"1.5"`` or a per-joint ``"1,2,3"``."""
-    try:
-        values = [float(x) for x in text.split(",")]
-    except ValueError:
-        raise argparse.ArgumentTypeError(
-            f"expected a number or numbers separated by commas, got {text!r}"
-        ) from None
-    return values[0] if len(values) == 1 else values
+TRANSIENT = 1.0
+"""Tracking metrics are also reported after this time [s] when the run is longer."""
 
 
 def plain(text: str) -> str:
@@ -41,8 +41,10 @@ def plain(text: str) -> str:
 
 def add(sub: Any) -> None:
     """Register ``pinarm simulate``."""
+    from pinarm.controllers import PID, SlidingMode
     from pinarm.controllers.factory import KINDS
-    from pinarm.controllers.gains import DEFAULT_BANDWIDTH
+    from pinarm.controllers.sliding_mode import SWITCHING
+    from pinarm.simulation import simulate
     from pinarm.simulation.simulate import INTEGRATOR_ALIASES, INTEGRATORS
 
     lines = (__doc__ or "").splitlines()
@@ -51,74 +53,50 @@ def add(sub: Any) -> None:
         help="run one closed-loop experiment on an arm; write plots and metrics.json",
         description=plain(lines[0] + " " + " ".join(lines[2:])),
     )
-    p.add_argument(
-        "--arm",
-        default=None,
-        metavar="SOURCE",
-        help="URDF file or robot name (default: the paper's arm)",
-    )
-    p.add_argument(
-        "--package-dir",
-        action="append",
-        default=None,
-        metavar="DIR",
-        help="folder for package:// meshes (repeatable)",
-    )
-    p.add_argument(
-        "--gravity",
-        type=float,
-        default=9.81,
-        help="gravity [m/s²] (default 9.81; the paper uses 9.8)",
-    )
+    add_arm_flags(p)
     p.add_argument(
         "--controller",
         choices=KINDS,
         default="smc",
         help="pid, smc (sliding mode), ctc (computed torque PD) or none (default smc)",
     )
+    add_task_flags(p, reference="step")
     p.add_argument(
-        "--reference", choices=REFERENCES, default="step", help="the task (default step)"
-    )
-    p.add_argument(
-        "--duration",
+        "--dt",
         type=float,
-        default=None,
-        help="[s] (default 5; pick-place: its length + 1); the run ends at the last multiple of "
-        "dt that is <= duration",
+        default=default_of(simulate, "dt"),
+        help="integration step [s] (default %(default)g)",
     )
-    p.add_argument("--dt", type=float, default=1e-3, help="integration step [s] (default 1e-3)")
     p.add_argument(
         "--control-dt",
         type=float,
-        default=None,
+        default=default_of(simulate, "control_dt"),
         help="control period [s], a multiple of dt (default dt)",
     )
     p.add_argument(
         "--integrator",
         choices=(*INTEGRATORS, *INTEGRATOR_ALIASES),
-        default="rk4",
+        default=default_of(simulate, "integrator"),
         help="rk4 (default), euler (semi-implicit Euler, also called semi-implicit or "
         "semi-implicit-euler) or adaptive (scipy's RK45)",
     )
     g = p.add_argument_group("poses and references (angles in rad, one number or one per joint)")
-    g.add_argument("--start", type=numbers, default=None, help="initial pose (default neutral)")
-    g.add_argument("--target", type=numbers, default=None, help="step target / pick pose")
-    g.add_argument("--place", type=numbers, default=None, help="place pose (pick-place)")
     g.add_argument(
-        "--amplitude", type=numbers, default=0.3, help="sine amplitude [rad] (default 0.3)"
+        "--start", type=parse_numbers, default=None, help="initial pose (default neutral)"
     )
-    g.add_argument(
-        "--frequency", type=numbers, default=0.5, help="sine frequency [Hz] (default 0.5)"
-    )
-    g.add_argument("--move-time", type=float, default=2.0, help="pick-place move [s] (default 2)")
-    g.add_argument("--dwell-time", type=float, default=1.0, help="pick-place dwell [s] (default 1)")
-    c = p.add_argument_group("gains (one number or one per joint; defaults from --bandwidth)")
-    c.add_argument(
-        "--bandwidth",
-        type=float,
-        default=DEFAULT_BANDWIDTH,
-        help=f"ω [rad/s] (default {DEFAULT_BANDWIDTH:g})",
-    )
+    g.add_argument("--target", type=parse_numbers, default=None, help="step target / pick pose")
+    g.add_argument("--place", type=parse_numbers, default=None, help="place pose (pick-place)")
+    for flag, kind, what in (
+        ("amplitude", parse_numbers, "sine amplitude [rad]"),
+        ("frequency", parse_numbers, "sine frequency [Hz]"),
+        ("move-time", float, "pick-place move [s]"),
+        ("dwell-time", float, "pick-place dwell [s]"),
+    ):
+        default = default_of(build_task, flag.replace("-", "_"))
+        g.add_argument(
+            f"--{flag}", type=kind, default=default, help=f"{what} (default %(default)g)"
+        )
+    c = add_gain_flags(p)
     for name, what in (
         ("kp", "PID / CTC proportional"),
         ("ki", "PID integral"),
@@ -127,22 +105,22 @@ def add(sub: Any) -> None:
         ("k", "SMC K [rad/s²]"),
         ("phi", "SMC Φ [rad/s]"),
     ):
-        c.add_argument(f"--{name}", type=numbers, default=None, help=what)
+        c.add_argument(f"--{name}", type=parse_numbers, default=None, help=what)
     c.add_argument(
         "--switching",
-        choices=("sign", "sat", "tanh"),
-        default="sat",
-        help="SMC switching (default sat)",
+        choices=SWITCHING,
+        default=default_of(SlidingMode, "switching"),
+        help="SMC switching (default %(default)s)",
     )
     c.add_argument(
         "--derivative",
         choices=("measurement", "error"),
-        default="measurement",
-        help="PID damping term",
+        default=default_of(PID, "derivative"),
+        help="PID damping term (default %(default)s)",
     )
     p.add_argument(
         "--torque-limit",
-        default=None,
+        default=default_of(simulate, "torque_limit"),
         metavar="N·m|urdf",
         help="clip |τ| per joint: numbers or 'urdf'",
     )
@@ -156,8 +134,8 @@ def add(sub: Any) -> None:
         "--transient",
         type=float,
         default=None,
-        help="tracking metrics also after this time [s], 0 <= transient < duration (default 1, "
-        "skipped for runs of 1 s or less)",
+        help=f"tracking metrics also after this time [s], 0 <= transient < duration (default "
+        f"{TRANSIENT:g}, skipped for runs of {TRANSIENT:g} s or less)",
     )
     p.add_argument(
         "--out",
@@ -168,75 +146,42 @@ def add(sub: Any) -> None:
     p.set_defaults(run=run)
 
 
-def _pose(arm: Any, value: Any, default: np.ndarray, name: str) -> np.ndarray:
-    if value is None:
-        return default
-    arr = (
-        np.broadcast_to(np.asarray(value, dtype=float), (arm.nv,))
-        if np.ndim(value) == 0
-        else np.asarray(value, dtype=float)
-    )
-    if arr.shape != (arm.nv,):
-        raise ConfigurationError(
-            f"--{name}: expected 1 or {arm.nv} numbers (one per joint), got {arr.size}"
-        )
-    return np.array(arr)
-
-
-def _inside_limits(arm: Any, pose: np.ndarray) -> np.ndarray:
-    if arm.nq != arm.nv:
-        return pose
-    lo, hi = arm.lower, arm.upper
-    span = np.where(np.isfinite(hi - lo), hi - lo, np.inf)
-    margin = np.where(np.isfinite(span), 0.1 * span, 0.0)
-    return np.clip(
-        pose,
-        np.where(np.isfinite(lo), lo + margin, -np.inf),
-        np.where(np.isfinite(hi), hi - margin, np.inf),
-    )
-
-
-def build_reference(arm: Any, args: argparse.Namespace) -> tuple[Any, np.ndarray]:
-    """The reference and the start pose (angles) of the experiment."""
-    from pinarm.references import PickAndPlace, Sinusoid, Step
-
-    start = _pose(arm, args.start, np.zeros(arm.nv), "start")
-    swing = 0.5 * np.where(np.arange(arm.nv) % 2 == 0, 1.0, -1.0)
-    target = _pose(arm, args.target, _inside_limits(arm, start + swing), "target")
-    if args.reference == "step":
-        return Step(target, initial=start), start
-    if args.reference == "sine":
-        amp = np.broadcast_to(np.asarray(args.amplitude, dtype=float), (arm.nv,))
-        return Sinusoid(amp, args.frequency, offset=start), start
-    place = _pose(arm, args.place, _inside_limits(arm, start - swing), "place")
-    poses = {"home": start, "pick": target, "place": place}
-    return PickAndPlace(poses, args.move_time, args.dwell_time), start
-
-
 def run(args: argparse.Namespace) -> int:
     """Run the experiment, write the plots and metrics.json, print a summary."""
-    from pinarm.arm.load import load_arm
-    from pinarm.controllers.factory import default_gains, make_controller
+    from pinarm.controllers.factory import make_controller
+    from pinarm.metrics.of_run import experiment_metrics
+    from pinarm.plots import write_plots
     from pinarm.simulation import simulate
-    from pinarm.simulation.report import experiment_metrics, print_summary, write_plots
 
     output_folder(args.out)
-    model_arm = load_arm(args.arm, package_dirs=args.package_dir, gravity=args.gravity)
+    model_arm = load(args)
     plant = model_arm.with_payload(args.payload) if args.payload else model_arm
-    reference, start = build_reference(model_arm, args)
-    gains = default_gains(model_arm, args.controller, args.bandwidth, rule="bandwidth")
+    task = build_task(
+        model_arm,
+        args.reference,
+        start=args.start,
+        target=args.target,
+        place=args.place,
+        amplitude=args.amplitude,
+        frequency=args.frequency,
+        move_time=args.move_time,
+        dwell_time=args.dwell_time,
+        duration=args.duration,
+    )
+    control_period = args.dt if args.control_dt is None else args.control_dt
+    gains = task_gains(model_arm, args.controller, task, args, control_period)
+    given = []
     for name in gains:
         value = getattr(args, name, None)
         if value is not None:
-            _check_gain_size(model_arm, value, name)
+            check_per_joint(model_arm, value, f"--{name}")
             gains[name] = value
+            given.append(name)
     extra = {"switching": args.switching} if args.controller == "smc" else {}
     extra = {"derivative": args.derivative} if args.controller == "pid" else extra
     controller = make_controller(args.controller, model_arm, **gains, **extra)
-    duration = args.duration
-    if duration is None:
-        duration = reference.duration + 1.0 if args.reference == "pick-place" else 5.0
-    transient = 1.0 if args.transient is None else args.transient
+    duration = task.duration
+    transient = TRANSIENT if args.transient is None else args.transient
     if args.transient is not None and not 0.0 <= transient < duration:
         raise ConfigurationError(
             f"--transient: must be >= 0 s and shorter than the duration {duration:g} s, "
@@ -245,21 +190,22 @@ def run(args: argparse.Namespace) -> int:
     limit = args.torque_limit
     if limit is not None and limit != "urdf":
         try:
-            limit = numbers(limit)
+            limit = parse_numbers(limit)
         except argparse.ArgumentTypeError as err:
             raise ConfigurationError(f"--torque-limit: {err}; or 'urdf'") from None
     result = simulate(
         plant,
         controller,
-        reference,
+        task.reference,
         duration,
         dt=args.dt,
-        q0=start,
+        q0=task.start,
         integrator=args.integrator,
         control_dt=args.control_dt,
         torque_limit=limit,
     )
-    metrics = experiment_metrics(result, reference, start, transient)
+    target = task.reference.target if args.reference == "step" else None
+    metrics = experiment_metrics(result, transient, start=task.start, step_target=target)
     metrics["setup"] = {
         "arm": model_arm.name,
         "source": str(model_arm.urdf_path),
@@ -268,8 +214,9 @@ def run(args: argparse.Namespace) -> int:
         "controller": args.controller,
         "controller_name": controller.name,
         "gains": gains | extra,
-        "reference": repr(reference),
-        "start": start.tolist(),
+        "gain_rule": {"rule": args.gain_rule, "bandwidth": args.bandwidth, "given": given},
+        "reference": repr(task.reference),
+        "start": task.start.tolist(),
         "duration": duration,
         "dt": args.dt,
         "control_dt": result.control_dt,
@@ -283,10 +230,28 @@ def run(args: argparse.Namespace) -> int:
     return 0 if result.success else 1
 
 
-def _check_gain_size(arm: Any, value: float | list[float], name: str) -> None:
-    """A per-joint gain must have one entry per joint of the arm."""
-    if isinstance(value, list) and len(value) != arm.nv:
-        raise ConfigurationError(
-            f"--{name}: has {len(value)} entries, but the arm {arm.name!r} has {arm.nv} joints; "
-            f"give 1 number or {arm.nv} (one per joint)"
-        )
+def print_summary(result: Any, metrics: dict[str, Any], out: Path) -> None:
+    """The console summary: the outcome and the gain rule, then per joint the gains used, RMS e,
+    max |e| and peak |τ|."""
+    status = "ok" if result.success else "FAILED"
+    print(f"{result.controller}: {status} — {result.message}")
+    setup = metrics["setup"]
+    rule = setup["gain_rule"]
+    given = f"; given: {', '.join(rule['given'])}" if rule["given"] else ""
+    print(f"gains by the {rule['rule']} rule, ω = {rule['bandwidth']:g} rad/s{given}")
+    names = metrics["joints"]
+    gains = {k: v for k, v in setup["gains"].items() if not isinstance(v, str)}
+    columns = {k: v if isinstance(v, list) else [v] * len(names) for k, v in gains.items()}
+    track, torque = metrics["tracking"] or {}, metrics["torque"]
+    columns["RMS e [rad]"] = track.get("rms", [None] * len(names))
+    columns["max |e| [rad]"] = track.get("max", [None] * len(names))
+    columns["peak |τ| [N·m]"] = torque["peak"] or [None] * len(names)
+    w = max(5, *(len(n) for n in names)) if names else 5
+    widths = [max(11, len(head) + 1) for head in columns]
+    rows = [("joint", list(columns))]
+    for j, name in enumerate(names):
+        rows.append((name, ["-" if c[j] is None else f"{c[j]:.4g}" for c in columns.values()]))
+    for first, cells in rows:
+        right = "".join(f"{x:>{c}}" for x, c in zip(cells, widths, strict=True))
+        print(f"  {first:<{w}}{right}")
+    print(f"  wrote {out}/metrics.json, tracking.png, error.png, torque.png")

@@ -1,0 +1,341 @@
+"""What the subcommands share: their parser, the arm and gain flags, ``--out``, and the task.
+
+Every ``default=`` of a flag is read from the library (a function's signature or a module
+constant), so the CLI never re-declares one. The arm's gravity is :func:`~pinarm.load_arm`'s
+default; a command that reproduces the paper's study (``pinarm animate`` with no options) takes the
+study's instead (:class:`pinarm.study.config.ArmSettings`), read only when that command runs or
+shows its help, because importing the study costs about a second.
+"""
+
+from __future__ import annotations
+
+import argparse
+import inspect
+import os
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import Any, NamedTuple, NoReturn
+
+import numpy as np
+
+from pinarm.arm.load import load_arm
+from pinarm.controllers import gains as rules
+from pinarm.controllers.factory import default_gains
+from pinarm.errors import ConfigurationError
+
+
+def default_of(function: Callable[..., Any], name: str) -> Any:
+    """The default value of ``function``'s parameter ``name`` (what a flag of that name offers)."""
+    return inspect.signature(function).parameters[name].default
+
+
+class Deferred:
+    """A flag's default that costs an import, read when the command runs or shows its help."""
+
+    def __init__(self, read: Callable[[], Any], what: str) -> None:
+        self.read = read
+        self.what = what
+
+    def __str__(self) -> str:
+        return self.what
+
+
+def study_gravity() -> float:
+    """The paper's gravity [m/s²], as the study's configuration sets it."""
+    from pinarm.study.config import ArmSettings
+
+    return float(ArmSettings().gravity)
+
+
+STUDY_GRAVITY = Deferred(study_gravity, "the study's gravity")
+"""The default of ``--gravity`` for commands that reproduce the study."""
+
+
+class CommandParser(argparse.ArgumentParser):
+    """A subcommand's parser: it blames an unknown option on itself (``pinarm simulate: error:
+    unrecognized arguments: --foo``, exit 2) and reads :class:`Deferred` defaults."""
+
+    def parse_known_args(  # type: ignore[override]
+        self, args: Sequence[str] | None = None, namespace: argparse.Namespace | None = None
+    ) -> tuple[argparse.Namespace, list[str]]:
+        parsed, extras = super().parse_known_args(args, namespace)
+        if extras:
+            self.error(f"unrecognized arguments: {' '.join(extras)}")
+        for name, value in vars(parsed).items():
+            if isinstance(value, Deferred):
+                setattr(parsed, name, value.read())
+        return parsed, extras
+
+    def format_help(self) -> str:
+        for action in self._actions:
+            if isinstance(action.default, Deferred):
+                action.default = action.default.read()
+        return super().format_help()
+
+    def error(self, message: str) -> NoReturn:
+        self.print_usage()
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+# -- what the library says in Python words, in the CLI's words ---------------------------------
+
+CLI_WORDS = (
+    ("package_dirs=[...]", "--package-dir DIR"),
+    ("package_dirs: ", "--package-dir: "),
+)
+"""(Python argument, CLI flag) pairs: the loader's messages name its arguments, the CLI its flags."""
+
+
+def speak_cli(message: str) -> str:
+    """A library message (warning or error) with its Python arguments named as the CLI's flags."""
+    for python, flag in CLI_WORDS:
+        message = message.replace(python, flag)
+    return message
+
+
+# -- flags -----------------------------------------------------------------------------------------
+
+
+def add_arm_flags(p: argparse.ArgumentParser, *, gravity: float | Deferred | None = None) -> None:
+    """``--arm``, ``--package-dir`` and ``--gravity`` (default: :func:`~pinarm.load_arm`'s)."""
+    p.add_argument(
+        "--arm",
+        default=default_of(load_arm, "source"),
+        metavar="SOURCE",
+        help="URDF file or robot name (default: the paper's arm)",
+    )
+    add_load_flags(p, gravity=gravity)
+
+
+def add_load_flags(p: argparse.ArgumentParser, *, gravity: float | Deferred | None = None) -> None:
+    """``--package-dir`` and ``--gravity``, for a command that names its arm otherwise."""
+    p.add_argument(
+        "--package-dir",
+        action="append",
+        default=None,
+        metavar="DIR",
+        help="a folder to resolve package:// mesh paths in (repeatable)",
+    )
+    whose = "the study's" if isinstance(gravity, Deferred) else "load_arm's"
+    p.add_argument(
+        "--gravity",
+        type=float,
+        default=default_of(load_arm, "gravity") if gravity is None else gravity,
+        help=f"gravity [m/s²] (default %(default)s, {whose})",
+    )
+
+
+def load(args: argparse.Namespace) -> Any:
+    """The arm the flags name (``--arm`` or ``pinarm info``'s SOURCE, ``--package-dir``,
+    ``--gravity``)."""
+    return load_arm(args.arm, package_dirs=args.package_dir, gravity=args.gravity)
+
+
+def add_gain_flags(p: argparse.ArgumentParser) -> argparse._ArgumentGroup:
+    """``--bandwidth``, ``--gain-rule`` and the design rule's bounds; returns their group."""
+    spec = rules.DesignSpec()
+    c = p.add_argument_group(
+        "gains (one number or one per joint; default: by --gain-rule from --bandwidth)"
+    )
+    c.add_argument(
+        "--bandwidth",
+        type=float,
+        default=default_of(default_gains, "bandwidth"),
+        help="ω [rad/s] (default %(default)g)",
+    )
+    c.add_argument(
+        "--gain-rule",
+        choices=rules.RULES,
+        default=default_of(default_gains, "rule"),
+        help="design (the study's rules) or bandwidth (the SMC from ω alone; the PID and CTC "
+        "are the same by both) (default %(default)s)",
+    )
+    c.add_argument(
+        "--payload-bound",
+        type=float,
+        default=spec.payload_bound,
+        help="the unknown payload the design rule's SMC covers [kg] (default %(default)g)",
+    )
+    c.add_argument(
+        "--disturbance-bound",
+        type=parse_numbers,
+        default=spec.disturbance_bound,
+        help="the unknown joint torque the design rule's SMC covers [N·m] (default %(default)s)",
+    )
+    return c
+
+
+def add_task_flags(p: argparse.ArgumentParser, *, reference: str) -> None:
+    """``--reference`` (default ``reference``) and ``--duration`` (:func:`build_task`'s rule)."""
+    p.add_argument(
+        "--reference", choices=REFERENCES, default=reference, help="the task (default %(default)s)"
+    )
+    p.add_argument(
+        "--duration",
+        type=float,
+        default=default_of(build_task, "duration"),
+        help=f"[s] (default {DEFAULT_DURATION:g}; pick-place: its length + {SETTLE_TIME:g}); the "
+        "run ends at the last multiple of dt that is <= duration",
+    )
+
+
+def task_gains(
+    arm: Any, kind: str, task: Task, args: argparse.Namespace, control_period: float
+) -> dict[str, Any]:
+    """The gains of ``kind`` for ``task`` by the flags' rule (:func:`default_gains`)."""
+    bounds = {"--payload-bound": args.payload_bound, "--disturbance-bound": args.disturbance_bound}
+    for flag, value in bounds.items():
+        if isinstance(value, list):
+            check_per_joint(arm, value, flag)
+        if min(value if isinstance(value, list) else [value]) < 0:
+            raise ConfigurationError(f"{flag}: must be >= 0, got {value}")
+    bound = args.disturbance_bound
+    spec = rules.DesignSpec(
+        payload_bound=args.payload_bound,
+        disturbance_bound=tuple(bound) if isinstance(bound, list) else bound,
+    )
+    return default_gains(
+        arm,
+        kind,
+        args.bandwidth,
+        rule=args.gain_rule,
+        largest_step=task.largest_step,
+        control_period=control_period,
+        spec=spec,
+    )
+
+
+def parse_numbers(text: str) -> float | list[float]:
+    """Parse ``"1.5"`` or a per-joint ``"1,2,3"``."""
+    try:
+        values = [float(x) for x in text.split(",")]
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected a number or numbers separated by commas, got {text!r}"
+        ) from None
+    return values[0] if len(values) == 1 else values
+
+
+def check_per_joint(arm: Any, value: float | list[float], flag: str) -> None:
+    """A per-joint value must have one entry per joint of the arm."""
+    if isinstance(value, list) and len(value) != arm.nv:
+        raise ConfigurationError(
+            f"{flag}: has {len(value)} entries, but the arm {arm.name!r} has {arm.nv} joints; "
+            f"give 1 number or {arm.nv} (one per joint)"
+        )
+
+
+def output_folder(out: Path) -> None:
+    """Create a command's output folder up front; a file in the way or no permission is a user
+    error (:class:`ConfigurationError`), raised before any work is done."""
+    if out.exists() and not out.is_dir():
+        raise ConfigurationError(f"--out: {out} is a file, not a folder; give a folder to write to")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as err:
+        raise ConfigurationError(
+            f"--out: cannot create the folder {out} ({err.strerror or err}); give a writable folder"
+        ) from None
+    if not os.access(out, os.W_OK | os.X_OK):
+        raise ConfigurationError(f"--out: cannot write to the folder {out}; give a writable folder")
+
+
+# -- the task ------------------------------------------------------------------------------------
+
+REFERENCES = ("step", "sine", "pick-place")
+"""The tasks (``--reference``)."""
+
+DEFAULT_DURATION = 5.0
+"""The run's length [s] when none is given, except for pick-and-place."""
+
+SETTLE_TIME = 1.0
+"""Pick-and-place runs this long [s] after the task ends when no duration is given."""
+
+SWING = 0.5
+"""The default step [rad]: + on even joints, − on odd ones."""
+
+
+class Task(NamedTuple):
+    """An experiment's task: what to track, from where, for how long, and its largest step.
+
+    Attributes:
+        reference: the desired trajectory.
+        start: the angles the arm starts from at rest [rad], shape (nv,).
+        duration: the run's length [s].
+        largest_step: the largest step per joint the controller must make [rad], shape (nv,):
+            step: target − start; sine: its amplitude; pick-and-place: its largest leg.
+    """
+
+    reference: Any
+    start: np.ndarray
+    duration: float
+    largest_step: np.ndarray
+
+
+def build_task(
+    arm: Any,
+    reference_kind: str,
+    *,
+    start: float | list[float] | None = None,
+    target: float | list[float] | None = None,
+    place: float | list[float] | None = None,
+    amplitude: float | list[float] = 0.3,
+    frequency: float | list[float] = 0.5,
+    move_time: float = 2.0,
+    dwell_time: float = 1.0,
+    duration: float | None = None,
+) -> Task:
+    """The task of ``pinarm simulate`` and ``pinarm animate`` (the defaults of their flags).
+
+    The arm starts at rest at ``start`` (default neutral); the step target (and the pick pose) is
+    ``start`` + :data:`SWING` on even joints and − :data:`SWING` on odd ones, kept 10 % of the
+    range inside the limits (:meth:`~pinarm.Arm.tangent_limits`); the place pose mirrors it.
+
+    Args:
+        arm: the arm.
+        reference_kind: one of :data:`REFERENCES`.
+        start, target, place: poses [rad], one number or one per joint (``--start`` …).
+        amplitude, frequency: the sine's [rad] and [Hz], one number or one per joint.
+        move_time, dwell_time: pick-and-place's move and dwell [s].
+        duration: the run's length [s]; default :data:`DEFAULT_DURATION`, or for pick-and-place
+            the task's length + :data:`SETTLE_TIME`.
+    """
+    from pinarm.references import PickAndPlace, Sinusoid, Step
+
+    home = _pose(arm, start, np.zeros(arm.nv), "start")
+    swing = SWING * np.where(np.arange(arm.nv) % 2 == 0, 1.0, -1.0)
+    pick = _pose(arm, target, _inside_limits(arm, home + swing), "target")
+    reference: Any
+    if reference_kind == "step":
+        reference, steps = Step(pick, initial=home), [pick - home]
+    elif reference_kind == "sine":
+        amp = np.broadcast_to(np.asarray(amplitude, dtype=float), (arm.nv,))
+        reference, steps = Sinusoid(amp, frequency, offset=home), [amp]
+    else:
+        drop = _pose(arm, place, _inside_limits(arm, home - swing), "place")
+        poses = {"home": home, "pick": pick, "place": drop}
+        reference = PickAndPlace(poses, move_time, dwell_time)
+        steps = [pick - home, drop - pick, home - drop]
+    if duration is None:
+        duration = (
+            reference.duration + SETTLE_TIME if reference_kind == "pick-place" else DEFAULT_DURATION
+        )
+    return Task(reference, home, float(duration), np.max(np.abs(steps), axis=0))
+
+
+def _pose(arm: Any, value: Any, default: np.ndarray, name: str) -> np.ndarray:
+    if value is None:
+        return default
+    arr = np.asarray(value, dtype=float)
+    arr = np.broadcast_to(arr, (arm.nv,)) if arr.ndim == 0 else arr
+    if arr.shape != (arm.nv,):
+        raise ConfigurationError(
+            f"--{name}: expected 1 or {arm.nv} numbers (one per joint), got {arr.size}"
+        )
+    return np.array(arr)
+
+
+def _inside_limits(arm: Any, pose: np.ndarray) -> np.ndarray:
+    lo, hi = arm.tangent_limits()
+    margin = 0.1 * (hi - lo)
+    return np.clip(pose, lo + margin, hi - margin)

@@ -1,0 +1,61 @@
+"""Figures of one run: the angles and their reference, the error and the torque, one panel per joint.
+
+``pinarm simulate`` writes them as ``tracking.png``, ``error.png`` and ``torque.png``. matplotlib is
+imported when a figure is drawn, not with this module.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from pinarm.simulation.result import SimulationResult
+
+FIGURES = ("tracking", "error", "torque")
+"""The figures :func:`write_plots` writes, as ``<name>.png``."""
+
+
+def write_plots(result: SimulationResult, out: Path, title: str) -> list[Path]:
+    """Write tracking.png (q and q_ref), error.png (e) and torque.png (τ), one panel per joint.
+
+    Args:
+        result: the run.
+        out: an existing folder to write the figures to.
+        title: the title above each figure's first panel.
+
+    Returns:
+        The paths written, in the order of :data:`FIGURES`.
+    """
+    from matplotlib.figure import Figure
+
+    angles = result.q_ref + result.e  # the measured angles, also for continuous joints
+    panels = {
+        "tracking": ("q [rad]", [(angles, "q"), (result.q_ref, "q_ref")]),
+        "error": ("e = q − q_ref [rad]", [(result.e, "e")]),
+        "torque": ("τ [N·m]", [(result.tau, "τ")]),
+    }
+    nv = result.e.shape[1]
+    paths = []
+    for name in FIGURES:
+        ylabel, curves = panels[name]
+        fig = Figure(figsize=(8, 1.0 + 1.6 * nv), layout="constrained")
+        axes = fig.subplots(nv, 1, sharex=True, squeeze=False)[:, 0]
+        for j, ax in enumerate(axes):
+            for data, label in curves:
+                ax.plot(
+                    result.t, data[:, j], label=label, lw=1.2, ls="--" if label == "q_ref" else "-"
+                )
+            ax.set_ylabel(
+                f"{result.joint_names[j] if j < len(result.joint_names) else j}\n{ylabel}",
+                fontsize=8,
+            )
+            ax.grid(alpha=0.3)
+        axes[0].set_title(title)
+        if len(curves) > 1:
+            axes[0].legend(fontsize=8)
+        axes[-1].set_xlabel("t [s]")
+        path = out / f"{name}.png"
+        fig.savefig(path, dpi=110)
+        paths.append(path)
+    return paths
