@@ -149,6 +149,8 @@ def test_a_run_that_blows_up_at_once_reports_and_still_writes(
     ("args", "words"),
     [
         (["--kp", "1,2,3", "--controller", "pid"], "--kp: has 3 entries, but the arm"),
+        (["--disturbance-bound", "1,2,3"], "--disturbance-bound: has 3 entries, but the arm"),
+        (["--payload-bound", "-1"], "--payload-bound: must be >= 0"),
         (["--transient", "100"], "--transient"),
         (["--transient", "-1"], "--transient"),
         (["--dt", "1e-9", "--duration", "1e9"], "EiB of memory"),

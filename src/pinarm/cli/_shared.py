@@ -14,13 +14,13 @@ import inspect
 import os
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import Any, NamedTuple, NoReturn
+from typing import Any, NamedTuple
 
 import numpy as np
 
 from pinarm.arm.load import load_arm
 from pinarm.controllers import gains as rules
-from pinarm.controllers.factory import default_gains
+from pinarm.controllers.factory import KINDS, default_gains
 from pinarm.errors import ConfigurationError
 
 
@@ -72,10 +72,6 @@ class CommandParser(argparse.ArgumentParser):
                 action.default = action.default.read()
         return super().format_help()
 
-    def error(self, message: str) -> NoReturn:
-        self.print_usage()
-        self.exit(2, f"{self.prog}: error: {message}\n")
-
 
 # -- what the library says in Python words, in the CLI's words ---------------------------------
 
@@ -96,18 +92,19 @@ def speak_cli(message: str) -> str:
 # -- flags -----------------------------------------------------------------------------------------
 
 
-def add_arm_flags(p: argparse.ArgumentParser, *, gravity: float | Deferred | None = None) -> None:
-    """``--arm``, ``--package-dir`` and ``--gravity`` (default: :func:`~pinarm.load_arm`'s)."""
+def add_arm_flags(p: argparse.ArgumentParser, *, study: bool = False) -> None:
+    """``--arm``, ``--package-dir`` and ``--gravity`` (default :func:`~pinarm.load_arm`'s, or
+    with ``study`` the study's)."""
     p.add_argument(
         "--arm",
         default=default_of(load_arm, "source"),
         metavar="SOURCE",
         help="URDF file or robot name (default: the paper's arm)",
     )
-    add_load_flags(p, gravity=gravity)
+    add_load_flags(p, study=study)
 
 
-def add_load_flags(p: argparse.ArgumentParser, *, gravity: float | Deferred | None = None) -> None:
+def add_load_flags(p: argparse.ArgumentParser, *, study: bool = False) -> None:
     """``--package-dir`` and ``--gravity``, for a command that names its arm otherwise."""
     p.add_argument(
         "--package-dir",
@@ -116,12 +113,11 @@ def add_load_flags(p: argparse.ArgumentParser, *, gravity: float | Deferred | No
         metavar="DIR",
         help="a folder to resolve package:// mesh paths in (repeatable)",
     )
-    whose = "the study's" if isinstance(gravity, Deferred) else "load_arm's"
     p.add_argument(
         "--gravity",
         type=float,
-        default=default_of(load_arm, "gravity") if gravity is None else gravity,
-        help=f"gravity [m/s²] (default %(default)s, {whose})",
+        default=STUDY_GRAVITY if study else default_of(load_arm, "gravity"),
+        help=f"gravity [m/s²] (default %(default)s, {'the study' if study else 'load_arm'}'s)",
     )
 
 
@@ -129,6 +125,16 @@ def load(args: argparse.Namespace) -> Any:
     """The arm the flags name (``--arm`` or ``pinarm info``'s SOURCE, ``--package-dir``,
     ``--gravity``)."""
     return load_arm(args.arm, package_dirs=args.package_dir, gravity=args.gravity)
+
+
+def add_controller_flag(p: argparse.ArgumentParser) -> None:
+    """``--controller``, one of the factory's kinds (default the sliding mode, the paper's)."""
+    p.add_argument(
+        "--controller",
+        choices=KINDS,
+        default="smc",
+        help="pid, smc (sliding mode), ctc (computed torque PD) or none (default %(default)s)",
+    )
 
 
 def add_gain_flags(p: argparse.ArgumentParser) -> argparse._ArgumentGroup:

@@ -14,9 +14,9 @@ from pathlib import Path
 from typing import Any
 
 from pinarm.cli._shared import (
-    STUDY_GRAVITY,
     Deferred,
     add_arm_flags,
+    add_controller_flag,
     add_gain_flags,
     add_task_flags,
     build_task,
@@ -29,15 +29,13 @@ from pinarm.errors import ConfigurationError, PinarmError
 
 def add(sub: Any) -> None:
     """Register ``pinarm animate``."""
-    from pinarm.controllers.factory import KINDS
-
     p = sub.add_parser(
         "animate",
         help="simulate and write the arm's animation as a self-contained HTML page",
         description=" ".join(__doc__.split("\n\n")[1].split()),
     )
-    add_arm_flags(p, gravity=STUDY_GRAVITY)
-    p.add_argument("--controller", choices=KINDS, default="smc", help="(default %(default)s)")
+    add_arm_flags(p, study=True)
+    add_controller_flag(p)
     add_task_flags(p, reference="pick-place")
     p.add_argument(
         "--compare",
@@ -45,18 +43,13 @@ def add(sub: Any) -> None:
         metavar="KINDS",
         help="comma-separated controllers to show side by side, e.g. pid,smc",
     )
-    p.add_argument(
-        "--fps",
-        type=float,
-        default=_record_default("fps"),
-        help="display rate, 30–60 (default %(default)s)",
-    )
-    p.add_argument(
-        "--speed",
-        type=float,
-        default=_record_default("speed"),
-        help="1 = real time (default %(default)s)",
-    )
+    for flag, what in (("fps", "display rate, 30–60"), ("speed", "1 = real time")):
+        p.add_argument(
+            f"--{flag}",
+            type=float,
+            default=_record_default(flag),
+            help=f"{what} (default %(default)s)",
+        )
     p.add_argument("--live", action="store_true", help="also play in a live viewer on 127.0.0.1")
     p.add_argument(
         "--out",

@@ -17,6 +17,7 @@ from typing import Any
 
 from pinarm.cli._shared import (
     add_arm_flags,
+    add_controller_flag,
     add_gain_flags,
     add_task_flags,
     build_task,
@@ -42,7 +43,6 @@ def plain(text: str) -> str:
 def add(sub: Any) -> None:
     """Register ``pinarm simulate``."""
     from pinarm.controllers import PID, SlidingMode
-    from pinarm.controllers.factory import KINDS
     from pinarm.controllers.sliding_mode import SWITCHING
     from pinarm.simulation import simulate
     from pinarm.simulation.simulate import INTEGRATOR_ALIASES, INTEGRATORS
@@ -54,12 +54,7 @@ def add(sub: Any) -> None:
         description=plain(lines[0] + " " + " ".join(lines[2:])),
     )
     add_arm_flags(p)
-    p.add_argument(
-        "--controller",
-        choices=KINDS,
-        default="smc",
-        help="pid, smc (sliding mode), ctc (computed torque PD) or none (default smc)",
-    )
+    add_controller_flag(p)
     add_task_flags(p, reference="step")
     p.add_argument(
         "--dt",
@@ -247,7 +242,7 @@ def print_summary(result: Any, metrics: dict[str, Any], out: Path) -> None:
     columns["max |e| [rad]"] = track.get("max", [None] * len(names))
     columns["peak |τ| [N·m]"] = torque["peak"] or [None] * len(names)
     w = max(5, *(len(n) for n in names)) if names else 5
-    widths = [max(11, len(head) + 1) for head in columns]
+    widths = [max(11, len(head) + 2) for head in columns]
     rows = [("joint", list(columns))]
     for j, name in enumerate(names):
         rows.append((name, ["-" if c[j] is None else f"{c[j]:.4g}" for c in columns.values()]))
