@@ -116,6 +116,7 @@ def test_torque_limit_and_payload_are_applied(tmp_path: Path) -> None:
     ("args", "words"),
     [
         (["--target", "1,2,3"], "--target: expected 1 or 2 numbers"),
+        (["--reference", "sine", "--amplitude", "1,2,3"], "--amplitude: expected 1 or 2 numbers"),
         (["--dt", "0"], "dt: must be a finite time > 0"),
         (["--phi", "0"], "phi"),
         (["--torque-limit", "lots"], "--torque-limit"),

@@ -22,6 +22,7 @@ from pinarm.arm.load import load_arm
 from pinarm.controllers import gains as rules
 from pinarm.controllers.factory import KINDS, default_gains
 from pinarm.errors import ConfigurationError
+from pinarm.references import PickAndPlace, Sinusoid, Step
 
 
 def default_of(function: Callable[..., Any], name: str) -> Any:
@@ -272,7 +273,7 @@ class Task(NamedTuple):
             step: target − start; sine: its amplitude; pick-and-place: its largest leg.
     """
 
-    reference: Any
+    reference: Step | Sinusoid | PickAndPlace
     start: np.ndarray
     duration: float
     largest_step: np.ndarray
@@ -306,26 +307,28 @@ def build_task(
         duration: the run's length [s]; default :data:`DEFAULT_DURATION`, or for pick-and-place
             the task's length + :data:`SETTLE_TIME`.
     """
-    from pinarm.references import PickAndPlace, Sinusoid, Step
-
+    if reference_kind not in REFERENCES:
+        raise ConfigurationError(
+            f"--reference: expected one of {', '.join(REFERENCES)}, got {reference_kind!r}"
+        )
     home = _pose(arm, start, np.zeros(arm.nv), "start")
     swing = SWING * np.where(np.arange(arm.nv) % 2 == 0, 1.0, -1.0)
     pick = _pose(arm, target, _inside_limits(arm, home + swing), "target")
-    reference: Any
+    reference: Step | Sinusoid | PickAndPlace
     if reference_kind == "step":
         reference, steps = Step(pick, initial=home), [pick - home]
     elif reference_kind == "sine":
-        amp = np.broadcast_to(np.asarray(amplitude, dtype=float), (arm.nv,))
+        amp = _pose(arm, amplitude, home, "amplitude")
         reference, steps = Sinusoid(amp, frequency, offset=home), [amp]
     else:
         drop = _pose(arm, place, _inside_limits(arm, home - swing), "place")
         poses = {"home": home, "pick": pick, "place": drop}
         reference = PickAndPlace(poses, move_time, dwell_time)
         steps = [pick - home, drop - pick, home - drop]
+        if duration is None:
+            duration = reference.duration + SETTLE_TIME
     if duration is None:
-        duration = (
-            reference.duration + SETTLE_TIME if reference_kind == "pick-place" else DEFAULT_DURATION
-        )
+        duration = DEFAULT_DURATION
     return Task(reference, home, float(duration), np.max(np.abs(steps), axis=0))
 
 

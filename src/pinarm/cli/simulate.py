@@ -146,6 +146,7 @@ def run(args: argparse.Namespace) -> int:
     from pinarm.controllers.factory import make_controller
     from pinarm.metrics.of_run import experiment_metrics
     from pinarm.plots import write_plots
+    from pinarm.references import Step
     from pinarm.simulation import simulate
 
     output_folder(args.out)
@@ -199,7 +200,7 @@ def run(args: argparse.Namespace) -> int:
         control_dt=args.control_dt,
         torque_limit=limit,
     )
-    target = task.reference.target if args.reference == "step" else None
+    target = task.reference.target if isinstance(task.reference, Step) else None
     metrics = experiment_metrics(result, transient, start=task.start, step_target=target)
     metrics["setup"] = {
         "arm": model_arm.name,
