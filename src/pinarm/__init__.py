@@ -22,7 +22,15 @@ from pinarm.errors import (
     UnknownRobotError,
     URDFError,
 )
-from pinarm.references import FunctionReference, PickAndPlace, Quintic, Reference, Sinusoid, Step
+from pinarm.references import (
+    FunctionReference,
+    PickAndPlace,
+    Quintic,
+    Reference,
+    RefSample,
+    Sinusoid,
+    Step,
+)
 from pinarm.simulation import SimulationResult, simulate
 
 __version__ = "0.1.0"
@@ -55,6 +63,7 @@ __all__ = [  # noqa: RUF022 (plain sorted(), as tests/test_smoke.py checks)
     "PinarmError",
     "PinarmWarning",
     "Quintic",
+    "RefSample",
     "Reference",
     "ShapeError",
     "SimulationResult",

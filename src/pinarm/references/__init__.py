@@ -1,10 +1,18 @@
 """Desired joint trajectories ``t -> (q_d, qd_d, qdd_d)`` with analytic derivatives."""
 
-from pinarm.references.base import Reference
+from pinarm.references.base import Reference, RefSample
 from pinarm.references.function import FunctionReference
 from pinarm.references.pick_and_place import PickAndPlace
 from pinarm.references.quintic import Quintic
 from pinarm.references.sinusoid import Sinusoid
 from pinarm.references.step import Step
 
-__all__ = ["FunctionReference", "PickAndPlace", "Quintic", "Reference", "Sinusoid", "Step"]
+__all__ = [
+    "FunctionReference",
+    "PickAndPlace",
+    "Quintic",
+    "RefSample",
+    "Reference",
+    "Sinusoid",
+    "Step",
+]

@@ -3,18 +3,32 @@
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
+from typing import NamedTuple
 
 import numpy as np
 import numpy.typing as npt
 
 from pinarm.errors import ConfigurationError, ShapeError
 
-RefSample = tuple[np.ndarray, np.ndarray, np.ndarray]
-"""One sample of a reference: desired position, velocity and acceleration, each of shape (n,)."""
+
+class RefSample(NamedTuple):
+    """One sample of a reference: what a controller is asked to track at one time.
+
+    A tuple still, so ``q_d, qd_d, qdd_d = ref`` unpacks it.
+
+    Attributes:
+        q: desired position q_d, shape (n,) [rad or m].
+        v: desired velocity q̇_d, shape (n,) [rad/s or m/s].
+        a: desired acceleration q̈_d, shape (n,) [rad/s² or m/s²].
+    """
+
+    q: np.ndarray
+    v: np.ndarray
+    a: np.ndarray
 
 
 class Reference(ABC):
-    """A desired joint trajectory ``t -> (q_d, qd_d, qdd_d)``.
+    """A desired joint trajectory ``t -> RefSample(q_d, qd_d, qdd_d)``.
 
     The three arrays have shape (n,), one entry per degree of freedom: positions [rad or m],
     velocities [rad/s or m/s] and accelerations [rad/s² or m/s²], with analytic derivatives. For an

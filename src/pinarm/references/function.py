@@ -51,10 +51,10 @@ class FunctionReference(Reference):
         self.fn = fn
 
     def __call__(self, t: float) -> RefSample:
-        """``fn(t)`` as three float64 arrays."""
+        """``fn(t)`` as a :class:`RefSample` of three float64 arrays."""
         q_d, qd_d, qdd_d = self.fn(t)
         f64 = np.float64
-        return (
+        return RefSample(
             np.asarray(q_d, dtype=f64),
             np.asarray(qd_d, dtype=f64),
             np.asarray(qdd_d, dtype=f64),

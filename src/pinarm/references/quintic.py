@@ -48,8 +48,8 @@ class Quintic(Reference):
         self.t0 = float(t0)
         self._delta = self.goal - self.start_pose
         zero = frozen(np.zeros(self.n))
-        self._before: RefSample = (self.start_pose, zero, zero)
-        self._after: RefSample = (self.goal, zero, zero)
+        self._before = RefSample(self.start_pose, zero, zero)
+        self._after = RefSample(self.goal, zero, zero)
 
     def __call__(self, t: float) -> RefSample:
         """``(q_d, qd_d, qdd_d)`` at time ``t`` [s]."""
@@ -63,7 +63,7 @@ class Quintic(Reference):
         ds = tau2 * (30.0 + tau * (-60.0 + 30.0 * tau)) / self.duration
         dds = tau * (60.0 + tau * (-180.0 + 120.0 * tau)) / (self.duration * self.duration)
         d = self._delta
-        return self.start_pose + s * d, ds * d, dds * d
+        return RefSample(self.start_pose + s * d, ds * d, dds * d)
 
     @property
     def start(self) -> np.ndarray:

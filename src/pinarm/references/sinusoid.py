@@ -61,7 +61,9 @@ class Sinusoid(Reference):
         """``(q_d, qd_d, qdd_d)`` at time ``t`` [s]."""
         arg = self._omega * t + self.phase
         sin = np.sin(arg)
-        return self.offset + self.amplitude * sin, self._a_omega * np.cos(arg), self._a_omega2 * sin
+        return RefSample(
+            self.offset + self.amplitude * sin, self._a_omega * np.cos(arg), self._a_omega2 * sin
+        )
 
     def __repr__(self) -> str:
         return (

@@ -42,8 +42,8 @@ class Step(Reference):
         self.target = frozen(np.broadcast_to(tgt, (self.n,)).copy())
         self.initial = frozen(np.broadcast_to(ini, (self.n,)).copy())
         zero = frozen(np.zeros(self.n))
-        self._after: RefSample = (self.target, zero, zero)
-        self._before: RefSample = (self.initial, zero, zero)
+        self._after = RefSample(self.target, zero, zero)
+        self._before = RefSample(self.initial, zero, zero)
 
     def __call__(self, t: float) -> RefSample:
         """``(q_d, 0, 0)`` at time ``t`` [s]."""
