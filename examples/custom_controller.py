@@ -1,9 +1,11 @@
 """Write a controller of your own against pinarm's interface, and compare it with the PID.
 
-A controller subclasses :class:`pinarm.Controller` and implements
-``compute(t, q, v, q_d, qd_d, qdd_d) -> tau``; :func:`pinarm.simulate` binds it to the plant
-(``bind(arm, torque_limit)``, which fixes its size) and calls ``compute`` every control step.
-This one is a PD with gravity compensation from a model arm:
+A controller subclasses :class:`pinarm.Controller` (or, when it uses a model of the arm,
+:class:`pinarm.controllers.ModelBasedController`) and implements one method,
+``compute(t, q, v, ref) -> tau``, where ``ref`` holds the desired position ``ref.q``, velocity
+``ref.v`` and acceleration ``ref.a``. :func:`pinarm.simulate` binds it to the plant
+(``bind(arm, torque_limit)``) and calls ``compute`` every control step. This one is a PD with
+gravity compensation from a model arm:
 
     τ = Kp (q_d − q) + Kd (q̇_d − q̇) + ĝ(q)
 
@@ -13,26 +15,25 @@ Run: ``python examples/custom_controller.py``
 from __future__ import annotations
 
 import numpy as np
-import pinocchio as pin
 
 import pinarm
+from pinarm.controllers import ModelBasedController
 from pinarm.metrics import step_info
 
 
-class GravityCompensatedPD(pinarm.Controller):
+class GravityCompensatedPD(ModelBasedController):
     """PD feedback plus the model's gravity torque (no integral: gravity is cancelled instead)."""
 
     name = "PD + gravity compensation"
 
     def __init__(self, model_arm: pinarm.Arm, kp: float, kd: float) -> None:
-        super().__init__(nq=model_arm.nq, nv=model_arm.nv)
-        self.model_arm = model_arm
+        super().__init__(model_arm)
         self.kp, self.kd = float(kp), float(kd)
 
-    def compute(self, t, q, v, q_d, qd_d, qdd_d):  # type: ignore[no-untyped-def]
+    def compute(self, t: float, q: np.ndarray, v: np.ndarray, ref: pinarm.RefSample) -> np.ndarray:
         """τ = Kp (q_d − q) + Kd (q̇_d − q̇) + ĝ(q), shape (nv,) [N·m]."""
-        gravity = pin.computeGeneralizedGravity(self.model_arm.model, self.model_arm.data, q)
-        return self.kp * (q_d - q) + self.kd * (qd_d - v) + gravity
+        # self.gravity(q) evaluates the model arm with the controller's own Pinocchio data
+        return self.kp * (ref.q - q) + self.kd * (ref.v - v) + self.gravity(q)
 
 
 def main() -> None:

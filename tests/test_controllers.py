@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import pinarm
-from pinarm import PID, ComputedTorquePD, SlidingMode, ZeroTorque, analytic
+from pinarm import PID, ComputedTorquePD, RefSample, SlidingMode, ZeroTorque, analytic
 from pinarm.errors import ConfigurationError, PinarmError, ShapeError
 
 ARM = pinarm.load_arm(gravity=9.8)
@@ -45,9 +45,9 @@ def test_pid_anti_windup_holds_the_integral_only_while_clamped() -> None:
     pid.bind(ARM, torque_limit=[5.0, 5.0])
     pid.reset()
     q = np.zeros(2)
-    ref = (np.array([1.0, 0.1]), np.zeros(2), np.zeros(2))
+    ref = RefSample(np.array([1.0, 0.1]), np.zeros(2), np.zeros(2))
     for t in np.arange(0.0, 1.0, 0.01):
-        pid.compute(float(t), q, np.zeros(2), *ref)
+        pid.compute(float(t), q, np.zeros(2), ref)
     assert pid.integral is not None
     # joint 1: Kp e = 100 N·m saturates from the start, so its integral never grows;
     # joint 2: 1·0.1 + 10·I stays below 5 N·m until I = 0.49, and I reaches 0.099 by t = 0.99 s.

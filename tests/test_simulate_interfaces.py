@@ -55,25 +55,56 @@ def test_a_duck_typed_object_is_reset_before_each_run() -> None:
     np.testing.assert_array_equal(first.tau, second.tau)
 
 
-def test_a_subclass_may_implement_call_instead_of_compute() -> None:
-    """A Controller subclass with only __call__(t, q, v, ref) runs like the plain function."""
+def test_a_subclass_implements_compute_on_a_ref_sample() -> None:
+    """A Controller subclass implements compute(t, q, v, ref), reading ref.q and ref.v, and runs
+    exactly like the plain function that unpacks the same sample as a tuple."""
 
-    class ByCall(Controller):
-        def __call__(self, t: float, q: Any, v: Any, ref: Any) -> np.ndarray:
-            return np.asarray(_pd(t, q, v, ref), dtype=int)  # int output is converted
+    class ByFields(Controller):
+        def compute(self, t: float, q: Any, v: Any, ref: pinarm.RefSample) -> np.ndarray:
+            return KP * (ref.q - q) - KD * v
 
-    a, b = _run(ByCall()), _run(lambda t, q, v, ref: np.trunc(_pd(t, q, v, ref)))
+    seen: list[Any] = []
+
+    def by_unpacking(t: float, q: np.ndarray, v: np.ndarray, ref: Any) -> list[float]:
+        seen.append(ref)
+        q_d, _qd_d, _qdd_d = ref
+        return list(KP * (q_d - q) - KD * v)
+
+    a, b = _run(ByFields()), _run(by_unpacking)
     np.testing.assert_array_equal(a.tau, b.tau)
+    assert isinstance(seen[-1], pinarm.RefSample) and isinstance(seen[-1], tuple)
+    np.testing.assert_array_equal(seen[-1].q, TARGET)
 
 
-def test_a_subclass_without_a_control_law_says_what_to_implement() -> None:
-    """Instantiating a Controller subclass with neither compute nor __call__ names both."""
+def test_a_subclass_without_compute_cannot_be_built() -> None:
+    """Controller is an abstract base class: a subclass without compute (even one with its own
+    __call__) cannot be instantiated, and the error names compute."""
 
     class Empty(Controller):
         pass
 
-    with pytest.raises(TypeError, match=r"compute\(self, t, q, v, q_d, qd_d, qdd_d\).*__call__"):
-        Empty()
+    class OnlyCall(Controller):
+        def __call__(self, t: float, q: Any, v: Any, ref: Any) -> np.ndarray:
+            return np.zeros(2)
+
+    for cls in (Empty, OnlyCall):
+        with pytest.raises(TypeError, match=r"abstract.*compute"):
+            cls()
+
+
+def test_a_reference_returning_plain_tuples_still_runs() -> None:
+    """A Reference subclass whose samples are plain tuples runs like the Step it copies: the
+    simulator hands the controller RefSamples all the same."""
+
+    class Plain(pinarm.Reference):
+        n = 2
+
+        def __call__(self, t: float) -> Any:
+            return TARGET, np.zeros(2), np.zeros(2)
+
+    a, b = _run(PID(KP, 1.0, KD), Plain()), _run(PID(KP, 1.0, KD), Step(TARGET))
+    np.testing.assert_array_equal(a.q, b.q)
+    np.testing.assert_array_equal(a.q_ref, b.q_ref)
 
 
 @pytest.mark.parametrize("make", [lambda nv: [0.0] * nv, lambda nv: np.zeros(nv, dtype=int)])

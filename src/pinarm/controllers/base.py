@@ -1,45 +1,52 @@
-"""The :class:`Controller` interface: ``controller(t, q, v, ref) -> tau``, with ``reset()``.
+"""The :class:`Controller` interface: ``compute(t, q, v, ref) -> tau``, with ``bind``, ``setup``
+and ``reset``.
 
-A controller is called with the time, the measured state and the reference sample
-``ref = (q_d, qd_d, qdd_d)`` of that time, and returns the joint torque. Two entry points:
+A controller is given the time, the measured state and the reference sample
+``ref = RefSample(q, v, a)`` of that time (desired position, velocity and acceleration), and returns
+the joint torque. Two entry points:
 
 - ``controller(t, q, v, ref)`` checks its inputs and returns a fresh array: for use by hand.
-- ``controller.compute(t, q, v, q_d, qd_d, qdd_d)`` is the fast path :func:`pinarm.simulate`
-  calls every control step: no checks, and the result may be an internal buffer that the next
-  call overwrites.
+- ``controller.compute(t, q, v, ref)`` is the fast path :func:`pinarm.simulate` calls every
+  control step: no checks, and the result may be an internal buffer that the next call overwrites.
 
-A subclass implements either: ``compute`` (then ``__call__`` checks the inputs and calls it), or
-its own ``__call__(t, q, v, ref)`` (then ``compute`` calls it); a subclass with neither cannot
-be instantiated. Functions and objects that are not Controllers are wrapped by
+A subclass implements :meth:`~Controller.compute`, the one abstract method. Plain functions
+``f(t, q, v, ref) -> tau`` and objects that are not Controllers are adapted by
 :class:`~pinarm.controllers.FunctionController`.
 
-Before a run, :func:`pinarm.simulate` calls :meth:`Controller.bind` once with the plant and the
-actuators' torque limit: the controller checks its sizes against the arm and learns the limit
-(the :class:`~pinarm.PID` uses it for integral anti-windup). Then it calls :meth:`reset`.
+The lifecycle has three hooks. Before a run, :func:`pinarm.simulate` calls :meth:`~Controller.bind`
+once with the plant and the actuators' torque limit: the controller checks its sizes against the
+arm, learns the limit (the :class:`~pinarm.PID` uses it for integral anti-windup) and calls
+:meth:`~Controller.setup` with the number of joints; then it calls :meth:`~Controller.reset`.
 
-Joint errors are tangent vectors: for an arm with ``nq == nv`` they are plain differences
-``q − q_d``; for an arm with continuous joints (``nq != nv``) the controller maps the reference
-angles to a configuration, ``q_d ↦ integrate(neutral, q_d)``, and takes Pinocchio's
-``difference``, which wraps angles to (−π, π].
+Joint errors are tangent vectors, :meth:`pinarm.Arm.joint_error`: plain differences ``q − q_d``
+for an arm with ``nq == nv``; for an arm with continuous joints (``nq != nv``) the reference angles
+are mapped to a configuration and the angle differences wrapped to (−π, π].
 """
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+from abc import ABC, abstractmethod
 
 import numpy as np
 import numpy.typing as npt
 import pinocchio as pin
 
 from pinarm._validate import vector
+from pinarm.arm import Arm
 from pinarm.errors import ConfigurationError, ShapeError
-
-if TYPE_CHECKING:
-    from pinarm.arm import Arm
+from pinarm.references.base import RefSample
 
 
-class Controller:
+class Controller(ABC):
     """Base class of the controllers: sizes, binding to an arm, input checks, joint errors.
+
+    A controller whose parameters fix its size (per-joint gains, a model arm) is ready after
+    ``__init__``; one built without a size gets it from :meth:`bind`, or from the first
+    checked call.
+
+    Args:
+        nq: the configuration size the controller is built for, or ``None`` for any arm.
+        nv: the number of degrees of freedom it is built for, or ``None`` for any arm.
 
     Attributes:
         name: a short label for plots and reports.
@@ -52,29 +59,19 @@ class Controller:
 
     name: str = "controller"
 
-    def __new__(cls, *args: Any, **kwargs: Any) -> Controller:
-        if cls.compute is Controller.compute and cls.__call__ is Controller.__call__:
-            raise TypeError(
-                f"{cls.__name__} is a Controller without a control law: implement "
-                "compute(self, t, q, v, q_d, qd_d, qdd_d) -> tau (the fast path) or "
-                "__call__(self, t, q, v, ref) -> tau"
-            )
-        return super().__new__(cls)
-
     def __init__(self, nq: int | None = None, nv: int | None = None) -> None:
         self.nq = nq
         self.nv = nv
         self._fixed = {"nv": nv, "nq": nq}
         self.s: np.ndarray | None = None
         self.torque_limit: np.ndarray | None = None
-        self._model: Any = None
-        self._neutral: np.ndarray | None = None
-        self._ready = False
+        self._chart: Arm | None = None
 
-    # -- sizes and binding ----------------------------------------------------------------------
+    # -- the lifecycle: bind, setup, reset ------------------------------------------------------
 
     def bind(self, arm: Arm, torque_limit: npt.ArrayLike | None = None) -> None:
-        """Prepare the controller to drive ``arm``: check sizes, learn the torque limit.
+        """Prepare the controller to drive ``arm``: check sizes, learn the torque limit, then
+        :meth:`setup` for ``arm.nv`` joints.
 
         Args:
             arm: the plant.
@@ -82,7 +79,7 @@ class Controller:
                 (nv,) [N·m], or ``None`` for unlimited actuators.
 
         Raises:
-            ShapeError: the controller was built for another number of joints.
+            ConfigurationError: the controller was built for another number of joints.
         """
         for attr, mine in self._fixed.items():
             theirs = getattr(arm, attr)
@@ -94,27 +91,40 @@ class Controller:
         self.torque_limit = (
             None if torque_limit is None else vector(torque_limit, arm.nv, "torque_limit").copy()
         )
-        self._prepare(arm.model)
+        self.nq, self.nv = arm.nq, arm.nv
+        self._chart = arm if arm.nq != arm.nv else None
+        self.setup(arm.nv)
 
-    def _prepare(self, model: Any) -> None:
-        """Fix the sizes from ``model`` and set up the joint-error chart and the buffers."""
-        self.nq, self.nv = int(model.nq), int(model.nv)
-        if self.nq != self.nv:
-            self._model = model
-            self._neutral = np.array(pin.neutral(model))
-        else:
-            self._model, self._neutral = None, None
-        self._setup(self.nv)
-        self._ready = True
+    def setup(self, nv: int) -> None:  # noqa: B027 (an optional hook, not abstract)
+        """Hook: broadcast the gains to ``nv`` joints and allocate buffers (default: nothing).
 
-    def _setup(self, nv: int) -> None:
-        """Hook: broadcast the gains to ``nv`` joints and allocate buffers."""
+        Called by :meth:`bind`, and by the first checked call of a controller built without a
+        size.
+        """
 
     def reset(self) -> None:
         """Clear the internal state (integral, last time, sliding variable)."""
         self.s = None
 
     # -- evaluation -----------------------------------------------------------------------------
+
+    @abstractmethod
+    def compute(self, t: float, q: np.ndarray, v: np.ndarray, ref: RefSample) -> np.ndarray:
+        """The fast path: τ without input checks.
+
+        Args:
+            t: time [s].
+            q: configuration, float64 of shape (nq,) [rad or m].
+            v: joint velocity, shape (nv,) [rad/s].
+            ref: the reference sample: ``ref.q`` desired position, ``ref.v`` desired velocity,
+                ``ref.a`` desired acceleration, each of shape (nv,). The arrays, like ``q`` and
+                ``v``, are the caller's: read them, do not modify them.
+
+        Returns:
+            τ, a float64 numpy array of shape (nv,) [N·m]; it may be an internal buffer that the
+            next call overwrites (:func:`pinarm.simulate` checks the type and shape once before
+            the run).
+        """
 
     def __call__(
         self,
@@ -123,70 +133,43 @@ class Controller:
         v: npt.ArrayLike,
         ref: tuple[npt.ArrayLike, npt.ArrayLike, npt.ArrayLike],
     ) -> np.ndarray:
-        """The joint torque for the state (q, v) and the reference sample at time t.
+        """The joint torque for the state (q, v) and the reference sample at time t, checked.
 
         Args:
             t: time [s].
             q: configuration, shape (nq,) [rad or m].
             v: joint velocity, shape (nv,) [rad/s].
-            ref: ``(q_d, qd_d, qdd_d)``, each of shape (nv,).
+            ref: ``(q_d, qd_d, qdd_d)`` (a :class:`~pinarm.RefSample` or any triple), each of
+                shape (nv,).
 
         Returns:
             τ, shape (nv,) [N·m], a fresh array.
         """
-        if not self._ready:
-            if self.nv is None and np.ndim(q) != 1:
-                raise ConfigurationError(
-                    f"q: expected a 1-D array of joint positions, got shape {np.shape(q)}"
-                )
-            n = self.nv if self.nv is not None else int(np.shape(q)[0])
-            self.nq = self.nv = n
-            self._setup(n)
-            self._ready = True
-        assert self.nq is not None and self.nv is not None
+        if self.nq is None or self.nv is None:
+            if self.nv is None:
+                if np.ndim(q) != 1:
+                    raise ConfigurationError(
+                        f"q: expected a 1-D array of joint positions, got shape {np.shape(q)}"
+                    )
+                self.nv = int(np.shape(q)[0])
+                self.setup(self.nv)
+            self.nq = self.nv
         q = vector(q, self.nq, "q")
         v = vector(v, self.nv, "v")
         if not isinstance(ref, (tuple, list)) or len(ref) != 3:
             raise ConfigurationError("ref: expected the tuple (q_d, qd_d, qdd_d) of a reference")
-        q_d = vector(ref[0], self.nv, "q_d")
-        qd_d = vector(ref[1], self.nv, "qd_d")
-        qdd_d = vector(ref[2], self.nv, "qdd_d")
-        return np.array(self.compute(float(t), q, v, q_d, qd_d, qdd_d))
-
-    def compute(
-        self,
-        t: float,
-        q: np.ndarray,
-        v: np.ndarray,
-        q_d: np.ndarray,
-        qd_d: np.ndarray,
-        qdd_d: np.ndarray,
-    ) -> np.ndarray:
-        """The fast path: τ without input checks.
-
-        Args:
-            t: time [s].
-            q: configuration, float64 of shape (nq,).
-            v: joint velocity, shape (nv,) [rad/s].
-            q_d: desired position, shape (nv,) (read-only; do not modify).
-            qd_d: desired velocity, shape (nv,).
-            qdd_d: desired acceleration, shape (nv,).
-
-        Returns:
-            τ, a float64 numpy array of shape (nv,) [N·m]; it may be an internal buffer that the
-            next call overwrites (:func:`pinarm.simulate` checks the type and shape once before
-            the run). The default calls a subclass's own ``__call__(t, q, v, ref)``.
-        """
-        return np.asarray(self(t, q, v, (q_d, qd_d, qdd_d)), dtype=np.float64)
+        sample = RefSample(
+            vector(ref[0], self.nv, "q_d"),
+            vector(ref[1], self.nv, "qd_d"),
+            vector(ref[2], self.nv, "qdd_d"),
+        )
+        return np.array(self.compute(float(t), q, v, sample))
 
     def error(self, q: np.ndarray, q_d: np.ndarray) -> np.ndarray:
-        """The position error e = q ⊖ q_d, shape (nv,): ``q − q_d``, or Pinocchio's
-        ``difference`` for an arm with continuous joints (angles wrapped to (−π, π])."""
-        if self._model is None:
-            return q - q_d
-        return np.asarray(
-            pin.difference(self._model, pin.integrate(self._model, self._neutral, q_d), q)
-        )
+        """The position error e = q ⊖ q_d, shape (nv,): ``q − q_d``, or
+        :meth:`pinarm.Arm.joint_error` for an arm with continuous joints (angles wrapped)."""
+        chart = self._chart
+        return q - q_d if chart is None else chart.joint_error(q, q_d)
 
     def __repr__(self) -> str:
         return f"{type(self).__name__}(nv={self.nv})"
@@ -233,16 +216,22 @@ def broadcast(arr: np.ndarray, n: int, name: str) -> np.ndarray:
 class ModelBasedController(Controller):
     """A controller that computes torques on a model arm (which may differ from the plant).
 
-    The model arm fixes the sizes; :meth:`bind` checks that the plant has the same ``nq`` and
-    ``nv``. The controller keeps its own Pinocchio ``Data``, so the model arm can be the plant.
+    The model arm fixes the sizes, so the controller is ready after ``__init__``; :meth:`bind`
+    checks that the plant has the same ``nq`` and ``nv``. The controller keeps its own
+    Pinocchio ``data``, so the model arm can be the plant: subclasses evaluate the model through
+    :meth:`inverse_dynamics` and :meth:`gravity`, or call Pinocchio with ``self.model`` and
+    ``self.data``.
+
+    Args:
+        model_arm: the arm the controller believes it drives.
 
     Attributes:
         model_arm: the arm the controller believes it drives.
+        model: ``model_arm``'s Pinocchio model.
+        data: the controller's own Pinocchio data for ``model`` (scratch for every call).
     """
 
     def __init__(self, model_arm: Arm) -> None:
-        from pinarm.arm import Arm
-
         if not isinstance(model_arm, Arm):
             raise ConfigurationError(
                 f"model_arm: expected a pinarm.Arm (e.g. pinarm.load_arm()), got "
@@ -250,9 +239,20 @@ class ModelBasedController(Controller):
             )
         super().__init__(model_arm.nq, model_arm.nv)
         self.model_arm = model_arm
-        self._pin_model = model_arm.model
-        self._pin_data = model_arm.model.createData()
+        self.model: pin.Model = model_arm.model
+        self.data: pin.Data = self.model.createData()
+        self._chart = model_arm if model_arm.nq != model_arm.nv else None
 
-    def _finish_init(self) -> None:
-        """Set up sizes and buffers from the model arm (call at the end of ``__init__``)."""
-        self._prepare(self._pin_model)
+    def inverse_dynamics(self, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
+        """M̂(q) a + ĥ(q, v) of the model arm in one RNEA call, shape (nv,) [N·m] (no checks).
+
+        Args:
+            q: configuration, shape (nq,).
+            v: joint velocity, shape (nv,) [rad/s].
+            a: joint acceleration, shape (nv,) [rad/s²].
+        """
+        return pin.rnea(self.model, self.data, q, v, a)
+
+    def gravity(self, q: np.ndarray) -> np.ndarray:
+        """ĝ(q), the model arm's gravity torque, shape (nv,) [N·m] (no checks)."""
+        return pin.computeGeneralizedGravity(self.model, self.data, q)

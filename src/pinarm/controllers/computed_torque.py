@@ -6,9 +6,9 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 import numpy.typing as npt
-import pinocchio as pin
 
 from pinarm.controllers.base import ModelBasedController, broadcast, gains
+from pinarm.references.base import RefSample
 
 if TYPE_CHECKING:
     from pinarm.arm import Arm
@@ -37,21 +37,11 @@ class ComputedTorquePD(ModelBasedController):
         super().__init__(model_arm)
         self.kp = broadcast(gains(kp, "kp"), model_arm.nv, "kp")
         self.kd = broadcast(gains(kd, "kd"), model_arm.nv, "kd")
-        self._finish_init()
 
-    def compute(
-        self,
-        t: float,
-        q: np.ndarray,
-        v: np.ndarray,
-        q_d: np.ndarray,
-        qd_d: np.ndarray,
-        qdd_d: np.ndarray,
-    ) -> np.ndarray:
-        """τ = M̂ (q̈_d − K_d ė − K_p e) + ĥ (fast path, no checks)."""
-        e = q - q_d if self._model is None else self.error(q, q_d)
-        a = qdd_d - self.kd * (v - qd_d) - self.kp * e
-        return pin.rnea(self._pin_model, self._pin_data, q, v, a)
+    def compute(self, t: float, q: np.ndarray, v: np.ndarray, ref: RefSample) -> np.ndarray:
+        """τ = M̂ (q̈_d − K_d ė − K_p e) + ĥ."""
+        a = ref.a - self.kd * (v - ref.v) - self.kp * self.error(q, ref.q)
+        return self.inverse_dynamics(q, v, a)
 
     def __repr__(self) -> str:
         return (

@@ -9,6 +9,7 @@ import numpy as np
 
 from pinarm.controllers.base import Controller
 from pinarm.errors import ConfigurationError
+from pinarm.references.base import RefSample
 
 
 class FunctionController(Controller):
@@ -17,7 +18,8 @@ class FunctionController(Controller):
     :func:`pinarm.simulate` wraps any callable controller that is not a :class:`Controller` in
     one: a plain function, or an object with ``__call__(t, q, v, ref)`` and ``reset()``.
 
-    Every call passes ``ref = (q_d, qd_d, qdd_d)`` and turns the returned torque into a float64
+    Every call passes the :class:`~pinarm.RefSample` ``ref = (q_d, qd_d, qdd_d)`` (a tuple, with
+    the fields ``ref.q``, ``ref.v`` and ``ref.a``) and turns the returned torque into a float64
     array (a list or an int array is fine). ``q``, ``v`` and the reference arrays are the
     simulator's own: read them, do not modify them.
 
@@ -44,17 +46,9 @@ class FunctionController(Controller):
         if self._reset is not None:
             self._reset()
 
-    def compute(
-        self,
-        t: float,
-        q: np.ndarray,
-        v: np.ndarray,
-        q_d: np.ndarray,
-        qd_d: np.ndarray,
-        qdd_d: np.ndarray,
-    ) -> np.ndarray:
-        """``fn(t, q, v, (q_d, qd_d, qdd_d))`` as a float64 array."""
-        return np.asarray(self.fn(t, q, v, (q_d, qd_d, qdd_d)), dtype=np.float64)
+    def compute(self, t: float, q: np.ndarray, v: np.ndarray, ref: RefSample) -> np.ndarray:
+        """``fn(t, q, v, ref)`` as a float64 array."""
+        return np.asarray(self.fn(t, q, v, ref), dtype=np.float64)
 
     def __repr__(self) -> str:
         return f"FunctionController({self.fn!r})"

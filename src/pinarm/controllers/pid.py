@@ -7,6 +7,7 @@ import numpy.typing as npt
 
 from pinarm.controllers.base import Controller, broadcast, gain_size, gains
 from pinarm.errors import ConfigurationError
+from pinarm.references.base import RefSample
 
 
 class PID(Controller):
@@ -36,6 +37,16 @@ class PID(Controller):
         kd: derivative gain [N·m·s/rad], ≥ 0.
         derivative: ``"measurement"`` (the paper's −K_d q̇) or ``"error"`` (K_d (q̇_d − q̇)).
         anti_windup: hold the integral while the torque limit clamps (see above).
+
+    Examples:
+        At rest 0.5 rad short of the target on joint 1, moving at 0.1 rad/s: τ = Kp e − Kd q̇
+        (the integral starts at zero).
+
+        >>> import numpy as np, pinarm
+        >>> pid = pinarm.PID(kp=[50.0, 30.0], ki=[5.0, 3.0], kd=[10.0, 5.0])
+        >>> ref = pinarm.RefSample(q=np.array([0.5, -0.2]), v=np.zeros(2), a=np.zeros(2))
+        >>> pid(0.0, np.zeros(2), np.array([0.1, 0.0]), ref)
+        array([24., -6.])
     """
 
     name = "PID"
@@ -62,9 +73,10 @@ class PID(Controller):
         self.integral: np.ndarray | None = None
         self._t_last: float | None = None
         if n is not None:
-            self._setup(n)
+            self.setup(n)
 
-    def _setup(self, nv: int) -> None:
+    def setup(self, nv: int) -> None:
+        """Broadcast the gains to ``nv`` joints and :meth:`reset`."""
         self.kp = broadcast(self._raw["kp"], nv, "kp")
         self.ki = broadcast(self._raw["ki"], nv, "ki")
         self.kd = broadcast(self._raw["kd"], nv, "kd")
@@ -76,23 +88,15 @@ class PID(Controller):
         self.integral = None if self.nv is None else np.zeros(self.nv)
         self._t_last = None
 
-    def compute(
-        self,
-        t: float,
-        q: np.ndarray,
-        v: np.ndarray,
-        q_d: np.ndarray,
-        qd_d: np.ndarray,
-        qdd_d: np.ndarray,
-    ) -> np.ndarray:
-        """τ = Kp e − Kd q̇ + Ki ∫e dt with e = q_d − q (fast path, no checks)."""
-        e = q_d - q if self._model is None else -self.error(q, q_d)
+    def compute(self, t: float, q: np.ndarray, v: np.ndarray, ref: RefSample) -> np.ndarray:
+        """τ = Kp e − Kd q̇ + Ki ∫e dt with e = q_d − q."""
+        e = ref.q - q if self._chart is None else -self.error(q, ref.q)
         dt = 0.0 if self._t_last is None else t - self._t_last
         self._t_last = t
         integral = self.integral
         assert integral is not None
         new = integral + e * dt
-        rate = qd_d - v if self._on_error else -v
+        rate = ref.v - v if self._on_error else -v
         tau_pd = self.kp * e + self.kd * rate
         tau = tau_pd + self.ki * new
         limit = self.torque_limit

@@ -7,10 +7,10 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 import numpy.typing as npt
-import pinocchio as pin
 
 from pinarm.controllers.base import ModelBasedController, broadcast, gains
 from pinarm.errors import ConfigurationError
+from pinarm.references.base import RefSample
 
 if TYPE_CHECKING:
     from pinarm.arm import Arm
@@ -48,6 +48,19 @@ class SlidingMode(ModelBasedController):
         k: K, the switching gain [rad/s²], ≥ 0.
         phi: Φ, the boundary layer's width [rad/s], > 0 (not used by ``"sign"``).
         switching: ``"sign"``, ``"sat"`` or ``"tanh"``.
+
+    Examples:
+        On the paper's arm at rest at q = 0, with the target (0.5, −0.2) rad: the sliding
+        variable is s = Λ e, and at the target the torque is the model's gravity torque.
+
+        >>> import numpy as np, pinarm
+        >>> arm = pinarm.load_arm()
+        >>> smc = pinarm.SlidingMode(arm, lam=5.0, k=10.0, phi=0.05)
+        >>> ref = pinarm.RefSample(q=np.array([0.5, -0.2]), v=np.zeros(2), a=np.zeros(2))
+        >>> smc(0.0, np.zeros(2), np.zeros(2), ref).round(2), smc.s.round(3)
+        (array([27.73,  7.92]), array([-2.5,  1. ]))
+        >>> np.allclose(smc(0.0, ref.q, np.zeros(2), ref), arm.gravity(ref.q))
+        True
     """
 
     def __init__(
@@ -71,7 +84,6 @@ class SlidingMode(ModelBasedController):
         self.name = f"SMC ({switching})"
         self._inv_phi = 1.0 / self.phi
         self._phi_fn: Callable[[np.ndarray], np.ndarray] = getattr(self, f"_{switching}")
-        self._finish_init()
 
     def _sign(self, s: np.ndarray) -> np.ndarray:
         return np.sign(s)
@@ -85,23 +97,15 @@ class SlidingMode(ModelBasedController):
         x = s * self._inv_phi
         return np.tanh(x, out=x)
 
-    def compute(
-        self,
-        t: float,
-        q: np.ndarray,
-        v: np.ndarray,
-        q_d: np.ndarray,
-        qd_d: np.ndarray,
-        qdd_d: np.ndarray,
-    ) -> np.ndarray:
-        """τ = M̂ (q̈_d − Λ ė − K φ(s)) + ĥ (fast path, no checks)."""
-        e = q - q_d if self._model is None else self.error(q, q_d)
-        ed = v - qd_d
+    def compute(self, t: float, q: np.ndarray, v: np.ndarray, ref: RefSample) -> np.ndarray:
+        """τ = M̂ (q̈_d − Λ ė − K φ(s)) + ĥ; :attr:`s` keeps the sliding variable."""
+        e = self.error(q, ref.q)
+        ed = v - ref.v
         lam = self.lam
         s = ed + lam * e
         self.s = s
-        a = qdd_d - lam * ed - self.k * self._phi_fn(s)
-        return pin.rnea(self._pin_model, self._pin_data, q, v, a)
+        a = ref.a - lam * ed - self.k * self._phi_fn(s)
+        return self.inverse_dynamics(q, v, a)
 
     def __repr__(self) -> str:
         return (

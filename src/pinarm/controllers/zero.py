@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from pinarm.controllers.base import Controller
+from pinarm.references.base import RefSample
 
 
 class ZeroTorque(Controller):
@@ -16,18 +17,11 @@ class ZeroTorque(Controller):
         super().__init__()
         self._zero = np.zeros(0)
 
-    def _setup(self, nv: int) -> None:
+    def setup(self, nv: int) -> None:
+        """Allocate the zeros."""
         self._zero = np.zeros(nv)
 
-    def compute(
-        self,
-        t: float,
-        q: np.ndarray,
-        v: np.ndarray,
-        q_d: np.ndarray,
-        qd_d: np.ndarray,
-        qdd_d: np.ndarray,
-    ) -> np.ndarray:
+    def compute(self, t: float, q: np.ndarray, v: np.ndarray, ref: RefSample) -> np.ndarray:
         """Zeros of shape (nv,)."""
         return self._zero
 

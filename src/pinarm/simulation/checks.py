@@ -15,7 +15,7 @@ from pinarm.arm import Arm
 from pinarm.controllers.base import Controller
 from pinarm.controllers.function import FunctionController
 from pinarm.errors import ConfigurationError, ShapeError
-from pinarm.references.base import Reference
+from pinarm.references.base import Reference, RefSample
 from pinarm.references.function import FunctionReference
 
 MAX_SAMPLES = 50_000_000
@@ -171,7 +171,7 @@ def check_controller_output(
 ) -> None:
     """One probe call of the fast path at the start state (the caller resets afterwards)."""
     controller.reset()
-    tau = controller.compute(0.0, q.copy(), v.copy(), *reference(0.0))
+    tau = controller.compute(0.0, q.copy(), v.copy(), RefSample._make(reference(0.0)))
     where = (
         f"torque returned by the controller function {controller.name!r}"
         if isinstance(controller, FunctionController)
@@ -184,6 +184,6 @@ def check_controller_output(
         kind += f" of {tau.dtype}" if isinstance(tau, np.ndarray) else ""
         raise ConfigurationError(
             f"{where}: must be a float64 numpy array of shape {v.shape}, got a {kind}; return "
-            "np.asarray(tau, dtype=float), or implement __call__(t, q, v, ref) instead, which "
-            "may return any array-like"
+            "np.asarray(tau, dtype=float), or pass a plain function (t, q, v, ref) -> tau "
+            "instead, which may return any array-like"
         )

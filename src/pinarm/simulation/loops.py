@@ -6,6 +6,7 @@ Pinocchio directly and the controller's fast path, and write into preallocated a
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, NamedTuple
 
@@ -13,7 +14,7 @@ import numpy as np
 import pinocchio as pin
 
 from pinarm.controllers.base import Controller
-from pinarm.references.base import Reference
+from pinarm.references.base import Reference, RefSample
 
 VELOCITY_BOUND = 1e6
 """A joint speed beyond this [rad/s or m/s] counts as a blow-up and stops the run."""
@@ -23,7 +24,7 @@ VELOCITY_BOUND = 1e6
 class Plan:
     """A checked run: what :func:`pinarm.simulate` hands to the loops."""
 
-    model: Any
+    model: pin.Model
     controller: Controller
     reference: Reference
     n_steps: int
@@ -75,7 +76,7 @@ def run_fixed(p: Plan, r: Record) -> Outcome:
     for revolute, prismatic and continuous joints. Semi-implicit Euler updates v first, then q
     with the new v.
     """
-    model, controller, reference = p.model, p.controller, p.reference
+    model, controller, reference = p.model, p.controller, samples(p.reference)
     data = model.createData()
     aba, integrate = pin.aba, pin.integrate
     compute = controller.compute
@@ -95,10 +96,10 @@ def run_fixed(p: Plan, r: Record) -> Outcome:
     np.multiply(np.arange(n_steps + 1), dt, out=t_)
     for i in range(n_steps + 1):
         t = i * dt
-        q_d, qd_d, qdd_d = reference(t)
-        qr_[i], vr_[i], ar_[i] = q_d, qd_d, qdd_d
+        ref = reference(t)
+        qr_[i], vr_[i], ar_[i] = ref
         if i % ratio == 0:
-            u = compute(t, q, v, q_d, qd_d, qdd_d)
+            u = compute(t, q, v, ref)
             if low is None:
                 tau = u
             else:
@@ -155,7 +156,7 @@ def run_adaptive(p: Plan, r: Record) -> Outcome:
     """
     from scipy.integrate import solve_ivp
 
-    model, controller, reference = p.model, p.controller, p.reference
+    model, controller, reference = p.model, p.controller, samples(p.reference)
     data = model.createData()
     nv, dt = int(model.nv), p.dt
     euclid = model.nq == model.nv
@@ -165,10 +166,10 @@ def run_adaptive(p: Plan, r: Record) -> Outcome:
     bound2 = VELOCITY_BOUND * VELOCITY_BOUND
     for i in range(p.n_steps + 1):
         t = i * dt
-        q_d, qd_d, qdd_d = reference(t)
-        r.q_ref[i], r.v_ref[i], r.a_ref[i] = q_d, qd_d, qdd_d
+        ref = reference(t)
+        r.q_ref[i], r.v_ref[i], r.a_ref[i] = ref
         if i % p.ratio == 0:
-            u = np.array(controller.compute(t, q, v, q_d, qd_d, qdd_d))
+            u = np.array(controller.compute(t, q, v, ref))
             tau = u if p.limit is None else np.clip(u, -p.limit, p.limit)
             if r.tau_cmd is not None:
                 r.tau_cmd[i] = u
@@ -201,6 +202,14 @@ def run_adaptive(p: Plan, r: Record) -> Outcome:
         if not (sol.success and v.dot(v) < bound2):
             return _valid(r, i + 1), Failure(float(sol.t[-1]), v, tau_p)
     return p.n_steps + 1, None
+
+
+def samples(reference: Reference) -> Callable[[float], RefSample]:
+    """``reference`` itself if it returns :class:`RefSample`, else a function that converts its
+    plain ``(q_d, qd_d, qdd_d)`` tuples (a :class:`Reference` written before RefSample)."""
+    if isinstance(reference(0.0), RefSample):
+        return reference
+    return lambda t: RefSample._make(reference(t))
 
 
 def _valid(r: Record, n: int) -> int:
