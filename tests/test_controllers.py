@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -163,3 +165,33 @@ def test_per_joint_gains_of_different_sizes_name_both() -> None:
 
     with pytest.raises(ShapeError, match=r"ki \(per-joint gains must agree, kp has 3\)"):
         PID([1.0, 2.0, 3.0], [1.0, 2.0], 0.0)
+
+
+def test_model_based_controllers_own_their_pinocchio_data() -> None:
+    """SlidingMode evaluates its model arm with its own Pinocchio data: inverse_dynamics is
+    M(q) a + C q̇ + g and gravity is g(q) of the closed-form model, without the arm's data."""
+    smc = SlidingMode(ARM, 1.0, 1.0, 1.0)
+    assert smc.model is ARM.model and smc.data is not ARM.data
+    a = np.array([0.7, -1.3])
+    np.testing.assert_allclose(smc.inverse_dynamics(Q, V, a), analytic.inverse_dynamics(Q, V, a))
+    np.testing.assert_allclose(smc.gravity(Q), analytic.gravity(Q), rtol=1e-12)
+
+
+def test_errors_on_continuous_joints_wrap_the_angle(tmp_path: Path) -> None:
+    """On an arm with continuous joints (nq = 4), the PID and the SMC see the error from π − 0.1
+    to −π + 0.1 rad as 0.2 rad the short way, as Arm.joint_error does."""
+    path = tmp_path / "continuous.urdf"
+    path.write_text(
+        pinarm.arm.robots.default_urdf().read_text().replace('type="revolute"', 'type="continuous"')
+    )
+    cont = pinarm.load_arm(path, gravity=9.8)
+    q = cont.configuration([np.pi - 0.1, 0.3])
+    ref = RefSample(np.array([-np.pi + 0.1, 0.3]), np.zeros(2), np.zeros(2))
+    pid = PID(10.0, 0.0, 0.0)
+    pid.bind(cont)
+    np.testing.assert_allclose(pid(0.0, q, np.zeros(2), ref), [2.0, 0.0], atol=1e-12)
+    smc = SlidingMode(cont, lam=3.0, k=0.0, phi=1.0)
+    smc(0.0, q, np.zeros(2), ref)
+    assert smc.s is not None
+    np.testing.assert_allclose(smc.s, 3.0 * cont.joint_error(q, ref.q), atol=1e-12)
+    np.testing.assert_allclose(smc.s, [-0.6, 0.0], atol=1e-12)

@@ -92,6 +92,33 @@ def test_a_subclass_without_compute_cannot_be_built() -> None:
             cls()
 
 
+def test_setup_runs_once_when_the_size_is_known_and_reset_before_the_run() -> None:
+    """simulate() binds (which calls setup(nv) once) and resets before the run; the first checked
+    call of an unbound controller calls setup with the size of q."""
+
+    class Recording(Controller):
+        def __init__(self) -> None:
+            super().__init__()
+            self.calls: list[tuple[Any, ...]] = []
+
+        def setup(self, nv: int) -> None:
+            self.calls.append(("setup", nv))
+
+        def reset(self) -> None:
+            super().reset()
+            self.calls.append(("reset",))
+
+        def compute(self, t: float, q: Any, v: Any, ref: pinarm.RefSample) -> np.ndarray:
+            return np.zeros(len(v))
+
+    run = Recording()
+    assert _run(run).success
+    assert run.calls[0] == ("setup", 2) and run.calls[1:] == [("reset",)] * (len(run.calls) - 1)
+    by_hand = Recording()
+    by_hand(0.0, [0.0, 0.0, 0.0], [0.0, 0.0, 0.0], ([0.0] * 3, [0.0] * 3, [0.0] * 3))
+    assert by_hand.calls == [("setup", 3)] and by_hand.nv == 3
+
+
 def test_a_reference_returning_plain_tuples_still_runs() -> None:
     """A Reference subclass whose samples are plain tuples runs like the Step it copies: the
     simulator hands the controller RefSamples all the same."""

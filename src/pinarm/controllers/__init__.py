@@ -1,4 +1,5 @@
-"""Joint-torque controllers: ``controller(t, q, v, ref) -> tau``, with ``reset()``."""
+"""Joint-torque controllers: ``compute(t, q, v, ref) -> tau`` for a :class:`~pinarm.RefSample`
+``ref``, with ``bind``, ``setup`` and ``reset``."""
 
 from pinarm.controllers.base import Controller, ModelBasedController
 from pinarm.controllers.computed_torque import ComputedTorquePD

@@ -1,4 +1,4 @@
-"""Desired joint trajectories ``t -> (q_d, qd_d, qdd_d)`` with analytic derivatives."""
+"""Desired joint trajectories ``t -> RefSample(q_d, qd_d, qdd_d)`` with analytic derivatives."""
 
 from pinarm.references.base import Reference, RefSample
 from pinarm.references.function import FunctionReference
