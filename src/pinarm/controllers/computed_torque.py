@@ -2,16 +2,12 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import numpy as np
 import numpy.typing as npt
 
+from pinarm.arm import Arm
 from pinarm.controllers.base import ModelBasedController, broadcast, gains
 from pinarm.references.base import RefSample
-
-if TYPE_CHECKING:
-    from pinarm.arm import Arm
 
 
 class ComputedTorquePD(ModelBasedController):

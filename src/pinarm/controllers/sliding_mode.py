@@ -3,17 +3,14 @@
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import TYPE_CHECKING
 
 import numpy as np
 import numpy.typing as npt
 
+from pinarm.arm import Arm
 from pinarm.controllers.base import ModelBasedController, broadcast, gains
 from pinarm.errors import ConfigurationError
 from pinarm.references.base import RefSample
-
-if TYPE_CHECKING:
-    from pinarm.arm import Arm
 
 SWITCHING = ("sign", "sat", "tanh")
 
