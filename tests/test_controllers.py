@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
 import pinarm
-from pinarm import PID, ComputedTorquePD, SlidingMode, ZeroTorque, analytic
+from pinarm import PID, ComputedTorquePD, RefSample, SlidingMode, ZeroTorque, analytic
 from pinarm.errors import ConfigurationError, PinarmError, ShapeError
 
 ARM = pinarm.load_arm(gravity=9.8)
@@ -45,9 +47,9 @@ def test_pid_anti_windup_holds_the_integral_only_while_clamped() -> None:
     pid.bind(ARM, torque_limit=[5.0, 5.0])
     pid.reset()
     q = np.zeros(2)
-    ref = (np.array([1.0, 0.1]), np.zeros(2), np.zeros(2))
+    ref = RefSample(np.array([1.0, 0.1]), np.zeros(2), np.zeros(2))
     for t in np.arange(0.0, 1.0, 0.01):
-        pid.compute(float(t), q, np.zeros(2), *ref)
+        pid.compute(float(t), q, np.zeros(2), ref)
     assert pid.integral is not None
     # joint 1: Kp e = 100 N·m saturates from the start, so its integral never grows;
     # joint 2: 1·0.1 + 10·I stays below 5 N·m until I = 0.49, and I reaches 0.099 by t = 0.99 s.
@@ -163,3 +165,33 @@ def test_per_joint_gains_of_different_sizes_name_both() -> None:
 
     with pytest.raises(ShapeError, match=r"ki \(per-joint gains must agree, kp has 3\)"):
         PID([1.0, 2.0, 3.0], [1.0, 2.0], 0.0)
+
+
+def test_model_based_controllers_own_their_pinocchio_data() -> None:
+    """SlidingMode evaluates its model arm with its own Pinocchio data: inverse_dynamics is
+    M(q) a + C q̇ + g and gravity is g(q) of the closed-form model, without the arm's data."""
+    smc = SlidingMode(ARM, 1.0, 1.0, 1.0)
+    assert smc.model is ARM.model and smc.data is not ARM.data
+    a = np.array([0.7, -1.3])
+    np.testing.assert_allclose(smc.inverse_dynamics(Q, V, a), analytic.inverse_dynamics(Q, V, a))
+    np.testing.assert_allclose(smc.gravity(Q), analytic.gravity(Q), rtol=1e-12)
+
+
+def test_errors_on_continuous_joints_wrap_the_angle(tmp_path: Path) -> None:
+    """On an arm with continuous joints (nq = 4), the PID and the SMC see the error from π − 0.1
+    to −π + 0.1 rad as 0.2 rad the short way, as Arm.joint_error does."""
+    path = tmp_path / "continuous.urdf"
+    path.write_text(
+        pinarm.arm.robots.default_urdf().read_text().replace('type="revolute"', 'type="continuous"')
+    )
+    cont = pinarm.load_arm(path, gravity=9.8)
+    q = cont.configuration([np.pi - 0.1, 0.3])
+    ref = RefSample(np.array([-np.pi + 0.1, 0.3]), np.zeros(2), np.zeros(2))
+    pid = PID(10.0, 0.0, 0.0)
+    pid.bind(cont)
+    np.testing.assert_allclose(pid(0.0, q, np.zeros(2), ref), [2.0, 0.0], atol=1e-12)
+    smc = SlidingMode(cont, lam=3.0, k=0.0, phi=1.0)
+    smc(0.0, q, np.zeros(2), ref)
+    assert smc.s is not None
+    np.testing.assert_allclose(smc.s, 3.0 * cont.joint_error(q, ref.q), atol=1e-12)
+    np.testing.assert_allclose(smc.s, [-0.6, 0.0], atol=1e-12)
