@@ -1,8 +1,13 @@
-"""Cheap input checks shared by the arm, the controllers and the simulator."""
+"""The one set of input checks: vectors, per-joint values and gains, times.
+
+Every layer above :mod:`pinarm.errors` (the arm, the references, the controllers, the simulator)
+checks its inputs here, so a message for the same mistake reads the same everywhere.
+"""
 
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 
 import numpy as np
 import numpy.typing as npt
@@ -63,3 +68,81 @@ def per_joint(value: npt.ArrayLike, n: int, name: str, *, positive: bool = False
     if (arr < 0).any():
         raise ConfigurationError(f"{name}: every entry must be >= 0, got {arr.tolist()}")
     return arr
+
+
+def joint_array(
+    value: npt.ArrayLike, name: str, *, expected: str = "a 1-D array of numbers"
+) -> np.ndarray:
+    """``value`` as a finite float array of ndim 0 or 1 (a scalar or one entry per joint).
+
+    Args:
+        value: the input.
+        name: the parameter's name, for error messages.
+        expected: what the message says was expected besides a number.
+    """
+    try:
+        arr = np.array(value, dtype=np.float64)
+    except (TypeError, ValueError) as err:
+        raise ConfigurationError(f"{name}: expected a number or {expected}") from err
+    if arr.ndim > 1:
+        raise ShapeError(name, (arr.shape[-1],), arr.shape)
+    if not np.isfinite(arr).all():
+        raise ConfigurationError(f"{name}: every entry must be a finite number, got {arr.tolist()}")
+    return arr
+
+
+def gain(value: npt.ArrayLike, name: str, *, positive: bool = False) -> np.ndarray:
+    """A gain as a float array of ndim 0 (scalar) or 1 (per joint), checked ≥ 0 (or > 0)."""
+    arr = joint_array(value, name, expected="one number per joint")
+    bound = "> 0" if positive else ">= 0"
+    if (arr <= 0).any() if positive else (arr < 0).any():
+        raise ConfigurationError(f"{name}: every entry must be {bound}, got {arr.tolist()}")
+    return arr
+
+
+def shared_size(
+    arrays: Mapping[str, np.ndarray], n: int | None = None, *, agree: str | None = None
+) -> int | None:
+    """The length shared by the 1-D arrays among ``arrays`` (scalars broadcast), or ``n`` (which
+    may be ``None``) when all are scalars.
+
+    Args:
+        arrays: the parameters by name.
+        n: a length the 1-D arrays must have, when known.
+        agree: what the message adds when two arrays disagree (e.g. ``"per-joint gains must
+            agree"``); by default the message names the array alone.
+
+    Raises:
+        ShapeError: two arrays disagree on the length, or disagree with ``n``.
+    """
+    size, first = n, None
+    for name, arr in arrays.items():
+        if arr.ndim != 1:
+            continue
+        if size is None:
+            size, first = arr.shape[0], name
+        elif arr.shape[0] != size:
+            what = (
+                name if agree is None or first is None else f"{name} ({agree}, {first} has {size})"
+            )
+            raise ShapeError(what, (size,), arr.shape)
+    return size
+
+
+def broadcast(arr: np.ndarray, n: int, name: str) -> np.ndarray:
+    """A scalar or per-joint array broadcast to shape (n,); a per-joint array of the wrong size is
+    a :class:`ShapeError`."""
+    if arr.ndim == 1 and arr.shape[0] != n:
+        raise ShapeError(name, (n,), arr.shape)
+    return np.broadcast_to(arr, (n,)).copy()
+
+
+def positive_time(x: float, name: str) -> float:
+    """A time [s] as a float, checked finite and > 0."""
+    try:
+        value = float(x)
+    except (TypeError, ValueError) as err:
+        raise ConfigurationError(f"{name}: expected a number of seconds, got {x!r}") from err
+    if not (math.isfinite(value) and value > 0):
+        raise ConfigurationError(f"{name}: must be a finite time > 0 s, got {value}")
+    return value

@@ -33,7 +33,7 @@ import pinocchio as pin
 
 from pinarm._validate import vector
 from pinarm.arm import Arm
-from pinarm.errors import ConfigurationError, ShapeError
+from pinarm.errors import ConfigurationError
 from pinarm.references.base import RefSample
 
 
@@ -173,44 +173,6 @@ class Controller(ABC):
 
     def __repr__(self) -> str:
         return f"{type(self).__name__}(nv={self.nv})"
-
-
-def gains(value: npt.ArrayLike, name: str, *, positive: bool = False) -> np.ndarray:
-    """A gain as a float array of ndim 0 (scalar) or 1 (per joint), checked ≥ 0 (or > 0)."""
-    try:
-        arr = np.array(value, dtype=np.float64)
-    except (TypeError, ValueError) as err:
-        raise ConfigurationError(f"{name}: expected a number or one number per joint") from err
-    if arr.ndim > 1:
-        raise ShapeError(name, (arr.shape[0],), arr.shape)
-    if not np.isfinite(arr).all():
-        raise ConfigurationError(f"{name}: every entry must be a finite number, got {arr.tolist()}")
-    bound = "> 0" if positive else ">= 0"
-    if (arr <= 0).any() if positive else (arr < 0).any():
-        raise ConfigurationError(f"{name}: every entry must be {bound}, got {arr.tolist()}")
-    return arr
-
-
-def gain_size(*arrays: tuple[str, np.ndarray]) -> int | None:
-    """The joint count shared by the per-joint gains, ``None`` if all are scalars."""
-    n: int | None = None
-    first = ""
-    for name, arr in arrays:
-        if arr.ndim == 1:
-            if n is None:
-                n, first = arr.shape[0], name
-            elif arr.shape[0] != n:
-                raise ShapeError(
-                    f"{name} (per-joint gains must agree, {first} has {n})", (n,), arr.shape
-                )
-    return n
-
-
-def broadcast(arr: np.ndarray, n: int, name: str) -> np.ndarray:
-    """A gain broadcast to shape (n,); a per-joint gain of the wrong size is a ShapeError."""
-    if arr.ndim == 1 and arr.shape[0] != n:
-        raise ShapeError(name, (n,), arr.shape)
-    return np.broadcast_to(arr, (n,)).copy()
 
 
 class ModelBasedController(Controller):

@@ -5,8 +5,9 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
+from pinarm._validate import broadcast, gain
 from pinarm.arm import Arm
-from pinarm.controllers.base import ModelBasedController, broadcast, gains
+from pinarm.controllers.base import ModelBasedController
 from pinarm.references.base import RefSample
 
 
@@ -31,8 +32,8 @@ class ComputedTorquePD(ModelBasedController):
 
     def __init__(self, model_arm: Arm, kp: npt.ArrayLike, kd: npt.ArrayLike) -> None:
         super().__init__(model_arm)
-        self.kp = broadcast(gains(kp, "kp"), model_arm.nv, "kp")
-        self.kd = broadcast(gains(kd, "kd"), model_arm.nv, "kd")
+        self.kp = broadcast(gain(kp, "kp"), model_arm.nv, "kp")
+        self.kd = broadcast(gain(kd, "kd"), model_arm.nv, "kd")
 
     def compute(self, t: float, q: np.ndarray, v: np.ndarray, ref: RefSample) -> np.ndarray:
         """τ = M̂ (q̈_d − K_d ė − K_p e) + ĥ."""

@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
-from pinarm.controllers.base import Controller, broadcast, gain_size, gains
+from pinarm._validate import broadcast, gain, shared_size
+from pinarm.controllers.base import Controller
 from pinarm.errors import ConfigurationError
 from pinarm.references.base import RefSample
 
@@ -64,8 +65,8 @@ class PID(Controller):
             raise ConfigurationError(
                 f"derivative: expected 'measurement' or 'error', got {derivative!r}"
             )
-        self._raw = {"kp": gains(kp, "kp"), "ki": gains(ki, "ki"), "kd": gains(kd, "kd")}
-        n = gain_size(*self._raw.items())
+        self._raw = {"kp": gain(kp, "kp"), "ki": gain(ki, "ki"), "kd": gain(kd, "kd")}
+        n = shared_size(self._raw, agree="per-joint gains must agree")
         super().__init__(None, n)
         self.derivative = derivative
         self.anti_windup = bool(anti_windup)

@@ -7,8 +7,9 @@ from collections.abc import Callable
 import numpy as np
 import numpy.typing as npt
 
+from pinarm._validate import broadcast, gain
 from pinarm.arm import Arm
-from pinarm.controllers.base import ModelBasedController, broadcast, gains
+from pinarm.controllers.base import ModelBasedController
 from pinarm.errors import ConfigurationError
 from pinarm.references.base import RefSample
 
@@ -74,9 +75,9 @@ class SlidingMode(ModelBasedController):
             )
         super().__init__(model_arm)
         n = model_arm.nv
-        self.lam = broadcast(gains(lam, "lam", positive=True), n, "lam")
-        self.k = broadcast(gains(k, "k"), n, "k")
-        self.phi = broadcast(gains(phi, "phi", positive=True), n, "phi")
+        self.lam = broadcast(gain(lam, "lam", positive=True), n, "lam")
+        self.k = broadcast(gain(k, "k"), n, "k")
+        self.phi = broadcast(gain(phi, "phi", positive=True), n, "phi")
         self.switching = switching
         self.name = f"SMC ({switching})"
         self._inv_phi = 1.0 / self.phi

@@ -6,9 +6,9 @@ from abc import ABC, abstractmethod
 from typing import NamedTuple
 
 import numpy as np
-import numpy.typing as npt
 
-from pinarm.errors import ConfigurationError, ShapeError
+from pinarm._validate import shared_size
+from pinarm.errors import ConfigurationError
 
 
 class RefSample(NamedTuple):
@@ -61,36 +61,10 @@ class Reference(ABC):
         return f"{type(self).__name__}(n={self.n})"
 
 
-def joint_array(value: npt.ArrayLike, name: str) -> np.ndarray:
-    """``value`` as a finite float array of ndim 0 or 1 (a scalar or one entry per joint)."""
-    try:
-        arr = np.array(value, dtype=np.float64)
-    except (TypeError, ValueError) as err:
-        raise ConfigurationError(f"{name}: expected a number or a 1-D array of numbers") from err
-    if arr.ndim > 1:
-        raise ShapeError(name, (arr.shape[-1],), arr.shape)
-    if not np.isfinite(arr).all():
-        raise ConfigurationError(f"{name}: every entry must be a finite number, got {arr.tolist()}")
-    return arr
-
-
 def common_size(arrays: dict[str, np.ndarray], n: int | None = None) -> int:
-    """The joint count shared by the 1-D arrays among ``arrays`` (scalars broadcast).
-
-    Args:
-        arrays: the parameters by name.
-        n: the joint count when every parameter is a scalar (default 1).
-
-    Raises:
-        ShapeError: two parameters disagree on the joint count, or disagree with ``n``.
-    """
-    size = n
-    for name, arr in arrays.items():
-        if arr.ndim == 1:
-            if size is None:
-                size = arr.shape[0]
-            elif arr.shape[0] != size:
-                raise ShapeError(name, (size,), arr.shape)
+    """The joint count shared by a reference's parameters (scalars broadcast; 1 when all are
+    scalars and ``n`` is not given); see :func:`pinarm._validate.shared_size`."""
+    size = shared_size(arrays, n)
     if size is None:
         return 1
     if size < 1:

@@ -5,8 +5,9 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
+from pinarm._validate import joint_array
 from pinarm.errors import ConfigurationError
-from pinarm.references.base import Reference, RefSample, common_size, joint_array
+from pinarm.references.base import Reference, RefSample, common_size
 
 
 class Sinusoid(Reference):

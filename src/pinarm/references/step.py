@@ -7,8 +7,9 @@ import math
 import numpy as np
 import numpy.typing as npt
 
+from pinarm._validate import joint_array
 from pinarm.errors import ConfigurationError
-from pinarm.references.base import Reference, RefSample, common_size, frozen, joint_array
+from pinarm.references.base import Reference, RefSample, common_size, frozen
 
 
 class Step(Reference):

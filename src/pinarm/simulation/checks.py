@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from pinarm._validate import vector
+from pinarm._validate import positive_time, vector
 from pinarm.arm import Arm
 from pinarm.controllers.base import Controller
 from pinarm.controllers.function import FunctionController
@@ -49,16 +49,6 @@ def as_reference(reference: Any, nv: int) -> Reference:
     return reference
 
 
-def positive(x: float, name: str) -> float:
-    try:
-        value = float(x)
-    except (TypeError, ValueError) as err:
-        raise ConfigurationError(f"{name}: expected a number of seconds, got {x!r}") from err
-    if not (math.isfinite(value) and value > 0):
-        raise ConfigurationError(f"{name}: must be a finite time > 0 s, got {value}")
-    return value
-
-
 def step_count(arm: Arm, duration: float, dt: float) -> int:
     """⌊duration / dt⌋ (within 1e-9 steps), at least 1, and at most MAX_SAMPLES − 1."""
     steps = math.floor(duration / dt + 1e-9)
@@ -71,13 +61,13 @@ def step_count(arm: Arm, duration: float, dt: float) -> int:
         size = 8.0 * (steps + 1) * columns
         raise ConfigurationError(
             f"duration / dt = {duration:g} s / {dt:g} s gives {steps + 1:.3g} samples, more than "
-            f"the {MAX_SAMPLES:.0e} a run may record (they would take {bytes(size)} of memory); "
+            f"the {MAX_SAMPLES:.0e} a run may record (they would take {format_bytes(size)} of memory); "
             "use a larger dt or a shorter duration"
         )
     return int(steps)
 
 
-def bytes(size: float) -> str:
+def format_bytes(size: float) -> str:
     """A byte count with a binary prefix, e.g. ``"6.94 EiB"``."""
     for unit in ("B", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB"):
         if size < 1024.0 or unit == "EiB":
@@ -89,7 +79,7 @@ def bytes(size: float) -> str:
 def control_ratio(control_dt: float | None, dt: float) -> int:
     if control_dt is None:
         return 1
-    cdt = positive(control_dt, "control_dt")
+    cdt = positive_time(control_dt, "control_dt")
     ratio = cdt / dt
     whole = round(ratio)
     if whole < 1 or abs(ratio - whole) > 1e-9 * max(ratio, 1.0):

@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from pinarm._validate import vector
+from pinarm._validate import positive_time, vector
 from pinarm.arm import Arm
 from pinarm.controllers.base import Controller
 from pinarm.errors import ConfigurationError
@@ -22,7 +22,6 @@ from pinarm.simulation.checks import (
     check_disturbance,
     control_ratio,
     initial_configuration,
-    positive,
     step_count,
     torque_limit_vector,
 )
@@ -113,8 +112,8 @@ def simulate(
     if not isinstance(arm, Arm):
         raise ConfigurationError(f"arm: expected a pinarm.Arm, got {type(arm).__name__}")
     controller = as_controller(controller)
-    dt = positive(dt, "dt")
-    duration = positive(duration, "duration")
+    dt = positive_time(dt, "dt")
+    duration = positive_time(duration, "duration")
     integrator = INTEGRATOR_ALIASES.get(integrator, integrator)
     if integrator not in INTEGRATORS:
         names = (*INTEGRATORS, *INTEGRATOR_ALIASES)
