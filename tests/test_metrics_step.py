@@ -85,6 +85,23 @@ def test_shifted_and_scaled_step_matches_python_control_on_the_normalized_signal
     _assert_matches(step_info(t, y, y0, y_final), ref, y_final - y0, y0)
 
 
+@pytest.mark.parametrize(
+    ("name", "y_final"), [("zeta=0.5", 0.8), ("zeta=2.5", 1.25), ("zeta=1", -1.0)]
+)
+def test_steady_state_error_has_the_sign_of_e(name: str, y_final: float) -> None:
+    """steady_state_error = y[-1] − y_final, the sign of e = q − q_d: positive past the target.
+
+    python-control's ``SteadyStateValue`` (no ``yfinal`` given) is the response's last value, so
+    the expected error is that minus the target, computed without pinarm.
+    """
+    t, y = _response(name)
+    expected = control.step_info(y, T=t)["SteadyStateValue"] - y_final
+    info = step_info(t, y, 0.0, y_final)
+    assert isinstance(info, StepInfo)
+    assert info.steady_state_error == pytest.approx(expected, rel=1e-12)
+    assert np.sign(info.steady_state_error) == np.sign(y[-1] - y_final)
+
+
 def test_per_joint_response_gives_one_step_info_per_column() -> None:
     """An (N, 2) response with per-joint y0 and y_final gives the two single-joint results."""
     t, a = _response("zeta=0.15")
@@ -162,7 +179,7 @@ def test_settling_band_is_relative_to_the_step_size() -> None:
     assert isinstance(info, StepInfo)
     assert info.settling_time == 4.0
     assert info.overshoot == pytest.approx(25.0)
-    assert info.steady_state_error == pytest.approx(0.05)
+    assert info.steady_state_error == pytest.approx(-0.05)  # ends at 11.95, short of 12: e < 0
 
 
 def test_sample_on_the_band_edge_counts_as_outside() -> None:
@@ -187,13 +204,13 @@ def test_never_settling_response_gives_nan() -> None:
 
 
 def test_response_that_never_reaches_ninety_percent_has_nan_rise_and_settling_time() -> None:
-    """A ramp that stops at 50 % of the step has NaN rise and settling times and a 50 % error."""
+    """A ramp that stops at 50 % of the step has NaN rise and settling times and a −50 % error."""
     t = np.linspace(0.0, 5.0, 51)
     info = step_info(t, t / 10.0, 0.0, 1.0)
     assert isinstance(info, StepInfo)
     assert math.isnan(info.rise_time)
     assert math.isnan(info.settling_time)
-    assert info.steady_state_error == pytest.approx(0.5)
+    assert info.steady_state_error == pytest.approx(-0.5)  # y[-1] − y_final = 0.5 − 1
 
 
 def test_response_already_settled_is_settled_at_the_first_sample() -> None:

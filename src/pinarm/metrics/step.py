@@ -38,7 +38,9 @@ class StepInfo:
         peak: the response's value at the sample farthest from ``y0`` (the first one if several)
             [unit of y].
         peak_time: the time of that sample [s].
-        steady_state_error: ``y_final - y[-1]`` [unit of y].
+        steady_state_error: ``y[-1] - y_final``, the last sample minus the target [unit of y]:
+            the sign of the tracking error e = q − q_d (``SimulationResult.e``), so positive when
+            the response ends beyond the target and negative when it stops short.
     """
 
     rise_time: float
@@ -111,7 +113,7 @@ def _one_joint(
         undershoot=-100.0 * wrong_way if wrong_way < 0 else 0.0,
         peak=float(y[peak_index]),
         peak_time=float(t[peak_index]),
-        steady_state_error=float(y_final - y[-1]),
+        steady_state_error=float(y[-1] - y_final),
     )
 
 

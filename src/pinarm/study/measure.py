@@ -17,7 +17,7 @@ class StepFigures:
         settling_time: time from the step to entering the band for good [s]; NaN if never.
         overshoot: peak beyond the target as a percent of the step size [%].
         rise_time: 10–90 % rise time [s]; NaN if never.
-        steady_state_error: target minus the last sample [rad].
+        steady_state_error: the last sample minus the target, the sign of e = q − q_d [rad].
         undershoot: how far the response first goes the wrong way (away from the target), as a
             percent of the step size [%]; 0 if it never does.
     """
