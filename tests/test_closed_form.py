@@ -49,8 +49,9 @@ def case(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactor
     else:
         source = write_two_link_urdf(tmp_path_factory.mktemp("general"), GENERAL)
         params = GENERAL
+    arm = request.getfixturevalue("paper_arm") if source is None else None
     return Case(
-        pinarm.load_arm(source, gravity=params.g),
+        arm if arm is not None else pinarm.load_arm(source, gravity=params.g),
         pinarm.load_arm(source, gravity=0.0),
         params,
     )
@@ -159,9 +160,10 @@ def test_energies(case: Case) -> None:
         assert relative_error(np.array(case.arm.potential_energy(q)), np.array(potential)) < RTOL
 
 
-def test_paper_arm_tip_positions() -> None:
+def test_paper_arm_tip_positions(paper_arm: pinarm.Arm) -> None:
     """The paper's arm's elbow and end effector sit where the closed-form kinematics put them."""
-    arm = pinarm.load_arm(gravity=PAPER.g)
+    arm = paper_arm
+    assert arm.gravity_magnitude == PAPER.g
     for q, _, _, _ in STATES[:200]:
         elbow, tip = analytic.positions(q, PAPER)
         # the arm's plane is x-z; the closed form's (x, y) are Pinocchio's (x, z)

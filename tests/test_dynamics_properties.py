@@ -22,8 +22,8 @@ EPS = 1e-6
 
 @pytest.fixture(scope="module", params=["paper", "ur5", "panda"])
 def arm(request: pytest.FixtureRequest) -> pinarm.Arm:
-    """The arm, loaded once per module with gravity 9.81 m/s²."""
-    return pinarm.load_arm(None if request.param == "paper" else request.param)
+    """The session's arm fixture: ``paper_arm`` (gravity 9.8 m/s²), ``ur5`` or ``panda`` (9.81)."""
+    return request.getfixturevalue({"paper": "paper_arm"}.get(request.param, request.param))
 
 
 def random_states(arm: pinarm.Arm, seed: int = 7) -> Iterator[tuple[np.ndarray, ...]]:

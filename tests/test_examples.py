@@ -41,10 +41,10 @@ def test_example_runs(script: Path, tmp_path: Path) -> None:
     assert proc.stdout.strip(), "an example prints what it shows"
 
 
-def test_custom_controller_cancels_gravity() -> None:
+def test_custom_controller_cancels_gravity(paper_arm: pinarm.Arm) -> None:
     """The example's gravity-compensated PD holds a step with no steady-state error, no integral."""
     example = _load("custom_controller")
-    arm = pinarm.load_arm(gravity=9.8)
+    arm = paper_arm
     target = np.array([0.7, -0.4])
     controller = example.GravityCompensatedPD(arm, kp=60.0, kd=15.0)
     result = pinarm.simulate(arm, controller, pinarm.Step(target), duration=6.0, q0=[0.0, 0.0])

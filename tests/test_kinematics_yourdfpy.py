@@ -18,7 +18,9 @@ import pinarm
 @pytest.fixture(scope="module", params=["paper", "ur5", "panda"])
 def arms(request: pytest.FixtureRequest) -> tuple[pinarm.Arm, yourdfpy.URDF]:
     """The arm loaded by pinarm and the same URDF file loaded by yourdfpy (no meshes)."""
-    arm = pinarm.load_arm(None if request.param == "paper" else request.param)
+    arm: pinarm.Arm = request.getfixturevalue(
+        {"paper": "paper_arm"}.get(request.param, request.param)
+    )
     assert arm.urdf_path is not None
     robot = yourdfpy.URDF.load(
         str(arm.urdf_path),
@@ -82,9 +84,8 @@ def test_every_link_pose_matches(arms: tuple[pinarm.Arm, yourdfpy.URDF]) -> None
             np.testing.assert_allclose(got[:3, 3], expected[:3, 3], atol=1e-12, err_msg=link)
 
 
-def test_paper_arm_positive_angles_raise_the_arm() -> None:
+def test_paper_arm_positive_angles_raise_the_arm(paper_arm: pinarm.Arm) -> None:
     """In yourdfpy as well, θ1 = π/2 points link 1 straight up (+z): the joint axes are −y."""
-    arm = pinarm.load_arm()
-    robot = yourdfpy.URDF.load(str(arm.urdf_path), load_meshes=False)
+    robot = yourdfpy.URDF.load(str(paper_arm.urdf_path), load_meshes=False)
     robot.update_cfg({"joint1": np.pi / 2, "joint2": 0.0})
     np.testing.assert_allclose(robot.get_transform("ee", "base")[:3, 3], [0, 0, 1.8], atol=1e-12)

@@ -30,6 +30,7 @@ def test_notebook_is_stripped(path: Path) -> None:
             assert cell.execution_count is None, f"{path.name}: a cell has an execution count"
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
 def test_notebook_runs_top_to_bottom(path: Path, tmp_path: Path) -> None:
     """Every cell runs without error, headless (each cell within the time limit)."""

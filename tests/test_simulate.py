@@ -14,7 +14,6 @@ import pinarm
 from pinarm import PID, SlidingMode, Step, ZeroTorque, analytic, simulate
 from pinarm.errors import ConfigurationError, NonFiniteError, PinarmError, ShapeError
 
-ARM = pinarm.load_arm(gravity=9.8)
 RAISED = np.array([1.0, 0.5])
 TARGET = np.array([0.5, -0.3])
 
@@ -32,34 +31,36 @@ def _closed_form_fall(q0: np.ndarray, duration: float) -> np.ndarray:
     return np.asarray(sol.y[:, -1])
 
 
-def _final_errors(integrator: str, dts: list[float], duration: float = 0.5) -> list[float]:
+def _final_errors(
+    arm: pinarm.Arm, integrator: str, dts: list[float], duration: float = 0.5
+) -> list[float]:
     exact = _closed_form_fall(RAISED, duration)
     errors = []
     for dt in dts:
-        r = simulate(ARM, ZeroTorque(), None, duration, dt=dt, q0=RAISED, integrator=integrator)
+        r = simulate(arm, ZeroTorque(), None, duration, dt=dt, q0=RAISED, integrator=integrator)
         errors.append(float(np.abs(np.concatenate((r.q[-1], r.v[-1])) - exact).max()))
     return errors
 
 
-def test_rk4_is_fourth_order() -> None:
+def test_rk4_is_fourth_order(paper_arm: pinarm.Arm) -> None:
     """Halving dt divides RK4's error (against DOP853 at 1e-12 on the closed form) by about 16."""
-    e = _final_errors("rk4", [0.01, 0.005, 0.0025])
+    e = _final_errors(paper_arm, "rk4", [0.01, 0.005, 0.0025])
     for coarse, fine in itertools.pairwise(e):
         assert 14.0 < coarse / fine < 18.0, e
 
 
-def test_semi_implicit_euler_is_first_order() -> None:
+def test_semi_implicit_euler_is_first_order(paper_arm: pinarm.Arm) -> None:
     """Halving dt halves the semi-implicit Euler error."""
-    e = _final_errors("euler", [0.001, 0.0005, 0.00025])
+    e = _final_errors(paper_arm, "euler", [0.001, 0.0005, 0.00025])
     for coarse, fine in itertools.pairwise(e):
         assert 1.8 < coarse / fine < 2.2, e
 
 
-def test_adaptive_matches_the_closed_form() -> None:
+def test_adaptive_matches_the_closed_form(paper_arm: pinarm.Arm) -> None:
     """The solve_ivp cross-check at tight tolerances lands on the closed-form solution."""
     exact = _closed_form_fall(RAISED, 0.5)
     r = simulate(
-        ARM,
+        paper_arm,
         ZeroTorque(),
         None,
         0.5,
@@ -72,19 +73,21 @@ def test_adaptive_matches_the_closed_form() -> None:
     np.testing.assert_allclose(np.concatenate((r.q[-1], r.v[-1])), exact, atol=1e-8)
 
 
-def test_adaptive_agrees_with_rk4_in_closed_loop() -> None:
+def test_adaptive_agrees_with_rk4_in_closed_loop(paper_arm: pinarm.Arm) -> None:
     """With the same zero-order-held SMC torque, "adaptive" and "rk4" give the same run."""
     runs = {
-        name: simulate(ARM, SlidingMode(ARM, 3.0, 8.0, 0.1), Step(TARGET), 0.5, integrator=name)
+        name: simulate(
+            paper_arm, SlidingMode(paper_arm, 3.0, 8.0, 0.1), Step(TARGET), 0.5, integrator=name
+        )
         for name in ("rk4", "adaptive")
     }
     np.testing.assert_allclose(runs["rk4"].q, runs["adaptive"].q, atol=1e-9)
     np.testing.assert_allclose(runs["rk4"].tau, runs["adaptive"].tau, atol=1e-7)
 
 
-def test_zero_torque_conserves_energy() -> None:
+def test_zero_torque_conserves_energy(paper_arm: pinarm.Arm) -> None:
     """Falling freely, the arm's kinetic plus potential energy (closed form) stays constant."""
-    r = simulate(ARM, ZeroTorque(), None, 3.0, q0=RAISED)
+    r = simulate(paper_arm, ZeroTorque(), None, 3.0, q0=RAISED)
     energy = [
         analytic.kinetic_energy(q, v) + analytic.potential_energy(q)
         for q, v in zip(r.q, r.v, strict=True)
@@ -93,35 +96,35 @@ def test_zero_torque_conserves_energy() -> None:
     np.testing.assert_allclose(energy, energy[0], atol=1e-7)
 
 
-def test_zero_order_hold_keeps_the_torque_constant_between_updates() -> None:
+def test_zero_order_hold_keeps_the_torque_constant_between_updates(paper_arm: pinarm.Arm) -> None:
     """With control_dt = 10 dt the recorded torque is constant over each block of 10 samples."""
-    r = simulate(ARM, PID(20.0, 5.0, 3.0), Step(TARGET), 0.2, dt=1e-3, control_dt=1e-2)
+    r = simulate(paper_arm, PID(20.0, 5.0, 3.0), Step(TARGET), 0.2, dt=1e-3, control_dt=1e-2)
     blocks = r.tau[:200].reshape(20, 10, 2)
     np.testing.assert_array_equal(blocks, np.repeat(blocks[:, :1], 10, axis=1))
     assert (np.abs(np.diff(blocks[:, 0], axis=0)) > 0).all()
     assert r.control_dt == pytest.approx(1e-2)
 
 
-def test_torque_limits_are_respected() -> None:
+def test_torque_limits_are_respected(paper_arm: pinarm.Arm) -> None:
     """The recorded torque never exceeds the limit, while the controller asked for more."""
     limit = np.array([4.0, 1.5])
-    r = simulate(ARM, PID(100.0, 10.0, 10.0), Step(TARGET), 0.5, torque_limit=limit)
+    r = simulate(paper_arm, PID(100.0, 10.0, 10.0), Step(TARGET), 0.5, torque_limit=limit)
     assert r.tau_cmd is not None
     assert (np.abs(r.tau) <= limit).all()
     assert (np.abs(r.tau_cmd).max(axis=0) > 2 * limit).all()
     np.testing.assert_array_equal(r.tau, np.clip(r.tau_cmd, -limit, limit))
-    urdf = simulate(ARM, PID(1000.0, 0.0, 0.0), Step(TARGET), 0.01, torque_limit="urdf")
-    np.testing.assert_allclose(np.abs(urdf.tau[0]), ARM.effort_limit)
+    urdf = simulate(paper_arm, PID(1000.0, 0.0, 0.0), Step(TARGET), 0.01, torque_limit="urdf")
+    np.testing.assert_allclose(np.abs(urdf.tau[0]), paper_arm.effort_limit)
 
 
-def test_disturbance_adds_to_the_plant_torque_unclipped() -> None:
+def test_disturbance_adds_to_the_plant_torque_unclipped(paper_arm: pinarm.Arm) -> None:
     """The plant's acceleration is the closed-form forward dynamics of τ + τ_ext, τ_ext not clipped."""
 
     def disturbance(t: float) -> np.ndarray:
         return np.array([3.0, -2.0]) if t >= 0.05 else np.zeros(2)
 
     r = simulate(
-        ARM, PID(5.0, 0.0, 1.0), Step(TARGET), 0.1, torque_limit=0.5, disturbance=disturbance
+        paper_arm, PID(5.0, 0.0, 1.0), Step(TARGET), 0.1, torque_limit=0.5, disturbance=disturbance
     )
     assert r.tau_ext is not None
     np.testing.assert_array_equal(r.tau_ext[60], [3.0, -2.0])
@@ -131,49 +134,49 @@ def test_disturbance_adds_to_the_plant_torque_unclipped() -> None:
         np.testing.assert_allclose(r.a[i], expected, rtol=1e-10, atol=1e-10)
 
 
-def test_a_diverging_run_is_reported() -> None:
+def test_a_diverging_run_is_reported(paper_arm: pinarm.Arm) -> None:
     """An unstable run stops with success False, a message naming the time and joint, and no NaN."""
-    r = simulate(ARM, PID(5e4, 0.0, 0.0), Step(TARGET), 2.0, dt=1e-2)
+    r = simulate(paper_arm, PID(5e4, 0.0, 0.0), Step(TARGET), 2.0, dt=1e-2)
     assert not r.success
     assert "t = " in r.message and "joint" in r.message
-    assert any(name in r.message for name in ARM.joint_names)
+    assert any(name in r.message for name in paper_arm.joint_names)
     assert 1 < r.t.size < 201
     for name in ("t", "q", "v", "a", "tau", "q_ref", "e"):
         arr = getattr(r, name)
         assert arr.shape[0] == r.t.size and np.isfinite(arr).all(), name
 
 
-def test_a_non_finite_torque_is_reported() -> None:
+def test_a_non_finite_torque_is_reported(paper_arm: pinarm.Arm) -> None:
     """A controller that returns NaN stops the run with a message about the torque."""
 
     class Broken(ZeroTorque):
         def compute(self, *args: Any) -> np.ndarray:
             return np.array([0.0, np.nan])
 
-    r = simulate(ARM, Broken(), Step(TARGET), 0.1)
+    r = simulate(paper_arm, Broken(), Step(TARGET), 0.1)
     assert not r.success and "torque on joint 'joint2'" in r.message
     assert r.t.size == 0 and np.isfinite(r.q).all()
 
 
-def test_result_shapes_times_and_immutability() -> None:
+def test_result_shapes_times_and_immutability(paper_arm: pinarm.Arm) -> None:
     """t[i] = i·dt over ⌊duration/dt⌋ + 1 samples (never past duration), arrays are (N, nv), and
     the result is read-only."""
-    r = simulate(ARM, SlidingMode(ARM, 1.0, 1.0, 0.1), Step(TARGET), 0.0105, dt=1e-3)
+    r = simulate(paper_arm, SlidingMode(paper_arm, 1.0, 1.0, 0.1), Step(TARGET), 0.0105, dt=1e-3)
     assert r.success and r.t.shape == (11,) and r.t[-1] <= 0.0105
     np.testing.assert_allclose(r.t, np.arange(11) * 1e-3)
     for name in ("q", "v", "a", "tau", "q_ref", "v_ref", "a_ref", "e", "s"):
         assert getattr(r, name).shape == (11, 2), name
-    assert simulate(ARM, ZeroTorque(), None, 0.3, dt=0.1).t.size == 4  # 0.3 / 0.1 = 2.9999...
+    assert simulate(paper_arm, ZeroTorque(), None, 0.3, dt=0.1).t.size == 4  # 0.3 / 0.1 = 2.9999...
     with pytest.raises(ValueError):
         r.q[0, 0] = 1.0
     assert r.tau_cmd is None and r.tau_ext is None
-    assert simulate(ARM, PID(1.0, 0.0, 0.0), Step(TARGET), 0.01).s is None
+    assert simulate(paper_arm, PID(1.0, 0.0, 0.0), Step(TARGET), 0.01).s is None
 
 
-def test_default_start_is_the_reference_start() -> None:
+def test_default_start_is_the_reference_start(paper_arm: pinarm.Arm) -> None:
     """Without q0 the arm starts at rest where the reference starts."""
     ref = pinarm.Quintic([0.2, 0.4], TARGET, 1.0)
-    r = simulate(ARM, ZeroTorque(), ref, 0.01)
+    r = simulate(paper_arm, ZeroTorque(), ref, 0.01)
     np.testing.assert_array_equal(r.q[0], [0.2, 0.4])
     np.testing.assert_array_equal(r.v[0], [0.0, 0.0])
 
@@ -187,12 +190,12 @@ def _continuous_arm(tmp_path: Path) -> pinarm.Arm:
     return pinarm.load_arm(path, gravity=9.8)
 
 
-def test_continuous_joints_match_revolute_joints(tmp_path: Path) -> None:
+def test_continuous_joints_match_revolute_joints(paper_arm: pinarm.Arm, tmp_path: Path) -> None:
     """An arm with continuous joints (nq = 4, nv = 2) falls exactly like its revolute twin."""
     cont = _continuous_arm(tmp_path)
     assert (cont.nq, cont.nv) == (4, 2)
     a = simulate(cont, ZeroTorque(), None, 1.0, q0=RAISED)
-    b = simulate(ARM, ZeroTorque(), None, 1.0, q0=RAISED)
+    b = simulate(paper_arm, ZeroTorque(), None, 1.0, q0=RAISED)
     assert a.q.shape == (1001, 4) and a.q_ref.shape == (1001, 2)
     angles = np.arctan2(a.q[:, 1::2], a.q[:, 0::2])
     np.testing.assert_allclose(np.angle(np.exp(1j * (angles - b.q))), 0.0, atol=1e-10)
@@ -231,18 +234,15 @@ def test_continuous_joints_track_across_pi(tmp_path: Path) -> None:
         ({"duration": 1e9, "dt": 1e-9}, ConfigurationError, r"1e\+18 samples.*EiB of memory"),
         ({"reference": lambda t: ([0.0] * 3, [0.0] * 3, [0.0] * 3)}, ShapeError, "q_d"),
         ({"reference": lambda t: [0.0, 0.0]}, ConfigurationError, "three vectors"),
-        (
-            {"controller": SlidingMode(pinarm.load_arm("ur5"), 1.0, 1.0, 1.0)},
-            ConfigurationError,
-            "nv = 6",
-        ),
         ({"arm": "two_link"}, ConfigurationError, "arm"),
     ],
 )
-def test_bad_input_raises(kwargs: dict[str, Any], error: type[PinarmError], words: str) -> None:
+def test_bad_input_raises(
+    paper_arm: pinarm.Arm, kwargs: dict[str, Any], error: type[PinarmError], words: str
+) -> None:
     """Every bad argument of simulate() raises the matching PinarmError, naming the argument."""
     args: dict[str, Any] = {
-        "arm": ARM,
+        "arm": paper_arm,
         "controller": PID(1.0, 0.0, 0.0),
         "reference": Step(TARGET),
         "duration": 0.01,
@@ -252,7 +252,15 @@ def test_bad_input_raises(kwargs: dict[str, Any], error: type[PinarmError], word
         simulate(**args)
 
 
-def test_a_controller_returning_the_wrong_size_is_refused() -> None:
+def test_a_controller_built_for_another_arm_is_refused(
+    paper_arm: pinarm.Arm, ur5: pinarm.Arm
+) -> None:
+    """A controller bound to UR5 (nv = 6) cannot drive the paper's arm (nv = 2)."""
+    with pytest.raises(ConfigurationError, match="nv = 6"):
+        simulate(paper_arm, SlidingMode(ur5, 1.0, 1.0, 1.0), Step(TARGET), 0.01)
+
+
+def test_a_controller_returning_the_wrong_size_is_refused(paper_arm: pinarm.Arm) -> None:
     """A controller whose fast path returns a torque of the wrong size fails before the run."""
 
     class Wrong(ZeroTorque):
@@ -260,4 +268,4 @@ def test_a_controller_returning_the_wrong_size_is_refused() -> None:
             return np.zeros(3)
 
     with pytest.raises(ShapeError, match=r"compute\(\): expected shape \(2,\), got \(3,\)"):
-        simulate(ARM, Wrong(), Step(TARGET), 0.01)
+        simulate(paper_arm, Wrong(), Step(TARGET), 0.01)

@@ -2,8 +2,8 @@
 
 >>> from pinarm import study
 >>> config = study.default_config()            # gains from the design rules
->>> results = study.run_study(config)           # experiments A–E
->>> paths = study.write_outputs(results, "out/compare")   # report.md/.html, metrics.json, PNGs
+>>> results = study.run_study(config)  # experiments A–E, ~15 s  # doctest: +SKIP
+>>> paths = study.write_outputs(results, "out/compare")  # report, PNGs  # doctest: +SKIP
 >>> # ... and the animation pages of study.ANIMATIONS, unless config.output.animations is False
 
 :func:`compare` does the last two steps at once; :func:`load_config` and :func:`save_config` read
