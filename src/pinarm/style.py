@@ -45,6 +45,7 @@ SWITCHING_STYLES: dict[str, LineStyle] = {
 }
 """By the SMC's switching function (experiment D compares them)."""
 
+
 def rgb(color: str) -> RGB:
     """``"#rrggbb"`` as RGB in [0, 1]."""
     h = color.lstrip("#")

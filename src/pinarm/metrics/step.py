@@ -160,6 +160,18 @@ def step_info(
         ConfigurationError: ``t`` is not strictly increasing or has fewer than 2 samples, the
             band or the rise limits are out of range, or a step has size zero (``y0 == y_final``:
             no percentage of it is defined, so pinarm refuses rather than return NaN).
+
+    Examples:
+        A step from 0 to 1 that peaks at 1.2 after 2 s and stays within ±5 % from 3 s on:
+
+        >>> from pinarm import metrics
+        >>> t = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0]  # [s]
+        >>> y = [0.0, 0.5, 1.2, 0.97, 1.01, 0.99]  # [rad]
+        >>> info = metrics.step_info(t, y, y0=0.0, y_final=1.0, settling_band=0.05)
+        >>> info.rise_time, info.settling_time, round(info.overshoot, 6), info.peak_time
+        (1.0, 3.0, 20.0, 2.0)
+        >>> round(info.steady_state_error, 6)  # y[-1] - y_final: it stops short, as e < 0 would
+        -0.01
     """
     t_arr, y_arr = series(t, y, "y")
     band = float(settling_band)

@@ -65,6 +65,13 @@ def peak_torque(t: npt.ArrayLike, tau: npt.ArrayLike, after: float = 0.0) -> np.
 
     Returns:
         The peak per joint, shape ``tau.shape[1:]`` [N·m].
+
+    Examples:
+        >>> from pinarm import metrics
+        >>> metrics.peak_torque([0.0, 1.0, 2.0], [[1.0, -3.0], [-2.0, 0.5], [0.0, 1.0]]).tolist()
+        [2.0, 3.0]
+        >>> float(metrics.peak_torque([0.0, 1.0, 2.0], [1.0, -2.0, 0.5], after=2.0))  # t >= 2 s
+        0.5
     """
     return max_abs(t, tau, after, "tau")
 
@@ -79,6 +86,16 @@ def rms_torque(t: npt.ArrayLike, tau: npt.ArrayLike, after: float = 0.0) -> np.n
 
     Returns:
         The RMS per joint, shape ``tau.shape[1:]`` [N·m].
+
+    Examples:
+        A constant 3 N·m, and one period of 2 sin(2π t), whose RMS is 2/√2:
+
+        >>> import numpy as np
+        >>> from pinarm import metrics
+        >>> t = np.linspace(0.0, 1.0, 1001)  # [s]
+        >>> tau = np.column_stack([np.full(t.size, 3.0), 2.0 * np.sin(2 * np.pi * t)])  # [N·m]
+        >>> metrics.rms_torque(t, tau).round(6).tolist()  # 2/√2 = 1.414214
+        [3.0, 1.414214]
     """
     return rms(t, tau, after, "tau")
 
@@ -161,6 +178,20 @@ def chattering_index(
     Raises:
         ConfigurationError: fewer than 4 samples in the window, nonuniform sampling, or a cut-off
             outside (0, Nyquist).
+
+    Examples:
+        A torque that switches ±1 N·m at every 10 ms sample, and a smooth 1 Hz sine of 1 N·m:
+
+        >>> import numpy as np
+        >>> from pinarm import metrics
+        >>> t = np.linspace(0.0, 1.0, 101)  # [s], h = 0.01 s
+        >>> switching = np.where(np.arange(t.size) % 2 == 0, 1.0, -1.0)  # [N·m]
+        >>> tau = np.column_stack([switching, np.sin(2 * np.pi * t)])  # [N·m]
+        >>> index = metrics.chattering_index(t, tau, cutoff=10.0)
+        >>> index.total_variation_rate.round(6).tolist()  # 100 jumps of 2 N·m; 4·A·f = 4 for the sine
+        [200.0, 4.0]
+        >>> index.high_frequency_share.round(3).tolist()  # power above 10 Hz: nearly all, and none
+        [0.998, 0.0]
     """
     t_w, tau_w = windowed(t, tau, after, "tau", min_samples=4)
     h = _uniform_step(t_w)

@@ -126,6 +126,18 @@ def tracking_metrics(t: npt.ArrayLike, e: npt.ArrayLike, after: float = 0.0) -> 
 
     Returns:
         A :class:`TrackingMetrics`.
+
+    Examples:
+        Joint 1's error alternates ±0.1 rad, joint 2's stays at 0.2 rad, for 3 s:
+
+        >>> from pinarm import metrics
+        >>> t = [0.0, 1.0, 2.0, 3.0]  # [s]
+        >>> e = [[0.1, 0.2], [-0.1, 0.2], [0.1, 0.2], [-0.1, 0.2]]  # e = q - q_d [rad]
+        >>> m = metrics.tracking_metrics(t, e)
+        >>> m.rms.round(6).tolist(), m.max.tolist(), m.iae.round(6).tolist(), m.ise.round(6).tolist()
+        ([0.1, 0.2], [0.1, 0.2], [0.3, 0.6], [0.03, 0.12])
+        >>> metrics.tracking_metrics(t, e, after=1.0).iae.round(6).tolist()  # the last 2 s
+        [0.2, 0.4]
     """
     return TrackingMetrics(
         rms=rms_error(t, e, after),
