@@ -19,13 +19,14 @@ demo: $(STAMP)
 	$(BIN)/pinarm info
 	$(BIN)/pinarm compare --out out/compare
 
-## make lint: ruff and mypy.
+## make lint: ruff, mypy and the import contract (tests/test_layers.py: imports only go down).
 lint: $(STAMP)
 	$(BIN)/ruff check src tests benchmarks examples
 	$(BIN)/ruff format --check src tests benchmarks examples
 	$(BIN)/mypy
+	$(BIN)/python -m pytest -q tests/test_layers.py
 
-## make test: lint, then the whole test suite.
+## make test: lint, then the whole test suite and the docstrings' examples (doctests).
 test: lint
 	$(BIN)/python -m pytest
 
