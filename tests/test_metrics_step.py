@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
+import pinarm
 from pinarm.errors import ConfigurationError, NonFiniteError, ShapeError
 from pinarm.metrics import StepInfo, step_info
 
@@ -279,3 +280,18 @@ def test_bad_rise_limits_raise() -> None:
     """Rise limits that are not 0 <= lower < upper <= 1 raise a ConfigurationError."""
     with pytest.raises(ConfigurationError, match="rise_limits"):
         step_info([0.0, 1.0], [0.0, 1.0], 0.0, 1.0, rise_limits=(0.9, 0.1))
+
+
+def test_steady_state_error_is_the_last_sample_of_the_simulators_e(paper_arm: pinarm.Arm) -> None:
+    """On a run of the paper's arm, steady_state_error equals SimulationResult.e[-1] = q − q_d.
+
+    A PD without gravity compensation sags below a raised target, so the error is nonzero (and
+    negative on joint 1: gravity pulls the arm down, short of the target).
+    """
+    target = np.array([0.6, 0.3])
+    run = pinarm.simulate(paper_arm, pinarm.PID(40.0, 0.0, 10.0), pinarm.Step(target), 3.0)
+    infos = step_info(run.t, run.q, run.q[0], target)
+    assert isinstance(infos, tuple)
+    got = np.array([info.steady_state_error for info in infos])
+    np.testing.assert_allclose(got, run.e[-1], rtol=1e-12, atol=1e-15)
+    assert got[0] < -1e-3
