@@ -73,8 +73,8 @@ SLOW = (
     "tests/test_study_compare.py::test_full_default_run_",
     "tests/test_readme.py::test_command_runs[pinarm compare ",
 )
-"""Node-id prefixes of slow tests in modules this file does not own: the full default study (the
-notebooks' test carries its own ``@pytest.mark.slow``)."""
+"""Node-id prefixes of the full default study's tests, marked ``slow`` here so that their modules
+need not change (the notebooks' test carries its own ``@pytest.mark.slow``)."""
 
 KNOWN_FAILING_DOCTESTS = {
     # lead: remove at merge (the viz helper rewrites this docstring's example so that it runs)
@@ -83,7 +83,8 @@ KNOWN_FAILING_DOCTESTS = {
 
 
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
-    """Mark the ``SLOW`` tests ``slow``, so that ``pytest -m "not slow"`` is the quick loop."""
+    """Mark the ``SLOW`` tests ``slow`` (``pytest -m "not slow"`` is the quick loop) and xfail the
+    ``KNOWN_FAILING_DOCTESTS``."""
     for item in items:
         if item.nodeid.startswith(SLOW):
             item.add_marker(pytest.mark.slow)

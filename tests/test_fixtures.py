@@ -50,3 +50,19 @@ def test_panda_numbers(panda: pinarm.Arm) -> None:
     np.testing.assert_allclose(panda.mass_matrix(q)[0, 0], 0.1211, atol=5e-5)
     np.testing.assert_allclose(panda.gravity(q), [0, -4.04, 0, -3.267, 0, 2.3, 0, 0, 0], atol=5e-4)
     np.testing.assert_allclose(panda.end_effector_position(q), [0.088, 0, 0.926], atol=5e-4)
+
+
+def test_the_slow_node_ids_name_existing_tests() -> None:
+    """Each prefix in conftest's ``SLOW`` still names a test, so a rename cannot unmark it."""
+    from pathlib import Path
+
+    from conftest import SLOW
+
+    root = Path(__file__).resolve().parents[1]
+    readme = (root / "README.md").read_text(encoding="utf-8")
+    for prefix in SLOW:
+        path, _, name = prefix.partition("::")
+        function, _, param = name.partition("[")
+        assert f"def {function}" in (root / path).read_text(encoding="utf-8"), prefix
+        if param:
+            assert f"\n{param}" in readme, prefix  # the README command the test runs
