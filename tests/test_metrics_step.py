@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
+import pinarm
 from pinarm.errors import ConfigurationError, NonFiniteError, ShapeError
 from pinarm.metrics import StepInfo, step_info
 
@@ -83,6 +84,23 @@ def test_shifted_and_scaled_step_matches_python_control_on_the_normalized_signal
     normalized = (y - y0) / (y_final - y0)
     ref = control.step_info(normalized, T=t, yfinal=1.0)
     _assert_matches(step_info(t, y, y0, y_final), ref, y_final - y0, y0)
+
+
+@pytest.mark.parametrize(
+    ("name", "y_final"), [("zeta=0.5", 0.8), ("zeta=2.5", 1.25), ("zeta=1", -1.0)]
+)
+def test_steady_state_error_has_the_sign_of_e(name: str, y_final: float) -> None:
+    """steady_state_error = y[-1] − y_final, the sign of e = q − q_d: positive past the target.
+
+    python-control's ``SteadyStateValue`` (no ``yfinal`` given) is the response's last value, so
+    the expected error is that minus the target, computed without pinarm.
+    """
+    t, y = _response(name)
+    expected = control.step_info(y, T=t)["SteadyStateValue"] - y_final
+    info = step_info(t, y, 0.0, y_final)
+    assert isinstance(info, StepInfo)
+    assert info.steady_state_error == pytest.approx(expected, rel=1e-12)
+    assert np.sign(info.steady_state_error) == np.sign(y[-1] - y_final)
 
 
 def test_per_joint_response_gives_one_step_info_per_column() -> None:
@@ -162,7 +180,7 @@ def test_settling_band_is_relative_to_the_step_size() -> None:
     assert isinstance(info, StepInfo)
     assert info.settling_time == 4.0
     assert info.overshoot == pytest.approx(25.0)
-    assert info.steady_state_error == pytest.approx(0.05)
+    assert info.steady_state_error == pytest.approx(-0.05)  # ends at 11.95, short of 12: e < 0
 
 
 def test_sample_on_the_band_edge_counts_as_outside() -> None:
@@ -187,13 +205,13 @@ def test_never_settling_response_gives_nan() -> None:
 
 
 def test_response_that_never_reaches_ninety_percent_has_nan_rise_and_settling_time() -> None:
-    """A ramp that stops at 50 % of the step has NaN rise and settling times and a 50 % error."""
+    """A ramp that stops at 50 % of the step has NaN rise and settling times and a −50 % error."""
     t = np.linspace(0.0, 5.0, 51)
     info = step_info(t, t / 10.0, 0.0, 1.0)
     assert isinstance(info, StepInfo)
     assert math.isnan(info.rise_time)
     assert math.isnan(info.settling_time)
-    assert info.steady_state_error == pytest.approx(0.5)
+    assert info.steady_state_error == pytest.approx(-0.5)  # y[-1] − y_final = 0.5 − 1
 
 
 def test_response_already_settled_is_settled_at_the_first_sample() -> None:
@@ -262,3 +280,18 @@ def test_bad_rise_limits_raise() -> None:
     """Rise limits that are not 0 <= lower < upper <= 1 raise a ConfigurationError."""
     with pytest.raises(ConfigurationError, match="rise_limits"):
         step_info([0.0, 1.0], [0.0, 1.0], 0.0, 1.0, rise_limits=(0.9, 0.1))
+
+
+def test_steady_state_error_is_the_last_sample_of_the_simulators_e(paper_arm: pinarm.Arm) -> None:
+    """On a run of the paper's arm, steady_state_error equals SimulationResult.e[-1] = q − q_d.
+
+    A PD without gravity compensation sags below a raised target, so the error is nonzero (and
+    negative on joint 1: gravity pulls the arm down, short of the target).
+    """
+    target = np.array([0.6, 0.3])
+    run = pinarm.simulate(paper_arm, pinarm.PID(40.0, 0.0, 10.0), pinarm.Step(target), 3.0)
+    infos = step_info(run.t, run.q, run.q[0], target)
+    assert isinstance(infos, tuple)
+    got = np.array([info.steady_state_error for info in infos])
+    np.testing.assert_allclose(got, run.e[-1], rtol=1e-12, atol=1e-15)
+    assert got[0] < -1e-3
