@@ -65,10 +65,11 @@ def _hex(rgb: tuple[float, float, float]) -> int:
 
 def test_animate_compare_uses_the_study_figures_colors(tmp_path: Path) -> None:
     """--compare pid,smc,ctc: each run's path, legend swatch and tint are matplotlib's color of
-    that controller in the study's figures (STYLE), and the open-loop run is a gray."""
+    that controller in the study's figures (pinarm.style, which figures read too), and the
+    open-loop run is a gray."""
     from matplotlib.colors import to_rgb
 
-    from pinarm.study.figures import STYLE
+    from pinarm.style import CONTROLLER_STYLES
 
     out = tmp_path / "cmp.html"
     argv = ["animate", "--compare", "pid,smc,ctc,none", "--duration", "0.5", "--out", str(out)]
@@ -76,13 +77,13 @@ def test_animate_compare_uses_the_study_figures_colors(tmp_path: Path) -> None:
     page = out.read_text()
     objects = {c["path"]: c["object"] for c in by_type(page_commands(page), "set_object")}
     legend = page.split('id="pinarm-legend"')[1]
-    for i, name in enumerate(["PID", "SMC", "CTC-PD", None]):
+    for i, kind in enumerate(["pid", "smc", "ctc", None]):
         color = objects[f"/meshcat/run{i}/ee_path"]["materials"][0]["color"]
         r, g, b = (color >> 16) & 255, (color >> 8) & 255, color & 255
-        if name is None:
+        if kind is None:
             assert max(r, g, b) - min(r, g, b) < 20  # a neutral
             continue
-        want = to_rgb(STYLE[name]["color"])
+        want = to_rgb(CONTROLLER_STYLES[kind].color)
         assert color == _hex(want)
         assert f"background:rgb({r},{g},{b})" in legend
 

@@ -13,7 +13,6 @@ import pinocchio as pin
 import pytest
 from matplotlib.colors import to_rgb
 
-import pinarm
 from pinarm.study import ANIMATIONS, write_outputs
 from pinarm.study.config import OutputSettings
 from pinarm.viz.scene import node_name
@@ -85,7 +84,7 @@ def test_each_page_is_self_contained(short_run, name):
 def test_pages_label_their_runs(short_run):
     """A shows the one uncontrolled arm; B, C and E1 show PID then the SMC; E1 names the payload."""
     results, out = short_run
-    smc = next(n for n in results.regulation.runs if n.startswith("SMC"))
+    smc = results.label("smc")
     payload = f"+{results.config.robustness.payload:g} kg"
     legends = {name: _legend((out / name).read_text(encoding="utf-8")) for name in ANIMATIONS}
     assert legends[ANIMATIONS[0]] == ["zero torque"]
@@ -116,12 +115,11 @@ def test_b_page_poses_match_forward_kinematics_of_both_runs(short_run):
     cmds = page_commands((out / "animation_B_pid_vs_smc.html").read_text(encoding="utf-8"))
     clips = tracks(cmds)
     fps = results.config.output.fps
-    arm = pinarm.load_arm(gravity=results.config.arm.gravity)
+    arm = results.arm
     data, gdata = arm.model.createData(), arm.visual_model.createData()
-    smc = next(n for n in results.regulation.runs if n.startswith("SMC"))
     second_move = results.regulation.moves[1].t0
-    for i, name in enumerate(("PID", smc)):
-        run = results.regulation.runs[name]
+    for i, kind in enumerate(("pid", "smc")):
+        run = results.regulation.runs[kind]
         for k in (round(0.5 * fps), round((second_move + 0.5) * fps)):  # in each move
             n = int(np.argmin(np.abs(run.t - k / fps)))
             assert run.t[n] == pytest.approx(k / fps, abs=1e-9)  # a frame on a sample

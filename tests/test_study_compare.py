@@ -10,7 +10,6 @@ import numpy as np
 from pinarm.cli import main
 from pinarm.study import ANIMATIONS, OUTPUTS, load_config, table2
 from pinarm.study.figures import FIGURES
-from pinarm.study.summary import predicted_steps
 
 
 def _no_nan(token: str) -> float:
@@ -40,7 +39,7 @@ def test_metrics_json_is_valid_with_table2(short_run):
     }
     assert doc["units"]["table2"] == {"settling_time": "s", "overshoot": "%"}
     np.testing.assert_allclose(
-        t2["smc"]["settling_time"], results.regulation.steps["SMC (sat)"][0].settling_time
+        t2["smc"]["settling_time"], results.regulation.steps["smc"][0].settling_time
     )
     for table in doc["tables"].values():
         assert all("unit" in column for column in table["columns"])
@@ -92,9 +91,8 @@ def test_smc_with_exact_model_follows_ideal_sliding(short_run):
     """With the exact model, the SMC's settling time in B matches its ideal sliding dynamics
     (ṡ = −K sat(s/Φ), ė = s − Λe) to within 5 % (the controller is sampled at 1 ms)."""
     results, _ = short_run
-    measured = results.regulation.steps["SMC (sat)"][0].settling_time
-    (_, _), (predicted, _) = predicted_steps(results)
-    np.testing.assert_allclose(measured, predicted, rtol=0.05)
+    measured = results.regulation.steps["smc"][0].settling_time
+    np.testing.assert_allclose(measured, results.predicted["smc"].settling_time, rtol=0.05)
 
 
 def test_full_default_run_smc_settles_before_pid(tmp_path, capsys):
@@ -126,4 +124,4 @@ def test_table2_helper_matches_metrics(short_run):
     """study.table2 is the first move of B, in seconds and percent."""
     results, _ = short_run
     t2 = table2(results)
-    np.testing.assert_allclose(t2["pid"]["overshoot"], results.regulation.steps["PID"][0].overshoot)
+    np.testing.assert_allclose(t2["pid"]["overshoot"], results.regulation.steps["pid"][0].overshoot)

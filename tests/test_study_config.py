@@ -2,14 +2,22 @@
 
 from __future__ import annotations
 
+import sys
+
 import numpy as np
 import pytest
 
 from pinarm import load_arm
 from pinarm.cli import main
+from pinarm.controllers.gains import workspace_poses
 from pinarm.errors import ConfigurationError
-from pinarm.study import config_from_dict, default_config, load_config, save_config
-from pinarm.study.design import design_gains, workspace_grid
+from pinarm.study import config_from_dict, default_config, gains_used, load_config, save_config
+from pinarm.study.design import design_gains
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover - Python 3.10
+    import tomli as tomllib
 
 M1 = M2 = 0.5
 L1, L2 = 1.0, 0.8
@@ -22,39 +30,46 @@ def arm():
 
 
 @pytest.fixture(scope="module")
-def config(arm):
-    return default_config(arm)
+def config():
+    return default_config()
 
 
-def test_config_round_trips_through_toml(config, arm, tmp_path):
+def used(config, arm):
+    """The gains a study with this config runs with (what run_study derives)."""
+    d = config.design
+    return gains_used(config, design_gains(arm, d, config.poses, config.simulation.control_period))
+
+
+def test_config_round_trips_through_toml(config, tmp_path):
     """Loading a saved config, saving it again and loading it once more gives equal configs."""
     first = tmp_path / "a.toml"
     second = tmp_path / "b.toml"
     save_config(config, first)
-    loaded = load_config(first, arm=arm)
+    loaded = load_config(first)
     save_config(loaded, second)
     assert loaded == config
-    assert load_config(second, arm=arm) == loaded
+    assert load_config(second) == loaded
     assert first.read_text() == second.read_text()
 
 
-def test_pid_rule_places_a_triple_pole(config):
+def test_pid_rule_places_a_triple_pole(config, arm):
     """The PID rule puts the three poles of J s³ + Kd s² + Kp s + Ki at −ω, with J = max M_ii
     from the closed form (m1 l1² + m2 (l1 + l2)² for joint 1, m2 l2² for joint 2)."""
     w = config.design.bandwidth
+    pid = used(config, arm).pid
     inertia = [M1 * L1**2 + M2 * (L1 + L2) ** 2, M2 * L2**2]
     for j, J in enumerate(inertia):
-        poles = np.roots([J, config.pid.kd[j], config.pid.kp[j], config.pid.ki[j]])
+        poles = np.roots([J, pid["kd"][j], pid["kp"][j], pid["ki"][j]])
         np.testing.assert_allclose(poles.real, -w, rtol=2e-2)
         np.testing.assert_allclose(poles.imag, 0.0, atol=2e-2 * w)
 
 
-def test_torque_limit_is_a_multiple_of_the_largest_gravity_torque(config):
+def test_torque_limit_is_a_multiple_of_the_largest_gravity_torque(config, arm):
     """The fairness limit is torque_factor × max |g_i|, with the closed-form maxima
     (m1 + m2) g l1 + m2 g l2 and m2 g l2 (arm stretched horizontally)."""
     factor = config.design.torque_factor
     expected = [factor * ((M1 + M2) * G * L1 + M2 * G * L2), factor * M2 * G * L2]
-    np.testing.assert_allclose(config.fairness.torque_limit, expected, rtol=1e-5)
+    np.testing.assert_allclose(used(config, arm).torque_limit, expected, rtol=1e-5)
 
 
 def test_switching_gain_bounds_the_model_error_at_random_poses(config, arm):
@@ -64,7 +79,7 @@ def test_switching_gain_bounds_the_model_error_at_random_poses(config, arm):
     rules = design_gains(arm, d, config.poses, config.simulation.control_period)
     loaded = arm.with_payload(d.payload_bound)
     rng = np.random.default_rng(3)
-    bound = np.subtract(config.smc.k, rules.margin)
+    bound = np.subtract(used(config, arm).smc["k"], rules.margin)
     for q in rng.uniform(-np.pi, np.pi, size=(200, 2)):
         M_inv = np.linalg.inv(arm.mass_matrix(q))
         for signs in ((1, 1), (1, -1), (-1, 1), (-1, -1)):
@@ -72,25 +87,55 @@ def test_switching_gain_bounds_the_model_error_at_random_poses(config, arm):
                 loaded.gravity(q) - arm.gravity(q) + np.multiply(signs, d.disturbance_bound)
             )
             assert np.all(np.abs(err) <= 1.02 * bound)
-    assert workspace_grid(5).shape == (25, 2)
+    grid = workspace_poses(arm)  # the rules' workspace: 73 × 73 poses over [−π, π]², 5° apart
+    assert grid.shape == (73 * 73, 2)
+    np.testing.assert_allclose([grid.min(axis=0), grid.max(axis=0)], [[-np.pi] * 2, [np.pi] * 2])
 
 
 def test_left_out_gains_follow_the_design_section(arm):
     """A file that sets only the bandwidth gets PID gains scaled as ω, ω², ω³ and Λ = ω."""
-    base = default_config(arm)
-    fast = config_from_dict({"design": {"bandwidth": 2 * base.design.bandwidth}}, arm=arm)
-    np.testing.assert_allclose(fast.pid.kd, np.multiply(base.pid.kd, 2), rtol=1e-5)
-    np.testing.assert_allclose(fast.pid.kp, np.multiply(base.pid.kp, 4), rtol=1e-5)
-    np.testing.assert_allclose(fast.pid.ki, np.multiply(base.pid.ki, 8), rtol=1e-5)
-    np.testing.assert_allclose(fast.smc.lam, np.multiply(base.smc.lam, 2), rtol=1e-5)
+    base = default_config()
+    fast = config_from_dict({"design": {"bandwidth": 2 * base.design.bandwidth}})
+    slow_gains, fast_gains = used(base, arm), used(fast, arm)
+    np.testing.assert_allclose(
+        fast_gains.pid["kd"], np.multiply(slow_gains.pid["kd"], 2), rtol=1e-5
+    )
+    np.testing.assert_allclose(
+        fast_gains.pid["kp"], np.multiply(slow_gains.pid["kp"], 4), rtol=1e-5
+    )
+    np.testing.assert_allclose(
+        fast_gains.pid["ki"], np.multiply(slow_gains.pid["ki"], 8), rtol=1e-5
+    )
+    np.testing.assert_allclose(fast_gains.smc["lam"], np.multiply(slow_gains.smc["lam"], 2))
+    assert fast_gains.set_by_config == ()
     assert fast.tracking == base.tracking
+
+
+def test_written_config_keeps_the_gains_derived(tmp_path, arm):
+    """A config.toml written with the gains a run used lists the derived ones as comments only:
+    editing its bandwidth changes the gains (the file does not pin them), and uncommenting a
+    line pins that gain to the value the run used."""
+    config = default_config()
+    path = save_config(config, tmp_path / "config.toml", gains=used(config, arm))
+    text = path.read_text()
+    assert "\n# kp = [159.0, 24.0]  # derived\n" in text  # the PID's, under [pid]
+    assert text.index("[pid]") < text.index("# kp = [159.0") < text.index("[smc]")
+    assert load_config(path) == config
+    faster = text.replace("bandwidth = 5.0", "bandwidth = 10.0")
+    assert used(config_from_dict(tomllib.loads(faster)), arm).pid["kd"] == (63.6, 9.6)
+    pinned = text.replace("# kp = [159.0, 24.0]  # derived", "kp = [159.0, 24.0]")
+    pinned = pinned.replace("bandwidth = 5.0", "bandwidth = 10.0")
+    gains = used(config_from_dict(tomllib.loads(pinned)), arm)
+    assert gains.pid["kp"] == (159.0, 24.0) and gains.set_by_config == ("pid.kp",)
 
 
 def test_explicit_gains_override_the_rules(arm):
     """A gain given in the file is used as given; the others still come from the rules."""
-    cfg = config_from_dict({"pid": {"kp": [10, 20]}}, arm=arm)
+    cfg = config_from_dict({"pid": {"kp": [10, 20]}})
     assert cfg.pid.kp == (10.0, 20.0)
-    assert cfg.pid.ki == default_config(arm).pid.ki
+    gains = used(cfg, arm)
+    assert gains.pid["kp"] == (10.0, 20.0) and gains.set_by_config == ("pid.kp",)
+    assert gains.pid["ki"] == used(default_config(), arm).pid["ki"]
 
 
 @pytest.mark.parametrize(
@@ -125,10 +170,10 @@ def test_explicit_gains_override_the_rules(arm):
         ({"smc": {"phi": 0.0}}, ["[smc] phi", "> 0"]),
     ],
 )
-def test_bad_config_names_the_key(arm, data, words):
+def test_bad_config_names_the_key(data, words):
     """An unknown section or key, or a bad value, is a ConfigurationError naming it."""
     with pytest.raises(ConfigurationError) as info:
-        config_from_dict(data, source="my.toml", arm=arm)
+        config_from_dict(data, source="my.toml")
     message = str(info.value)
     assert message.startswith("my.toml: ")
     for word in words:
@@ -155,27 +200,26 @@ def test_cli_rejects_invalid_toml(tmp_path, capsys):
     assert "not valid TOML" in err and err.count("\n") == 1
 
 
-def test_scalar_gain_is_used_for_both_joints(arm, tmp_path):
+def test_scalar_gain_is_used_for_both_joints(tmp_path):
     """A gain or torque limit given as one number in TOML is the same per-joint value for both
     joints, exactly as the two-entry list would be."""
     path = tmp_path / "scalar.toml"
     path.write_text("[pid]\nkp = 5.0\n[smc]\nphi = 0.2\n[fairness]\ntorque_limit = 30\n")
-    scalar = load_config(path, arm=arm)
+    scalar = load_config(path)
     listed = config_from_dict(
         {
             "pid": {"kp": [5.0, 5.0]},
             "smc": {"phi": [0.2, 0.2]},
             "fairness": {"torque_limit": [30, 30]},
         },
-        arm=arm,
     )
     assert scalar == listed
     assert scalar.pid.kp == (5.0, 5.0)
 
 
-def test_multiple_of_dt_accepts_whole_ratios(arm):
+def test_multiple_of_dt_accepts_whole_ratios():
     """A control period of exactly 5 plant steps (a ratio not exact in binary) is accepted."""
-    cfg = config_from_dict({"chattering": {"dt": 2e-4, "control_dt": 1e-3}}, arm=arm)
+    cfg = config_from_dict({"chattering": {"dt": 2e-4, "control_dt": 1e-3}})
     assert cfg.chattering.control_dt == 1e-3
 
 

@@ -8,7 +8,8 @@ import numpy as np
 
 from pinarm.study.claims import claim_bullets, settles_before, verdict
 from pinarm.study.figures import FIGURES
-from pinarm.study.summary import UNDERSHOOT_SHOWN, build_tables
+from pinarm.study.summary import build_tables
+from pinarm.study.tables import UNDERSHOOT_SHOWN
 
 
 def _wrong_way(q: np.ndarray, start: np.ndarray, target: np.ndarray) -> np.ndarray:
@@ -50,7 +51,10 @@ def test_fairness_table_shows_undershoot_measured_from_the_run(short_run):
     start, target = np.array(poses.rest), np.array(poses.pick)
     table = build_tables(results)["fairness"]
     keys = [c.key for c in table.columns]
-    expected = {n: _wrong_way(run.q, start, target) for n, run in results.fairness.runs.items()}
+    expected = {  # by the row's name: the controller's label
+        results.label(kind): _wrong_way(run.q, start, target)
+        for kind, run in results.fairness.runs.items()
+    }
     shown = any(np.max(e) > UNDERSHOOT_SHOWN for e in expected.values())
     assert ("undershoot_2" in keys) == shown
     assert shown, "the short E2 run is expected to undershoot somewhere (SMC joint 2)"

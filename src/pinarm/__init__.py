@@ -1,6 +1,7 @@
 """pinarm: a robot arm's rigid-body dynamics to load, check, control, measure and watch."""
 
 from pinarm import metrics
+from pinarm._version import __version__ as __version__
 from pinarm.arm import Arm, load_arm, robot_names
 from pinarm.controllers import (
     PID,
@@ -24,8 +25,6 @@ from pinarm.errors import (
 )
 from pinarm.references import FunctionReference, PickAndPlace, Quintic, Reference, Sinusoid, Step
 from pinarm.simulation import SimulationResult, simulate
-
-__version__ = "0.1.0"
 
 _LAZY = ("analytic", "study", "viz")
 """Subpackages imported on first use (``pinarm.viz`` loads meshcat, ``pinarm.study`` matplotlib)."""

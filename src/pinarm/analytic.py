@@ -26,25 +26,9 @@ and the equation of motion :math:`\tau = M(q)\ddot q + C(q,\dot q)\dot q + g(q)`
 
 where C comes from the Christoffel symbols of M, so that :math:`\dot M - 2C` is skew-symmetric.
 
-Errata — what the paper prints, and the correction used here:
-
-1. **Eq. 3**: :math:`y_2 = l_1 \sin\theta_2 + l_2 \sin(\theta_1+\theta_2)` — the first term must
-   be :math:`l_1 \sin\theta_1` (link 2's elbow sits at the tip of link 1).
-2. **M11** mixes :math:`l_{c2}` and :math:`l_2`:
-   :math:`m_2(l_1^2 + 2 l_1 l_{c2} \cos\theta_2 + l_2^2) + m_1 l_1^2`; consistently it is
-   :math:`m_2(l_1^2 + 2 l_1 l_{c2} c_2 + l_{c2}^2) + m_1 l_{c1}^2` (equal for the point-mass arm).
-3. **M12** is printed twice, once as :math:`m_2 l_1 l_2 \cos\theta_2 + m_2 l_3` with an undefined
-   :math:`l_3`; it is :math:`m_2 l_1 l_{c2} c_2 + m_2 l_{c2}^2`.
-4. **C11** is printed as :math:`m_2 l_1 l_2 \sin\theta_2 (2\theta_1 + \theta_2)\theta_2`: the minus
-   sign and the velocity dots are missing; the Coriolis torque is
-   :math:`-m_2 l_1 l_2 s_2 (2\dot\theta_1 + \dot\theta_2)\dot\theta_2` (and C21 is
-   :math:`+m_2 l_1 l_2 s_2 \dot\theta_1^2`, printed without dots).
-5. **g(q)** is printed with :math:`-\sin` terms, which contradicts the paper's own kinematics
-   (eqs. 1–3, angles from the horizontal) and potential energy (eq. 10,
-   :math:`P = m g l \sin\theta`): :math:`g = \partial P / \partial q` gives :math:`+\cos` terms.
-6. **Eqs. 17 and 21** add the PID output to :math:`\ddot q` directly,
-   :math:`\ddot q = M^{-1}(-C - g) + F`; a joint torque must pass through the inverse inertia,
-   :math:`\ddot q = M^{-1}(F - C\dot q - g)`.
+The paper prints several of these terms wrongly (eq. 3, M11, M12, C11, C21, g and eqs. 17/21).
+The errata and their corrections are listed once, in :data:`pinarm.study.paper.MODEL_ERRATA`;
+the equations above are the corrected ones.
 
 :func:`paper_printed_terms` evaluates the printed equations literally, so that the size of each error
 can be shown as numbers.

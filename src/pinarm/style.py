@@ -13,6 +13,14 @@ from dataclasses import dataclass
 RGB = tuple[float, float, float]
 
 
+def rgb(color: str) -> RGB:
+    """``"#rrggbb"`` as RGB in [0, 1]."""
+    h = color.lstrip("#")
+    if len(h) != 6:
+        raise ValueError(f"expected a color as #rrggbb, got {color!r}")
+    return (int(h[0:2], 16) / 255, int(h[2:4], 16) / 255, int(h[4:6], 16) / 255)
+
+
 @dataclass(frozen=True)
 class LineStyle:
     """A line's look: ``color`` as ``#rrggbb`` and a matplotlib ``linestyle``."""
@@ -47,11 +55,3 @@ SWITCHING_STYLES: dict[str, LineStyle] = {
 
 CONTROLLER_COLORS: dict[str, RGB] = {kind: s.rgb for kind, s in CONTROLLER_STYLES.items()}
 """RGB in [0, 1] by controller kind, for the animations."""
-
-
-def rgb(color: str) -> RGB:
-    """``"#rrggbb"`` as RGB in [0, 1]."""
-    h = color.lstrip("#")
-    if len(h) != 6:
-        raise ValueError(f"expected a color as #rrggbb, got {color!r}")
-    return (int(h[0:2], 16) / 255, int(h[2:4], 16) / 255, int(h[4:6], 16) / 255)

@@ -43,6 +43,7 @@ def add_compare(sub: Any) -> None:
 def run_compare(args: argparse.Namespace) -> int:
     """Run the study with the parsed arguments; returns the exit status."""
     from pinarm import study
+    from pinarm.study.paper import table2_text
     from pinarm.study.progress import TerminalProgress
 
     config = study.load_config(args.config) if args.config else study.default_config()
@@ -64,7 +65,7 @@ def run_compare(args: argparse.Namespace) -> int:
             f"Table 2, {key.upper()}: settling {_fmt(row['settling_time'])} s, "
             f"overshoot {_fmt(row['overshoot'])} %"
         )
-    print("(paper: PID 5 / 7 s, 71 / 44 %; SMC 0.58 / 0.69 s, 0 / 0 %)")
+    print(f"(paper: {table2_text()})")
     sys.stdout.flush()
     return 0
 

@@ -145,6 +145,14 @@ def smc_uncertainty(
     return uncertainty, max_gravity
 
 
+def reaching_margin(
+    lam: npt.ArrayLike, largest_step: npt.ArrayLike, reaching_time: float
+) -> np.ndarray:
+    """η_i = Λ_i |Δq_i|_max / t_r, the design rule's reaching margin [rad/s²] (:func:`smc_robust`)."""
+    steps = np.abs(np.asarray(largest_step, dtype=float))
+    return np.asarray(lam, dtype=float) * steps / reaching_time
+
+
 def smc_robust(
     arm: Arm,
     bandwidth: float,
@@ -168,8 +176,7 @@ def smc_robust(
     if uncertainty is None:
         uncertainty, _ = smc_uncertainty(arm, spec)
     lam = np.full(arm.nv, w)
-    margin = lam * np.abs(np.asarray(largest_step, dtype=float)) / spec.reaching_time
-    k = uncertainty + margin
+    k = uncertainty + reaching_margin(lam, largest_step, spec.reaching_time)
     phi = np.maximum(k * control_period / spec.layer_rate, 1e-9)
     return {"lam": _list(lam), "k": _list(k), "phi": _list(phi)}
 

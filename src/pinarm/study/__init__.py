@@ -1,13 +1,24 @@
 """The paper's study, rebuilt: PID vs sliding mode control on its two-link arm (``pinarm compare``).
 
 >>> from pinarm import study
->>> config = study.default_config()            # gains from the design rules
->>> results = study.run_study(config)           # experiments A–E
+>>> config = study.default_config()            # every default; no gain set
+>>> results = study.run_study(config)           # experiments A–E, gains from the design rules
 >>> paths = study.write_outputs(results, "out/compare")   # report.md/.html, metrics.json, PNGs
 >>> # ... and the animation pages of study.ANIMATIONS, unless config.output.animations is False
 
 :func:`compare` does the last two steps at once; :func:`load_config` and :func:`save_config` read
-and write the TOML config that ``pinarm compare --config`` accepts.
+and write the TOML config that ``pinarm compare --config`` accepts. ``results.gains`` holds the
+gains the run used (the config's where it sets one, the design rules' elsewhere); the experiments'
+results are keyed by controller kind (``results.regulation.steps["smc"]``), and
+``results.label(kind)`` is a kind's name in tables and legends.
+
+The other public names are the pieces notebook 02 builds its walk through the study from: the
+figures (:data:`FIGURES`), the report's blocks and Markdown (:class:`Bullets`, :class:`TableBlock`,
+:func:`to_markdown`, :func:`format_value`), the claims (:func:`claim_bullets`), the paper's
+Table 2 (:data:`PAPER_TABLE2`), the step figures and predictions (:func:`step_figures`,
+:func:`pid_step`, :func:`smc_step`) and the controllers' keyword arguments
+(:func:`controller_gains`, with :func:`pinarm.controllers.factory.make_controller`, and
+:func:`sim_options`).
 """
 
 from __future__ import annotations
@@ -15,6 +26,8 @@ from __future__ import annotations
 from pathlib import Path
 
 from pinarm.study.animations import ANIMATIONS, AnimationFile
+from pinarm.study.blocks import Bullets, TableBlock
+from pinarm.study.claims import claim_bullets
 from pinarm.study.config import StudyConfig
 from pinarm.study.config_io import (
     config_from_dict,
@@ -23,11 +36,17 @@ from pinarm.study.config_io import (
     load_config,
     save_config,
 )
-from pinarm.study.design import GainDesign, design_gains
+from pinarm.study.design import GainDesign, StudyGains, design_gains, gains_used
 from pinarm.study.experiments import Progress
-from pinarm.study.report import OUTPUTS, write_outputs
+from pinarm.study.figures import FIGURES
+from pinarm.study.measure import step_figures
+from pinarm.study.paper import TABLE2 as PAPER_TABLE2
+from pinarm.study.predictions import pid_step, smc_step
+from pinarm.study.report import OUTPUTS, to_markdown, write_outputs
 from pinarm.study.runner import RUNS, StudyResults, run_study
+from pinarm.study.scenarios import controller_gains, sim_options
 from pinarm.study.summary import build_tables, metrics_document, table2
+from pinarm.study.tables import format_value
 
 
 def compare(
@@ -51,22 +70,36 @@ def compare(
 
 __all__ = [
     "ANIMATIONS",
+    "FIGURES",
     "OUTPUTS",
+    "PAPER_TABLE2",
     "RUNS",
     "AnimationFile",
+    "Bullets",
     "GainDesign",
     "StudyConfig",
+    "StudyGains",
     "StudyResults",
+    "TableBlock",
     "build_tables",
+    "claim_bullets",
     "compare",
     "config_from_dict",
     "config_to_dict",
+    "controller_gains",
     "default_config",
     "design_gains",
+    "format_value",
+    "gains_used",
     "load_config",
     "metrics_document",
+    "pid_step",
     "run_study",
     "save_config",
+    "sim_options",
+    "smc_step",
+    "step_figures",
     "table2",
+    "to_markdown",
     "write_outputs",
 ]

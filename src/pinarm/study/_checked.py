@@ -44,8 +44,11 @@ class Checked:
         minimum: float | None = None,
         positive: bool = False,
         broadcast: bool = False,
+        optional: bool = False,
     ) -> None:
         value = getattr(self, name)
+        if optional and value is None:
+            return  # left to the design rules
         if broadcast and isinstance(value, (int, float)) and not isinstance(value, bool):
             value = (value,) * NJOINTS  # one number for every joint
         if isinstance(value, (str, bytes)) or not hasattr(value, "__len__"):

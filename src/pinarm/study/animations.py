@@ -16,9 +16,8 @@ from pathlib import Path
 from typing import Any
 
 from pinarm.arm import Arm
-from pinarm.arm.load import load_arm
-from pinarm.study.figures import STYLE
 from pinarm.study.runner import StudyResults
+from pinarm.style import CONTROLLER_STYLES, RGB
 
 ANIMATIONS = (
     "animation_A_uncompensated.html",
@@ -55,17 +54,18 @@ class _Page:
     reference: bool = True
 
     @property
-    def colors(self) -> list[tuple[float, float, float]]:
-        """Each run's color in the report's figures (PID red, SMC blue)."""
-        from matplotlib.colors import to_rgb
-
-        return [to_rgb(STYLE[name.split(" ")[0]]["color"]) for name in self.controllers]
+    def colors(self) -> list[RGB]:
+        """Each run's color in the report's figures (PID red, SMC blue), by controller kind."""
+        return [CONTROLLER_STYLES[kind].rgb for kind in self.controllers]
 
 
-def _pair(runs: dict[str, Any]) -> list[tuple[str, Any]]:
-    """The paper's pair, PID then SMC, from an experiment's runs by label."""
-    smc = next(name for name in runs if name.startswith("SMC"))
-    return [("PID", runs["PID"]), (smc, runs[smc])]
+PAIR = ("pid", "smc")
+"""The paper's pair, the controller kinds the comparison pages show (PID left)."""
+
+
+def _pair(r: StudyResults, runs: dict[str, Any]) -> list[tuple[str, Any]]:
+    """(label, run) of the paper's pair, PID then SMC, from an experiment's runs by kind."""
+    return [(r.label(kind), runs[kind]) for kind in PAIR]
 
 
 def _uncompensated(r: StudyResults, arm: Arm) -> _Page:
@@ -74,13 +74,13 @@ def _uncompensated(r: StudyResults, arm: Arm) -> _Page:
         title=f"Experiment A: the arm without control (zero torque), released from "
         f"{list(c.q0)} rad",
         caption=f"the double pendulum swings for {c.duration:g} s and never settles.",
-        runs=[(arm, r.uncompensated.run, "zero torque")],
+        runs=[(arm, r.uncompensated.run, r.label("none"))],
         reference=False,
     )
 
 
 def _regulation(r: StudyResults, arm: Arm) -> _Page:
-    pair = _pair(r.regulation.runs)
+    pair = _pair(r, r.regulation.runs)
     place = r.regulation.moves[1].t0
     return _Page(
         title=f"Experiment B: rest → pick, then → place at t = {place:g} s: "
@@ -88,26 +88,26 @@ def _regulation(r: StudyResults, arm: Arm) -> _Page:
         caption="the two controllers side by side on one clock, with the desired end-effector "
         "position (green) and each end effector's path.",
         runs=[(arm, run, name) for name, run in pair],
-        controllers=tuple(name for name, _ in pair),
+        controllers=PAIR,
     )
 
 
 def _tracking(r: StudyResults, arm: Arm) -> _Page:
     c = r.config.tracking
-    pair = _pair(r.tracking.runs)
+    pair = _pair(r, r.tracking.runs)
     return _Page(
         title=f"Experiment C: sinusoidal tracking at {list(c.frequency)} Hz: "
         + " vs ".join(name for name, _ in pair),
         caption=f"{c.duration:g} s of tracking from rest on the reference, side by side.",
         runs=[(arm, run, name) for name, run in pair],
-        controllers=tuple(name for name, _ in pair),
+        controllers=PAIR,
     )
 
 
 def _robustness(r: StudyResults, arm: Arm) -> _Page:
     c = r.config.robustness
     plant = arm.with_payload(c.payload)
-    pair = _pair(r.robustness.runs)
+    pair = _pair(r, r.robustness.runs)
     return _Page(
         title=f"Experiment E1: rest → pick with an unknown {c.payload:g} kg payload and a "
         f"{list(c.disturbance)} N·m disturbance from t = {c.disturbance_time:g} s: "
@@ -115,7 +115,7 @@ def _robustness(r: StudyResults, arm: Arm) -> _Page:
         caption="the plant carries the payload at the end effector (not drawn; the controllers' "
         "model lacks it).",
         runs=[(plant, run, f"{name}, plant +{c.payload:g} kg") for name, run in pair],
-        controllers=tuple(name for name, _ in pair),
+        controllers=PAIR,
     )
 
 
@@ -130,21 +130,21 @@ def write_animations(results: StudyResults, folder: str | Path) -> list[Animatio
     Returns:
         The pages written, in the report's order.
     """
-    from pinarm import viz
+    from pinarm.viz import record, record_comparison  # meshcat: loaded only to write pages
 
     fps = results.config.output.fps
-    arm = load_arm(gravity=results.config.arm.gravity)
+    arm = results.arm
     written = []
     for name, make in PAGES.items():
         page = make(results, arm)
         if len(page.runs) == 1:
             plant, run, label = page.runs[0]
             reference = None if page.reference else False  # None: the run's own q_ref
-            recording = viz.record(
+            recording = record(
                 plant, run, fps=fps, label=label, title=page.title, reference=reference
             )
         else:
-            recording = viz.record_comparison(
+            recording = record_comparison(
                 page.runs, fps=fps, reference=page.reference, title=page.title, colors=page.colors
             )
         path = recording.save(Path(folder) / name)

@@ -1,11 +1,12 @@
-"""The paper's claims with the verdict our numbers give, and the paper's errata."""
+"""The paper's claims (:mod:`pinarm.study.paper`) with the verdict our numbers give."""
 
 from __future__ import annotations
 
 import numpy as np
 
+from pinarm.study import paper
 from pinarm.study.runner import StudyResults
-from pinarm.study.tables import PAPER_TABLE2, format_value
+from pinarm.study.tables import format_value
 
 
 def _pair(xs: np.ndarray | list[float], unit: str) -> str:
@@ -45,8 +46,7 @@ NEITHER_SETTLED = "neither settles within the window on some joint"
 def claim_bullets(r: StudyResults) -> tuple[str, ...]:
     """One bullet per claim of the paper: what it says, what we measured, and the verdict."""
     steps = r.regulation.steps
-    smc = next(n for n in steps if n.startswith("SMC"))
-    pid1, smc1 = steps["PID"][0], steps[smc][0]
+    pid1, smc1 = steps["pid"][0], steps["smc"][0]
     faster = settles_before(smc1.settling_time, pid1.settling_time)
     overshoots = np.concatenate([smc1.overshoot, pid1.overshoot])
     shapes: bool | None = None
@@ -54,40 +54,36 @@ def claim_bullets(r: StudyResults) -> tuple[str, ...]:
         no_overshoot = bool(np.all(np.asarray(smc1.overshoot) < 0.5))
         pid_overshoots = bool(np.all(np.asarray(pid1.overshoot) > 0.5))
         shapes = no_overshoot and pid_overshoots
-    paper = PAPER_TABLE2
     measured = np.concatenate([smc1.settling_time, pid1.settling_time])
     close: bool | None = (
         None
         if np.any(np.isnan(measured))
-        else bool(
-            np.all(
-                np.abs(np.asarray(smc1.settling_time) - paper["smc"]["settling_time"])
-                <= 0.25 * np.asarray(paper["smc"]["settling_time"])
-            )
-            and np.all(
-                np.abs(np.asarray(pid1.settling_time) - paper["pid"]["settling_time"])
-                <= 0.25 * np.asarray(paper["pid"]["settling_time"])
-            )
+        else all(
+            _within(steps[kind][0].settling_time, paper.TABLE2[kind]["settling_time"])
+            for kind in ("smc", "pid")
         )
     )
     tr = r.tracking
-    tracks = bool(np.all(tr.rms[smc] < tr.rms["PID"]))
+    tracks = bool(np.all(tr.rms["smc"] < tr.rms["pid"]))
     ch = r.chattering
     calmer = bool(
         np.all(ch.variation["sat"] < ch.variation["sign"])
         and np.all(ch.variation["tanh"] < ch.variation["sign"])
     )
     drift = r.uncompensated.drift / max(r.uncompensated.exchanged, 1e-300)
+    claim = paper.CLAIMS
+    t2 = paper.TABLE2
     return (
-        'Fig. 2, "the system does not regulate without a controller": the zero-torque arm swings '
+        f"{claim['uncontrolled']}: the zero-torque arm swings "
         f"without settling while conserving energy (relative drift {drift:.1e}) — {verdict(True)}.",
-        f"Table 2, the SMC settles faster than the PID: SMC {_pair(smc1.settling_time, 's')}, PID "
+        f"{claim['faster']}: SMC {_pair(smc1.settling_time, 's')}, PID "
         f"{_pair(pid1.settling_time, 's')} — {verdict(faster, NEITHER_SETTLED)}.",
-        f"Table 2, SMC 0 % overshoot, PID overshoots: SMC {_pair(smc1.overshoot, '%')}, PID "
+        f"{claim['overshoot']}: SMC {_pair(smc1.overshoot, '%')}, PID "
         f"{_pair(pid1.overshoot, '%')} — {verdict(shapes)}.",
-        "Table 2's numbers themselves (PID 5 / 7 s, 71 / 44 %; SMC 0.58 / 0.69 s): "
+        f"Table 2's numbers themselves (PID {paper.table2_numbers('pid')}; SMC "
+        f"{_pair(t2['smc']['settling_time'], 's')}): "
         + (
-            f"{verdict(True)} within 25 %."
+            f"{verdict(True)} within {100 * paper.TABLE2_TOLERANCE:g} %."
             if close
             else f"{verdict(None, 'a settling time was not reached within the window')}."
             if close is None
@@ -95,9 +91,9 @@ def claim_bullets(r: StudyResults) -> tuple[str, ...]:
             "paper does not give; ours follow from stated rules (section 2) and are not tuned "
             "toward the paper's."
         ),
-        "Figs. 7–8, the SMC tracks a sinusoid better than the PID: RMS error after the transient "
-        f"SMC {_pair(tr.rms[smc], 'rad')}, PID {_pair(tr.rms['PID'], 'rad')} — {verdict(tracks)}.",
-        "Abstract, the boundary layer mitigates chattering: torque total variation "
+        f"{claim['tracking']}: RMS error after the transient "
+        f"SMC {_pair(tr.rms['smc'], 'rad')}, PID {_pair(tr.rms['pid'], 'rad')} — {verdict(tracks)}.",
+        f"{claim['chattering']}: torque total variation "
         f"sign {_pair(ch.variation['sign'], 'N·m/s')}, sat {_pair(ch.variation['sat'], 'N·m/s')} "
         f"(controller sampled at {1e3 * r.config.chattering.control_dt:g} ms) — {verdict(calmer)}.",
         "Not in the paper: the nominal-case advantage is mostly the model's (CTC-PD, without "
@@ -113,31 +109,11 @@ def claim_bullets(r: StudyResults) -> tuple[str, ...]:
 
 def _e2_ordering(r: StudyResults) -> bool | None:
     steps = r.fairness.steps
-    smc = next(n for n in steps if n.startswith("SMC"))
-    return settles_before(steps[smc].settling_time, steps["PID"].settling_time)
+    return settles_before(steps["smc"].settling_time, steps["pid"].settling_time)
 
 
-def errata_bullets() -> tuple[str, ...]:
-    """The paper's errata: the model's (as listed in :mod:`pinarm.analytic`) and the control part's."""
-    return (
-        "Eq. 3: y2 = l1 sin θ2 + l2 sin(θ1 + θ2) must read l1 sin θ1 (the elbow sits at link 1's "
-        "tip).",
-        "M11 mixes l_c2 and l2; M12 is printed twice, once with an undefined l3: M12 = m2 l1 l_c2 "
-        "cos θ2 + m2 l_c2².",
-        "C11 lacks its minus sign and its velocity dots: −m2 l1 l2 sin θ2 (2θ̇1 + θ̇2) θ̇2; C21 = "
-        "m2 l1 l2 sin θ2 θ̇1² (dots missing too).",
-        "g(q) is printed with −sin terms; the paper's own kinematics and potential energy "
-        "(eq. 10, P = m g l sin θ) give +cos: g1 = (m1 + m2) g l1 cos θ1 + m2 g l2 cos(θ1 + θ2), "
-        "g2 = m2 g l2 cos(θ1 + θ2).",
-        "Eqs. 17 and 21 add the PID output to q̈; a torque must pass through M⁻¹: "
-        "q̈ = M⁻¹(F − C q̇ − g).",
-        "Eq. 14 uses Kp for the derivative term (Kp ė); eqs. 15–16 use θ for θ̇ in −K_D θ.",
-        "Eqs. 24–29: s = (d/dt + λ) x̃ is printed as x̃ + λx̃ (a dot missing), and the equivalent "
-        "control as ẍ_d + λẋ (or λx) where ẍ_d − λ x̃̇ follows from ṡ = 0; the law is written for "
-        "ẍ = f + u without saying how u becomes a joint torque (here: through M̂, computed torque).",
-        "Eq. 30's saturation is garbled (−1 for s/Φ < 0, 0 inside the layer, 1 for s/Φ < −1); "
-        "the standard one is used: s/Φ inside the layer, sign(s) outside.",
-        "Table 2 and the text disagree: the text gives 6.5 s for the PID's joint 2 (table: 7 s) "
-        "and 0.54 / 0.71 s for the SMC (table: 0.58 / 0.69 s); the settling criterion is not "
-        "stated.",
-    )
+def _within(ours: np.ndarray, theirs: list[float]) -> bool:
+    """Whether every joint's figure is within :data:`~pinarm.study.paper.TABLE2_TOLERANCE` of
+    the paper's."""
+    theirs_ = np.asarray(theirs)
+    return bool(np.all(np.abs(np.asarray(ours) - theirs_) <= paper.TABLE2_TOLERANCE * theirs_))

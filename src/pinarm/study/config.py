@@ -6,9 +6,15 @@ numbers. Every section validates its values when it is built and raises a
 (joint 1, joint 2); a gain (``pid``, ``smc``, ``ctc``) or the torque limit may also be one number,
 used for both joints. Angles are in [rad], times in [s], torques in [N·m].
 
-The gain sections (``pid``, ``smc``, ``ctc``) and the fairness torque limit have no fixed defaults:
-:func:`pinarm.study.default_config` derives them from :class:`DesignSettings` by the rules of
-:mod:`pinarm.study.design`.
+The gains (``kp``, ``ki``, ``kd`` of ``pid``; ``lam``, ``k``, ``phi`` of ``smc``; ``kp``, ``kd`` of
+``ctc``) and the fairness ``torque_limit`` are ``None`` unless set: :func:`pinarm.study.run_study`
+then derives them from :class:`DesignSettings` (and the poses, the arm and the control period) by
+the rules of :mod:`pinarm.study.design`, so that editing ``[design]`` changes them. A gain that is
+set is used as given. :class:`pinarm.study.StudyResults` holds the gains a run used.
+
+Gravity: the study runs the paper's arm at the paper's g = 9.8 m/s² (``[arm] gravity``, the one
+place the study's value is written; every command that reproduces the study takes it from here).
+Every other arm gets :func:`pinarm.load_arm`'s default, the standard 9.81 m/s².
 """
 
 from __future__ import annotations
@@ -34,7 +40,8 @@ class ArmSettings(Checked):
     """The simulated arm: the paper's two-link arm (Table 1).
 
     Attributes:
-        gravity: gravity [m/s²] (the paper uses 9.8).
+        gravity: gravity [m/s²]: the paper's 9.8, not :func:`pinarm.load_arm`'s 9.81 (see the
+            module docstring).
     """
 
     gravity: float = 9.8
@@ -140,20 +147,20 @@ class PIDSettings(Checked):
     """Independent-joint PID gains (the paper's eqs. 15–16).
 
     Attributes:
-        kp: proportional gains [N·m/rad].
-        ki: integral gains [N·m/(rad·s)].
-        kd: derivative gains [N·m·s/rad].
+        kp: proportional gains [N·m/rad]; ``None``: the design rule's.
+        ki: integral gains [N·m/(rad·s)]; ``None``: the design rule's.
+        kd: derivative gains [N·m·s/rad]; ``None``: the design rule's.
         derivative: ``"measurement"`` (−Kd q̇, the paper's form) or ``"error"`` (Kd ė).
     """
 
-    kp: Vec
-    ki: Vec
-    kd: Vec
+    kp: Vec | None = None
+    ki: Vec | None = None
+    kd: Vec | None = None
     derivative: str = "measurement"
 
     def __post_init__(self) -> None:
         for name in ("kp", "ki", "kd"):
-            self._vector(name, minimum=0.0, broadcast=True)
+            self._vector(name, minimum=0.0, broadcast=True, optional=True)
         self._choice("derivative", ("measurement", "error"))
 
 
@@ -162,22 +169,22 @@ class SMCSettings(Checked):
     """Computed-torque sliding mode gains.
 
     Attributes:
-        lam: sliding-surface slopes Λ (error bandwidth) [1/s].
-        k: switching gains K [rad/s²].
-        phi: boundary-layer widths Φ [rad/s].
+        lam: sliding-surface slopes Λ (error bandwidth) [1/s]; ``None``: the design rule's.
+        k: switching gains K [rad/s²]; ``None``: the design rule's.
+        phi: boundary-layer widths Φ [rad/s]; ``None``: the design rule's.
         switching: the switching function of experiments B, C and E: ``"sat"``, ``"sign"`` or
             ``"tanh"``.
     """
 
-    lam: Vec
-    k: Vec
-    phi: Vec
+    lam: Vec | None = None
+    k: Vec | None = None
+    phi: Vec | None = None
     switching: str = "sat"
 
     def __post_init__(self) -> None:
-        self._vector("lam", minimum=0.0, broadcast=True)
-        self._vector("k", minimum=0.0, broadcast=True)
-        self._vector("phi", positive=True, broadcast=True)
+        self._vector("lam", minimum=0.0, broadcast=True, optional=True)
+        self._vector("k", minimum=0.0, broadcast=True, optional=True)
+        self._vector("phi", positive=True, broadcast=True, optional=True)
         self._choice("switching", ("sat", "sign", "tanh"))
 
 
@@ -186,16 +193,16 @@ class CTCSettings(Checked):
     """Computed-torque PD gains (the textbook model-based baseline, not in the paper).
 
     Attributes:
-        kp: position gains [1/s²].
-        kd: velocity gains [1/s].
+        kp: position gains [1/s²]; ``None``: the design rule's.
+        kd: velocity gains [1/s]; ``None``: the design rule's.
     """
 
-    kp: Vec
-    kd: Vec
+    kp: Vec | None = None
+    kd: Vec | None = None
 
     def __post_init__(self) -> None:
-        self._vector("kp", minimum=0.0, broadcast=True)
-        self._vector("kd", minimum=0.0, broadcast=True)
+        self._vector("kp", minimum=0.0, broadcast=True, optional=True)
+        self._vector("kd", minimum=0.0, broadcast=True, optional=True)
 
 
 @dataclass(frozen=True)
@@ -222,13 +229,13 @@ class OutputSettings(Checked):
 
 @dataclass(frozen=True)
 class StudyConfig:
-    """Every setting of ``pinarm compare``; build the default with
-    :func:`pinarm.study.default_config`, read one with :func:`pinarm.study.load_config`."""
+    """Every setting of ``pinarm compare``: ``StudyConfig()`` (or
+    :func:`pinarm.study.default_config`) is the default, :func:`pinarm.study.load_config` reads one."""
 
-    pid: PIDSettings
-    smc: SMCSettings
-    ctc: CTCSettings
-    fairness: FairnessSettings
+    pid: PIDSettings = field(default_factory=PIDSettings)
+    smc: SMCSettings = field(default_factory=SMCSettings)
+    ctc: CTCSettings = field(default_factory=CTCSettings)
+    fairness: FairnessSettings = field(default_factory=FairnessSettings)
     arm: ArmSettings = field(default_factory=ArmSettings)
     simulation: SimulationSettings = field(default_factory=SimulationSettings)
     design: DesignSettings = field(default_factory=DesignSettings)
@@ -267,4 +274,4 @@ DERIVED = {
     "ctc": ("kp", "kd"),
     "fairness": ("torque_limit",),
 }
-"""Keys that, when a config file leaves them out, the design rules fill in."""
+"""The keys that are ``None`` unless set: the runner derives them by the design rules."""

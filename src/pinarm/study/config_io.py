@@ -1,9 +1,10 @@
-"""Read and write a :class:`StudyConfig` as TOML; build the default one.
+"""Read and write a :class:`StudyConfig` as TOML; build the default one. Plain I/O: no arm, no rules.
 
 A config file may give any subset of the keys: the others keep their defaults, and gains it leaves out
-are derived by the design rules (:mod:`pinarm.study.design`) from its ``[design]``, ``[poses]``,
-``[arm]`` and ``[simulation]`` sections. A file written by :func:`save_config` holds every key, so
-that reading it back gives an equal config.
+stay unset (``None``), to be derived by the design rules (:mod:`pinarm.study.design`) from its
+``[design]``, ``[poses]``, ``[arm]`` and ``[simulation]`` sections when the study runs. A file
+written by :func:`save_config` holds every key that is set, so that reading it back gives an equal
+config; given the gains a run used, it also lists the derived ones as comments.
 """
 
 from __future__ import annotations
@@ -12,15 +13,16 @@ import dataclasses
 import sys
 from collections.abc import Mapping
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import tomli_w
 
-from pinarm.arm import Arm
-from pinarm.arm.load import load_arm
 from pinarm.errors import ConfigurationError
 from pinarm.study.config import DERIVED, SECTION_ORDER, StudyConfig
-from pinarm.study.design import design_gains
+
+if TYPE_CHECKING:
+    from pinarm.arm import Arm
+    from pinarm.study.design import StudyGains
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -31,8 +33,9 @@ HEADER = """\
 # pinarm compare: every setting of the study. `pinarm compare --config THIS_FILE` reproduces it.
 # Units: angles [rad], times [s], frequencies [Hz], masses [kg], torques [N·m]; per-joint values are
 # [joint 1, joint 2] (a gain or torque_limit may be one number, used for both joints). Keys left out
-# of a file keep their defaults; gains left out are derived from [design] by the rules of
-# pinarm.study.design.
+# of a file keep their defaults; gains left out are derived from [design], [poses], [arm] and
+# [simulation] by the rules of pinarm.study.design, so they follow edits of those sections. The
+# commented gains (# kp = ...) are the derived ones this run used: uncomment one to pin it.
 
 """
 
@@ -57,16 +60,20 @@ def _section_classes() -> list[type]:
 def config_from_dict(
     data: Mapping[str, Any], *, source: str = "config", arm: Arm | None = None
 ) -> StudyConfig:
-    """Build a config from nested mappings (a parsed TOML file), filling in defaults and gains.
+    """Build a config from nested mappings (a parsed TOML file), filling in defaults.
+
+    Gains left out stay ``None``: :func:`pinarm.study.run_study` derives them.
 
     Args:
         data: ``{section: {key: value}}``; every section and key is optional.
         source: where ``data`` came from, for error messages (a file name).
-        arm: the nominal arm for the gain rules; default the paper's arm at the config's gravity.
+        arm: unused (the gains are derived when the study runs, on the arm it loads); accepted so
+            that calls written for earlier versions keep working.
 
     Raises:
         ConfigurationError: an unknown section or key, or a bad value; the message names it.
     """
+    del arm
     types = _section_types()
     if not isinstance(data, Mapping):
         raise ConfigurationError(f"{source}: expected sections of keys, got {type(data).__name__}")
@@ -83,20 +90,9 @@ def config_from_dict(
                 raise ConfigurationError(
                     f"{source}: unknown key {key!r} in [{name}]; valid keys: {', '.join(valid)}"
                 )
-    sections: dict[str, Any] = {}
-    for name in SECTION_ORDER:
-        if name not in DERIVED:
-            sections[name] = _build(types[name], dict(data.get(name, {})), name, source)
-    if arm is None:
-        arm = load_arm(gravity=sections["arm"].gravity)
-    rules = design_gains(
-        arm, sections["design"], sections["poses"], sections["simulation"].control_period
-    )
-    derived = {"pid": rules.pid, "smc": rules.smc, "ctc": rules.ctc}
-    derived["fairness"] = {"torque_limit": rules.torque_limit}
-    for name in DERIVED:
-        body = {**derived[name], **dict(data.get(name, {}))}
-        sections[name] = _build(types[name], body, name, source)
+    sections = {
+        name: _build(types[name], dict(data.get(name, {})), name, source) for name in SECTION_ORDER
+    }
     return StudyConfig(**sections)
 
 
@@ -108,8 +104,10 @@ def _build(cls: type, body: dict[str, Any], section: str, source: str) -> Any:
 
 
 def default_config(arm: Arm | None = None) -> StudyConfig:
-    """The study's default config: the settings' defaults and the gains of the design rules."""
-    return config_from_dict({}, source="defaults", arm=arm)
+    """The study's default config, ``StudyConfig()``: every setting's default, no gain set (the
+    design rules give them when the study runs). ``arm`` is unused, accepted for older calls."""
+    del arm
+    return StudyConfig()
 
 
 def config_to_dict(config: StudyConfig) -> dict[str, dict[str, Any]]:
@@ -126,7 +124,8 @@ def config_to_dict(config: StudyConfig) -> dict[str, dict[str, Any]]:
 
 
 def load_config(path: str | Path, *, arm: Arm | None = None) -> StudyConfig:
-    """Read a TOML config file (see :func:`config_from_dict` for what may be left out).
+    """Read a TOML config file (see :func:`config_from_dict` for what may be left out; ``arm`` is
+    unused, accepted for older calls).
 
     Raises:
         ConfigurationError: the file is missing, not TOML, or holds an unknown key or bad value.
@@ -143,8 +142,34 @@ def load_config(path: str | Path, *, arm: Arm | None = None) -> StudyConfig:
     return config_from_dict(data, source=str(path), arm=arm)
 
 
-def save_config(config: StudyConfig, path: str | Path) -> Path:
-    """Write every setting as TOML that :func:`load_config` reads back to an equal config."""
+def save_config(config: StudyConfig, path: str | Path, *, gains: StudyGains | None = None) -> Path:
+    """Write every setting as TOML that :func:`load_config` reads back to an equal config.
+
+    Args:
+        config: the settings; only the gains it sets are written as keys.
+        path: the file.
+        gains: the gains a run used (:attr:`pinarm.study.StudyResults.gains`); those the config
+            does not set are written as comments under their section (``# kp = [...]``).
+    """
     path = Path(path)
-    path.write_text(HEADER + tomli_w.dumps(config_to_dict(config)), encoding="utf-8")
+    text = tomli_w.dumps(config_to_dict(config))
+    if gains is not None:
+        text = _with_derived(text, config, gains)
+    path.write_text(HEADER + text, encoding="utf-8")
     return path
+
+
+def _with_derived(text: str, config: StudyConfig, gains: StudyGains) -> str:
+    """``text`` with a comment line per derived gain, right under its section's header."""
+    used = {**{k: gains.of(k) for k in ("pid", "smc", "ctc")}}
+    used["fairness"] = {"torque_limit": gains.torque_limit}
+    for section, keys in DERIVED.items():
+        lines = [
+            f"# {key} = [{', '.join(repr(float(v)) for v in used[section][key])}]  # derived"
+            for key in keys
+            if getattr(getattr(config, section), key) is None
+        ]
+        header = f"[{section}]\n"
+        if lines:
+            text = text.replace(header, header + "\n".join(lines) + "\n", 1)
+    return text

@@ -1,5 +1,13 @@
 r"""The rules that choose the gains (the paper gives none), from :class:`DesignSettings`.
 
+Each rule is computed once, by name, in :mod:`pinarm.controllers.gains` (the PID's
+:func:`~pinarm.controllers.gains.pid_triple_pole`, the SMC's
+:func:`~pinarm.controllers.gains.smc_robust`, the computed-torque PD's
+:func:`~pinarm.controllers.gains.ctc_critical`, maxima over
+:func:`~pinarm.controllers.gains.workspace_poses`); this module feeds them the study's settings,
+adds the fairness torque limit and combines the result with the gains a config sets
+(:func:`gains_used`).
+
 All controllers share one error bandwidth ω (``design.bandwidth``), so that differences between them
 come from their structure, not from one of them being given larger gains.
 
@@ -23,22 +31,21 @@ rate: :math:`\Phi_i = K_i T_c / r` with the ``layer_rate`` r, so that the sample
 **Computed-torque PD** (a model-based baseline): a critically damped double pole at −ω,
 :math:`K_p = \omega^2,\ K_d = 2\omega`.
 
-**Torque limit** (fairness experiment): ``torque_factor`` times the largest gravity torque
+**Torque limit** (fairness experiment, this module's own rule): ``torque_factor`` times the largest gravity torque
 :math:`\max_q |g_i(q)|`, the usual actuator sizing with a margin above the static load.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
 from pinarm.arm import Arm
+from pinarm.controllers import gains as rules
 from pinarm.study._checked import Vec
-from pinarm.study.config import DesignSettings, PoseSettings
-
-GRID_POINTS = 73
-"""Samples per joint of the workspace grid over [−π, π] (5° apart)."""
+from pinarm.study.config import DesignSettings, PoseSettings, StudyConfig
 
 
 @dataclass(frozen=True)
@@ -70,17 +77,12 @@ class GainDesign:
     torque_limit: Vec
 
 
-def workspace_grid(n: int = GRID_POINTS) -> np.ndarray:
-    """Every pair of joint angles on an n × n grid over [−π, π]², shape (n², 2) [rad]."""
-    axis = np.linspace(-np.pi, np.pi, n)
-    q1, q2 = np.meshgrid(axis, axis, indexing="ij")
-    return np.column_stack([q1.ravel(), q2.ravel()])
-
-
 def design_gains(
     arm: Arm, design: DesignSettings, poses: PoseSettings, control_period: float
 ) -> GainDesign:
-    """Apply the design rules of this module to an arm.
+    """Apply the design rules to an arm, with maxima over
+    :func:`pinarm.controllers.gains.workspace_poses` (for the paper's arm, whose joints are limited
+    to ±π, a 73 × 73 grid over [−π, π]²).
 
     Args:
         arm: the nominal arm (the controllers' model).
@@ -88,45 +90,91 @@ def design_gains(
         poses: the pick-and-place poses (for the largest step).
         control_period: the controller's period T_c [s].
     """
-    grid = workspace_grid()
-    loaded = arm.with_payload(design.payload_bound)
-    d = np.asarray(design.disturbance_bound)
-    inertia = np.zeros(arm.nv)
-    max_gravity = np.zeros(arm.nv)
-    uncertainty = np.zeros(arm.nv)
-    for q in grid:
-        M = arm.mass_matrix(q)
-        g = arm.gravity(q)
-        inertia = np.maximum(inertia, np.diag(M))
-        max_gravity = np.maximum(max_gravity, np.abs(g))
-        M_inv = np.linalg.inv(M)
-        worst = np.abs(M_inv @ (loaded.gravity(q) - g)) + np.abs(M_inv) @ d
-        uncertainty = np.maximum(uncertainty, worst)
+    workspace = rules.workspace_poses(arm)
+    spec = rules.DesignSpec(
+        reaching_time=design.reaching_time,
+        payload_bound=design.payload_bound,
+        disturbance_bound=design.disturbance_bound,
+        layer_rate=design.layer_rate,
+    )
     w = design.bandwidth
+    inertia = rules.largest_inertia(arm, workspace)
+    uncertainty, max_gravity = rules.smc_uncertainty(arm, spec, workspace)
     steps = np.abs(np.subtract(poses.pick, poses.rest))
     steps = np.maximum(steps, np.abs(np.subtract(poses.place, poses.pick)))
-    lam = np.full(arm.nv, w)
-    margin = lam * steps / design.reaching_time
-    k = uncertainty + margin
-    phi = np.maximum(k * control_period / design.layer_rate, 1e-9)
+    smc = rules.smc_robust(
+        arm,
+        w,
+        largest_step=steps,
+        control_period=control_period,
+        spec=spec,
+        uncertainty=uncertainty,
+    )
     return GainDesign(
-        inertia=_vec(inertia),
-        max_gravity=_vec(max_gravity),
-        uncertainty=_vec(uncertainty),
-        margin=_vec(margin),
-        largest_step=_vec(steps),
+        inertia=rules.rounded(inertia),
+        max_gravity=rules.rounded(max_gravity),
+        uncertainty=rules.rounded(uncertainty),
+        margin=rules.rounded(
+            rules.reaching_margin(np.full(arm.nv, w), steps, design.reaching_time)
+        ),
+        largest_step=rules.rounded(steps),
         control_period=float(control_period),
-        pid={
-            "kp": _vec(3 * inertia * w**2),
-            "ki": _vec(inertia * w**3),
-            "kd": _vec(3 * inertia * w),
-        },
-        smc={"lam": _vec(lam), "k": _vec(k), "phi": _vec(phi)},
-        ctc={"kp": _vec(np.full(arm.nv, w**2)), "kd": _vec(np.full(arm.nv, 2 * w))},
-        torque_limit=_vec(design.torque_factor * max_gravity),
+        pid=_vecs(rules.pid_triple_pole(arm, w, workspace)),
+        smc=_vecs(smc),
+        ctc=_vecs(rules.ctc_critical(arm, w)),
+        torque_limit=rules.rounded(design.torque_factor * max_gravity),
     )
 
 
-def _vec(x: np.ndarray) -> Vec:
-    """Per-joint values rounded to 6 significant digits (a readable config, the same physics)."""
-    return tuple(float(f"{v:.6g}") for v in x)
+def _vecs(gains: rules.Gains) -> dict[str, Vec]:
+    return {key: tuple(values) for key, values in gains.items()}
+
+
+@dataclass(frozen=True)
+class StudyGains:
+    """The gains a study runs with: the config's where it sets one, the design rules' elsewhere.
+
+    Attributes:
+        pid: kp [N·m/rad], ki [N·m/(rad·s)], kd [N·m·s/rad].
+        smc: lam [1/s], k [rad/s²], phi [rad/s].
+        ctc: kp [1/s²], kd [1/s].
+        torque_limit: the fairness experiment's |τ| bound [N·m].
+        set_by_config: the gains the config sets, as ``"section.key"`` (e.g. ``"pid.kp"``); the
+            others are the rules'.
+    """
+
+    pid: dict[str, Vec]
+    smc: dict[str, Vec]
+    ctc: dict[str, Vec]
+    torque_limit: Vec
+    set_by_config: tuple[str, ...]
+
+    def of(self, kind: str) -> dict[str, Any]:
+        """The gains of a controller kind (``"pid"``, ``"smc"``, ``"ctc"``; ``{}`` for others)."""
+        return dict({"pid": self.pid, "smc": self.smc, "ctc": self.ctc}.get(kind, {}))
+
+
+def gains_used(config: StudyConfig, design: GainDesign) -> StudyGains:
+    """The gains of a run: each gain the config sets, else the one in ``design``."""
+    rule: dict[str, dict[str, Vec]] = {
+        "pid": design.pid,
+        "smc": design.smc,
+        "ctc": design.ctc,
+        "fairness": {"torque_limit": design.torque_limit},
+    }
+    used: dict[str, dict[str, Vec]] = {}
+    explicit: list[str] = []
+    for section, keys in rule.items():
+        used[section] = {}
+        for key, value in keys.items():
+            given = getattr(getattr(config, section), key)
+            used[section][key] = value if given is None else given
+            if given is not None:
+                explicit.append(f"{section}.{key}")
+    return StudyGains(
+        pid=used["pid"],
+        smc=used["smc"],
+        ctc=used["ctc"],
+        torque_limit=used["fairness"]["torque_limit"],
+        set_by_config=tuple(explicit),
+    )

@@ -140,15 +140,16 @@ class FairnessSettings(Checked):
     """Experiment E2: rest → pick with every controller under the same torque limit.
 
     Attributes:
-        torque_limit: per-joint |τ| bound, > 0; one number means the same for both joints [N·m].
+        torque_limit: per-joint |τ| bound, > 0; one number means the same for both joints; ``None``:
+            the design rule's (``[design] torque_factor`` × the largest gravity torque) [N·m].
         duration: simulated time [s].
     """
 
-    torque_limit: Vec
+    torque_limit: Vec | None = None
     duration: float = 10.0
 
     def __post_init__(self) -> None:
-        self._vector("torque_limit", positive=True, broadcast=True)
+        self._vector("torque_limit", positive=True, broadcast=True, optional=True)
         self._number("duration", positive=True)
 
 

@@ -15,18 +15,16 @@ from typing import Any
 
 import numpy as np
 
-import pinarm
 from pinarm.arm import Arm
+from pinarm.controllers.base import Controller
+from pinarm.controllers.factory import label, make_controller
+from pinarm.references import Sinusoid, Step
+from pinarm.simulation import simulate
 from pinarm.study import measure
 from pinarm.study.config import StudyConfig
+from pinarm.study.design import StudyGains
 from pinarm.study.measure import StepFigures
-from pinarm.study.scenarios import (
-    StepDisturbance,
-    StepSequence,
-    label,
-    make_controller,
-    sim_options,
-)
+from pinarm.study.scenarios import StepDisturbance, StepSequence, controller_gains, sim_options
 
 Progress = Callable[[str], None]
 COMPARED = ("pid", "smc", "ctc")
@@ -59,7 +57,7 @@ class Move:
 
 @dataclass(frozen=True)
 class Regulation:
-    """Experiment B: ``runs[label]`` and ``steps[label][k]``, the figures of move k."""
+    """Experiment B: ``runs[kind]`` and ``steps[kind][k]``, the figures of move k."""
 
     moves: tuple[Move, ...]
     runs: dict[str, Any]
@@ -68,7 +66,8 @@ class Regulation:
 
 @dataclass(frozen=True)
 class Tracking:
-    """Experiment C: per controller, RMS and max error after the transient, RMS over the run [rad]."""
+    """Experiment C: per controller kind, RMS and max error after the transient, RMS over the run
+    [rad]."""
 
     runs: dict[str, Any]
     rms: dict[str, np.ndarray]
@@ -78,7 +77,8 @@ class Tracking:
 
 @dataclass(frozen=True)
 class Chattering:
-    """Experiment D, per switching function, over the sliding-phase window.
+    """Experiment D, per switching function (``"sign"``, ``"sat"``, ``"tanh"``), over the
+    sliding-phase window.
 
     ``variation`` [N·m/s] and ``hf_share`` [-] form the chattering index; ``rms`` [rad] is the
     tracking error's RMS and ``peak`` [N·m] the peak torque in the window.
@@ -93,8 +93,8 @@ class Chattering:
 
 @dataclass(frozen=True)
 class Robustness:
-    """Experiment E1: step figures before the disturbance, the largest |e| after it [rad], the
-    final |e| [rad] and the mean |e| over the last second [rad]."""
+    """Experiment E1, per controller kind: step figures before the disturbance, the largest |e|
+    after it [rad] and the final |e| [rad]."""
 
     runs: dict[str, Any]
     steps: dict[str, StepFigures]
@@ -104,7 +104,8 @@ class Robustness:
 
 @dataclass(frozen=True)
 class Fairness:
-    """Experiment E2: step figures, peak |τ| [N·m] and the share of time at the limit [-]."""
+    """Experiment E2, per controller kind: step figures, peak |τ| [N·m] and the share of time at
+    the limit [-]."""
 
     runs: dict[str, Any]
     steps: dict[str, StepFigures]
@@ -123,10 +124,10 @@ def run_uncompensated(
     """Experiment A: zero torque from ``uncompensated.q0`` at rest."""
     c = config.uncompensated
     q0 = np.array(c.q0)
-    run = pinarm.simulate(
+    run = simulate(
         arm,
-        make_controller("none", config, arm),
-        pinarm.Step(q0),
+        make_controller("none", arm),
+        Step(q0),
         c.duration,
         q0=q0,
         v0=np.zeros(arm.nv),
@@ -155,7 +156,15 @@ def regulation_moves(config: StudyConfig) -> tuple[Move, ...]:
     )
 
 
-def run_regulation(config: StudyConfig, arm: Arm, progress: Progress | None = None) -> Regulation:
+def _controller(
+    kind: str, config: StudyConfig, gains: StudyGains, arm: Arm, switching: str | None = None
+) -> Controller:
+    return make_controller(kind, arm, **controller_gains(kind, config, gains, switching))
+
+
+def run_regulation(
+    config: StudyConfig, gains: StudyGains, arm: Arm, progress: Progress | None = None
+) -> Regulation:
     """Experiment B: each controller regulates rest → pick → place by steps, the exact model."""
     moves = regulation_moves(config)
     reference = StepSequence(moves[0].start, [m.t0 for m in moves], [m.target for m in moves])
@@ -164,17 +173,17 @@ def run_regulation(config: StudyConfig, arm: Arm, progress: Progress | None = No
     band = config.metrics.settling_band
     for kind in COMPARED:
         name = _name(kind, config)
-        run = pinarm.simulate(
+        run = simulate(
             arm,
-            make_controller(kind, config, arm),
+            _controller(kind, config, gains, arm),
             reference,
             moves[-1].t1,
             q0=np.array(config.poses.rest),
             v0=np.zeros(arm.nv),
             **sim_options(config),
         )
-        runs[name] = run
-        steps[name] = tuple(
+        runs[kind] = run
+        steps[kind] = tuple(
             measure.step_figures(
                 run.t,
                 run.q,
@@ -190,43 +199,46 @@ def run_regulation(config: StudyConfig, arm: Arm, progress: Progress | None = No
     return Regulation(moves=moves, runs=runs, steps=steps)
 
 
-def run_tracking(config: StudyConfig, arm: Arm, progress: Progress | None = None) -> Tracking:
+def run_tracking(
+    config: StudyConfig, gains: StudyGains, arm: Arm, progress: Progress | None = None
+) -> Tracking:
     """Experiment C: each controller tracks the sinusoid from rest at its starting point."""
     c = config.tracking
-    reference = pinarm.Sinusoid(c.amplitude, c.frequency, offset=c.offset, phase=c.phase)
+    reference = Sinusoid(c.amplitude, c.frequency, offset=c.offset, phase=c.phase)
     q0 = np.array(reference(0.0)[0], dtype=float)
     out: dict[str, dict[str, Any]] = {"runs": {}, "rms": {}, "max": {}, "rms_all": {}}
     for kind in COMPARED:
         name = _name(kind, config)
-        run = pinarm.simulate(
+        run = simulate(
             arm,
-            make_controller(kind, config, arm),
+            _controller(kind, config, gains, arm),
             reference,
             c.duration,
             q0=q0,
             v0=np.zeros(arm.nv),
             **sim_options(config),
         )
-        e = run.q_ref - run.q
-        out["runs"][name] = run
-        out["rms"][name] = measure.rms_error(run.t, e, after=c.transient)
-        out["max"][name] = measure.max_error(run.t, e, after=c.transient)
-        out["rms_all"][name] = measure.rms_error(run.t, e)
+        out["runs"][kind] = run
+        out["rms"][kind] = measure.rms_error(run.t, run.e, after=c.transient)
+        out["max"][kind] = measure.max_error(run.t, run.e, after=c.transient)
+        out["rms_all"][kind] = measure.rms_error(run.t, run.e)
         _done(progress, f"C: {name} sinusoid")
     return Tracking(**out)
 
 
-def run_chattering(config: StudyConfig, arm: Arm, progress: Progress | None = None) -> Chattering:
+def run_chattering(
+    config: StudyConfig, gains: StudyGains, arm: Arm, progress: Progress | None = None
+) -> Chattering:
     """Experiment D: the SMC with each switching function on rest → pick, a sampled controller."""
     c = config.chattering
     out: dict[str, dict[str, Any]] = {
         k: {} for k in ("runs", "variation", "hf_share", "rms", "peak")
     }
     for switching in SWITCHINGS:
-        run = pinarm.simulate(
+        run = simulate(
             arm,
-            make_controller("smc", config, arm, switching=switching),
-            pinarm.Step(np.array(config.poses.pick)),
+            _controller("smc", config, gains, arm, switching),
+            Step(np.array(config.poses.pick)),
             c.duration,
             dt=c.dt,
             q0=np.array(config.poses.rest),
@@ -238,13 +250,15 @@ def run_chattering(config: StudyConfig, arm: Arm, progress: Progress | None = No
         out["runs"][switching] = run
         out["variation"][switching] = variation
         out["hf_share"][switching] = share
-        out["rms"][switching] = measure.rms_error(run.t, run.q_ref - run.q, after=c.window_start)
+        out["rms"][switching] = measure.rms_error(run.t, run.e, after=c.window_start)
         out["peak"][switching] = measure.peak_torque(run.t, run.tau, after=c.window_start)
-        _done(progress, f"D: SMC ({switching}) at {1e3 * c.control_dt:g} ms control period")
+        _done(progress, f"D: {label('smc', switching)} at {1e3 * c.control_dt:g} ms control period")
     return Chattering(**out)
 
 
-def run_robustness(config: StudyConfig, arm: Arm, progress: Progress | None = None) -> Robustness:
+def run_robustness(
+    config: StudyConfig, gains: StudyGains, arm: Arm, progress: Progress | None = None
+) -> Robustness:
     """Experiment E1: rest → pick on a plant with an unknown payload and a step disturbance."""
     c = config.robustness
     plant = arm.with_payload(c.payload)
@@ -253,54 +267,56 @@ def run_robustness(config: StudyConfig, arm: Arm, progress: Progress | None = No
     out: dict[str, dict[str, Any]] = {k: {} for k in ("runs", "steps", "max_after", "final")}
     for kind in COMPARED:
         name = _name(kind, config)
-        run = pinarm.simulate(
+        run = simulate(
             plant,
-            make_controller(kind, config, arm),
-            pinarm.Step(pick),
+            _controller(kind, config, gains, arm),
+            Step(pick),
             c.duration,
             q0=rest,
             v0=np.zeros(arm.nv),
             disturbance=disturbance,
             **sim_options(config),
         )
-        e = run.q_ref - run.q
-        out["runs"][name] = run
-        out["steps"][name] = measure.step_figures(
+        out["runs"][kind] = run
+        out["steps"][kind] = measure.step_figures(
             run.t, run.q, 0.0, c.disturbance_time, rest, pick, config.metrics.settling_band
         )
-        out["max_after"][name] = measure.max_error(run.t, e, after=c.disturbance_time)
-        out["final"][name] = np.abs(e[-1])
+        out["max_after"][kind] = measure.max_error(run.t, run.e, after=c.disturbance_time)
+        out["final"][kind] = np.abs(run.e[-1])
         _done(progress, f"E1: {name} with a {c.payload:g} kg payload and a disturbance")
     return Robustness(**out)
 
 
-def run_fairness(config: StudyConfig, arm: Arm, progress: Progress | None = None) -> Fairness:
+def run_fairness(
+    config: StudyConfig, gains: StudyGains, arm: Arm, progress: Progress | None = None
+) -> Fairness:
     """Experiment E2: rest → pick with every controller under the same torque limit."""
     c = config.fairness
-    limit = np.array(c.torque_limit)
+    limit = np.array(gains.torque_limit)
     pick, rest = np.array(config.poses.pick), np.array(config.poses.rest)
     out: dict[str, dict[str, Any]] = {k: {} for k in ("runs", "steps", "peak", "saturated")}
     for kind in COMPARED:
         name = _name(kind, config)
-        run = pinarm.simulate(
+        run = simulate(
             arm,
-            make_controller(kind, config, arm),
-            pinarm.Step(pick),
+            _controller(kind, config, gains, arm),
+            Step(pick),
             c.duration,
             q0=rest,
             v0=np.zeros(arm.nv),
             torque_limit=limit,
             **sim_options(config),
         )
-        out["runs"][name] = run
-        out["steps"][name] = measure.step_figures(
+        out["runs"][kind] = run
+        out["steps"][kind] = measure.step_figures(
             run.t, run.q, 0.0, np.inf, rest, pick, config.metrics.settling_band
         )
-        out["peak"][name] = measure.peak_torque(run.t, run.tau)
-        out["saturated"][name] = np.mean(np.abs(run.tau) >= limit * (1 - 1e-9), axis=0)
+        out["peak"][kind] = measure.peak_torque(run.t, run.tau)
+        out["saturated"][kind] = np.mean(np.abs(run.tau) >= limit * (1 - 1e-9), axis=0)
         _done(progress, f"E2: {name} under a {limit[0]:g} / {limit[1]:g} N·m limit")
     return Fairness(**out)
 
 
 def _name(kind: str, config: StudyConfig) -> str:
+    """The progress line's name of a controller kind (the report's label)."""
     return label(kind, config.smc.switching if kind == "smc" else None)

@@ -1,4 +1,8 @@
-"""The study's figures: one PNG each, drawn with matplotlib's Agg canvas (no display needed)."""
+"""The study's figures: one PNG each, drawn with matplotlib's Agg canvas (no display needed).
+
+Colors and line styles come from :mod:`pinarm.style`: by controller kind, and in experiment D by
+switching function; legends read :meth:`StudyResults.label`.
+"""
 
 from __future__ import annotations
 
@@ -13,16 +17,9 @@ from matplotlib.figure import Figure
 
 from pinarm.simulation import SimulationResult
 from pinarm.study.runner import StudyResults
+from pinarm.style import CONTROLLER_STYLES, SWITCHING_STYLES
 
 DPI = 110
-STYLE = {
-    "PID": {"color": "tab:red"},
-    "SMC": {"color": "tab:blue"},
-    "CTC-PD": {"color": "0.45", "linestyle": "--"},
-    "sign": {"color": "tab:orange"},
-    "sat": {"color": "tab:blue"},
-    "tanh": {"color": "tab:green", "linestyle": "--"},
-}
 
 
 @dataclass(frozen=True)
@@ -35,8 +32,14 @@ class FigureFile:
     path: Path
 
 
-def _style(name: str) -> dict[str, Any]:
-    return STYLE.get(name.split(" ")[0], STYLE.get(name, {}))
+def _line(r: StudyResults, kind: str) -> dict[str, Any]:
+    """A controller's legend label and line style, by kind."""
+    return {"label": r.label(kind), **CONTROLLER_STYLES[kind].kwargs()}
+
+
+def _switching(name: str) -> dict[str, Any]:
+    """An SMC switching function's legend label and line style (experiment D)."""
+    return {"label": name, **SWITCHING_STYLES[name].kwargs()}
 
 
 def _finish(ax: Axes, xlabel: str, ylabel: str, title: str = "", legend: bool = True) -> None:
@@ -71,16 +74,16 @@ def fig_uncompensated(r: StudyResults) -> Figure:
 
 
 def _error(run: SimulationResult, joint: int) -> np.ndarray:
-    """The joint's tracking error e = q − q_d [rad] (the sign of the README and the simulator)."""
-    return np.asarray(run.q[:, joint] - run.q_ref[:, joint])
+    """The joint's tracking error e = q − q_d [rad]: the simulator's :attr:`SimulationResult.e`."""
+    return np.asarray(run.e[:, joint])
 
 
 def _regulation_error(r: StudyResults, joint: int, paper: str) -> Figure:
     reg = r.regulation
     fig = Figure(figsize=(8, 4.5), layout="constrained")
     ax = fig.subplots()
-    for name, run in reg.runs.items():
-        ax.plot(run.t, _error(run, joint), label=name, **_style(name))
+    for kind, run in reg.runs.items():
+        ax.plot(run.t, _error(run, joint), **_line(r, kind))
     for move in reg.moves[1:]:
         ax.axvline(move.t0, color="k", linewidth=0.8, linestyle=":")
     ax.axhline(0.0, color="k", linewidth=0.5)
@@ -95,8 +98,8 @@ def fig_regulation_torque(r: StudyResults) -> Figure:
     fig = Figure(figsize=(8, 6), layout="constrained")
     axes = fig.subplots(2, 1, sharex=True)
     for j, ax in enumerate(axes):
-        for name, run in reg.runs.items():
-            ax.plot(run.t, run.tau[:, j], label=name, **_style(name))
+        for kind, run in reg.runs.items():
+            ax.plot(run.t, run.tau[:, j], **_line(r, kind))
         _finish(ax, "time [s]" if j else "", f"τ{j + 1} [N·m]", f"joint {j + 1} torque")
     fig.suptitle("B. Control torques during the pick-and-place steps")
     return fig
@@ -110,9 +113,9 @@ def _tracking(r: StudyResults, joint: int, paper: str) -> Figure:
     ax1.plot(
         first.t, first.q_ref[:, joint], color="k", linestyle=":", linewidth=2, label="reference"
     )
-    for name, run in c.runs.items():
-        ax1.plot(run.t, run.q[:, joint], label=name, **_style(name))
-        ax2.plot(run.t, _error(run, joint), label=name, **_style(name))
+    for kind, run in c.runs.items():
+        ax1.plot(run.t, run.q[:, joint], **_line(r, kind))
+        ax2.plot(run.t, _error(run, joint), **_line(r, kind))
     ax2.axvline(r.config.tracking.transient, color="k", linewidth=0.8, linestyle=":")
     _finish(ax1, "", f"θ{joint + 1} [rad]", "joint angle and reference")
     _finish(
@@ -134,8 +137,8 @@ def fig_chattering_torque(r: StudyResults) -> Figure:
     for j in range(2):
         for name, run in d.runs.items():
             m = (run.t >= zoom[0]) & (run.t <= zoom[1])
-            axes[j, 0].plot(run.t, run.tau[:, j], label=name, linewidth=0.8, **_style(name))
-            axes[j, 1].plot(run.t[m], run.tau[m, j], label=name, linewidth=1.0, **_style(name))
+            axes[j, 0].plot(run.t, run.tau[:, j], linewidth=0.8, **_switching(name))
+            axes[j, 1].plot(run.t[m], run.tau[m, j], linewidth=1.0, **_switching(name))
         _finish(axes[j, 0], "time [s]" if j else "", f"τ{j + 1} [N·m]", f"joint {j + 1}, whole run")
         _finish(
             axes[j, 1],
@@ -177,8 +180,8 @@ def fig_robustness(r: StudyResults) -> Figure:
     fig = Figure(figsize=(8, 6), layout="constrained")
     axes = fig.subplots(2, 1, sharex=True)
     for j, ax in enumerate(axes):
-        for name, run in e.runs.items():
-            ax.plot(run.t, _error(run, j), label=name, **_style(name))
+        for kind, run in e.runs.items():
+            ax.plot(run.t, _error(run, j), **_line(r, kind))
         ax.axvline(c.disturbance_time, color="k", linewidth=0.8, linestyle=":")
         ax.axhline(0.0, color="k", linewidth=0.5)
         ax.set_ylim(-0.15, 0.15)
@@ -197,13 +200,13 @@ def fig_robustness(r: StudyResults) -> Figure:
 
 def fig_fairness(r: StudyResults) -> Figure:
     f = r.fairness
-    lim = r.config.fairness.torque_limit
+    lim = r.gains.torque_limit
     fig = Figure(figsize=(10, 6), layout="constrained")
     axes = fig.subplots(2, 2, sharex=True)
     for j in range(2):
-        for name, run in f.runs.items():
-            axes[j, 0].plot(run.t, _error(run, j), label=name, **_style(name))
-            axes[j, 1].plot(run.t, run.tau[:, j], label=name, **_style(name))
+        for kind, run in f.runs.items():
+            axes[j, 0].plot(run.t, _error(run, j), **_line(r, kind))
+            axes[j, 1].plot(run.t, run.tau[:, j], **_line(r, kind))
         for sign in (-1, 1):
             axes[j, 1].axhline(sign * lim[j], color="k", linewidth=0.8, linestyle=":")
         _finish(

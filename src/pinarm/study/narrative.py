@@ -8,12 +8,10 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
-from pinarm import __version__
+from pinarm._version import __version__
+from pinarm.study import paper
 from pinarm.study.animations import AnimationFile
-from pinarm.study.claims import claim_bullets, errata_bullets
-from pinarm.study.figures import FigureFile
-from pinarm.study.measure import StepFigures
-from pinarm.study.report import (
+from pinarm.study.blocks import (
     AnimationBlock,
     Block,
     Bullets,
@@ -22,9 +20,11 @@ from pinarm.study.report import (
     Paragraph,
     TableBlock,
 )
+from pinarm.study.claims import claim_bullets
+from pinarm.study.figures import FigureFile
+from pinarm.study.measure import StepFigures
 from pinarm.study.runner import StudyResults
-from pinarm.study.summary import UNDERSHOOT_SHOWN, predicted_steps
-from pinarm.study.tables import PAPER_TABLE2, Table, format_value
+from pinarm.study.tables import UNDERSHOOT_SHOWN, Table, format_value
 
 
 def num(x: float, unit: str = "") -> str:
@@ -69,7 +69,7 @@ def report_blocks(
             f"All controllers share one error bandwidth ω = {num(c.design.bandwidth, 'rad/s')}, "
             "so that differences come from their structure, not from larger gains for one of them. "
             "The rules were fixed before any result was seen and are never adjusted toward the "
-            "paper's numbers."
+            "paper's numbers. " + _gains_source(r)
         ),
         Bullets(_rules(r)),
         TableBlock(tables["gains"]),
@@ -112,7 +112,7 @@ def report_blocks(
             "printed. The printed model's errors (corrected closed form and list in "
             "`pinarm.analytic`) and the others found while rebuilding the study:"
         ),
-        Bullets(errata_bullets()),
+        Bullets(paper.ERRATA),
         Heading(2, "5. Reproduce"),
         Bullets(
             (
@@ -124,6 +124,26 @@ def report_blocks(
         ),
     ]
     return blocks
+
+
+def _paper_row(kind: str) -> str:
+    """A row of the paper's Table 2 as "5 / 7 s and 71 / 44 %"."""
+    return paper.table2_numbers(kind).replace(", ", " and ")
+
+
+def _gains_source(r: StudyResults) -> str:
+    """Which gains the runs used: the rules', or the config's where it sets them."""
+    explicit = r.gains.set_by_config
+    if not explicit:
+        return (
+            "Every gain below is the rules' for this ω and these settings (`config.toml` sets none, "
+            "so editing its `[design]` section changes them)."
+        )
+    keys = ", ".join(f"`{k}`" for k in explicit)
+    return (
+        f"`config.toml` sets {keys} by hand, and the runs used those values; the other gains are "
+        "the rules' (the table lists both)."
+    )
 
 
 def _setup(r: StudyResults) -> tuple[str, ...]:
@@ -192,17 +212,16 @@ def _a_text(r: StudyResults) -> str:
 
 def _b_text(r: StudyResults) -> str:
     steps = r.regulation.steps
-    smc = next(n for n in steps if n.startswith("SMC"))
-    pid1, smc1, ctc1 = steps["PID"][0], steps[smc][0], steps["CTC-PD"][0]
+    pid1, smc1, ctc1 = steps["pid"][0], steps["smc"][0], steps["ctc"][0]
     ratio = np.asarray(pid1.settling_time) / np.asarray(smc1.settling_time)
-    paper = PAPER_TABLE2
-    paper_ratio = np.divide(paper["pid"]["settling_time"], paper["smc"]["settling_time"])
-    (pid_ts, pid_os), (smc_ts, _) = predicted_steps(r)
+    t2 = paper.TABLE2
+    paper_ratio = np.divide(t2["pid"]["settling_time"], t2["smc"]["settling_time"])
+    (pid_ts, pid_os), (smc_ts, _) = r.predicted["pid"], r.predicted["smc"]
     return (
         f"Rest → pick: the PID settles in {pair(pid1.settling_time, 's')} with "
         f"{pair(pid1.overshoot, '%')} overshoot; the SMC in {pair(smc1.settling_time, 's')} with "
-        f"{pair(smc1.overshoot, '%')} (paper: 5 / 7 s and 71 / 44 % for the PID, 0.58 / 0.69 s "
-        f"and 0 / 0 % for the SMC). Our PID/SMC settling-time ratio is {pair(ratio)}, the "
+        f"{pair(smc1.overshoot, '%')} (paper: {_paper_row('pid')} for the PID, "
+        f"{_paper_row('smc')} for the SMC). Our PID/SMC settling-time ratio is {pair(ratio)}, the "
         f"paper's {pair(paper_ratio)}. Both settling times scale as 1/ω, and the paper gives no "
         "gains, so its magnitudes cannot be reproduced, only its structure; a much larger ratio "
         "than ours would mean that the paper's PID had a lower bandwidth than its SMC, while ours "
@@ -225,20 +244,16 @@ def _b_text(r: StudyResults) -> str:
 
 def _c_text(r: StudyResults) -> str:
     t, c = r.tracking, r.config.tracking
-    names = list(t.runs)
-    worst = {n: float(np.max(t.rms[n])) for n in names}
+    worst = {k: float(np.max(t.rms[k])) for k in t.runs}
     best = min(worst, key=worst.__getitem__)
     return (
         f"The reference is {list(c.offset)} + {list(c.amplitude)}·sin(2π·{list(c.frequency)} Hz·t) "
         "rad and the arm starts at rest on it, so the run begins with a velocity error. After the "
         f"{num(c.transient, 's')} transient the RMS errors are "
-        + "; ".join(f"{n}: {pair(t.rms[n], 'rad')}" for n in names)
-        + f". The smallest is {best}'s. The paper's claim that the SMC tracks better than the PID "
-        + (
-            "holds"
-            if worst[next(n for n in names if n.startswith("SMC"))] < worst["PID"]
-            else "fails"
-        )
+        + "; ".join(f"{r.label(k)}: {pair(t.rms[k], 'rad')}" for k in t.runs)
+        + f". The smallest is {r.label(best)}'s. The paper's claim that the SMC tracks better than "
+        "the PID "
+        + ("holds" if worst["smc"] < worst["pid"] else "fails")
         + ": the PID, without a model, must build every torque from error — including the gravity "
         "torque that changes along the sine — while the model-based controllers feed it forward."
     )
@@ -263,7 +278,7 @@ def _d_text(r: StudyResults) -> str:
 
 def _e1_text(r: StudyResults) -> str:
     e, c = r.robustness, r.config.robustness
-    final = "; ".join(f"{n}: {pair(e.final[n], 'rad')}" for n in e.runs)
+    final = "; ".join(f"{r.label(k)}: {pair(e.final[k], 'rad')}" for k in e.runs)
     return (
         f"E1 — robustness. The plant carries a {num(c.payload, 'kg')} point mass at the end "
         f"effector that the controllers' model lacks, and from t = {num(c.disturbance_time, 's')} "
@@ -276,23 +291,24 @@ def _e1_text(r: StudyResults) -> str:
 
 def _e2_text(r: StudyResults) -> str:
     f = r.fairness
-    lim = r.config.fairness.torque_limit
+    lim = r.gains.torque_limit
     peaks = "; ".join(
-        f"{n}: {pair(np.max(np.abs(run.tau), axis=0), 'N·m')}"
-        for n, run in r.regulation.runs.items()
+        f"{r.label(k)}: {pair(np.max(np.abs(run.tau), axis=0), 'N·m')}"
+        for k, run in r.regulation.runs.items()
     )
     return (
         f"E2 — fairness. Without a limit the controllers use very different torques in B (peak "
         f"{peaks}), so B alone does not compare like with like. Here all run rest → pick under "
         f"|τ| ≤ {pair(lim, 'N·m')}; settling: "
-        + "; ".join(f"{n}: {pair(f.steps[n].settling_time, 's')}" for n in f.runs)
+        + "; ".join(f"{r.label(k)}: {pair(f.steps[k].settling_time, 's')}" for k in f.runs)
         + "."
-        + _wrong_way(f.steps)
+        + _wrong_way({r.label(k): s for k, s in f.steps.items()})
     )
 
 
 def _wrong_way(steps: Mapping[str, StepFigures]) -> str:
-    """A sentence on the runs whose joints first move away from the target (undershoot > 0)."""
+    """A sentence on the runs (by label) whose joints first move away from the target
+    (undershoot > 0)."""
     moved = {
         n: s.undershoot for n, s in steps.items() if np.nanmax(s.undershoot) > UNDERSHOOT_SHOWN
     }

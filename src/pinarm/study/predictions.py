@@ -11,12 +11,53 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from typing import NamedTuple
+
 import numpy as np
 from scipy import linalg, signal
 
+from pinarm.study.design import GainDesign, StudyGains
 from pinarm.study.measure import step_figures
 
 SAMPLES = 20001
+
+
+class StepPrediction(NamedTuple):
+    """What a simple model predicts for one step, per joint."""
+
+    settling_time: list[float]
+    """[s]; NaN if the model never settles within the horizon."""
+    overshoot: list[float]
+    """[%] of the step."""
+
+
+def predicted_steps(
+    gains: StudyGains,
+    design: GainDesign,
+    derivative: str,
+    start: Sequence[float],
+    target: Sequence[float],
+    horizon: float,
+    band: float,
+) -> dict[str, StepPrediction]:
+    """The step from ``start`` to ``target`` [rad] as the simple models predict it, by kind:
+    ``"pid"`` on the design rule's double integrator (J from ``design``), ``"smc"`` by its ideal
+    sliding dynamics, both with the gains a run used; ``horizon`` [s], ``band`` as a fraction."""
+    step = np.subtract(target, start)
+    p, c = gains.pid, gains.smc
+    pid = [
+        pid_step(design.inertia[j], p["kp"][j], p["ki"][j], p["kd"][j], horizon, band, derivative)
+        for j in range(len(step))
+    ]
+    smc = [
+        smc_step(c["lam"][j], c["k"][j], c["phi"][j], step[j], horizon, band)
+        for j in range(len(step))
+    ]
+    return {
+        kind: StepPrediction([x[0] for x in m], [x[1] for x in m])
+        for kind, m in (("pid", pid), ("smc", smc))
+    }
 
 
 def pid_step(

@@ -13,12 +13,13 @@ import base64
 import html
 import json
 import re
-from dataclasses import dataclass
 from pathlib import Path
 
-from pinarm.study.animations import ANIMATIONS, AnimationFile, write_animations
+from pinarm.study.animations import ANIMATIONS, write_animations
+from pinarm.study.blocks import AnimationBlock, Block, Bullets, Heading, Paragraph, TableBlock
 from pinarm.study.config_io import save_config
-from pinarm.study.figures import FigureFile, write_figures
+from pinarm.study.figures import write_figures
+from pinarm.study.narrative import report_blocks
 from pinarm.study.runner import StudyResults
 from pinarm.study.summary import build_tables, metrics_document
 from pinarm.study.tables import Table, format_value
@@ -28,40 +29,6 @@ OUTPUTS = ("report.md", "report.html", "metrics.json", "config.toml")
 (the default), the pages of :data:`~pinarm.study.animations.ANIMATIONS`."""
 
 
-@dataclass(frozen=True)
-class Heading:
-    level: int
-    text: str
-
-
-@dataclass(frozen=True)
-class Paragraph:
-    text: str
-
-
-@dataclass(frozen=True)
-class Bullets:
-    items: tuple[str, ...]
-
-
-@dataclass(frozen=True)
-class TableBlock:
-    table: Table
-
-
-@dataclass(frozen=True)
-class FigureBlock:
-    figure: FigureFile
-
-
-@dataclass(frozen=True)
-class AnimationBlock:
-    animation: AnimationFile
-
-
-Block = Heading | Paragraph | Bullets | TableBlock | FigureBlock | AnimationBlock
-
-
 def write_outputs(results: StudyResults, out: str | Path) -> dict[str, Path]:
     """Write every output of a study into the folder ``out`` (created if needed).
 
@@ -69,8 +36,6 @@ def write_outputs(results: StudyResults, out: str | Path) -> dict[str, Path]:
         The path of each file written, by name (the names of :data:`OUTPUTS`, the PNGs and the
         animation pages).
     """
-    from pinarm.study.narrative import report_blocks
-
     folder = Path(out)
     folder.mkdir(parents=True, exist_ok=True)
     figures = write_figures(results, folder)
@@ -89,7 +54,7 @@ def write_outputs(results: StudyResults, out: str | Path) -> dict[str, Path]:
     paths["metrics.json"] = folder / "metrics.json"
     text = json.dumps(metrics_document(results), indent=2, allow_nan=False, ensure_ascii=False)
     paths["metrics.json"].write_text(text + "\n", encoding="utf-8")
-    paths["config.toml"] = save_config(results.config, folder / "config.toml")
+    paths["config.toml"] = save_config(results.config, folder / "config.toml", gains=results.gains)
     return paths
 
 

@@ -5,10 +5,11 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 
+from pinarm.arm import Arm
 from pinarm.arm.load import load_arm
+from pinarm.controllers.factory import label
 from pinarm.study.config import StudyConfig
-from pinarm.study.config_io import default_config
-from pinarm.study.design import GainDesign, design_gains
+from pinarm.study.design import GainDesign, StudyGains, design_gains, gains_used
 from pinarm.study.experiments import (
     Chattering,
     Fairness,
@@ -24,6 +25,7 @@ from pinarm.study.experiments import (
     run_tracking,
     run_uncompensated,
 )
+from pinarm.study.predictions import StepPrediction, predicted_steps
 
 RUNS = 1 + 3 + 3 + 3 + 3 + 3
 """The number of simulations of a study (for progress counters)."""
@@ -33,16 +35,26 @@ RUNS = 1 + 3 + 3 + 3 + 3 + 3
 class StudyResults:
     """Everything ``pinarm compare`` measured.
 
+    The experiments' results are keyed by controller kind (``"pid"``, ``"smc"``, ``"ctc"``;
+    experiment D by switching function); :meth:`label` gives a kind's name in tables and legends.
+
     Attributes:
-        config: the settings of the run.
-        design: what the gain-design rules give for this config (to show whether the gains are
-            the rules' or were set by hand).
+        config: the settings of the run, as given (gains it leaves unset stay ``None``).
+        arm: the simulated arm, loaded once (the paper's arm at ``config.arm.gravity``); the
+            controllers' model in every experiment.
+        design: what the gain-design rules give for this config.
+        gains: the gains the run used: the config's where it sets them, else the rules'.
+        predicted: what the simple models predict for the first move of B, by kind (``"pid"``,
+            ``"smc"``), with the gains used.
         uncompensated, regulation, tracking, chattering, robustness, fairness: experiments A–E.
         elapsed: wall-clock time of the simulations [s].
     """
 
     config: StudyConfig
+    arm: Arm
     design: GainDesign
+    gains: StudyGains
+    predicted: dict[str, StepPrediction]
     uncompensated: Uncompensated
     regulation: Regulation
     tracking: Tracking
@@ -51,29 +63,53 @@ class StudyResults:
     fairness: Fairness
     elapsed: float
 
+    def label(self, kind: str) -> str:
+        """A controller kind's display name, e.g. ``"PID"`` or ``"SMC (sat)"``."""
+        return label(kind, self.config.smc.switching if kind == "smc" else None)
+
 
 def run_study(
     config: StudyConfig | None = None, *, progress: Progress | None = None
 ) -> StudyResults:
-    """Run experiments A–E.
+    """Run experiments A–E, with the gains the config sets and the design rules' for the others.
 
     Args:
         config: the settings; default :func:`~pinarm.study.default_config`.
         progress: called with a short text after every simulation (e.g. to print progress).
     """
     start = time.perf_counter()
-    arm = load_arm(gravity=config.arm.gravity if config is not None else 9.8)
-    if config is None:
-        config = default_config(arm)
+    config = StudyConfig() if config is None else config
+    arm = load_arm(gravity=config.arm.gravity)
     design = design_gains(arm, config.design, config.poses, config.simulation.control_period)
+    gains = gains_used(config, design)
+    uncompensated = run_uncompensated(config, arm, progress)
+    regulation = run_regulation(config, gains, arm, progress)
+    tracking = run_tracking(config, gains, arm, progress)
+    chattering = run_chattering(config, gains, arm, progress)
+    robustness = run_robustness(config, gains, arm, progress)
+    fairness = run_fairness(config, gains, arm, progress)
+    elapsed = time.perf_counter() - start
+    move = regulation.moves[0]
+    predicted = predicted_steps(
+        gains,
+        design,
+        config.pid.derivative,
+        move.start,
+        move.target,
+        move.t1,
+        config.metrics.settling_band,
+    )
     return StudyResults(
         config=config,
+        arm=arm,
         design=design,
-        uncompensated=run_uncompensated(config, arm, progress),
-        regulation=run_regulation(config, arm, progress),
-        tracking=run_tracking(config, arm, progress),
-        chattering=run_chattering(config, arm, progress),
-        robustness=run_robustness(config, arm, progress),
-        fairness=run_fairness(config, arm, progress),
-        elapsed=time.perf_counter() - start,
+        gains=gains,
+        predicted=predicted,
+        uncompensated=uncompensated,
+        regulation=regulation,
+        tracking=tracking,
+        chattering=chattering,
+        robustness=robustness,
+        fairness=fairness,
+        elapsed=elapsed,
     )

@@ -1,4 +1,4 @@
-"""The pieces the experiments are built from: controllers from the config, references, disturbances."""
+"""The pieces the experiments are built from: controllers' gains, references, disturbances."""
 
 from __future__ import annotations
 
@@ -9,42 +9,30 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-import pinarm
-from pinarm.arm import Arm
+from pinarm.references import Step
 from pinarm.references.base import Reference, RefSample
 from pinarm.study.config import StudyConfig
-
-LABELS = {"pid": "PID", "smc": "SMC", "ctc": "CTC-PD", "none": "zero torque"}
-"""How each controller is named in tables and legends."""
+from pinarm.study.design import StudyGains
 
 
-def label(kind: str, switching: str | None = None) -> str:
-    """A controller's display name, e.g. ``"SMC (sat)"``."""
-    return f"{LABELS[kind]} ({switching})" if switching else LABELS[kind]
-
-
-def make_controller(
-    kind: str, config: StudyConfig, model_arm: Arm, *, switching: str | None = None
-) -> Any:
-    """A fresh controller of the study.
+def controller_gains(
+    kind: str, config: StudyConfig, gains: StudyGains, switching: str | None = None
+) -> dict[str, Any]:
+    """The keyword arguments of :func:`pinarm.controllers.factory.make_controller` for one of the
+    study's controllers: the gains a run uses, and the config's PID derivative and SMC switching.
 
     Args:
         kind: ``"pid"``, ``"smc"``, ``"ctc"`` or ``"none"``.
-        config: the gains.
-        model_arm: the arm the model-based controllers believe in (the nominal arm).
+        config: the settings (``pid.derivative``, ``smc.switching``).
+        gains: the gains the run uses (:attr:`pinarm.study.StudyResults.gains`).
         switching: the SMC's switching function; default ``config.smc.switching``.
     """
+    kwargs = gains.of(kind)
     if kind == "pid":
-        p = config.pid
-        return pinarm.PID(p.kp, p.ki, p.kd, derivative=p.derivative)
-    if kind == "smc":
-        c = config.smc
-        return pinarm.SlidingMode(model_arm, c.lam, c.k, c.phi, switching=switching or c.switching)
-    if kind == "ctc":
-        return pinarm.ComputedTorquePD(model_arm, config.ctc.kp, config.ctc.kd)
-    if kind == "none":
-        return pinarm.ZeroTorque()
-    raise ValueError(f"unknown controller kind {kind!r}")
+        kwargs["derivative"] = config.pid.derivative
+    elif kind == "smc":
+        kwargs["switching"] = switching or config.smc.switching
+    return kwargs
 
 
 class StepSequence(Reference):
@@ -63,8 +51,7 @@ class StepSequence(Reference):
         self.times = [float(t) for t in times]
         before = [initial, *targets[:-1]]
         self._steps = [
-            pinarm.Step(x, t0=t, initial=b)
-            for t, x, b in zip(self.times, targets, before, strict=True)
+            Step(x, t0=t, initial=b) for t, x, b in zip(self.times, targets, before, strict=True)
         ]
         self.n = self._steps[0].n
 

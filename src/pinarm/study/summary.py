@@ -6,27 +6,18 @@ from typing import Any
 
 import numpy as np
 
+from pinarm._version import __version__
+from pinarm.controllers.factory import label
 from pinarm.metrics import to_jsonable
-from pinarm.study import predictions
+from pinarm.study import paper
 from pinarm.study.measure import StepFigures
 from pinarm.study.runner import StudyResults
-from pinarm.study.tables import (
-    PAPER_TABLE2,
-    TABLE2_UNITS,
-    Column,
-    Table,
-    cells,
-    per_joint,
-)
+from pinarm.study.tables import UNDERSHOOT_SHOWN, Column, Table, cells, per_joint
 
 STEP_COLUMNS = (
     *per_joint("settling_time", "settling", "s"),
     *per_joint("overshoot", "overshoot", "%"),
 )
-
-
-UNDERSHOOT_SHOWN = 0.05
-"""Undershoot [%] above which a table gets undershoot columns (below it they would read 0)."""
 
 
 def _undershoot_shown(figures: list[StepFigures]) -> bool:
@@ -45,21 +36,17 @@ def _step_cells(f: StepFigures, undershoot: bool) -> tuple[float, ...]:
     return cells(f.settling_time, f.overshoot, *((f.undershoot,) if undershoot else ()))
 
 
-def _smc_name(results: StudyResults) -> str:
-    return next(name for name in results.regulation.runs if name.startswith("SMC"))
-
-
 def table2(results: StudyResults) -> dict[str, Any]:
     """Table 2 for metrics.json: ours (the first move of B) and the paper's, in [s] and [%]."""
     steps = results.regulation.steps
     out: dict[str, Any] = {}
-    for key, name in (("pid", "PID"), ("smc", _smc_name(results))):
-        first = steps[name][0]
+    for key in ("pid", "smc"):
+        first = steps[key][0]
         out[key] = {
             "settling_time": to_jsonable(first.settling_time),
             "overshoot": to_jsonable(first.overshoot),
         }
-    out["paper"] = PAPER_TABLE2
+    out["paper"] = paper.TABLE2
     return out
 
 
@@ -80,28 +67,26 @@ def build_tables(results: StudyResults) -> dict[str, Table]:
 
 def metrics_document(results: StudyResults) -> dict[str, Any]:
     """The content of metrics.json: deterministic for a config (no timings)."""
-    from pinarm import __version__
-
     return {
         "pinarm_version": __version__,
-        "units": {"table2": TABLE2_UNITS},
+        "units": {"table2": paper.TABLE2_UNITS},
         "table2": table2(results),
         "tables": {k: t.to_json() for k, t in build_tables(results).items()},
     }
 
 
 def _gains(results: StudyResults) -> Table:
-    c, d = results.config, results.design
+    g, d = results.gains, results.design
     rows: list[tuple[Any, ...]] = [
-        ("PID Kp", "N·m/rad", *c.pid.kp, *d.pid["kp"]),
-        ("PID Ki", "N·m/(rad·s)", *c.pid.ki, *d.pid["ki"]),
-        ("PID Kd", "N·m·s/rad", *c.pid.kd, *d.pid["kd"]),
-        ("SMC Λ", "1/s", *c.smc.lam, *d.smc["lam"]),
-        ("SMC K", "rad/s²", *c.smc.k, *d.smc["k"]),
-        ("SMC Φ", "rad/s", *c.smc.phi, *d.smc["phi"]),
-        ("CTC-PD Kp", "1/s²", *c.ctc.kp, *d.ctc["kp"]),
-        ("CTC-PD Kd", "1/s", *c.ctc.kd, *d.ctc["kd"]),
-        ("torque limit (E2)", "N·m", *c.fairness.torque_limit, *d.torque_limit),
+        ("PID Kp", "N·m/rad", *g.pid["kp"], *d.pid["kp"]),
+        ("PID Ki", "N·m/(rad·s)", *g.pid["ki"], *d.pid["ki"]),
+        ("PID Kd", "N·m·s/rad", *g.pid["kd"], *d.pid["kd"]),
+        ("SMC Λ", "1/s", *g.smc["lam"], *d.smc["lam"]),
+        ("SMC K", "rad/s²", *g.smc["k"], *d.smc["k"]),
+        ("SMC Φ", "rad/s", *g.smc["phi"], *d.smc["phi"]),
+        ("CTC-PD Kp", "1/s²", *g.ctc["kp"], *d.ctc["kp"]),
+        ("CTC-PD Kd", "1/s", *g.ctc["kd"], *d.ctc["kd"]),
+        ("torque limit (E2)", "N·m", *g.torque_limit, *d.torque_limit),
         ("J = max M_ii", "kg·m²", *d.inertia, *d.inertia),
         ("max |g_i|", "N·m", *d.max_gravity, *d.max_gravity),
         ("SMC model-error bound F", "rad/s²", *d.uncertainty, *d.uncertainty),
@@ -118,7 +103,8 @@ def _gains(results: StudyResults) -> Table:
             Column("rule_2", "rule θ2"),
         ),
         tuple(rows),
-        "Units per row (second column); 'used' comes from the config, 'rule' from the design rules.",
+        "Units per row (second column); 'used' is what the runs used: the config's value where "
+        f"it sets one ({', '.join(g.set_by_config) or 'none here'}), the rule's elsewhere.",
     )
 
 
@@ -147,16 +133,15 @@ def _uncompensated(results: StudyResults) -> Table:
 
 def _table2(results: StudyResults) -> Table:
     steps = results.regulation.steps
-    smc = _smc_name(results)
-    p = PAPER_TABLE2
-    rows = [
-        ("PID (ours)", *cells(steps["PID"][0].settling_time, steps["PID"][0].overshoot)),
-        ("PID (paper)", *cells(p["pid"]["settling_time"], p["pid"]["overshoot"])),
-        (f"{smc} (ours)", *cells(steps[smc][0].settling_time, steps[smc][0].overshoot)),
-        ("SMC (paper)", *cells(p["smc"]["settling_time"], p["smc"]["overshoot"])),
-        ("CTC-PD (ours)", *cells(steps["CTC-PD"][0].settling_time, steps["CTC-PD"][0].overshoot)),
-    ]
-    pid_model, smc_model = predicted_steps(results)
+    p = paper.TABLE2
+    rows = []
+    for kind in steps:
+        first = steps[kind][0]
+        rows.append((f"{results.label(kind)} (ours)", *cells(first.settling_time, first.overshoot)))
+        if kind in p:
+            name = label(kind)
+            rows.append((f"{name} (paper)", *cells(p[kind]["settling_time"], p[kind]["overshoot"])))
+    pid_model, smc_model = results.predicted["pid"], results.predicted["smc"]
     rows.append(("PID, linear model (prediction)", *cells(*pid_model)))
     rows.append(("SMC, ideal sliding (prediction)", *cells(*smc_model)))
     band = 100 * results.config.metrics.settling_band
@@ -172,34 +157,20 @@ def _table2(results: StudyResults) -> Table:
     )
 
 
-def predicted_steps(results: StudyResults) -> tuple[tuple[list[float], list[float]], ...]:
-    """(settling times [s], overshoots [%]) per joint that the simple models predict for the first
-    move of B: the PID on the design rule's double integrator, the SMC's ideal sliding dynamics."""
-    c, d = results.config, results.design
-    move = results.regulation.moves[0]
-    band = c.metrics.settling_band
-    step = np.subtract(move.target, move.start)
-    pid = [
-        predictions.pid_step(
-            d.inertia[j], c.pid.kp[j], c.pid.ki[j], c.pid.kd[j], move.t1, band, c.pid.derivative
-        )
-        for j in range(len(step))
-    ]
-    smc = [
-        predictions.smc_step(c.smc.lam[j], c.smc.k[j], c.smc.phi[j], step[j], move.t1, band)
-        for j in range(len(step))
-    ]
-    return tuple(([p[0] for p in m], [p[1] for p in m]) for m in (pid, smc))
-
-
 def _regulation(results: StudyResults) -> Table:
     reg = results.regulation
     under = _undershoot_shown([s for per_move in reg.steps.values() for s in per_move])
     rows = []
-    for name, per_move in reg.steps.items():
-        peak = np.max(np.abs(reg.runs[name].tau), axis=0)
+    for kind, per_move in reg.steps.items():
+        peak = np.max(np.abs(reg.runs[kind].tau), axis=0)
         for move, s in zip(reg.moves, per_move, strict=True):
-            rows.append((f"{name}, {move.name}", *_step_cells(s, under), *cells(s.rise_time, peak)))
+            rows.append(
+                (
+                    f"{results.label(kind)}, {move.name}",
+                    *_step_cells(s, under),
+                    *cells(s.rise_time, peak),
+                )
+            )
     return Table(
         "regulation",
         "B. Pick-and-place regulation by steps: both moves",
@@ -216,7 +187,7 @@ def _regulation(results: StudyResults) -> Table:
 def _tracking(results: StudyResults) -> Table:
     c = results.tracking
     after = results.config.tracking.transient
-    rows = tuple((n, *cells(c.rms[n], c.max[n], c.rms_all[n])) for n in c.runs)
+    rows = tuple((results.label(k), *cells(c.rms[k], c.max[k], c.rms_all[k])) for k in c.runs)
     return Table(
         "tracking",
         f"C. Sinusoidal tracking: errors after the {after:g} s transient, and over the whole run",
@@ -233,7 +204,8 @@ def _chattering(results: StudyResults) -> Table:
     d = results.chattering
     c = results.config.chattering
     rows = tuple(
-        (f"SMC ({n})", *cells(d.variation[n], d.hf_share[n], d.rms[n], d.peak[n])) for n in d.runs
+        (label("smc", n), *cells(d.variation[n], d.hf_share[n], d.rms[n], d.peak[n]))
+        for n in d.runs
     )
     return Table(
         "chattering",
@@ -255,7 +227,8 @@ def _robustness(results: StudyResults) -> Table:
     c = results.config.robustness
     under = _undershoot_shown(list(r.steps.values()))
     rows = tuple(
-        (n, *_step_cells(r.steps[n], under), *cells(r.max_after[n], r.final[n])) for n in r.runs
+        (results.label(k), *_step_cells(r.steps[k], under), *cells(r.max_after[k], r.final[k]))
+        for k in r.runs
     )
     return Table(
         "robustness",
@@ -273,10 +246,11 @@ def _robustness(results: StudyResults) -> Table:
 
 def _fairness(results: StudyResults) -> Table:
     f = results.fairness
-    lim = results.config.fairness.torque_limit
+    lim = results.gains.torque_limit
     under = _undershoot_shown(list(f.steps.values()))
     rows = tuple(
-        (n, *_step_cells(f.steps[n], under), *cells(f.peak[n], f.saturated[n])) for n in f.runs
+        (results.label(k), *_step_cells(f.steps[k], under), *cells(f.peak[k], f.saturated[k]))
+        for k in f.runs
     )
     return Table(
         "fairness",

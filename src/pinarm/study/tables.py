@@ -11,13 +11,9 @@ import numpy as np
 
 from pinarm.metrics import to_jsonable
 
-PAPER_TABLE2 = {
-    "pid": {"settling_time": [5.0, 7.0], "overshoot": [71.0, 44.0]},
-    "smc": {"settling_time": [0.58, 0.69], "overshoot": [0.0, 0.0]},
-}
-"""The paper's Table 2 (step response characteristics): settling time [s], overshoot [%]."""
-
-TABLE2_UNITS = {"settling_time": "s", "overshoot": "%"}
+UNDERSHOOT_SHOWN = 0.05
+"""Undershoot [%] above which a table gets undershoot columns and the report mentions it (below
+it they would read 0)."""
 
 
 @dataclass(frozen=True)
