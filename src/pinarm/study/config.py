@@ -40,8 +40,7 @@ class ArmSettings(Checked):
     """The simulated arm: the paper's two-link arm (Table 1).
 
     Attributes:
-        gravity: gravity [m/s²]: the paper's 9.8, not :func:`pinarm.load_arm`'s 9.81 (see the
-            module docstring).
+        gravity: gravity [m/s²], the paper's (see the module docstring).
     """
 
     gravity: float = 9.8

@@ -161,7 +161,7 @@ def save_config(config: StudyConfig, path: str | Path, *, gains: StudyGains | No
 
 def _with_derived(text: str, config: StudyConfig, gains: StudyGains) -> str:
     """``text`` with a comment line per derived gain, right under its section's header."""
-    used = {**{k: gains.of(k) for k in ("pid", "smc", "ctc")}}
+    used = {kind: gains.of(kind) for kind in ("pid", "smc", "ctc")}
     used["fairness"] = {"torque_limit": gains.torque_limit}
     for section, keys in DERIVED.items():
         lines = [
