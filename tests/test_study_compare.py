@@ -8,7 +8,7 @@ import re
 import numpy as np
 
 from pinarm.cli import main
-from pinarm.study import ANIMATIONS, OUTPUTS, load_config, table2
+from pinarm.study import ANIMATIONS, OUTPUTS, build_tables, load_config, table2
 from pinarm.study.figures import FIGURES
 
 
@@ -125,3 +125,15 @@ def test_table2_helper_matches_metrics(short_run):
     results, _ = short_run
     t2 = table2(results)
     np.testing.assert_allclose(t2["pid"]["overshoot"], results.regulation.steps["pid"][0].overshoot)
+
+
+def test_report_states_the_gains_used(short_run):
+    """The gains table's 'used' columns are the gains the runs used (here all the rules', as
+    the short config sets none), and the report says that no gain was set by hand."""
+    results, out = short_run
+    rows = {row[0]: row[2:] for row in build_tables(results)["gains"].rows}
+    assert results.gains.set_by_config == ()
+    assert rows["PID Kp"][:2] == results.gains.pid["kp"] == results.design.pid["kp"]
+    assert rows["SMC K"][:2] == results.gains.smc["k"] == rows["SMC K"][2:]
+    assert "`config.toml` sets none" in (out / "report.md").read_text()
+    assert "# kp = [" in (out / "config.toml").read_text()  # derived, not pinned
