@@ -8,8 +8,7 @@ import re
 import numpy as np
 
 from pinarm.cli import main
-from pinarm.study import ANIMATIONS, OUTPUTS, build_tables, load_config, table2
-from pinarm.study.figures import FIGURES
+from pinarm.study import ANIMATIONS, FIGURES, OUTPUTS, build_tables, load_config, table2
 
 
 def _no_nan(token: str) -> float:

@@ -11,8 +11,14 @@ from pinarm import load_arm
 from pinarm.cli import main
 from pinarm.controllers.gains import workspace_poses
 from pinarm.errors import ConfigurationError
-from pinarm.study import config_from_dict, default_config, gains_used, load_config, save_config
-from pinarm.study.design import design_gains
+from pinarm.study import (
+    config_from_dict,
+    default_config,
+    design_gains,
+    gains_used,
+    load_config,
+    save_config,
+)
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -233,3 +239,14 @@ def test_cli_rejects_a_file_as_output_folder_before_running(tmp_path, capsys):
     assert captured.err.count("\n") == 1 and "--out" in captured.err and "file" in captured.err
     assert captured.out == ""
     assert target.read_text() == "keep me"
+
+
+def test_sections_name_every_field_of_the_config():
+    """config.SECTIONS lists each field of StudyConfig with its settings class, in file order."""
+    import dataclasses
+
+    from pinarm.study.config import SECTION_ORDER, SECTIONS, StudyConfig
+
+    fields = {f.name: f.default_factory for f in dataclasses.fields(StudyConfig)}
+    assert fields == SECTIONS
+    assert SECTION_ORDER == tuple(SECTIONS)

@@ -6,10 +6,9 @@ import dataclasses
 
 import numpy as np
 
-from pinarm.study.claims import claim_bullets, settles_before, verdict
-from pinarm.study.figures import FIGURES
-from pinarm.study.summary import build_tables
-from pinarm.study.tables import UNDERSHOOT_SHOWN
+from pinarm.study import FIGURES, build_tables, claim_bullets
+from pinarm.study.analysis.claims import settles_before, verdict
+from pinarm.study.report.table import UNDERSHOOT_SHOWN
 
 
 def _wrong_way(q: np.ndarray, start: np.ndarray, target: np.ndarray) -> np.ndarray:

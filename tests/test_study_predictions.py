@@ -6,7 +6,7 @@ import control
 import numpy as np
 import pytest
 
-from pinarm.study.predictions import pid_step, smc_step
+from pinarm.study import pid_step, smc_step
 
 
 @pytest.mark.parametrize(("J", "w"), [(2.12, 5.0), (0.32, 3.0)])

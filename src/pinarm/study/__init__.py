@@ -25,11 +25,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from pinarm.study.animations import ANIMATIONS, AnimationFile
-from pinarm.study.blocks import Bullets, TableBlock
-from pinarm.study.claims import claim_bullets
+from pinarm.study.analysis.claims import claim_bullets
+from pinarm.study.analysis.measure import step_figures
+from pinarm.study.analysis.predictions import pid_step, smc_step
 from pinarm.study.config import StudyConfig
-from pinarm.study.config_io import (
+from pinarm.study.config.toml import (
     config_from_dict,
     config_to_dict,
     default_config,
@@ -38,15 +38,16 @@ from pinarm.study.config_io import (
 )
 from pinarm.study.design import GainDesign, StudyGains, design_gains, gains_used
 from pinarm.study.experiments import Progress
-from pinarm.study.figures import FIGURES
-from pinarm.study.measure import step_figures
 from pinarm.study.paper import TABLE2 as PAPER_TABLE2
-from pinarm.study.predictions import pid_step, smc_step
-from pinarm.study.report import OUTPUTS, to_markdown, write_outputs
+from pinarm.study.report.animations import ANIMATIONS, AnimationFile
+from pinarm.study.report.blocks import Bullets, TableBlock
+from pinarm.study.report.figures import FIGURES
+from pinarm.study.report.render import to_markdown
+from pinarm.study.report.table import format_value
+from pinarm.study.report.tables import build_tables, metrics_document, table2
+from pinarm.study.report.write import OUTPUTS, write_outputs
 from pinarm.study.runner import RUNS, StudyResults, run_study
 from pinarm.study.scenarios import controller_gains, sim_options
-from pinarm.study.summary import build_tables, metrics_document, table2
-from pinarm.study.tables import format_value
 
 
 def compare(

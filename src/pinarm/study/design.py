@@ -44,8 +44,8 @@ import numpy as np
 
 from pinarm.arm import Arm
 from pinarm.controllers import gains as rules
-from pinarm.study._checked import Vec
 from pinarm.study.config import DesignSettings, PoseSettings, StudyConfig
+from pinarm.study.config.fields import Vec
 
 
 @dataclass(frozen=True)

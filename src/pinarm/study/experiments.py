@@ -20,10 +20,10 @@ from pinarm.controllers.base import Controller
 from pinarm.controllers.factory import label, make_controller
 from pinarm.references import Sinusoid, Step
 from pinarm.simulation import simulate
-from pinarm.study import measure
+from pinarm.study.analysis import measure
+from pinarm.study.analysis.measure import StepFigures
 from pinarm.study.config import StudyConfig
 from pinarm.study.design import StudyGains
-from pinarm.study.measure import StepFigures
 from pinarm.study.scenarios import StepDisturbance, StepSequence, controller_gains, sim_options
 
 Progress = Callable[[str], None]

@@ -1,8 +1,8 @@
 """The paper's facts, written once: its Table 2, its printed claims and its errata.
 
 Everything here is what the paper prints, not what the study measures. The CLI's summary line
-(:func:`table2_text`), the claims' verdicts (:mod:`pinarm.study.claims`), the report's text
-(:mod:`pinarm.study.narrative`), metrics.json's ``table2.paper`` and :mod:`pinarm.analytic` (the
+(:func:`table2_text`), the claims' verdicts (:mod:`pinarm.study.analysis.claims`), the report's text
+(:mod:`pinarm.study.report.text`), metrics.json's ``table2.paper`` and :mod:`pinarm.analytic` (the
 closed-form model, which corrects the model's errata) all read this module.
 """
 

@@ -8,6 +8,7 @@ from dataclasses import dataclass
 from pinarm.arm import Arm
 from pinarm.arm.load import load_arm
 from pinarm.controllers.factory import label
+from pinarm.study.analysis.predictions import StepPrediction, predicted_steps
 from pinarm.study.config import StudyConfig
 from pinarm.study.design import GainDesign, StudyGains, design_gains, gains_used
 from pinarm.study.experiments import (
@@ -25,7 +26,6 @@ from pinarm.study.experiments import (
     run_tracking,
     run_uncompensated,
 )
-from pinarm.study.predictions import StepPrediction, predicted_steps
 
 RUNS = 1 + 3 + 3 + 3 + 3 + 3
 """The number of simulations of a study (for progress counters)."""

@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 
 from pinarm.study import paper
+from pinarm.study.report.table import format_value
 from pinarm.study.runner import StudyResults
-from pinarm.study.tables import format_value
 
 
 def _pair(xs: np.ndarray | list[float], unit: str) -> str:

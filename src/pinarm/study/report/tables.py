@@ -10,9 +10,9 @@ from pinarm._version import __version__
 from pinarm.controllers.factory import label
 from pinarm.metrics import to_jsonable
 from pinarm.study import paper
-from pinarm.study.measure import StepFigures
+from pinarm.study.analysis.measure import StepFigures
+from pinarm.study.report.table import UNDERSHOOT_SHOWN, Column, Table, cells, per_joint
 from pinarm.study.runner import StudyResults
-from pinarm.study.tables import UNDERSHOOT_SHOWN, Column, Table, cells, per_joint
 
 STEP_COLUMNS = (
     *per_joint("settling_time", "settling", "s"),
@@ -153,7 +153,7 @@ def _table2(results: StudyResults) -> Table:
         f"Settling: {band:g} % band of the step size; overshoot in percent of the step size. "
         "Predictions: each PID joint as the double integrator J q̈ = τ of the design rule (no "
         "gravity, no coupling); the SMC's exact-model sliding dynamics ṡ = −K sat(s/Φ), "
-        "ė = s − Λe (see pinarm.study.predictions).",
+        "ė = s − Λe (see pinarm.study.analysis.predictions).",
     )
 
 

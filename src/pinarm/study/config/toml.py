@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING, Any
 import tomli_w
 
 from pinarm.errors import ConfigurationError
-from pinarm.study.config import DERIVED, SECTION_ORDER, StudyConfig
+from pinarm.study.config import DERIVED, SECTION_ORDER, SECTIONS, StudyConfig
 
 if TYPE_CHECKING:
     from pinarm.arm import Arm
@@ -40,23 +40,6 @@ HEADER = """\
 """
 
 
-def _section_types() -> dict[str, type]:
-    hints = {f.name: f.type for f in dataclasses.fields(StudyConfig)}
-    classes = {cls.__name__: cls for cls in _section_classes()}
-    return {name: classes[str(hints[name])] for name in SECTION_ORDER}
-
-
-def _section_classes() -> list[type]:
-    from pinarm.study import config, experiment_settings
-
-    return [
-        obj
-        for module in (config, experiment_settings)
-        for obj in vars(module).values()
-        if isinstance(obj, type) and obj.__name__.endswith("Settings")
-    ]
-
-
 def config_from_dict(
     data: Mapping[str, Any], *, source: str = "config", arm: Arm | None = None
 ) -> StudyConfig:
@@ -74,7 +57,7 @@ def config_from_dict(
         ConfigurationError: an unknown section or key, or a bad value; the message names it.
     """
     del arm
-    types = _section_types()
+    types = SECTIONS
     if not isinstance(data, Mapping):
         raise ConfigurationError(f"{source}: expected sections of keys, got {type(data).__name__}")
     for name, body in data.items():

@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from pinarm.errors import ConfigurationError
-from pinarm.study._checked import Checked, Vec
+from pinarm.study.config.fields import Checked, Vec
 
 
 @dataclass(frozen=True)

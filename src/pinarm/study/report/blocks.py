@@ -1,13 +1,13 @@
-"""The report's building blocks: what :mod:`pinarm.study.narrative` writes and
-:mod:`pinarm.study.report` renders to Markdown and HTML."""
+"""The report's building blocks: what :mod:`pinarm.study.report.text` writes and
+:mod:`pinarm.study.report.render` renders to Markdown and HTML."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-from pinarm.study.animations import AnimationFile
-from pinarm.study.figures import FigureFile
-from pinarm.study.tables import Table
+from pinarm.study.report.animations import AnimationFile
+from pinarm.study.report.figures import FigureFile
+from pinarm.study.report.table import Table
 
 
 @dataclass(frozen=True)

@@ -17,8 +17,8 @@ from typing import NamedTuple
 import numpy as np
 from scipy import linalg, signal
 
+from pinarm.study.analysis.measure import step_figures
 from pinarm.study.design import GainDesign, StudyGains
-from pinarm.study.measure import step_figures
 
 SAMPLES = 20001
 

@@ -1,61 +1,23 @@
-"""Write the study's outputs: report.md, a self-contained report.html, metrics.json, config.toml,
-and (with ``[output] animations``) the experiments' animation pages.
-
-The report is a list of blocks (headings, paragraphs, bullet lists, tables, figures, links to the
-animations) that render to Markdown and to HTML alike; the HTML embeds every figure as a base64
-``data:`` URI, so the one file can be mailed or opened offline. The animations are separate pages
-next to it, linked by relative file names.
-"""
+"""The report's blocks rendered: GitHub-flavoured Markdown (``report.md``) and one self-contained
+HTML file (``report.html``) that embeds every figure as a base64 ``data:`` URI, so the one file can
+be mailed or opened offline; the animations are separate pages next to it, linked by relative file
+names."""
 
 from __future__ import annotations
 
 import base64
 import html
-import json
 import re
-from pathlib import Path
 
-from pinarm.study.animations import ANIMATIONS, write_animations
-from pinarm.study.blocks import AnimationBlock, Block, Bullets, Heading, Paragraph, TableBlock
-from pinarm.study.config_io import save_config
-from pinarm.study.figures import write_figures
-from pinarm.study.narrative import report_blocks
-from pinarm.study.runner import StudyResults
-from pinarm.study.summary import build_tables, metrics_document
-from pinarm.study.tables import Table, format_value
-
-OUTPUTS = ("report.md", "report.html", "metrics.json", "config.toml")
-"""The files every run writes, besides one PNG per figure and, with ``[output] animations``
-(the default), the pages of :data:`~pinarm.study.animations.ANIMATIONS`."""
-
-
-def write_outputs(results: StudyResults, out: str | Path) -> dict[str, Path]:
-    """Write every output of a study into the folder ``out`` (created if needed).
-
-    Returns:
-        The path of each file written, by name (the names of :data:`OUTPUTS`, the PNGs and the
-        animation pages).
-    """
-    folder = Path(out)
-    folder.mkdir(parents=True, exist_ok=True)
-    figures = write_figures(results, folder)
-    for stale in ANIMATIONS:  # an earlier run's pages must not outlive the links to them
-        (folder / stale).unlink(missing_ok=True)
-    animations = write_animations(results, folder) if results.config.output.animations else []
-    tables = build_tables(results)
-    blocks = report_blocks(
-        results, tables, {f.name: f for f in figures}, {a.name: a for a in animations}
-    )
-    paths = {f.name: f.path for f in figures} | {a.name: a.path for a in animations}
-    paths["report.md"] = folder / "report.md"
-    paths["report.md"].write_text(to_markdown(blocks), encoding="utf-8")
-    paths["report.html"] = folder / "report.html"
-    paths["report.html"].write_text(to_html(blocks), encoding="utf-8")
-    paths["metrics.json"] = folder / "metrics.json"
-    text = json.dumps(metrics_document(results), indent=2, allow_nan=False, ensure_ascii=False)
-    paths["metrics.json"].write_text(text + "\n", encoding="utf-8")
-    paths["config.toml"] = save_config(results.config, folder / "config.toml", gains=results.gains)
-    return paths
+from pinarm.study.report.blocks import (
+    AnimationBlock,
+    Block,
+    Bullets,
+    Heading,
+    Paragraph,
+    TableBlock,
+)
+from pinarm.study.report.table import Table, format_value
 
 
 def _table_rows(table: Table) -> tuple[list[str], list[list[str]]]:

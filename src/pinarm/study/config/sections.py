@@ -1,38 +1,13 @@
-"""The study's settings: a frozen dataclass tree of every gain, pose, target, time step and duration.
-
-One :class:`StudyConfig` fixes a run of ``pinarm compare`` completely: the same config gives the same
-numbers. Every section validates its values when it is built and raises a
-:class:`~pinarm.errors.ConfigurationError` naming the key. Per-joint values are tuples of two floats
-(joint 1, joint 2); a gain (``pid``, ``smc``, ``ctc``) or the torque limit may also be one number,
-used for both joints. Angles are in [rad], times in [s], torques in [N·m].
-
-The gains (``kp``, ``ki``, ``kd`` of ``pid``; ``lam``, ``k``, ``phi`` of ``smc``; ``kp``, ``kd`` of
-``ctc``) and the fairness ``torque_limit`` are ``None`` unless set: :func:`pinarm.study.run_study`
-then derives them from :class:`DesignSettings` (and the poses, the arm and the control period) by
-the rules of :mod:`pinarm.study.design`, so that editing ``[design]`` changes them. A gain that is
-set is used as given. :class:`pinarm.study.StudyResults` holds the gains a run used.
-
-Gravity: the study runs the paper's arm at the paper's g = 9.8 m/s² (``[arm] gravity``, the one
-place the study's value is written; every command that reproduces the study takes it from here).
-Every other arm gets :func:`pinarm.load_arm`'s default, the standard 9.81 m/s².
-"""
+"""The sections of the study's config that are not experiments: arm, simulation, design, poses, the
+gains (pid, smc, ctc) and output. See :mod:`pinarm.study.config` for what they mean together."""
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 from pinarm.errors import ConfigurationError
-from pinarm.study._checked import Checked, Vec
-from pinarm.study.experiment_settings import (
-    ChatteringSettings,
-    FairnessSettings,
-    MetricsSettings,
-    RegulationSettings,
-    RobustnessSettings,
-    TrackingSettings,
-    UncompensatedSettings,
-)
+from pinarm.study.config.fields import Checked, Vec
 
 
 @dataclass(frozen=True)
@@ -210,7 +185,7 @@ class OutputSettings(Checked):
 
     Attributes:
         animations: also write the experiments' animations (self-contained HTML pages of the arm
-            moving, linked from the report; see :mod:`pinarm.study.animations`).
+            moving, linked from the report; see :mod:`pinarm.study.report.animations`).
         fps: the animations' display rate [frames/s], 30–60 (they play in real time).
     """
 
@@ -224,53 +199,3 @@ class OutputSettings(Checked):
             raise ConfigurationError(
                 f"fps: expected a display rate from 30 to 60 frames/s, got {self.fps:g}"
             )
-
-
-@dataclass(frozen=True)
-class StudyConfig:
-    """Every setting of ``pinarm compare``: ``StudyConfig()`` (or
-    :func:`pinarm.study.default_config`) is the default, :func:`pinarm.study.load_config` reads one."""
-
-    pid: PIDSettings = field(default_factory=PIDSettings)
-    smc: SMCSettings = field(default_factory=SMCSettings)
-    ctc: CTCSettings = field(default_factory=CTCSettings)
-    fairness: FairnessSettings = field(default_factory=FairnessSettings)
-    arm: ArmSettings = field(default_factory=ArmSettings)
-    simulation: SimulationSettings = field(default_factory=SimulationSettings)
-    design: DesignSettings = field(default_factory=DesignSettings)
-    poses: PoseSettings = field(default_factory=PoseSettings)
-    uncompensated: UncompensatedSettings = field(default_factory=UncompensatedSettings)
-    regulation: RegulationSettings = field(default_factory=RegulationSettings)
-    tracking: TrackingSettings = field(default_factory=TrackingSettings)
-    chattering: ChatteringSettings = field(default_factory=ChatteringSettings)
-    robustness: RobustnessSettings = field(default_factory=RobustnessSettings)
-    metrics: MetricsSettings = field(default_factory=MetricsSettings)
-    output: OutputSettings = field(default_factory=OutputSettings)
-
-
-SECTION_ORDER = (
-    "arm",
-    "simulation",
-    "design",
-    "poses",
-    "pid",
-    "smc",
-    "ctc",
-    "uncompensated",
-    "regulation",
-    "tracking",
-    "chattering",
-    "robustness",
-    "fairness",
-    "metrics",
-    "output",
-)
-"""The order of the sections in a written ``config.toml``."""
-
-DERIVED = {
-    "pid": ("kp", "ki", "kd"),
-    "smc": ("lam", "k", "phi"),
-    "ctc": ("kp", "kd"),
-    "fairness": ("torque_limit",),
-}
-"""The keys that are ``None`` unless set: the runner derives them by the design rules."""

@@ -10,8 +10,10 @@ import numpy as np
 
 from pinarm._version import __version__
 from pinarm.study import paper
-from pinarm.study.animations import AnimationFile
-from pinarm.study.blocks import (
+from pinarm.study.analysis.claims import claim_bullets
+from pinarm.study.analysis.measure import StepFigures
+from pinarm.study.report.animations import AnimationFile
+from pinarm.study.report.blocks import (
     AnimationBlock,
     Block,
     Bullets,
@@ -20,11 +22,9 @@ from pinarm.study.blocks import (
     Paragraph,
     TableBlock,
 )
-from pinarm.study.claims import claim_bullets
-from pinarm.study.figures import FigureFile
-from pinarm.study.measure import StepFigures
+from pinarm.study.report.figures import FigureFile
+from pinarm.study.report.table import UNDERSHOOT_SHOWN, Table, format_value
 from pinarm.study.runner import StudyResults
-from pinarm.study.tables import UNDERSHOOT_SHOWN, Table, format_value
 
 
 def num(x: float, unit: str = "") -> str:
