@@ -9,7 +9,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from typing import Any
 
@@ -19,7 +19,8 @@ from pinarm.arm import Arm
 from pinarm.controllers.base import Controller
 from pinarm.controllers.factory import label, make_controller
 from pinarm.references import Sinusoid, Step
-from pinarm.simulation import simulate
+from pinarm.references.base import Reference
+from pinarm.simulation import SimulationResult, simulate
 from pinarm.study.analysis import measure
 from pinarm.study.analysis.measure import StepFigures
 from pinarm.study.config import StudyConfig
@@ -162,6 +163,32 @@ def _controller(
     return make_controller(kind, arm, **controller_gains(kind, config, gains, switching))
 
 
+def _compared(
+    config: StudyConfig,
+    gains: StudyGains,
+    arm: Arm,
+    reference: Reference,
+    duration: float,
+    q0: np.ndarray,
+    plant: Arm | None = None,
+    **options: Any,
+) -> Iterator[tuple[str, str, SimulationResult]]:
+    """(kind, label, run) of each controller of :data:`COMPARED` from rest at ``q0``, on ``plant``
+    (default: the model ``arm``), with the shared simulator settings and ``options``."""
+    for kind in COMPARED:
+        run = simulate(
+            arm if plant is None else plant,
+            _controller(kind, config, gains, arm),
+            reference,
+            duration,
+            q0=q0,
+            v0=np.zeros(arm.nv),
+            **options,
+            **sim_options(config),
+        )
+        yield kind, _name(kind, config), run
+
+
 def run_regulation(
     config: StudyConfig, gains: StudyGains, arm: Arm, progress: Progress | None = None
 ) -> Regulation:
@@ -171,17 +198,8 @@ def run_regulation(
     runs: dict[str, Any] = {}
     steps: dict[str, tuple[StepFigures, ...]] = {}
     band = config.metrics.settling_band
-    for kind in COMPARED:
-        name = _name(kind, config)
-        run = simulate(
-            arm,
-            _controller(kind, config, gains, arm),
-            reference,
-            moves[-1].t1,
-            q0=np.array(config.poses.rest),
-            v0=np.zeros(arm.nv),
-            **sim_options(config),
-        )
+    rest = np.array(config.poses.rest)
+    for kind, name, run in _compared(config, gains, arm, reference, moves[-1].t1, rest):
         runs[kind] = run
         steps[kind] = tuple(
             measure.step_figures(
@@ -207,17 +225,7 @@ def run_tracking(
     reference = Sinusoid(c.amplitude, c.frequency, offset=c.offset, phase=c.phase)
     q0 = np.array(reference(0.0)[0], dtype=float)
     out: dict[str, dict[str, Any]] = {"runs": {}, "rms": {}, "max": {}, "rms_all": {}}
-    for kind in COMPARED:
-        name = _name(kind, config)
-        run = simulate(
-            arm,
-            _controller(kind, config, gains, arm),
-            reference,
-            c.duration,
-            q0=q0,
-            v0=np.zeros(arm.nv),
-            **sim_options(config),
-        )
+    for kind, name, run in _compared(config, gains, arm, reference, c.duration, q0):
         out["runs"][kind] = run
         out["rms"][kind] = measure.rms_error(run.t, run.e, after=c.transient)
         out["max"][kind] = measure.max_error(run.t, run.e, after=c.transient)
@@ -265,18 +273,10 @@ def run_robustness(
     disturbance = StepDisturbance(c.disturbance, c.disturbance_time)
     pick, rest = np.array(config.poses.pick), np.array(config.poses.rest)
     out: dict[str, dict[str, Any]] = {k: {} for k in ("runs", "steps", "max_after", "final")}
-    for kind in COMPARED:
-        name = _name(kind, config)
-        run = simulate(
-            plant,
-            _controller(kind, config, gains, arm),
-            Step(pick),
-            c.duration,
-            q0=rest,
-            v0=np.zeros(arm.nv),
-            disturbance=disturbance,
-            **sim_options(config),
-        )
+    runs = _compared(
+        config, gains, arm, Step(pick), c.duration, rest, plant, disturbance=disturbance
+    )
+    for kind, name, run in runs:
         out["runs"][kind] = run
         out["steps"][kind] = measure.step_figures(
             run.t, run.q, 0.0, c.disturbance_time, rest, pick, config.metrics.settling_band
@@ -295,18 +295,8 @@ def run_fairness(
     limit = np.array(gains.torque_limit)
     pick, rest = np.array(config.poses.pick), np.array(config.poses.rest)
     out: dict[str, dict[str, Any]] = {k: {} for k in ("runs", "steps", "peak", "saturated")}
-    for kind in COMPARED:
-        name = _name(kind, config)
-        run = simulate(
-            arm,
-            _controller(kind, config, gains, arm),
-            Step(pick),
-            c.duration,
-            q0=rest,
-            v0=np.zeros(arm.nv),
-            torque_limit=limit,
-            **sim_options(config),
-        )
+    runs = _compared(config, gains, arm, Step(pick), c.duration, rest, torque_limit=limit)
+    for kind, name, run in runs:
         out["runs"][kind] = run
         out["steps"][kind] = measure.step_figures(
             run.t, run.q, 0.0, np.inf, rest, pick, config.metrics.settling_band
