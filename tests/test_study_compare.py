@@ -8,9 +8,7 @@ import re
 import numpy as np
 
 from pinarm.cli import main
-from pinarm.study import ANIMATIONS, OUTPUTS, load_config, table2
-from pinarm.study.figures import FIGURES
-from pinarm.study.summary import predicted_steps
+from pinarm.study import ANIMATIONS, FIGURES, OUTPUTS, build_tables, load_config, table2
 
 
 def _no_nan(token: str) -> float:
@@ -40,7 +38,7 @@ def test_metrics_json_is_valid_with_table2(short_run):
     }
     assert doc["units"]["table2"] == {"settling_time": "s", "overshoot": "%"}
     np.testing.assert_allclose(
-        t2["smc"]["settling_time"], results.regulation.steps["SMC (sat)"][0].settling_time
+        t2["smc"]["settling_time"], results.regulation.steps["smc"][0].settling_time
     )
     for table in doc["tables"].values():
         assert all("unit" in column for column in table["columns"])
@@ -92,9 +90,8 @@ def test_smc_with_exact_model_follows_ideal_sliding(short_run):
     """With the exact model, the SMC's settling time in B matches its ideal sliding dynamics
     (ṡ = −K sat(s/Φ), ė = s − Λe) to within 5 % (the controller is sampled at 1 ms)."""
     results, _ = short_run
-    measured = results.regulation.steps["SMC (sat)"][0].settling_time
-    (_, _), (predicted, _) = predicted_steps(results)
-    np.testing.assert_allclose(measured, predicted, rtol=0.05)
+    measured = results.regulation.steps["smc"][0].settling_time
+    np.testing.assert_allclose(measured, results.predicted["smc"].settling_time, rtol=0.05)
 
 
 def test_full_default_run_smc_settles_before_pid(tmp_path, capsys):
@@ -126,4 +123,16 @@ def test_table2_helper_matches_metrics(short_run):
     """study.table2 is the first move of B, in seconds and percent."""
     results, _ = short_run
     t2 = table2(results)
-    np.testing.assert_allclose(t2["pid"]["overshoot"], results.regulation.steps["PID"][0].overshoot)
+    np.testing.assert_allclose(t2["pid"]["overshoot"], results.regulation.steps["pid"][0].overshoot)
+
+
+def test_report_states_the_gains_used(short_run):
+    """The gains table's 'used' columns are the gains the runs used (here all the rules', as
+    the short config sets none), and the report says that no gain was set by hand."""
+    results, out = short_run
+    rows = {row[0]: row[2:] for row in build_tables(results)["gains"].rows}
+    assert results.gains.set_by_config == ()
+    assert rows["PID Kp"][:2] == results.gains.pid["kp"] == results.design.pid["kp"]
+    assert rows["SMC K"][:2] == results.gains.smc["k"] == rows["SMC K"][2:]
+    assert "`config.toml` sets none" in (out / "report.md").read_text()
+    assert "# kp = [" in (out / "config.toml").read_text()  # derived, not pinned

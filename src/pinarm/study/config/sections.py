@@ -1,32 +1,13 @@
-"""The study's settings: a frozen dataclass tree of every gain, pose, target, time step and duration.
-
-One :class:`StudyConfig` fixes a run of ``pinarm compare`` completely: the same config gives the same
-numbers. Every section validates its values when it is built and raises a
-:class:`~pinarm.errors.ConfigurationError` naming the key. Per-joint values are tuples of two floats
-(joint 1, joint 2); a gain (``pid``, ``smc``, ``ctc``) or the torque limit may also be one number,
-used for both joints. Angles are in [rad], times in [s], torques in [N·m].
-
-The gain sections (``pid``, ``smc``, ``ctc``) and the fairness torque limit have no fixed defaults:
-:func:`pinarm.study.default_config` derives them from :class:`DesignSettings` by the rules of
-:mod:`pinarm.study.design`.
-"""
+"""The sections of the study's config that are not experiments: arm, simulation, design, poses, the
+gains (pid, smc, ctc) and output. See :mod:`pinarm.study.config` for what they mean together."""
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 from pinarm.errors import ConfigurationError
-from pinarm.study._checked import Checked, Vec
-from pinarm.study.experiment_settings import (
-    ChatteringSettings,
-    FairnessSettings,
-    MetricsSettings,
-    RegulationSettings,
-    RobustnessSettings,
-    TrackingSettings,
-    UncompensatedSettings,
-)
+from pinarm.study.config.fields import Checked, Vec
 
 
 @dataclass(frozen=True)
@@ -34,7 +15,7 @@ class ArmSettings(Checked):
     """The simulated arm: the paper's two-link arm (Table 1).
 
     Attributes:
-        gravity: gravity [m/s²] (the paper uses 9.8).
+        gravity: gravity [m/s²], the paper's (see the module docstring).
     """
 
     gravity: float = 9.8
@@ -140,20 +121,20 @@ class PIDSettings(Checked):
     """Independent-joint PID gains (the paper's eqs. 15–16).
 
     Attributes:
-        kp: proportional gains [N·m/rad].
-        ki: integral gains [N·m/(rad·s)].
-        kd: derivative gains [N·m·s/rad].
+        kp: proportional gains [N·m/rad]; ``None``: the design rule's.
+        ki: integral gains [N·m/(rad·s)]; ``None``: the design rule's.
+        kd: derivative gains [N·m·s/rad]; ``None``: the design rule's.
         derivative: ``"measurement"`` (−Kd q̇, the paper's form) or ``"error"`` (Kd ė).
     """
 
-    kp: Vec
-    ki: Vec
-    kd: Vec
+    kp: Vec | None = None
+    ki: Vec | None = None
+    kd: Vec | None = None
     derivative: str = "measurement"
 
     def __post_init__(self) -> None:
         for name in ("kp", "ki", "kd"):
-            self._vector(name, minimum=0.0, broadcast=True)
+            self._vector(name, minimum=0.0, broadcast=True, optional=True)
         self._choice("derivative", ("measurement", "error"))
 
 
@@ -162,22 +143,22 @@ class SMCSettings(Checked):
     """Computed-torque sliding mode gains.
 
     Attributes:
-        lam: sliding-surface slopes Λ (error bandwidth) [1/s].
-        k: switching gains K [rad/s²].
-        phi: boundary-layer widths Φ [rad/s].
+        lam: sliding-surface slopes Λ (error bandwidth) [1/s]; ``None``: the design rule's.
+        k: switching gains K [rad/s²]; ``None``: the design rule's.
+        phi: boundary-layer widths Φ [rad/s]; ``None``: the design rule's.
         switching: the switching function of experiments B, C and E: ``"sat"``, ``"sign"`` or
             ``"tanh"``.
     """
 
-    lam: Vec
-    k: Vec
-    phi: Vec
+    lam: Vec | None = None
+    k: Vec | None = None
+    phi: Vec | None = None
     switching: str = "sat"
 
     def __post_init__(self) -> None:
-        self._vector("lam", minimum=0.0, broadcast=True)
-        self._vector("k", minimum=0.0, broadcast=True)
-        self._vector("phi", positive=True, broadcast=True)
+        self._vector("lam", minimum=0.0, broadcast=True, optional=True)
+        self._vector("k", minimum=0.0, broadcast=True, optional=True)
+        self._vector("phi", positive=True, broadcast=True, optional=True)
         self._choice("switching", ("sat", "sign", "tanh"))
 
 
@@ -186,16 +167,16 @@ class CTCSettings(Checked):
     """Computed-torque PD gains (the textbook model-based baseline, not in the paper).
 
     Attributes:
-        kp: position gains [1/s²].
-        kd: velocity gains [1/s].
+        kp: position gains [1/s²]; ``None``: the design rule's.
+        kd: velocity gains [1/s]; ``None``: the design rule's.
     """
 
-    kp: Vec
-    kd: Vec
+    kp: Vec | None = None
+    kd: Vec | None = None
 
     def __post_init__(self) -> None:
-        self._vector("kp", minimum=0.0, broadcast=True)
-        self._vector("kd", minimum=0.0, broadcast=True)
+        self._vector("kp", minimum=0.0, broadcast=True, optional=True)
+        self._vector("kd", minimum=0.0, broadcast=True, optional=True)
 
 
 @dataclass(frozen=True)
@@ -204,7 +185,7 @@ class OutputSettings(Checked):
 
     Attributes:
         animations: also write the experiments' animations (self-contained HTML pages of the arm
-            moving, linked from the report; see :mod:`pinarm.study.animations`).
+            moving, linked from the report; see :mod:`pinarm.study.report.animations`).
         fps: the animations' display rate [frames/s], 30–60 (they play in real time).
     """
 
@@ -218,53 +199,3 @@ class OutputSettings(Checked):
             raise ConfigurationError(
                 f"fps: expected a display rate from 30 to 60 frames/s, got {self.fps:g}"
             )
-
-
-@dataclass(frozen=True)
-class StudyConfig:
-    """Every setting of ``pinarm compare``; build the default with
-    :func:`pinarm.study.default_config`, read one with :func:`pinarm.study.load_config`."""
-
-    pid: PIDSettings
-    smc: SMCSettings
-    ctc: CTCSettings
-    fairness: FairnessSettings
-    arm: ArmSettings = field(default_factory=ArmSettings)
-    simulation: SimulationSettings = field(default_factory=SimulationSettings)
-    design: DesignSettings = field(default_factory=DesignSettings)
-    poses: PoseSettings = field(default_factory=PoseSettings)
-    uncompensated: UncompensatedSettings = field(default_factory=UncompensatedSettings)
-    regulation: RegulationSettings = field(default_factory=RegulationSettings)
-    tracking: TrackingSettings = field(default_factory=TrackingSettings)
-    chattering: ChatteringSettings = field(default_factory=ChatteringSettings)
-    robustness: RobustnessSettings = field(default_factory=RobustnessSettings)
-    metrics: MetricsSettings = field(default_factory=MetricsSettings)
-    output: OutputSettings = field(default_factory=OutputSettings)
-
-
-SECTION_ORDER = (
-    "arm",
-    "simulation",
-    "design",
-    "poses",
-    "pid",
-    "smc",
-    "ctc",
-    "uncompensated",
-    "regulation",
-    "tracking",
-    "chattering",
-    "robustness",
-    "fairness",
-    "metrics",
-    "output",
-)
-"""The order of the sections in a written ``config.toml``."""
-
-DERIVED = {
-    "pid": ("kp", "ki", "kd"),
-    "smc": ("lam", "k", "phi"),
-    "ctc": ("kp", "kd"),
-    "fairness": ("torque_limit",),
-}
-"""Keys that, when a config file leaves them out, the design rules fill in."""
