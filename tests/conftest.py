@@ -76,17 +76,9 @@ SLOW = (
 """Node-id prefixes of the full default study's tests, marked ``slow`` here so that their modules
 need not change (the notebooks' test carries its own ``@pytest.mark.slow``)."""
 
-KNOWN_FAILING_DOCTESTS = {
-    # lead: remove at merge (the viz helper rewrites this docstring's example so that it runs)
-    "src/pinarm/viz/__init__.py::pinarm.viz": "viz's module example uses names it never defines",
-}
-
 
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
-    """Mark the ``SLOW`` tests ``slow`` (``pytest -m "not slow"`` is the quick loop) and xfail the
-    ``KNOWN_FAILING_DOCTESTS``."""
+    """Mark the ``SLOW`` tests ``slow`` (``pytest -m "not slow"`` is the quick loop)."""
     for item in items:
         if item.nodeid.startswith(SLOW):
             item.add_marker(pytest.mark.slow)
-        if item.nodeid in KNOWN_FAILING_DOCTESTS:
-            item.add_marker(pytest.mark.xfail(reason=KNOWN_FAILING_DOCTESTS[item.nodeid]))

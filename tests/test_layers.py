@@ -26,8 +26,6 @@ from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
-import pytest
-
 SRC = Path(__file__).resolve().parents[1] / "src"
 ROOT = "pinarm"
 
@@ -40,7 +38,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("pinarm.references",),
     ("pinarm.arm", "pinarm.metrics", "pinarm.analytic"),
     ("pinarm.style", "pinarm._validate"),
-    ("pinarm.errors",),
+    ("pinarm.errors", "pinarm._version"),
 )
 """Top to bottom. Each name is a top-level module or subpackage of pinarm (its layer package)."""
 
@@ -225,8 +223,6 @@ def describe_cycle(component: list[str], all_edges: list[Edge]) -> str:
     return "\n".join(lines)
 
 
-# lead: remove at merge (the other helpers' branches remove the violations this test finds)
-@pytest.mark.xfail(strict=False, reason="the violations at 35af618 are fixed on other branches")
 def test_no_import_cycles() -> None:
     """No two pinarm modules import each other, directly or through others."""
     all_edges = edges()
@@ -236,8 +232,6 @@ def test_no_import_cycles() -> None:
     )
 
 
-# lead: remove at merge (the other helpers' branches remove the violations this test finds)
-@pytest.mark.xfail(strict=False, reason="the violations at 35af618 are fixed on other branches")
 def test_imports_only_go_down_the_layers() -> None:
     """Every import goes to the module's own layer package or to a lower layer."""
     bad = layer_violations(edges())

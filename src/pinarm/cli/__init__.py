@@ -36,7 +36,7 @@ def build_parser() -> argparse.ArgumentParser:
         prog="pinarm",
         description="Load, check, control, measure and watch a robot arm's rigid-body dynamics.",
     )
-    from pinarm import __version__
+    from pinarm._version import __version__
 
     parser.add_argument("--version", action="version", version=f"pinarm {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=CommandParser)
