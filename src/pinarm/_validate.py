@@ -146,3 +146,34 @@ def positive_time(x: float, name: str) -> float:
     if not (math.isfinite(value) and value > 0):
         raise ConfigurationError(f"{name}: must be a finite time > 0 s, got {value}")
     return value
+
+
+def time_vector(t: npt.ArrayLike, *, min_samples: int = 2) -> np.ndarray:
+    """Return ``t`` as a finite, strictly increasing float vector, or raise a :class:`PinarmError`."""
+    arr = np.asarray(t, dtype=np.float64)
+    if arr.ndim != 1:
+        raise ShapeError("t", (max(arr.size, min_samples),), arr.shape)
+    if arr.size < min_samples:
+        raise ConfigurationError(
+            f"t: needs at least {min_samples} samples, got {arr.size}; give a longer time series"
+        )
+    if not np.isfinite(arr).all():
+        raise NonFiniteError("t")
+    steps = np.diff(arr)
+    if (steps <= 0).any():
+        k = int(np.argmax(steps <= 0))
+        raise ConfigurationError(
+            f"t: must be strictly increasing, but t[{k + 1}] = {arr[k + 1]:g} <= t[{k}] = {arr[k]:g}"
+        )
+    return arr
+
+
+def sampled(x: npt.ArrayLike, n_samples: int, name: str) -> np.ndarray:
+    """Return ``x`` as a finite float array of shape (N,) or (N, n) with N = ``n_samples``."""
+    arr = np.asarray(x, dtype=np.float64)
+    if arr.ndim not in (1, 2) or arr.shape[0] != n_samples:
+        expected = (n_samples, *arr.shape[1:2])
+        raise ShapeError(name, expected, arr.shape)
+    if not np.isfinite(arr).all():
+        raise NonFiniteError(name)
+    return arr

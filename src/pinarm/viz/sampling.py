@@ -12,7 +12,8 @@ import numpy as np
 import numpy.typing as npt
 import pinocchio as pin
 
-from pinarm.errors import ConfigurationError, NonFiniteError, ShapeError
+from pinarm._validate import sampled, time_vector
+from pinarm.errors import ConfigurationError, ShapeError
 
 FPS_RANGE = (30.0, 60.0)
 
@@ -35,21 +36,13 @@ def trajectory(
     t: npt.ArrayLike, q: npt.ArrayLike, nq: int, name: str = "q"
 ) -> tuple[np.ndarray, np.ndarray]:
     """Check a time base (strictly increasing, finite) and configurations of shape (N, nq)."""
-    t = np.asarray(t, dtype=float)
+    t = time_vector(t, min_samples=1)
     q = np.asarray(q, dtype=float)
-    if t.ndim != 1 or t.size < 1:
-        raise ShapeError("t", (-1,), t.shape)
     if q.ndim == 1 and nq == 1:
         q = q[:, None]
     if q.shape != (t.size, nq):
         raise ShapeError(name, (t.size, nq), q.shape)
-    if not np.isfinite(t).all():
-        raise NonFiniteError("t")
-    if not np.isfinite(q).all():
-        raise NonFiniteError(name)
-    if t.size > 1 and not (np.diff(t) > 0).all():
-        raise ConfigurationError("t: the sample times must be strictly increasing")
-    return t, q
+    return t, sampled(q, t.size, name)
 
 
 def frame_times(t0: float, t1: float, fps: float, speed: float) -> np.ndarray:
