@@ -84,19 +84,17 @@ def default_gains(
             f"gain rule: expected one of {', '.join(rules.RULES)}, got {rule!r}"
         )
     if kind == "pid":
-        return dict(rules.pid_triple_pole(arm, bandwidth))
+        return rules.pid_triple_pole(arm, bandwidth)
     if kind == "ctc":
-        return dict(rules.ctc_critical(arm, bandwidth))
+        return rules.ctc_critical(arm, bandwidth)
     if kind == "none":
         return {}
     if rule == "bandwidth":
-        return dict(rules.smc_bandwidth(arm, bandwidth))
+        return rules.smc_bandwidth(arm, bandwidth)
     if largest_step is None or control_period is None:
         raise ConfigurationError(
             "the design rule of the SMC needs the task's largest step and the control period"
         )
-    return dict(
-        rules.smc_robust(
-            arm, bandwidth, largest_step=largest_step, control_period=control_period, spec=spec
-        )
+    return rules.smc_robust(
+        arm, bandwidth, largest_step=largest_step, control_period=control_period, spec=spec
     )

@@ -106,10 +106,17 @@ def largest_inertia(arm: Arm, poses: np.ndarray | None = None) -> np.ndarray:
     return np.max([np.diag(arm.mass_matrix(q)) for q in poses], axis=0)
 
 
-def pid_triple_pole(arm: Arm, bandwidth: float, poses: np.ndarray | None = None) -> Gains:
-    """The PID's gains: a triple pole at −ω on the worst-case inertia (the module docstring)."""
+def pid_triple_pole(
+    arm: Arm,
+    bandwidth: float,
+    poses: np.ndarray | None = None,
+    *,
+    inertia: np.ndarray | None = None,
+) -> Gains:
+    """The PID's gains: a triple pole at −ω on the worst-case inertia (the module docstring);
+    ``inertia`` is J when already computed (:func:`largest_inertia`)."""
     w = check_bandwidth(bandwidth)
-    j = largest_inertia(arm, poses)
+    j = largest_inertia(arm, poses) if inertia is None else inertia
     return {"kp": _list(3 * j * w**2), "ki": _list(j * w**3), "kd": _list(3 * j * w)}
 
 

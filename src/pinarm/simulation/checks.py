@@ -49,6 +49,14 @@ def as_reference(reference: Any, nv: int) -> Reference:
     return reference
 
 
+def sampler(reference: Reference) -> Callable[[float], RefSample]:
+    """``reference`` itself if it returns :class:`RefSample`, else a function that converts its
+    plain ``(q_d, qd_d, qdd_d)`` tuples (a :class:`Reference` written before RefSample)."""
+    if isinstance(reference(0.0), RefSample):
+        return reference
+    return lambda t: RefSample._make(reference(t))
+
+
 def step_count(arm: Arm, duration: float, dt: float) -> int:
     """⌊duration / dt⌋ (within 1e-9 steps), at least 1, and at most MAX_SAMPLES − 1."""
     steps = math.floor(duration / dt + 1e-9)
@@ -147,11 +155,11 @@ def check_disturbance(disturbance: Disturbance, nv: int) -> None:
 
 
 def check_controller_output(
-    controller: Controller, reference: Reference, q: np.ndarray, v: np.ndarray
+    controller: Controller, reference: Callable[[float], RefSample], q: np.ndarray, v: np.ndarray
 ) -> None:
     """One probe call of the fast path at the start state (the caller resets afterwards)."""
     controller.reset()
-    tau = controller.compute(0.0, q.copy(), v.copy(), RefSample._make(reference(0.0)))
+    tau = controller.compute(0.0, q.copy(), v.copy(), reference(0.0))
     where = (
         f"torque returned by the controller function {controller.name!r}"
         if isinstance(controller, FunctionController)

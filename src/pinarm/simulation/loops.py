@@ -14,7 +14,7 @@ import numpy as np
 import pinocchio as pin
 
 from pinarm.controllers.base import Controller
-from pinarm.references.base import Reference, RefSample
+from pinarm.references.base import RefSample
 
 VELOCITY_BOUND = 1e6
 """A joint speed beyond this [rad/s or m/s] counts as a blow-up and stops the run."""
@@ -26,7 +26,7 @@ class Plan:
 
     model: pin.Model
     controller: Controller
-    reference: Reference
+    reference: Callable[[float], RefSample]
     n_steps: int
     dt: float
     ratio: int
@@ -76,7 +76,7 @@ def run_fixed(p: Plan, r: Record) -> Outcome:
     for revolute, prismatic and continuous joints. Semi-implicit Euler updates v first, then q
     with the new v.
     """
-    model, controller, reference = p.model, p.controller, samples(p.reference)
+    model, controller, reference = p.model, p.controller, p.reference
     data = model.createData()
     aba, integrate = pin.aba, pin.integrate
     compute = controller.compute
@@ -156,7 +156,7 @@ def run_adaptive(p: Plan, r: Record) -> Outcome:
     """
     from scipy.integrate import solve_ivp
 
-    model, controller, reference = p.model, p.controller, samples(p.reference)
+    model, controller, reference = p.model, p.controller, p.reference
     data = model.createData()
     nv, dt = int(model.nv), p.dt
     euclid = model.nq == model.nv
@@ -202,14 +202,6 @@ def run_adaptive(p: Plan, r: Record) -> Outcome:
         if not (sol.success and v.dot(v) < bound2):
             return _valid(r, i + 1), Failure(float(sol.t[-1]), v, tau_p)
     return p.n_steps + 1, None
-
-
-def samples(reference: Reference) -> Callable[[float], RefSample]:
-    """``reference`` itself if it returns :class:`RefSample`, else a function that converts its
-    plain ``(q_d, qd_d, qdd_d)`` tuples (a :class:`Reference` written before RefSample)."""
-    if isinstance(reference(0.0), RefSample):
-        return reference
-    return lambda t: RefSample._make(reference(t))
 
 
 def _valid(r: Record, n: int) -> int:

@@ -22,6 +22,7 @@ from pinarm.simulation.checks import (
     check_disturbance,
     control_ratio,
     initial_configuration,
+    sampler,
     step_count,
     torque_limit_vector,
 )
@@ -132,10 +133,11 @@ def simulate(
     if disturbance is not None:
         check_disturbance(disturbance, arm.nv)
     controller.bind(arm, limit)
-    check_controller_output(controller, reference, q_start, v_start)
+    sample = sampler(reference)
+    check_controller_output(controller, sample, q_start, v_start)
     controller.reset()
     plan = Plan(
-        arm.model, controller, reference, n_steps, dt, ratio, q_start, v_start, limit,
+        arm.model, controller, sample, n_steps, dt, ratio, q_start, v_start, limit,
         disturbance, integrator, rtol, atol,
     )  # fmt: skip
     record = _allocate(arm, plan)

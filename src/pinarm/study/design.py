@@ -119,7 +119,7 @@ def design_gains(
         ),
         largest_step=rules.rounded(steps),
         control_period=float(control_period),
-        pid=_vecs(rules.pid_triple_pole(arm, w, workspace)),
+        pid=_vecs(rules.pid_triple_pole(arm, w, inertia=inertia)),
         smc=_vecs(smc),
         ctc=_vecs(rules.ctc_critical(arm, w)),
         torque_limit=rules.rounded(design.torque_factor * max_gravity),
