@@ -32,7 +32,7 @@ from pinarm.references import (
     Sinusoid,
     Step,
 )
-from pinarm.simulation import SimulationResult, simulate
+from pinarm.simulation import BatchResult, SimulationResult, simulate, simulate_batch
 
 _LAZY = ("analytic", "study", "viz")
 """Subpackages imported on first use (``pinarm.viz`` loads meshcat, ``pinarm.study`` matplotlib)."""
@@ -48,6 +48,7 @@ def __getattr__(name: str) -> object:
 
 __all__ = [  # noqa: RUF022 (plain sorted(), as tests/test_smoke.py checks)
     "Arm",
+    "BatchResult",
     "ComputedTorquePD",
     "ConfigurationError",
     "Controller",
@@ -76,4 +77,5 @@ __all__ = [  # noqa: RUF022 (plain sorted(), as tests/test_smoke.py checks)
     "metrics",
     "robot_names",
     "simulate",
+    "simulate_batch",
 ]

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import partial
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -18,6 +19,10 @@ from pinarm.references.base import RefSample
 
 VELOCITY_BOUND = 1e6
 """A joint speed beyond this [rad/s or m/s] counts as a blow-up and stops the run."""
+
+ABA_CONVENTION = pin.Convention.WORLD
+"""The convention of the fixed-step loops' ABA: the one ``pin.abaInParallel`` uses, so that
+:func:`pinarm.simulate_batch` reproduces :func:`pinarm.simulate` to the last bit."""
 
 
 @dataclass
@@ -78,7 +83,7 @@ def run_fixed(p: Plan, r: Record) -> Outcome:
     """
     model, controller, reference = p.model, p.controller, p.reference
     data = model.createData()
-    aba, integrate = pin.aba, pin.integrate
+    aba, integrate = partial(pin.aba, convention=ABA_CONVENTION), pin.integrate
     compute = controller.compute
     euclid = model.nq == model.nv
     rk4 = p.integrator == "rk4"
