@@ -74,6 +74,18 @@ class Arm:
         self.ee_frame: str = ee_frame if ee_frame is not None else chart.default_ee_frame(model)
         self._ee_id = self.frame_id(self.ee_frame)
 
+    def __getstate__(self) -> dict[str, object]:
+        """Pickle the model (payload and mass-scale variants included), not ``data`` or the
+        geometry, which are rebuilt (the geometry on first use, from the URDF text)."""
+        state = dict(self.__dict__)
+        del state["data"]
+        state["_geometry"] = {}
+        return state
+
+    def __setstate__(self, state: dict[str, object]) -> None:
+        self.__dict__.update(state)
+        self.data = self.model.createData()
+
     def __repr__(self) -> str:
         return (
             f"Arm(name={self.name!r}, nq={self.nq}, nv={self.nv}, "

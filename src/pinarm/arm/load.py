@@ -80,25 +80,6 @@ def arm_from_document(
     model.name = doc.name
     model.gravity.linear = np.array([0.0, 0.0, -gravity])
     check_mass_matrix(model, doc.path)
-    dirs = [str(d) for d in package_dirs]
-
-    def load_geometry(m: pin.Model, geom_type: pin.GeometryType) -> pin.GeometryModel:
-        def build(text: str) -> pin.GeometryModel:
-            return call_parser(
-                doc.path,
-                "load the geometry",
-                lambda: pin.buildGeomFromUrdfString(m, text, geom_type, package_dirs=dirs),
-            )
-
-        try:
-            return build(xml)
-        except URDFError:  # a mesh coal cannot read? drop it (warning) and load the rest
-            root = etree.fromstring(xml.encode())
-            element = "visual" if geom_type == pin.GeometryType.VISUAL else "collision"
-            if not drop_meshes_coal_rejects(root, doc.path, element):
-                raise
-            return build(etree.tostring(root, encoding="unicode"))
-
     if ee_frame is not None and not any(f.name == ee_frame for f in model.frames):
         ee_frame = None
     return Arm(
@@ -106,10 +87,45 @@ def arm_from_document(
         name=doc.name,
         urdf_path=doc.path if doc.path != "<string>" else None,
         ee_frame=ee_frame,
-        geometry_loader=load_geometry,
+        geometry_loader=GeometryBuilder(xml, doc.path, [str(d) for d in package_dirs]),
         link_masses=doc.link_masses,
         joint_axes=doc.joint_axes(),
     )
+
+
+class GeometryBuilder:
+    """Builds an arm's visual or collision geometry from its URDF text: a picklable
+    :data:`~pinarm.arm.arm.GeometryLoader`, so that a pickled arm still has its meshes.
+
+    Args:
+        xml: the checked URDF text.
+        path: the URDF's path (for messages), or ``"<string>"``.
+        package_dirs: the folders meshes are resolved in.
+    """
+
+    def __init__(self, xml: str, path: str, package_dirs: Sequence[str]) -> None:
+        self.xml = xml
+        self.path = path
+        self.package_dirs = list(package_dirs)
+
+    def __call__(self, m: pin.Model, geom_type: pin.GeometryType) -> pin.GeometryModel:
+        def build(text: str) -> pin.GeometryModel:
+            return call_parser(
+                self.path,
+                "load the geometry",
+                lambda: pin.buildGeomFromUrdfString(
+                    m, text, geom_type, package_dirs=self.package_dirs
+                ),
+            )
+
+        try:
+            return build(self.xml)
+        except URDFError:  # a mesh coal cannot read? drop it (warning) and load the rest
+            root = etree.fromstring(self.xml.encode())
+            element = "visual" if geom_type == pin.GeometryType.VISUAL else "collision"
+            if not drop_meshes_coal_rejects(root, self.path, element):
+                raise
+            return build(etree.tostring(root, encoding="unicode"))
 
 
 def _gravity(gravity: float) -> float:

@@ -205,6 +205,16 @@ class ModelBasedController(Controller):
         self.data: pin.Data = self.model.createData()
         self._chart = model_arm if model_arm.nq != model_arm.nv else None
 
+    def __getstate__(self) -> dict[str, object]:
+        """Pickle without the scratch ``data`` (rebuilt on unpickling; the model arm pickles)."""
+        state = dict(self.__dict__)
+        del state["data"]
+        return state
+
+    def __setstate__(self, state: dict[str, object]) -> None:
+        self.__dict__.update(state)
+        self.data = self.model.createData()
+
     def inverse_dynamics(self, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
         """M̂(q) a + ĥ(q, v) of the model arm in one RNEA call, shape (nv,) [N·m] (no checks).
 
