@@ -32,7 +32,7 @@ from pinarm.references import (
     Sinusoid,
     Step,
 )
-from pinarm.simulation import SimulationResult, simulate
+from pinarm.simulation import Friction, Sensor, SimulationResult, simulate
 
 _LAZY = ("analytic", "study", "viz")
 """Subpackages imported on first use (``pinarm.viz`` loads meshcat, ``pinarm.study`` matplotlib)."""
@@ -52,6 +52,7 @@ __all__ = [  # noqa: RUF022 (plain sorted(), as tests/test_smoke.py checks)
     "ConfigurationError",
     "Controller",
     "FrameNotFound",
+    "Friction",
     "FunctionController",
     "FunctionReference",
     "MeshLoadWarning",
@@ -64,6 +65,7 @@ __all__ = [  # noqa: RUF022 (plain sorted(), as tests/test_smoke.py checks)
     "Quintic",
     "RefSample",
     "Reference",
+    "Sensor",
     "ShapeError",
     "SimulationResult",
     "Sinusoid",

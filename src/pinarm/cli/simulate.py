@@ -28,6 +28,7 @@ from pinarm.cli._shared import (
     parse_numbers,
     task_gains,
 )
+from pinarm.cli.plant import add_plant_flags, plant_options, plant_setup, verdict_lines
 from pinarm.errors import ConfigurationError
 
 TRANSIENT = 1.0
@@ -119,6 +120,7 @@ def add(sub: Any) -> None:
         metavar="N·m|urdf",
         help="clip |τ| per joint: numbers or 'urdf'",
     )
+    add_plant_flags(p)
     p.add_argument(
         "--payload",
         type=float,
@@ -144,6 +146,7 @@ def add(sub: Any) -> None:
 def run(args: argparse.Namespace) -> int:
     """Run the experiment, write the plots and metrics.json, print a summary."""
     from pinarm.controllers.factory import make_controller
+    from pinarm.metrics import verdict
     from pinarm.metrics.of_run import experiment_metrics
     from pinarm.plots import write_plots
     from pinarm.references import Step
@@ -189,6 +192,7 @@ def run(args: argparse.Namespace) -> int:
             limit = parse_numbers(limit)
         except argparse.ArgumentTypeError as err:
             raise ConfigurationError(f"--torque-limit: {err}; or 'urdf'") from None
+    plant_kw = plant_options(args)
     result = simulate(
         plant,
         controller,
@@ -199,6 +203,7 @@ def run(args: argparse.Namespace) -> int:
         integrator=args.integrator,
         control_dt=args.control_dt,
         torque_limit=limit,
+        **plant_kw,
     )
     target = task.reference.target if isinstance(task.reference, Step) else None
     metrics = experiment_metrics(result, transient, start=task.start, step_target=target)
@@ -218,7 +223,8 @@ def run(args: argparse.Namespace) -> int:
         "control_dt": result.control_dt,
         "integrator": result.integrator,
         "torque_limit": limit,
-    }
+    } | plant_setup(plant_kw)
+    metrics["verdict"] = verdict(result).as_dict()
     with open(args.out / "metrics.json", "w", encoding="utf-8") as fh:
         json.dump(metrics, fh, indent=2, allow_nan=False)
     write_plots(result, args.out, f"{model_arm.name}: {controller.name}, {args.reference}")
@@ -229,8 +235,7 @@ def run(args: argparse.Namespace) -> int:
 def print_summary(result: Any, metrics: dict[str, Any], out: Path) -> None:
     """The console summary: the outcome and the gain rule, then per joint the gains used, RMS e,
     max |e| and peak |τ|."""
-    status = "ok" if result.success else "FAILED"
-    print(f"{result.controller}: {status} — {result.message}")
+    print("\n".join(verdict_lines(result)))
     setup = metrics["setup"]
     rule = setup["gain_rule"]
     given = f"; given: {', '.join(rule['given'])}" if rule["given"] else ""

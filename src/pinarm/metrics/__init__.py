@@ -5,6 +5,7 @@
 - :func:`rms_error`, :func:`max_error`, :func:`iae`, :func:`ise`, :func:`tracking_metrics`: an
   error signal e(t).
 - :func:`peak_torque`, :func:`rms_torque`, :func:`chattering_index`: a torque τ(t).
+- :func:`verdict`: a run's outcome in words (settled, limits hit, saturation, sampled stability).
 - :func:`to_jsonable`: any of the results (or nested dicts of them) as JSON-ready values, NaN as
   ``None``.
 """
@@ -20,11 +21,13 @@ from pinarm.metrics.tracking import (
     rms_error,
     tracking_metrics,
 )
+from pinarm.metrics.verdict import Verdict, verdict
 
 __all__ = [
     "ChatteringIndex",
     "StepInfo",
     "TrackingMetrics",
+    "Verdict",
     "chattering_index",
     "iae",
     "ise",
@@ -35,4 +38,5 @@ __all__ = [
     "step_info",
     "to_jsonable",
     "tracking_metrics",
+    "verdict",
 ]

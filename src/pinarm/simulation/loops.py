@@ -15,6 +15,8 @@ import pinocchio as pin
 
 from pinarm.controllers.base import Controller
 from pinarm.references.base import RefSample
+from pinarm.simulation.plant import FrictionLaw, Stops
+from pinarm.simulation.sensing import Measurement
 
 VELOCITY_BOUND = 1e6
 """A joint speed beyond this [rad/s or m/s] counts as a blow-up and stops the run."""
@@ -37,6 +39,9 @@ class Plan:
     integrator: str
     rtol: float = 1e-9
     atol: float = 1e-9
+    friction: FrictionLaw | None = None
+    stops: Stops | None = None
+    sensor: Measurement | None = None
 
 
 class Failure(NamedTuple):
@@ -66,6 +71,9 @@ class Record:
     s: np.ndarray
     tau_cmd: np.ndarray | None
     tau_ext: np.ndarray | None
+    tau_f: np.ndarray | None = None
+    q_meas: np.ndarray | None = None
+    v_meas: np.ndarray | None = None
 
 
 def run_fixed(p: Plan, r: Record) -> Outcome:
@@ -87,6 +95,8 @@ def run_fixed(p: Plan, r: Record) -> Outcome:
     h2, h6 = h / 2.0, h / 6.0
     limit, dist = p.limit, p.disturbance
     low = None if limit is None else -limit
+    fric, stops, sense = p.friction, p.stops, p.sensor
+    f_, qm_, vm_ = r.tau_f, r.q_meas, r.v_meas
     t_, q_, v_, a_, tau_ = r.t, r.q, r.v, r.a, r.tau
     qr_, vr_, ar_, s_, cmd_, ext_ = r.q_ref, r.v_ref, r.a_ref, r.s, r.tau_cmd, r.tau_ext
     bound2 = VELOCITY_BOUND * VELOCITY_BOUND
@@ -99,7 +109,11 @@ def run_fixed(p: Plan, r: Record) -> Outcome:
         ref = reference(t)
         qr_[i], vr_[i], ar_[i] = ref
         if i % ratio == 0:
-            u = compute(t, q, v, ref)
+            if sense is None:
+                u = compute(t, q, v, ref)
+            else:
+                qm, vm = sense(q, v)
+                u = compute(t, qm, vm, ref)
             if low is None:
                 tau = u
             else:
@@ -110,6 +124,8 @@ def run_fixed(p: Plan, r: Record) -> Outcome:
             cmd_[i] = cmd_[i - 1]
         if s_cur is not None:
             s_[i] = s_cur
+        if sense is not None:
+            qm_[i], vm_[i] = qm, vm  # type: ignore[index]
         tau_[i] = tau
         if dist is None:
             tau_p = tau
@@ -119,7 +135,11 @@ def run_fixed(p: Plan, r: Record) -> Outcome:
             tau_p = tau + ext
         q_[i] = q
         v_[i] = v
-        k1 = aba(model, data, q, v, tau_p)
+        if fric is None:
+            k1 = aba(model, data, q, v, tau_p)
+        else:
+            f_[i] = tf = fric(v)  # type: ignore[index]
+            k1 = aba(model, data, q, v, tau_p + tf)
         a_[i] = k1
         if i == n_steps:
             break
@@ -127,15 +147,15 @@ def run_fixed(p: Plan, r: Record) -> Outcome:
             x = h2 * v
             q2 = q + x if euclid else integrate(model, q, x)
             v2 = v + h2 * k1
-            k2 = aba(model, data, q2, v2, tau_p)
+            k2 = aba(model, data, q2, v2, tau_p if fric is None else tau_p + fric(v2))
             x = h2 * v2
             q3 = q + x if euclid else integrate(model, q, x)
             v3 = v + h2 * k2
-            k3 = aba(model, data, q3, v3, tau_p)
+            k3 = aba(model, data, q3, v3, tau_p if fric is None else tau_p + fric(v3))
             x = h * v3
             q4 = q + x if euclid else integrate(model, q, x)
             v4 = v + h * k3
-            k4 = aba(model, data, q4, v4, tau_p)
+            k4 = aba(model, data, q4, v4, tau_p if fric is None else tau_p + fric(v4))
             x = h6 * (v + 2.0 * (v2 + v3) + v4)
             q = q + x if euclid else integrate(model, q, x)
             v = v + h6 * (k1 + 2.0 * (k2 + k3) + k4)
@@ -143,6 +163,8 @@ def run_fixed(p: Plan, r: Record) -> Outcome:
             v = v + h * k1
             x = h * v
             q = q + x if euclid else integrate(model, q, x)
+        if stops is not None:
+            q, v = stops(i + 1, q, v)
         if not v.dot(v) < bound2:
             return _valid(r, i + 1), Failure((i + 1) * dt, v, np.asarray(tau_p, dtype=float))
     return n_steps + 1, None
@@ -164,12 +186,14 @@ def run_adaptive(p: Plan, r: Record) -> Outcome:
     tau = np.zeros(nv)
     s_cur = None
     bound2 = VELOCITY_BOUND * VELOCITY_BOUND
+    fric = p.friction
     for i in range(p.n_steps + 1):
         t = i * dt
         ref = reference(t)
         r.q_ref[i], r.v_ref[i], r.a_ref[i] = ref
         if i % p.ratio == 0:
-            u = np.array(controller.compute(t, q, v, ref))
+            qm, vm = (q, v) if p.sensor is None else p.sensor(q, v)
+            u = np.array(controller.compute(t, qm, vm, ref))
             tau = u if p.limit is None else np.clip(u, -p.limit, p.limit)
             if r.tau_cmd is not None:
                 r.tau_cmd[i] = u
@@ -178,20 +202,26 @@ def run_adaptive(p: Plan, r: Record) -> Outcome:
             r.tau_cmd[i] = r.tau_cmd[i - 1]
         if s_cur is not None:
             r.s[i] = s_cur
+        if r.q_meas is not None:
+            r.q_meas[i], r.v_meas[i] = qm, vm  # type: ignore[index]
         tau_p = tau
         if p.disturbance is not None:
             ext = np.asarray(p.disturbance(t), dtype=float)
             r.tau_ext[i] = ext  # type: ignore[index]
             tau_p = tau + ext
         r.t[i], r.q[i], r.v[i], r.tau[i] = t, q, v, tau
-        r.a[i] = pin.aba(model, data, q, v, tau_p)
+        if fric is not None:
+            r.tau_f[i] = fric(v)  # type: ignore[index]
+        r.a[i] = pin.aba(model, data, q, v, tau_p if fric is None else tau_p + r.tau_f[i])  # type: ignore[index]
         if i == p.n_steps:
             break
         qi = q
 
         def rhs(_t: float, y: np.ndarray, qi: np.ndarray = qi, tau_p: np.ndarray = tau_p) -> Any:
             qs = qi + y[:nv] if euclid else pin.integrate(model, qi, y[:nv])
-            return np.concatenate((y[nv:], pin.aba(model, data, qs, y[nv:], tau_p)))
+            vs = y[nv:]
+            tp = tau_p if fric is None else tau_p + fric(vs)
+            return np.concatenate((vs, pin.aba(model, data, qs, vs, tp)))
 
         sol = solve_ivp(
             rhs, (t, t + dt), np.concatenate((np.zeros(nv), v)), rtol=p.rtol, atol=p.atol
@@ -199,6 +229,8 @@ def run_adaptive(p: Plan, r: Record) -> Outcome:
         y = sol.y[:, -1]
         q = qi + y[:nv] if euclid else np.array(pin.integrate(model, qi, y[:nv]))
         v = y[nv:].copy()
+        if p.stops is not None:
+            q, v = p.stops(i + 1, q, v)
         if not (sol.success and v.dot(v) < bound2):
             return _valid(r, i + 1), Failure(float(sol.t[-1]), v, tau_p)
     return p.n_steps + 1, None

@@ -2,9 +2,22 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
+
+from pinarm.simulation.plant import Event
+
+
+class SwitchingLaw(NamedTuple):
+    """A sliding-mode controller's law: ``switching`` (``"sign"``, ``"sat"``, ``"tanh"``), Λ
+    [1/s], K [rad/s²] and Φ [rad/s], per joint (read by :func:`pinarm.metrics.verdict`)."""
+
+    switching: str
+    lam: np.ndarray
+    k: np.ndarray
+    phi: np.ndarray
 
 
 @dataclass(frozen=True, eq=False)
@@ -39,6 +52,16 @@ class SimulationResult:
         dt: the integration (and sampling) step [s].
         control_dt: the control period [s], a multiple of ``dt``.
         joint_names: the names of the moving joints.
+        tau_friction: the plant's friction torque τ_f at each sample, shape (N, nv) [N·m], or
+            ``None`` without ``friction`` (``a`` includes it).
+        q_measured: the positions the controller saw (noisy, quantised, delayed), shape
+            (N, nq), held between control updates, or ``None`` without a ``sensor``.
+        v_measured: the velocities the controller saw, shape (N, nv) [rad/s], or ``None``.
+        events: the joint-limit hits (:class:`~pinarm.simulation.plant.Event`: time, joint,
+            kind, velocity), in time order; empty without ``joint_limits``.
+        switching_law: the sliding-mode controller's law (Λ, K, Φ) for the verdict's sampled
+            stability check, or ``None`` for other controllers.
+        delay: the sensor's delay [control periods].
     """
 
     t: np.ndarray
@@ -60,9 +83,15 @@ class SimulationResult:
     dt: float = 0.0
     control_dt: float = 0.0
     joint_names: tuple[str, ...] = ()
+    tau_friction: np.ndarray | None = None
+    q_measured: np.ndarray | None = None
+    v_measured: np.ndarray | None = None
+    events: tuple[Event, ...] = ()
+    switching_law: SwitchingLaw | None = field(default=None, repr=False)
+    delay: int = 0
 
     def __post_init__(self) -> None:
-        for value in self.__dict__.values():
+        for value in list(self.__dict__.values()):
             if isinstance(value, np.ndarray):
                 value.flags.writeable = False
 

@@ -11,6 +11,7 @@ import numpy.typing as npt
 from pinarm._validate import positive_time, vector
 from pinarm.arm import Arm
 from pinarm.controllers.base import Controller
+from pinarm.controllers.sliding_mode import SlidingMode
 from pinarm.errors import ConfigurationError
 from pinarm.references.base import Reference
 from pinarm.references.step import Step
@@ -27,7 +28,9 @@ from pinarm.simulation.checks import (
     torque_limit_vector,
 )
 from pinarm.simulation.loops import VELOCITY_BOUND, Failure, Plan, Record, run_adaptive, run_fixed
-from pinarm.simulation.result import SimulationResult
+from pinarm.simulation.plant import Friction, Stops, plant_model, resolve_friction
+from pinarm.simulation.result import SimulationResult, SwitchingLaw
+from pinarm.simulation.sensing import Measurement, Sensor
 
 INTEGRATORS = ("rk4", "euler", "adaptive")
 """The integrators' canonical names (the result's ``integrator`` is one of these)."""
@@ -51,6 +54,9 @@ def simulate(
     *,
     rtol: float = 1e-9,
     atol: float = 1e-9,
+    friction: Friction | str | None = None,
+    joint_limits: bool = False,
+    sensor: Sensor | None = None,
 ) -> SimulationResult:
     """Run ``controller`` on ``arm`` (Pinocchio's ABA as the plant) tracking ``reference``.
 
@@ -88,6 +94,15 @@ def simulate(
         disturbance: ``disturbance(t) -> tau_ext``, shape (nv,) [N·m], added to the plant.
         rtol: relative tolerance of ``"adaptive"``.
         atol: absolute tolerance of ``"adaptive"``.
+        friction: joint friction of the plant, unknown to the controller: a
+            :class:`~pinarm.Friction` (viscous, smooth Coulomb, armature), ``"urdf"`` for the
+            URDF's ``<dynamics damping friction>`` (and armature where the arm has one), or
+            ``None`` (see :mod:`pinarm.simulation.plant` for the model).
+        joint_limits: enforce the position limits by an exact clamp and velocity reset after
+            every step, and record each stop hit and velocity-limit excess in ``events``.
+        sensor: what the controller measures: a :class:`~pinarm.Sensor` (noise,
+            quantisation, a delay of whole control periods, filtered velocity), or ``None`` for
+            the exact state (see :mod:`pinarm.simulation.sensing`).
 
     Returns:
         The :class:`SimulationResult`. If the state becomes non-finite or a joint speed exceeds
@@ -130,6 +145,15 @@ def simulate(
         reference = Step(arm.angles(q_start))
     v_start = np.zeros(arm.nv) if v0 is None else vector(v0, arm.nv, "v0").copy()
     limit = torque_limit_vector(arm, torque_limit)
+    plant = resolve_friction(arm, friction)
+    if not isinstance(joint_limits, bool):
+        raise ConfigurationError(f"joint_limits: expected True or False, got {joint_limits!r}")
+    stops = Stops(arm, q_start, dt) if joint_limits else None
+    if sensor is not None and not isinstance(sensor, Sensor):
+        raise ConfigurationError(
+            f"sensor: expected None or a pinarm.Sensor(...), got {type(sensor).__name__}"
+        )
+    measure = None if sensor is None else Measurement(sensor, arm, dt * ratio)
     if disturbance is not None:
         check_disturbance(disturbance, arm.nv)
     controller.bind(arm, limit)
@@ -137,8 +161,9 @@ def simulate(
     check_controller_output(controller, sample, q_start, v_start)
     controller.reset()
     plan = Plan(
-        arm.model, controller, sample, n_steps, dt, ratio, q_start, v_start, limit,
-        disturbance, integrator, rtol, atol,
+        plant_model(arm.model, plant), controller, sample, n_steps, dt, ratio, q_start, v_start,
+        limit, disturbance, integrator, rtol, atol, None if plant is None else plant.law(), stops,
+        measure,
     )  # fmt: skip
     record = _allocate(arm, plan)
     n, failure = (run_adaptive if integrator == "adaptive" else run_fixed)(plan, record)
@@ -163,6 +188,9 @@ def _allocate(arm: Arm, plan: Plan) -> Record:
         s=np.zeros((n, nv)),
         tau_cmd=rows() if plan.limit is not None else None,
         tau_ext=rows() if plan.disturbance is not None else None,
+        tau_f=rows() if plan.friction is not None else None,
+        q_meas=rows(arm.nq) if plan.sensor is not None else None,
+        v_meas=rows() if plan.sensor is not None else None,
     )
 
 
@@ -185,7 +213,19 @@ def _result(arm: Arm, plan: Plan, r: Record, n: int, failure: Failure | None) ->
         message=message, tau_cmd=cut(r.tau_cmd), tau_ext=cut(r.tau_ext),
         controller=plan.controller.name, integrator=plan.integrator, dt=plan.dt,
         control_dt=plan.dt * plan.ratio, joint_names=arm.joint_names,
+        tau_friction=cut(r.tau_f), q_measured=cut(r.q_meas), v_measured=cut(r.v_meas),
+        events=() if plan.stops is None else tuple(plan.stops.events),
+        switching_law=_switching_law(plan.controller),
+        delay=0 if plan.sensor is None else plan.sensor.delay,
     )  # fmt: skip
+
+
+def _switching_law(controller: Controller) -> SwitchingLaw | None:
+    """The sliding-mode law of the paper's SMC (the verdict's sampled-stability check)."""
+    if type(controller) is not SlidingMode:
+        return None
+    c = controller
+    return SwitchingLaw(c.switching, c.lam.copy(), c.k.copy(), c.phi.copy())
 
 
 def _failure_message(arm: Arm, f: Failure, n_valid: int, t_last: float) -> str:
