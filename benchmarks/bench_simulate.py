@@ -16,6 +16,12 @@ pinarm's time includes everything simulate() does: input checks, allocation, the
 controller calls, recording t, q, v, a, τ, the reference and s, and building the result.
 Each baseline's final state is checked against pinarm's, so the loops compute the same run.
 
+With ``--plant`` (the default; ``--no-plant`` skips it) the same three run again with joint
+friction (viscous + smooth Coulomb, τ_f = −b q̇ − F_c tanh(q̇ / v_s), evaluated at each RK4
+stage) and the joint limits (clamp + velocity reset after each step) on: pinarm with
+``friction=Friction(...)`` and ``joint_limits=True``, the bare loops with the same arithmetic
+written out. The issue's target: pinarm within 1.25 × the bare loop, with friction and limits on.
+
 Run: ``.venv/bin/python benchmarks/bench_simulate.py`` (``--repeat 5`` for steadier figures).
 """
 
@@ -33,12 +39,22 @@ import pinarm
 DT, DURATION = 1e-3, 10.0
 N_STEPS = round(DURATION / DT)
 LAM, K, PHI = 5.0, 10.0, 0.05
+VISCOUS, COULOMB, V_S = 0.05, 0.2, 0.01
 
 
-def bare_loop(model: Any, q0: np.ndarray, q_d: np.ndarray, *, rnea: bool) -> np.ndarray:
-    """SMC (sat) + RK4 in bare Pinocchio and numpy; returns the final (q, v)."""
+def bare_loop(
+    model: Any, q0: np.ndarray, q_d: np.ndarray, *, rnea: bool, plant: bool = False
+) -> np.ndarray:
+    """SMC (sat) + RK4 in bare Pinocchio and numpy; returns the final (q, v). With ``plant``,
+    friction at every stage and the joint-limit clamp after every step."""
     data = model.createData()
     nv = model.nv
+    nb, nfc, inv_vs = np.full(nv, -VISCOUS), np.full(nv, -COULOMB), 1.0 / V_S
+    lo, hi = np.array(model.lowerPositionLimit), np.array(model.upperPositionLimit)
+
+    def fric(v: np.ndarray) -> np.ndarray:
+        return nb * v + nfc * np.tanh(v * inv_vs)
+
     lam, k, inv_phi = np.full(nv, LAM), np.full(nv, K), np.full(nv, 1.0 / PHI)
     qd_d, qdd_d = np.zeros(nv), np.zeros(nv)
     h = np.full(nv, DT)
@@ -63,22 +79,40 @@ def bare_loop(model: Any, q0: np.ndarray, q_d: np.ndarray, *, rnea: bool) -> np.
         Q[i], V[i], TAU[i] = q, v, tau
         if i == N_STEPS:
             break
-        k1 = pin.aba(model, data, q, v, tau)
-        v2 = v + h2 * k1
-        k2 = pin.aba(model, data, q + h2 * v, v2, tau)
-        v3 = v + h2 * k2
-        k3 = pin.aba(model, data, q + h2 * v2, v3, tau)
-        v4 = v + h * k3
-        k4 = pin.aba(model, data, q + h * v3, v4, tau)
+        if plant:
+            k1 = pin.aba(model, data, q, v, tau + fric(v))
+            v2 = v + h2 * k1
+            k2 = pin.aba(model, data, q + h2 * v, v2, tau + fric(v2))
+            v3 = v + h2 * k2
+            k3 = pin.aba(model, data, q + h2 * v2, v3, tau + fric(v3))
+            v4 = v + h * k3
+            k4 = pin.aba(model, data, q + h * v3, v4, tau + fric(v4))
+        else:
+            k1 = pin.aba(model, data, q, v, tau)
+            v2 = v + h2 * k1
+            k2 = pin.aba(model, data, q + h2 * v, v2, tau)
+            v3 = v + h2 * k2
+            k3 = pin.aba(model, data, q + h2 * v2, v3, tau)
+            v4 = v + h * k3
+            k4 = pin.aba(model, data, q + h * v3, v4, tau)
         q = q + h6 * (v + 2.0 * (v2 + v3) + v4)
         v = v + h6 * (k1 + 2.0 * (k2 + k3) + k4)
+        if plant and ((q > hi).any() or (q < lo).any()):
+            up, down = q > hi, q < lo
+            v = np.where((up & (v > 0)) | (down & (v < 0)), 0.0, v)
+            q = np.minimum(np.maximum(q, lo), hi)
     return np.concatenate((q, v))
 
 
-def pinarm_run(arm: pinarm.Arm, q0: np.ndarray, q_d: np.ndarray) -> np.ndarray:
+def pinarm_run(
+    arm: pinarm.Arm, q0: np.ndarray, q_d: np.ndarray, *, plant: bool = False
+) -> np.ndarray:
     """The same run through pinarm.simulate; returns the final (q, v)."""
     smc = pinarm.SlidingMode(arm, LAM, K, PHI, switching="sat")
-    r = pinarm.simulate(arm, smc, pinarm.Step(q_d), DURATION, dt=DT, q0=q0)
+    extra: dict[str, Any] = (
+        {"friction": pinarm.Friction(VISCOUS, COULOMB, V_S), "joint_limits": True} if plant else {}
+    )
+    r = pinarm.simulate(arm, smc, pinarm.Step(q_d), DURATION, dt=DT, q0=q0, **extra)
     assert r.success, r.message
     return np.concatenate((r.q[-1], r.v[-1]))
 
@@ -89,8 +123,8 @@ def timed(fn: Any, *args: Any, **kwargs: Any) -> tuple[float, np.ndarray]:
     return time.perf_counter() - start, out
 
 
-def bench(name: str, arm: pinarm.Arm, repeat: int) -> dict[str, float]:
-    q0 = arm.neutral()
+def bench(name: str, arm: pinarm.Arm, repeat: int, plant: bool = False) -> dict[str, float]:
+    q0 = np.clip(arm.neutral(), arm.lower, arm.upper)  # the Panda's neutral is off joint 4's range
     q_d = q0 + 0.3 * np.where(np.arange(arm.nv) % 2 == 0, 1.0, -1.0)
     q_d = np.clip(q_d, arm.lower, arm.upper)
     best = {"pinarm": np.inf, "bare crba+nle": np.inf, "bare rnea": np.inf}
@@ -98,14 +132,18 @@ def bench(name: str, arm: pinarm.Arm, repeat: int) -> dict[str, float]:
     for _ in range(repeat):
         for label in best:
             if label == "pinarm":
-                elapsed, final = timed(pinarm_run, arm, q0, q_d)
+                elapsed, final = timed(pinarm_run, arm, q0, q_d, plant=plant)
             else:
-                elapsed, final = timed(bare_loop, arm.model, q0, q_d, rnea=label == "bare rnea")
+                rnea = label == "bare rnea"
+                elapsed, final = timed(bare_loop, arm.model, q0, q_d, rnea=rnea, plant=plant)
             best[label] = min(best[label], elapsed)
             finals[label] = final
     for label in ("bare crba+nle", "bare rnea"):
         gap = float(np.abs(finals[label] - finals["pinarm"]).max())
-        assert gap < 1e-9, f"{name}: {label} ends {gap:g} away from pinarm's run"
+        # stick-slip under Coulomb friction (the Panda's joint 7) magnifies the round-off
+        # between crba·a + nle and rnea to ~1e-6; rnea is pinarm's arithmetic, bit for bit
+        tol = 1e-5 if plant and label == "bare crba+nle" else 1e-9
+        assert gap < tol, f"{name}: {label} ends {gap:g} away from pinarm's run"
     return best
 
 
@@ -113,6 +151,12 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=3, help="runs per loop; the best counts")
     parser.add_argument("--arms", nargs="*", default=["two_link", "ur5", "panda"])
+    parser.add_argument(
+        "--plant",
+        action=argparse.BooleanOptionalAction,
+        default=True,
+        help="also time the runs with friction and joint limits on (default on)",
+    )
     args = parser.parse_args()
     print(
         f"SMC (sat) + RK4, dt = {DT * 1e3:g} ms, {DURATION:g} s = {N_STEPS} steps; "
@@ -123,15 +167,24 @@ def main() -> None:
     print(
         f"{'':10} {'':>3} {'[steps/s]':>14} {'[steps/s]':>16} {'[steps/s]':>14} {'(crba)':>8} {'(rnea)':>8}"
     )
-    for name in args.arms:
-        arm = pinarm.load_arm(name, gravity=9.8)
-        best = bench(name, arm, args.repeat)
-        rate = {k: N_STEPS / v for k, v in best.items()}
-        print(
-            f"{name:10} {arm.nv:>3} {rate['pinarm']:>14,.0f} {rate['bare crba+nle']:>16,.0f} "
-            f"{rate['bare rnea']:>14,.0f} {best['pinarm'] / best['bare crba+nle']:>8.3f} "
-            f"{best['pinarm'] / best['bare rnea']:>8.3f}"
-        )
+    ideal: dict[str, float] = {}
+    for plant in (False, True) if args.plant else (False,):
+        if plant:
+            print(
+                f"with friction (b = {VISCOUS:g} N·m·s/rad, F_c = {COULOMB:g} N·m, "
+                f"v_s = {V_S:g} rad/s) and joint limits on, in pinarm and in the bare loops:"
+            )
+        for name in args.arms:
+            arm = pinarm.load_arm(name, gravity=9.8)
+            best = bench(name, arm, args.repeat, plant)
+            rate = {k: N_STEPS / v for k, v in best.items()}
+            tail = f"  ({best['pinarm'] / ideal[name]:.3f} × pinarm without)" if plant else ""
+            ideal[name] = best["pinarm"]
+            print(
+                f"{name:10} {arm.nv:>3} {rate['pinarm']:>14,.0f} {rate['bare crba+nle']:>16,.0f} "
+                f"{rate['bare rnea']:>14,.0f} {best['pinarm'] / best['bare crba+nle']:>8.3f} "
+                f"{best['pinarm'] / best['bare rnea']:>8.3f}{tail}"
+            )
     print("ratio = pinarm's time / the bare loop's time (target ≤ 1.25 against crba+nle)")
 
 

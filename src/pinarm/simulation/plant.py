@@ -178,6 +178,8 @@ class Stops:
         self.dt = dt
         self.pressed = np.zeros(nq, dtype=bool)
         self.fast = np.zeros(arm.nv, dtype=bool)
+        self.any_pressed = self.any_fast = False
+        self.check_speed = bool(np.isfinite(self.vmax).any())
         self.events: list[Event] = []
 
     @staticmethod
@@ -186,14 +188,15 @@ class Stops:
 
     def __call__(self, i: int, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The state after step ``i`` (time i · dt), clamped; records the events of that time."""
-        lo, hi = self.lo, self.hi
-        if (q > hi).any() or (q < lo).any() or self.pressed.any():
+        if self.any_pressed or (q > self.hi).any() or (q < self.lo).any():
             q, v = self._clamp(i * self.dt, q, v)
-        fast = np.abs(v) > self.vmax
-        if fast.any() or self.fast.any():
-            for iv in np.flatnonzero(fast & ~self.fast):
-                self.events.append(Event(i * self.dt, self.names[iv], "velocity", float(v[iv])))
-            self.fast = fast
+        if self.check_speed:
+            fast = np.abs(v) > self.vmax
+            if self.any_fast or fast.any():
+                for iv in np.flatnonzero(fast & ~self.fast):
+                    ev = Event(i * self.dt, self.names[iv], "velocity", float(v[iv]))
+                    self.events.append(ev)
+                self.fast, self.any_fast = fast, bool(fast.any())
         return q, v
 
     def _clamp(self, t: float, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -207,5 +210,5 @@ class Stops:
                 self.events.append(Event(t, self.names[iv], kind, float(v[iv])))
             if (v[iv] > 0.0) if up[iq] else (v[iv] < 0.0):
                 v[iv] = 0.0
-        self.pressed = hit
+        self.pressed, self.any_pressed = hit, bool(hit.any())
         return np.minimum(np.maximum(q, self.lo), self.hi), v
