@@ -9,6 +9,7 @@ from pinarm.controllers import (
     Controller,
     FunctionController,
     SlidingMode,
+    SuperTwistingSMC,
     ZeroTorque,
 )
 from pinarm.errors import (
@@ -69,6 +70,7 @@ __all__ = [  # noqa: RUF022 (plain sorted(), as tests/test_smoke.py checks)
     "Sinusoid",
     "SlidingMode",
     "Step",
+    "SuperTwistingSMC",
     "URDFError",
     "UnknownRobotError",
     "ZeroTorque",

@@ -6,6 +6,7 @@ from pinarm.controllers.computed_torque import ComputedTorquePD
 from pinarm.controllers.function import FunctionController
 from pinarm.controllers.pid import PID
 from pinarm.controllers.sliding_mode import SlidingMode
+from pinarm.controllers.super_twisting import SuperTwistingSMC
 from pinarm.controllers.zero import ZeroTorque
 
 __all__ = [  # noqa: RUF022 (plain sorted())
@@ -15,5 +16,6 @@ __all__ = [  # noqa: RUF022 (plain sorted())
     "ModelBasedController",
     "PID",
     "SlidingMode",
+    "SuperTwistingSMC",
     "ZeroTorque",
 ]
