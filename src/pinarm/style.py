@@ -1,6 +1,7 @@
 """How each controller looks, in figures and animations alike (no matplotlib, no meshcat).
 
-One color and line style per controller kind (``"pid"``, ``"smc"``, ``"ctc"``, ``"none"``) and per
+One color and line style per controller kind (``"pid"``, ``"smc"``, ``"ctc"``, ``"none"``,
+``"super-twisting"``, ``"integral-smc"``) and per
 SMC switching function (``"sign"``, ``"sat"``, ``"tanh"``). Colors are matplotlib's ``tab:``
 palette written as hex, so :mod:`matplotlib` takes them as they are and the animations turn them
 into RGB with :func:`rgb`.
@@ -37,6 +38,8 @@ CONTROLLER_STYLES: dict[str, LineStyle] = {
     "smc": LineStyle("#1f77b4"),  # tab:blue
     "ctc": LineStyle("#737373", "--"),  # gray 0.45
     "none": LineStyle("#b8b8ad"),  # a light neutral gray (the arm left to gravity)
+    "super-twisting": LineStyle("#9467bd", "-."),  # tab:purple
+    "integral-smc": LineStyle("#17becf", ":"),  # tab:cyan
 }
 """By controller kind (the names of ``pinarm simulate --controller``)."""
 
@@ -44,8 +47,10 @@ SWITCHING_STYLES: dict[str, LineStyle] = {
     "sign": LineStyle("#ff7f0e"),  # tab:orange
     "sat": LineStyle("#1f77b4"),  # tab:blue
     "tanh": LineStyle("#2ca02c", "--"),  # tab:green
+    "super-twisting": CONTROLLER_STYLES["super-twisting"],
 }
-"""By the SMC's switching function (experiment D compares them)."""
+"""By the SMC's switching function (experiment D compares them; the super-twisting SMC, which
+needs none, stands beside them)."""
 
 
 def rgb(color: str) -> RGB:

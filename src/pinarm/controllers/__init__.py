@@ -4,6 +4,7 @@
 from pinarm.controllers.base import Controller, ModelBasedController
 from pinarm.controllers.computed_torque import ComputedTorquePD
 from pinarm.controllers.function import FunctionController
+from pinarm.controllers.integral_smc import IntegralSMC
 from pinarm.controllers.pid import PID
 from pinarm.controllers.sliding_mode import SlidingMode
 from pinarm.controllers.super_twisting import SuperTwistingSMC
@@ -13,6 +14,7 @@ __all__ = [  # noqa: RUF022 (plain sorted())
     "ComputedTorquePD",
     "Controller",
     "FunctionController",
+    "IntegralSMC",
     "ModelBasedController",
     "PID",
     "SlidingMode",

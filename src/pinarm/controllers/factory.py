@@ -10,15 +10,24 @@ from pinarm.arm import Arm
 from pinarm.controllers import gains as rules
 from pinarm.controllers.base import Controller
 from pinarm.controllers.computed_torque import ComputedTorquePD
+from pinarm.controllers.integral_smc import IntegralSMC
 from pinarm.controllers.pid import PID
 from pinarm.controllers.sliding_mode import SlidingMode
+from pinarm.controllers.super_twisting import SuperTwistingSMC
 from pinarm.controllers.zero import ZeroTorque
 from pinarm.errors import ConfigurationError
 
-KINDS = ("pid", "smc", "ctc", "none")
+KINDS = ("pid", "smc", "ctc", "none", "super-twisting", "integral-smc")
 """The controller kinds, as ``pinarm simulate --controller`` and the study name them."""
 
-LABELS = {"pid": "PID", "smc": "SMC", "ctc": "CTC-PD", "none": "zero torque"}
+LABELS = {
+    "pid": "PID",
+    "smc": "SMC",
+    "ctc": "CTC-PD",
+    "none": "zero torque",
+    "super-twisting": "super-twisting SMC",
+    "integral-smc": "integral SMC",
+}
 """How each kind is named in tables, legends and pages."""
 
 
@@ -42,7 +51,9 @@ def make_controller(kind: str, model_arm: Arm, **gains: Any) -> Controller:
         kind: one of :data:`KINDS`.
         model_arm: the arm the model-based controllers believe in.
         gains: the controller's keyword arguments (``kp``, ``ki``, ``kd`` for the PID; ``lam``,
-            ``k``, ``phi``, ``switching`` for the SMC; ``kp``, ``kd`` for CTC; none for ``"none"``).
+            ``k``, ``phi``, ``switching`` for the SMC; ``kp``, ``kd`` for CTC; none for ``"none"``;
+            ``lam``, ``k1``, ``k2`` for the super-twisting SMC; ``lam``, ``ki``, ``k``, ``phi``,
+            ``switching`` for the integral SMC).
     """
     check_kind(kind)
     if kind == "pid":
@@ -51,6 +62,10 @@ def make_controller(kind: str, model_arm: Arm, **gains: Any) -> Controller:
         return SlidingMode(model_arm, **gains)
     if kind == "ctc":
         return ComputedTorquePD(model_arm, **gains)
+    if kind == "super-twisting":
+        return SuperTwistingSMC(model_arm, **gains)
+    if kind == "integral-smc":
+        return IntegralSMC(model_arm, **gains)
     return ZeroTorque(**gains)
 
 
@@ -90,11 +105,17 @@ def default_gains(
     if kind == "none":
         return {}
     if rule == "bandwidth":
-        return rules.smc_bandwidth(arm, bandwidth)
-    if largest_step is None or control_period is None:
+        smc = rules.smc_bandwidth(arm, bandwidth)
+    elif largest_step is None or control_period is None:
         raise ConfigurationError(
             "the design rule of the SMC needs the task's largest step and the control period"
         )
-    return rules.smc_robust(
-        arm, bandwidth, largest_step=largest_step, control_period=control_period, spec=spec
-    )
+    else:
+        smc = rules.smc_robust(
+            arm, bandwidth, largest_step=largest_step, control_period=control_period, spec=spec
+        )
+    if kind == "super-twisting":
+        return rules.super_twisting_levant(smc, bandwidth)
+    if kind == "integral-smc":
+        return rules.integral_smc_critical(smc, bandwidth)
+    return smc

@@ -28,6 +28,15 @@ five times faster than e on the surface). No model, no task.
 
 **Computed-torque PD** — :func:`ctc_critical` (both rules): a critically damped double pole at −ω,
 :math:`K_p = \omega^2,\ K_d = 2\omega`.
+**Super-twisting SMC** — :func:`super_twisting_levant` (either rule, from that rule's SMC gains):
+the same Λ; the bound on the rate of the acceleration error is :math:`L_i = \omega K_i`, the SMC's
+switching gain (what it would cover) changing at the loop's bandwidth; then Levant's (2003)
+recommended pair :math:`k_1 = 1.5 \sqrt{L},\ k_2 = 1.1 L`.
+
+**Integral SMC** — :func:`integral_smc_critical` (either rule, from that rule's SMC gains): the
+surface's error dynamics :math:`\ddot e + \Lambda \dot e + K_i e = 0` get the computed-torque PD's
+critically damped double pole at −ω, :math:`\Lambda = 2\omega,\ K_i = \omega^2`; K and Φ are the
+SMC's.
 """
 
 from __future__ import annotations
@@ -186,6 +195,21 @@ def smc_robust(
     k = uncertainty + reaching_margin(lam, largest_step, spec.reaching_time)
     phi = np.maximum(k * control_period / spec.layer_rate, 1e-9)
     return {"lam": _list(lam), "k": _list(k), "phi": _list(phi)}
+
+
+def super_twisting_levant(smc: Gains, bandwidth: float) -> Gains:
+    """The super-twisting SMC's gains from an SMC's (:func:`smc_robust` or :func:`smc_bandwidth`):
+    Λ kept, L = ω K, k1 = 1.5 √L, k2 = 1.1 L (the module docstring)."""
+    w = check_bandwidth(bandwidth)
+    lip = w * np.asarray(smc["k"], dtype=float)
+    return {"lam": list(smc["lam"]), "k1": _list(1.5 * np.sqrt(lip)), "k2": _list(1.1 * lip)}
+
+
+def integral_smc_critical(smc: Gains, bandwidth: float) -> Gains:
+    """The integral SMC's gains from an SMC's: Λ = 2ω, K_i = ω², K and Φ kept."""
+    w = check_bandwidth(bandwidth)
+    n = len(smc["lam"])
+    return {"lam": [2.0 * w] * n, "ki": [w * w] * n, "k": list(smc["k"]), "phi": list(smc["phi"])}
 
 
 def rounded(x: npt.ArrayLike) -> tuple[float, ...]:
