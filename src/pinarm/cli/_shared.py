@@ -19,6 +19,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from pinarm.arm.load import load_arm
+from pinarm.controllers import PID, SlidingMode
 from pinarm.controllers import gains as rules
 from pinarm.controllers.factory import KINDS, default_gains
 from pinarm.errors import ConfigurationError
@@ -134,7 +135,8 @@ def add_controller_flag(p: argparse.ArgumentParser) -> None:
         "--controller",
         choices=KINDS,
         default="smc",
-        help="pid, smc (sliding mode), ctc (computed torque PD) or none (default %(default)s)",
+        help="pid, smc (sliding mode), ctc (computed torque PD), none, super-twisting (second-"
+        "order SMC) or integral-smc (default %(default)s)",
     )
 
 
@@ -210,6 +212,47 @@ def task_gains(
         control_period=control_period,
         spec=spec,
     )
+
+
+GAIN_FLAGS = ("kp", "ki", "kd", "lam", "k", "phi", "k1", "k2")
+"""The explicit gain flags (``--kp`` …); each belongs to the kinds whose default gains name it."""
+
+OPTION_FLAGS = {"switching": ("smc", "integral-smc"), "derivative": ("pid",)}
+"""The non-numeric controller flags and the kinds that take them."""
+
+
+def explicit_gains(
+    arm: Any, kind: str, gains: dict[str, Any], args: argparse.Namespace
+) -> tuple[list[str], dict[str, Any]]:
+    """Put the gains given by flags into ``gains``; return their names and the kind's options.
+
+    A gain flag the controller ``kind`` does not take (``--k1`` for the PID, ``--switching`` for
+    the CTC, …) is a :class:`ConfigurationError`, not silently ignored.
+    """
+    unused = [f for f in (*GAIN_FLAGS, *OPTION_FLAGS) if getattr(args, f, None) is not None]
+    unused = [f for f in unused if f not in gains and kind not in OPTION_FLAGS.get(f, ())]
+    if unused:
+        takes = [*gains, *(f for f, kinds in OPTION_FLAGS.items() if kind in kinds)]
+        flags = ", ".join(f"--{f}" for f in unused)
+        raise ConfigurationError(
+            f"{flags}: not used by --controller {kind}, whose options are "
+            f"{', '.join(f'--{f}' for f in takes) or 'none'}; drop {flags} or choose the "
+            f"controller that takes {'them' if len(unused) > 1 else 'it'}"
+        )
+    given = []
+    for name in gains:
+        value = getattr(args, name, None)
+        if value is not None:
+            check_per_joint(arm, value, f"--{name}")
+            gains[name] = value
+            given.append(name)
+    options = {f: getattr(args, f, None) for f, kinds in OPTION_FLAGS.items() if kind in kinds}
+    return given, {f: option_default(f) if v is None else v for f, v in options.items()}
+
+
+def option_default(flag: str) -> str:
+    """The library's default of ``--switching`` (the SMC's) or ``--derivative`` (the PID's)."""
+    return str(default_of(PID if flag == "derivative" else SlidingMode, flag))
 
 
 def parse_numbers(text: str) -> float | list[float]:

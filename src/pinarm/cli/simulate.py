@@ -21,9 +21,10 @@ from pinarm.cli._shared import (
     add_gain_flags,
     add_task_flags,
     build_task,
-    check_per_joint,
     default_of,
+    explicit_gains,
     load,
+    option_default,
     output_folder,
     parse_numbers,
     task_gains,
@@ -42,7 +43,6 @@ def plain(text: str) -> str:
 
 def add(sub: Any) -> None:
     """Register ``pinarm simulate``."""
-    from pinarm.controllers import PID, SlidingMode
     from pinarm.controllers.sliding_mode import SWITCHING
     from pinarm.simulation import simulate
     from pinarm.simulation.simulate import INTEGRATOR_ALIASES, INTEGRATORS
@@ -94,24 +94,26 @@ def add(sub: Any) -> None:
     c = add_gain_flags(p)
     for name, what in (
         ("kp", "PID / CTC proportional"),
-        ("ki", "PID integral"),
+        ("ki", "PID integral; integral-smc K_i [1/s²]"),
         ("kd", "PID / CTC derivative"),
-        ("lam", "SMC Λ [1/s]"),
-        ("k", "SMC K [rad/s²]"),
-        ("phi", "SMC Φ [rad/s]"),
+        ("lam", "SMC / super-twisting / integral-smc Λ [1/s]"),
+        ("k", "SMC / integral-smc K [rad/s²]"),
+        ("phi", "SMC / integral-smc Φ [rad/s]"),
+        ("k1", "super-twisting k1 [(rad/s)^½/s]"),
+        ("k2", "super-twisting k2 [rad/s³]"),
     ):
         c.add_argument(f"--{name}", type=parse_numbers, default=None, help=what)
     c.add_argument(
         "--switching",
         choices=SWITCHING,
-        default=default_of(SlidingMode, "switching"),
-        help="SMC switching (default %(default)s)",
+        default=None,
+        help=f"SMC / integral-smc switching (default {option_default('switching')})",
     )
     c.add_argument(
         "--derivative",
         choices=("measurement", "error"),
-        default=default_of(PID, "derivative"),
-        help="PID damping term (default %(default)s)",
+        default=None,
+        help=f"PID damping term (default {option_default('derivative')})",
     )
     p.add_argument(
         "--torque-limit",
@@ -166,15 +168,7 @@ def run(args: argparse.Namespace) -> int:
     )
     control_period = args.dt if args.control_dt is None else args.control_dt
     gains = task_gains(model_arm, args.controller, task, args, control_period)
-    given = []
-    for name in gains:
-        value = getattr(args, name, None)
-        if value is not None:
-            check_per_joint(model_arm, value, f"--{name}")
-            gains[name] = value
-            given.append(name)
-    extra = {"switching": args.switching} if args.controller == "smc" else {}
-    extra = {"derivative": args.derivative} if args.controller == "pid" else extra
+    given, extra = explicit_gains(model_arm, args.controller, gains, args)
     controller = make_controller(args.controller, model_arm, **gains, **extra)
     duration = task.duration
     transient = TRANSIENT if args.transient is None else args.transient
