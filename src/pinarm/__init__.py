@@ -8,7 +8,9 @@ from pinarm.controllers import (
     ComputedTorquePD,
     Controller,
     FunctionController,
+    IntegralSMC,
     SlidingMode,
+    SuperTwistingSMC,
     ZeroTorque,
 )
 from pinarm.errors import (
@@ -55,6 +57,7 @@ __all__ = [  # noqa: RUF022 (plain sorted(), as tests/test_smoke.py checks)
     "Friction",
     "FunctionController",
     "FunctionReference",
+    "IntegralSMC",
     "MeshLoadWarning",
     "MeshNotFoundWarning",
     "NonFiniteError",
@@ -71,6 +74,7 @@ __all__ = [  # noqa: RUF022 (plain sorted(), as tests/test_smoke.py checks)
     "Sinusoid",
     "SlidingMode",
     "Step",
+    "SuperTwistingSMC",
     "URDFError",
     "UnknownRobotError",
     "ZeroTorque",
