@@ -18,6 +18,7 @@ SHORT = {
     "chattering": {"duration": 1.5, "window_start": 1.0},
     "robustness": {"duration": 4.0, "disturbance_time": 2.5},
     "fairness": {"duration": 3.0},
+    "real_plant": {"duration": 1.5, "window_start": 1.0},
 }
 """A study with short durations: every experiment, a few seconds of simulated time each."""
 

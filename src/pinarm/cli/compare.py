@@ -45,12 +45,13 @@ def run_compare(args: argparse.Namespace) -> int:
     from pinarm import study
     from pinarm.study.paper import table2_text
     from pinarm.study.progress import TerminalProgress
+    from pinarm.study.real_plant import runs_of
 
     config = study.load_config(args.config) if args.config else study.default_config()
     if args.no_animations:
         config = replace(config, output=replace(config.output, animations=False))
     output_folder(Path(args.out))
-    progress = TerminalProgress(study.RUNS)
+    progress = TerminalProgress(study.RUNS + runs_of(config))
     results = study.run_study(config, progress=progress)
     paths = study.write_outputs(results, args.out)
     t2 = study.table2(results)

@@ -32,6 +32,7 @@ CLAIMS = {
     "overshoot": "Table 2, SMC 0 % overshoot, PID overshoots",
     "tracking": "Figs. 7–8, the SMC tracks a sinusoid better than the PID",
     "chattering": "Abstract, the boundary layer mitigates chattering",
+    "friction": 'Section III.B, the SMC is robust to "frictions which affect the stability"',
 }
 """The paper's printed claims that the study tests, by key, as the report quotes them (Table 2's
 numbers themselves are the claim :func:`table2_numbers` words)."""

@@ -26,9 +26,11 @@ from pinarm.study.experiments import (
     run_tracking,
     run_uncompensated,
 )
+from pinarm.study.real_plant import RealPlant, run_real_plant
 
 RUNS = 1 + 3 + 3 + 3 + 3 + 3
-"""The number of simulations of a study (for progress counters)."""
+"""The number of simulations of experiments A–E (for progress counters; F adds
+:func:`~pinarm.study.real_plant.runs_of`)."""
 
 
 @dataclass(frozen=True)
@@ -47,6 +49,7 @@ class StudyResults:
         predicted: what the simple models predict for the first move of B, by kind (``"pid"``,
             ``"smc"``), with the gains used.
         uncompensated, regulation, tracking, chattering, robustness, fairness: experiments A–E.
+        real_plant: experiment F (friction and measurement delay).
         elapsed: wall-clock time of the simulations [s].
     """
 
@@ -61,6 +64,7 @@ class StudyResults:
     chattering: Chattering
     robustness: Robustness
     fairness: Fairness
+    real_plant: RealPlant
     elapsed: float
 
     def label(self, kind: str) -> str:
@@ -71,7 +75,7 @@ class StudyResults:
 def run_study(
     config: StudyConfig | None = None, *, progress: Progress | None = None
 ) -> StudyResults:
-    """Run experiments A–E, with the gains the config sets and the design rules' for the others.
+    """Run experiments A–F, with the gains the config sets and the design rules' for the others.
 
     Args:
         config: the settings; default :func:`~pinarm.study.default_config`.
@@ -88,6 +92,7 @@ def run_study(
     chattering = run_chattering(config, gains, arm, progress)
     robustness = run_robustness(config, gains, arm, progress)
     fairness = run_fairness(config, gains, arm, progress)
+    real_plant = run_real_plant(config, gains, arm, progress)
     elapsed = time.perf_counter() - start
     move = regulation.moves[0]
     predicted = predicted_steps(
@@ -111,5 +116,6 @@ def run_study(
         chattering=chattering,
         robustness=robustness,
         fairness=fairness,
+        real_plant=real_plant,
         elapsed=elapsed,
     )

@@ -104,6 +104,21 @@ def claim_bullets(r: StudyResults) -> tuple[str, ...]:
             False: "only partly: see E2.",
             None: f"undetermined ({NEITHER_SETTLED} in E2).",
         }[_e2_ordering(r)],
+        friction_claim(r),
+    )
+
+
+def friction_claim(r: StudyResults) -> str:
+    """The friction claim's bullet (experiment F): what friction adds to the RMS tracking error
+    of the SMC (sat) and of the PID, and the theory's condition K > max |M⁻¹ τ_f|."""
+    f = r.real_plant
+    return (
+        f"{paper.CLAIMS['friction']}: friction (F) raises the RMS tracking error by "
+        f"{_pair(f.increase('smc-sat'), 'rad')} for the SMC (sat) and "
+        f"{_pair(f.increase('pid'), 'rad')} for the PID — {verdict(f.robust_to_friction())}"
+        f"; the switching gain K = {_pair(f.k, 'rad/s²')} "
+        + ("exceeds" if np.all(f.k > f.friction_accel) else "does not exceed")
+        + f" the friction's acceleration max |M⁻¹τ_f| = {_pair(f.friction_accel, 'rad/s²')}."
     )
 
 

@@ -25,6 +25,7 @@ from pinarm.study.config.experiments import (
     ChatteringSettings,
     FairnessSettings,
     MetricsSettings,
+    RealPlantSettings,
     RegulationSettings,
     RobustnessSettings,
     TrackingSettings,
@@ -61,6 +62,7 @@ class StudyConfig:
     tracking: TrackingSettings = field(default_factory=TrackingSettings)
     chattering: ChatteringSettings = field(default_factory=ChatteringSettings)
     robustness: RobustnessSettings = field(default_factory=RobustnessSettings)
+    real_plant: RealPlantSettings = field(default_factory=RealPlantSettings)
     metrics: MetricsSettings = field(default_factory=MetricsSettings)
     output: OutputSettings = field(default_factory=OutputSettings)
 
@@ -88,6 +90,7 @@ SECTIONS: dict[str, type] = {
     "chattering": ChatteringSettings,
     "robustness": RobustnessSettings,
     "fairness": FairnessSettings,
+    "real_plant": RealPlantSettings,
     "metrics": MetricsSettings,
     "output": OutputSettings,
 }
@@ -110,6 +113,7 @@ __all__ = [
     "OutputSettings",
     "PIDSettings",
     "PoseSettings",
+    "RealPlantSettings",
     "RegulationSettings",
     "RobustnessSettings",
     "SMCSettings",

@@ -1,4 +1,4 @@
-"""The settings of the experiments A–E and of the step-response metrics."""
+"""The settings of the experiments A–F and of the step-response metrics."""
 
 from __future__ import annotations
 
@@ -151,6 +151,57 @@ class FairnessSettings(Checked):
     def __post_init__(self) -> None:
         self._vector("torque_limit", positive=True, broadcast=True, optional=True)
         self._number("duration", positive=True)
+
+
+@dataclass(frozen=True)
+class RealPlantSettings(Checked):
+    """Experiment F: experiment C's sinusoid on a plant with joint friction, with the controller
+    measuring the state 0, 1, … control periods late; PID and the SMC with sign, sat, tanh
+    and super-twisting.
+
+    Attributes:
+        viscous: viscous friction b per joint [N·m·s/rad], ≥ 0.
+        coulomb: Coulomb friction F_c per joint [N·m], ≥ 0.
+        v_s: the smoothing speed of the Coulomb term, τ_f = −b q̇ − F_c tanh(q̇/v_s) [rad/s].
+        delays: the measurement delays run with friction, whole control periods ≥ 1.
+        duration: simulated time [s].
+        dt: integration step [s].
+        control_dt: the controller's period, a whole multiple of ``dt`` [s].
+        window_start: errors, chattering and peak torque are measured from this time on [s].
+        cutoff: frequency above which torque power counts as chattering [Hz].
+    """
+
+    viscous: Vec = (0.3, 0.15)
+    coulomb: Vec = (0.5, 0.25)
+    v_s: float = 0.01
+    delays: tuple[int, ...] = (1, 2)
+    duration: float = 4.0
+    dt: float = 5e-4
+    control_dt: float = 1e-3
+    window_start: float = 2.0
+    cutoff: float = 50.0
+
+    def __post_init__(self) -> None:
+        self._vector("viscous", minimum=0.0)
+        self._vector("coulomb", minimum=0.0)
+        for name in ("v_s", "duration", "dt", "control_dt", "cutoff"):
+            self._number(name, positive=True)
+        self._number("window_start", minimum=0.0)
+        self._multiple("control_dt", "dt")
+        delays = self.delays
+        if isinstance(delays, (str, bytes)) or not hasattr(delays, "__len__"):
+            raise ConfigurationError(f"delays: expected a list of whole numbers, got {delays!r}")
+        if any(isinstance(d, bool) or not isinstance(d, int) or d < 1 for d in delays):
+            raise ConfigurationError(
+                f"delays: every entry must be a whole number of control periods >= 1, "
+                f"got {list(delays)}"
+            )
+        self._set("delays", tuple(delays))
+        if self.window_start >= self.duration:
+            raise ConfigurationError(
+                f"window_start: must be shorter than duration ({self.duration:g} s), "
+                f"got {self.window_start:g}"
+            )
 
 
 @dataclass(frozen=True)

@@ -11,6 +11,7 @@ from pinarm.controllers.factory import label
 from pinarm.metrics import to_jsonable
 from pinarm.study import paper
 from pinarm.study.analysis.measure import StepFigures
+from pinarm.study.report.real_plant import real_plant_table
 from pinarm.study.report.table import UNDERSHOOT_SHOWN, Column, Table, cells, per_joint
 from pinarm.study.runner import StudyResults
 
@@ -61,6 +62,7 @@ def build_tables(results: StudyResults) -> dict[str, Table]:
         _chattering(results),
         _robustness(results),
         _fairness(results),
+        real_plant_table(results),
     ]
     return {t.key: t for t in tables}
 
