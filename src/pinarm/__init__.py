@@ -8,7 +8,9 @@ from pinarm.controllers import (
     ComputedTorquePD,
     Controller,
     FunctionController,
+    IntegralSMC,
     SlidingMode,
+    SuperTwistingSMC,
     ZeroTorque,
 )
 from pinarm.errors import (
@@ -32,7 +34,14 @@ from pinarm.references import (
     Sinusoid,
     Step,
 )
-from pinarm.simulation import BatchResult, SimulationResult, simulate, simulate_batch
+from pinarm.simulation import (
+    BatchResult,
+    Friction,
+    Sensor,
+    SimulationResult,
+    simulate,
+    simulate_batch,
+)
 
 _LAZY = ("analytic", "study", "viz")
 """Subpackages imported on first use (``pinarm.viz`` loads meshcat, ``pinarm.study`` matplotlib)."""
@@ -53,8 +62,10 @@ __all__ = [  # noqa: RUF022 (plain sorted(), as tests/test_smoke.py checks)
     "ConfigurationError",
     "Controller",
     "FrameNotFound",
+    "Friction",
     "FunctionController",
     "FunctionReference",
+    "IntegralSMC",
     "MeshLoadWarning",
     "MeshNotFoundWarning",
     "NonFiniteError",
@@ -65,11 +76,13 @@ __all__ = [  # noqa: RUF022 (plain sorted(), as tests/test_smoke.py checks)
     "Quintic",
     "RefSample",
     "Reference",
+    "Sensor",
     "ShapeError",
     "SimulationResult",
     "Sinusoid",
     "SlidingMode",
     "Step",
+    "SuperTwistingSMC",
     "URDFError",
     "UnknownRobotError",
     "ZeroTorque",
