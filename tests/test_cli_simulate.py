@@ -212,12 +212,15 @@ def test_semi_implicit_integrator_name_and_plain_help(
 def test_the_console_table_aligns_long_joint_names(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    """With UR5's long joint names every row of the table has its columns at the header's places."""
+    """With UR5's long joint names every row of each table (gains, then the step response) has
+    its columns at the header's places."""
     out = tmp_path / "ur5"
     args = ["simulate", "--arm", "ur5", "--duration", "0.02", "--transient", "0", "--out", str(out)]
     assert main(args) == 0
     lines = [ln for ln in capsys.readouterr().out.splitlines() if ln.startswith("  ")][:-1]
-    assert len(lines) == 7 and "shoulder_lift_joint" in lines[2]
-    assert len({len(ln) for ln in lines}) == 1  # right-aligned columns end together
-    first_col_end = lines[0].index("RMS") - 1
-    assert all(2 + len(ln.split()[0]) < first_col_end for ln in lines[1:])  # names fit the column
+    assert len(lines) == 14 and "shoulder_lift_joint" in lines[2]
+    for table, word in ((lines[:7], "lam"), (lines[7:], "settling")):
+        assert word in table[0]
+        assert len({len(ln) for ln in table}) == 1  # right-aligned columns end together
+        first_col_end = table[0].index(word) - 1
+        assert all(2 + len(ln.split()[0]) < first_col_end for ln in table[1:])  # names fit

@@ -116,3 +116,17 @@ class NonFiniteError(PinarmError, ValueError):
 
 class ConfigurationError(PinarmError, ValueError):
     """An invalid parameter: a negative gain, a non-positive time step, an unknown option."""
+
+
+class MissingDependencyError(PinarmError, ImportError):
+    """An optional feature needs a package or program that is not installed.
+
+    Attributes:
+        feature: what needs it (e.g. ``"video export"``).
+        install: the command that installs it (e.g. ``pip install 'pinarm[video]'``).
+    """
+
+    def __init__(self, feature: str, missing: str, install: str) -> None:
+        self.feature = feature
+        self.install = install
+        super().__init__(f"{feature} needs {missing}, which is not installed: {install}")

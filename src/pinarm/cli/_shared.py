@@ -128,10 +128,26 @@ def load(args: argparse.Namespace) -> Any:
     return load_arm(args.arm, package_dirs=args.package_dir, gravity=args.gravity)
 
 
+class Given(argparse.Action):
+    """Store a flag's value and remember that it was given: its ``dest`` joins ``args.given``
+    (so a command can tell an explicit ``--controller smc`` from the default)."""
+
+    def __call__(
+        self,
+        parser: argparse.ArgumentParser,
+        namespace: argparse.Namespace,
+        values: Any,
+        option_string: str | None = None,
+    ) -> None:
+        setattr(namespace, self.dest, values)
+        namespace.given = {*getattr(namespace, "given", ()), self.dest}
+
+
 def add_controller_flag(p: argparse.ArgumentParser) -> None:
     """``--controller``, one of the factory's kinds (default the sliding mode, the paper's)."""
     p.add_argument(
         "--controller",
+        action=Given,
         choices=KINDS,
         default="smc",
         help="pid, smc (sliding mode), ctc (computed torque PD) or none (default %(default)s)",

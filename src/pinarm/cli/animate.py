@@ -55,10 +55,20 @@ def add(sub: Any) -> None:
         "--out",
         type=Path,
         default=Path("out/animate.html"),
-        help="the page to write, a .html file (default out/animate.html)",
+        help="the page to write, a .html file (default out/animate.html); or a video, .mp4, "
+        ".webm or .gif, filmed from the page by headless Chromium at --fps (needs chromium and "
+        "pip install 'pinarm[video]')",
     )
     p.add_argument(
-        "--force", action="store_true", help="overwrite --out even if it is not a pinarm page"
+        "--size",
+        default="1280x720",
+        metavar="WxH",
+        help="a video's width and height in pixels (default %(default)s)",
+    )
+    p.add_argument(
+        "--force",
+        action="store_true",
+        help="overwrite --out even if it is not a pinarm page (or, for a video, not a video)",
     )
     add_gain_flags(p)
     p.set_defaults(run=run)
@@ -76,15 +86,37 @@ def _record_default(name: str) -> Deferred:
     return Deferred(read, "viz.record's")
 
 
+VIDEOS = (".mp4", ".webm", ".gif")
+"""The ``--out`` suffixes that write a video instead of a page."""
+
+
+def is_video(path: Path) -> bool:
+    """Whether ``--out`` names a video (by its suffix, :data:`VIDEOS`)."""
+    return path.suffix.lower() in VIDEOS
+
+
 def check_out(path: Path, *, force: bool = False) -> None:
-    """Refuse an ``--out`` that is not a ``.html``/``.htm`` name, is a folder, or is an existing
-    file that is not a page pinarm wrote (unless ``force``)."""
+    """Refuse an ``--out`` that is not a ``.html``/``.htm`` (or video) name, is a folder, or is
+    an existing file that is not a page pinarm wrote, or not a video of its type (unless
+    ``force``)."""
     from pinarm.viz.html import is_pinarm_page
 
-    if path.suffix.lower() not in (".html", ".htm"):
-        raise ConfigurationError(f"--out: expected a .html file name, got {str(path)!r}")
+    if path.suffix.lower() not in (".html", ".htm", *VIDEOS):
+        raise ConfigurationError(
+            f"--out: expected a .html file name (or {', '.join(VIDEOS)} for a video), "
+            f"got {str(path)!r}"
+        )
     if path.is_dir():
         raise ConfigurationError(f"--out: {path} is a folder; give a .html file name")
+    if is_video(path):
+        from pinarm.viz.video import is_video_file
+
+        if path.exists() and not force and not is_video_file(path):
+            raise ConfigurationError(
+                f"--out: {path} exists and is not a {path.suffix.lower()} video; refusing to "
+                "overwrite it (choose another name, or pass --force)"
+            )
+        return
     if path.exists() and not force and not is_pinarm_page(path):
         raise ConfigurationError(
             f"--out: {path} exists and is not a page pinarm wrote; refusing to overwrite it "
@@ -97,6 +129,11 @@ def _kinds(args: argparse.Namespace) -> list[str]:
 
     if args.compare is None:
         return [args.controller]
+    if "controller" in getattr(args, "given", ()):
+        raise ConfigurationError(
+            f"--compare and --controller conflict: --compare {args.compare} names the controllers "
+            "to show; drop --controller (or drop --compare to show one)"
+        )
     kinds = [k.strip().lower() for k in args.compare.split(",") if k.strip()]
     bad = [k for k in kinds if k not in KINDS]
     if bad or not kinds:
@@ -130,6 +167,12 @@ def run(args: argparse.Namespace) -> int:
     from pinarm.style import CONTROLLER_COLORS
 
     check_out(args.out, force=args.force)
+    video = is_video(args.out)
+    if video:
+        from pinarm.viz.video import parse_size, require
+
+        size = parse_size(args.size)
+        require()  # before the runs: say what to install at once
     arm, runs = simulate_runs(args)
     if len(runs) == 1:
         kind, result = runs[0]
@@ -145,11 +188,16 @@ def run(args: argparse.Namespace) -> int:
             labelled, fps=args.fps, speed=args.speed, title=title, colors=colors
         )
     try:
-        path = rec.save(args.out)
+        if video:
+            print(f"filming {args.out.name}: {rec.duration:.1f} s at {rec.fps:g} fps …", flush=True)
+            path = rec.save_video(args.out, fps=rec.fps, size=size)
+        else:
+            path = rec.save(args.out)
     except OSError as err:
         raise PinarmError(f"--out: cannot write {args.out}: {err.strerror or err}") from err
-    size = path.stat().st_size
-    print(f"wrote {path} ({size / 1e6:.2f} MB, {rec.duration:.1f} s at {rec.fps:g} fps)")
+    mb = path.stat().st_size / 1e6
+    what = f"{size[0]}×{size[1]}, " if video else ""
+    print(f"wrote {path} ({mb:.2f} MB, {what}{rec.duration:.1f} s at {rec.fps:g} fps)")
     for kind, result in runs:
         if not result.success:
             print(f"  {kind}: {result.message}", file=sys.stderr)

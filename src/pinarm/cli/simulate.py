@@ -28,6 +28,7 @@ from pinarm.cli._shared import (
     parse_numbers,
     task_gains,
 )
+from pinarm.cli.summary import number, print_outcome, print_table
 from pinarm.errors import ConfigurationError
 
 TRANSIENT = 1.0
@@ -138,11 +139,26 @@ def add(sub: Any) -> None:
         default=Path("out/simulate"),
         help="output folder (default out/simulate)",
     )
+    p.add_argument(
+        "--csv",
+        type=Path,
+        default=None,
+        metavar="PATH",
+        help="also write the time series (t, q, v, τ, references, e, s; units in the header) as CSV",
+    )
+    p.add_argument(
+        "--parquet",
+        type=Path,
+        default=None,
+        metavar="PATH",
+        help="the same as a Parquet file (needs pyarrow: pip install 'pinarm[parquet]')",
+    )
     p.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
     """Run the experiment, write the plots and metrics.json, print a summary."""
+    from pinarm.cli.export import check_parquet, write_csv, write_parquet
     from pinarm.controllers.factory import make_controller
     from pinarm.metrics.of_run import experiment_metrics
     from pinarm.plots import write_plots
@@ -150,6 +166,8 @@ def run(args: argparse.Namespace) -> int:
     from pinarm.simulation import simulate
 
     output_folder(args.out)
+    if args.parquet is not None:
+        check_parquet()
     model_arm = load(args)
     plant = model_arm.with_payload(args.payload) if args.payload else model_arm
     task = build_task(
@@ -223,12 +241,16 @@ def run(args: argparse.Namespace) -> int:
         json.dump(metrics, fh, indent=2, allow_nan=False)
     write_plots(result, args.out, f"{model_arm.name}: {controller.name}, {args.reference}")
     print_summary(result, metrics, args.out)
+    if args.csv is not None:
+        print(f"  wrote {write_csv(result, plant, args.csv)}")
+    if args.parquet is not None:
+        print(f"  wrote {write_parquet(result, plant, args.parquet)}")
     return 0 if result.success else 1
 
 
 def print_summary(result: Any, metrics: dict[str, Any], out: Path) -> None:
-    """The console summary: the outcome and the gain rule, then per joint the gains used, RMS e,
-    max |e| and peak |τ|."""
+    """The console summary: the outcome and the gain rule, the gains used per joint, then what
+    happened per joint (:func:`pinarm.cli.summary.print_outcome`)."""
     status = "ok" if result.success else "FAILED"
     print(f"{result.controller}: {status} — {result.message}")
     setup = metrics["setup"]
@@ -238,16 +260,7 @@ def print_summary(result: Any, metrics: dict[str, Any], out: Path) -> None:
     names = metrics["joints"]
     gains = {k: v for k, v in setup["gains"].items() if not isinstance(v, str)}
     columns = {k: v if isinstance(v, list) else [v] * len(names) for k, v in gains.items()}
-    track, torque = metrics["tracking"] or {}, metrics["torque"]
-    columns["RMS e [rad]"] = track.get("rms", [None] * len(names))
-    columns["max |e| [rad]"] = track.get("max", [None] * len(names))
-    columns["peak |τ| [N·m]"] = torque["peak"] or [None] * len(names)
-    w = max(5, *(len(n) for n in names)) if names else 5
-    widths = [max(11, len(head) + 2) for head in columns]
-    rows = [("joint", list(columns))]
-    for j, name in enumerate(names):
-        rows.append((name, ["-" if c[j] is None else f"{c[j]:.4g}" for c in columns.values()]))
-    for first, cells in rows:
-        right = "".join(f"{x:>{c}}" for x, c in zip(cells, widths, strict=True))
-        print(f"  {first:<{w}}{right}")
+    if columns:
+        print_table(names, {k: [number(x) for x in v] for k, v in columns.items()})
+    print_outcome(metrics)
     print(f"  wrote {out}/metrics.json, tracking.png, error.png, torque.png")

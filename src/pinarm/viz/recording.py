@@ -63,5 +63,26 @@ class Recording:
         out.write_text(self.html(), encoding="utf-8")
         return out
 
+    def save_video(
+        self,
+        path: str | os.PathLike[str],
+        fps: float = 30.0,
+        size: tuple[int, int] = (1280, 720),
+    ) -> Path:
+        """Film the page in headless Chromium and write ``path`` (.mp4, .webm or .gif); see
+        :func:`pinarm.viz.video.save_video` (needs ``pip install 'pinarm[video]'`` and chromium)."""
+        from pinarm.viz.video import save_video
+
+        return save_video(self, path, fps=fps, size=size)
+
+    def __repr__(self) -> str:
+        arms = ", ".join(entry.label for entry in self.legend)
+        size = sum(len(c.data) for c in self.commands)
+        return (
+            f"<Recording {self.title!r}: {len(self.legend)} arm(s) [{arms}], "
+            f"{self.duration:.2f} s at {self.fps:g} fps ({self.frames} frames), "
+            f"{size / 1e6:.2f} MB of commands>"
+        )
+
     def _repr_html_(self) -> str:
         return iframe(self.html())

@@ -1,0 +1,294 @@
+"""A recording as a video file (.mp4, .webm, .gif): the page itself, filmed by headless Chromium.
+
+Every frame is a screenshot of the recording's own page (:meth:`Recording.html`) in headless
+Chromium (through playwright), paused at the frame's display time; the frames go to the ffmpeg
+binary that the ``imageio-ffmpeg`` wheel ships. So the video shows exactly what the page shows:
+the arms, their paths, the legend and the clock. Both are optional: ``pip install
+'pinarm[video]'`` installs playwright and imageio-ffmpeg, and the browser is the system's
+``chromium`` (Debian/Ubuntu: ``apt-get install chromium``).
+
+A video of a recording that plays for D seconds at ``fps`` frames per second has
+``round(D · fps) + 1`` frames, at display times 0, 1/fps, …, so its first frame is the page's first
+and its last frame the page's last; players show each frame for 1/fps, so the file lasts
+(round(D · fps) + 1)/fps seconds.
+"""
+
+from __future__ import annotations
+
+import io
+import os
+import shutil
+import tempfile
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Any, Protocol
+
+import numpy as np
+
+from pinarm.errors import ConfigurationError, MissingDependencyError
+
+
+class Filmable(Protocol):
+    """What :func:`save_video` films: a :class:`~pinarm.viz.Recording` (its page and duration)."""
+
+    @property
+    def duration(self) -> float: ...
+
+    def html(self) -> str: ...
+
+
+INSTALL = "pip install 'pinarm[video]'"
+"""How to install what video export needs from PyPI (playwright and imageio-ffmpeg)."""
+
+BROWSERS = ("chromium", "chromium-browser", "google-chrome", "google-chrome-stable")
+"""The executables looked for on ``PATH``, in this order (Debian's ``chromium`` first)."""
+
+CHROMIUM_ARGS = (
+    "--no-sandbox",
+    "--disable-gpu",
+    "--use-angle=swiftshader",
+    "--enable-unsafe-swiftshader",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--no-first-run",
+)
+"""Chromium's flags: software WebGL (no GPU needed) and no network of its own."""
+
+_GIF_FILTER = "split[a][b];[a]palettegen=stats_mode=diff[p];[b][p]paletteuse=dither=bayer"
+FORMATS: dict[str, dict[str, Any]] = {
+    ".mp4": {
+        "codec": "libx264",
+        "pix_fmt_out": "yuv420p",
+        "output_params": ["-crf", "20", "-movflags", "+faststart"],
+    },
+    ".webm": {
+        "codec": "libvpx-vp9",
+        "pix_fmt_out": "yuv420p",
+        "output_params": ["-crf", "32", "-b:v", "0", "-row-mt", "1"],
+    },
+    ".gif": {
+        "codec": "gif",
+        "pix_fmt_out": "pal8",
+        "output_params": ["-vf", _GIF_FILTER, "-loop", "0"],
+    },
+}
+"""How each file type is encoded: H.264 in MP4, VP9 in WebM, a GIF with its own palette."""
+
+_SEEK = """(t) => new Promise((resolve) => {
+  if (window.pinarm && typeof window.pinarm.seek === "function") {
+    window.pinarm.seek(t);
+  } else {
+    viewer.animator.pause();
+    viewer.animator.seek(t);
+  }
+  requestAnimationFrame(() => requestAnimationFrame(resolve));
+})"""
+"""Show display time t [s] and resolve once a frame has been drawn (the page's own seek when it
+has one)."""
+
+_CAPTURE = """() => {
+  if (window.pinarm && typeof window.pinarm.pause === "function") window.pinarm.pause();
+  if (viewer.gui) viewer.gui.domElement.style.display = "none";
+  document.body.classList.add("pinarm-capture");
+  for (const el of document.querySelectorAll(".hint, [data-pinarm-interactive]")) {
+    el.style.display = "none";
+  }
+}"""
+"""Hide what only a person with a mouse needs (meshcat's controls, hints)."""
+
+
+def frame_times(duration: float, fps: float) -> np.ndarray:
+    """The display times [s] a video of a ``duration`` [s] recording shows at ``fps``."""
+    n = round(duration * fps) + 1
+    return np.arange(n) / fps
+
+
+def save_video(
+    recording: Filmable,
+    path: str | os.PathLike[str],
+    *,
+    fps: float = 30.0,
+    size: Sequence[int] = (1280, 720),
+    progress: Callable[[int, int], None] | None = None,
+) -> Path:
+    """Film ``recording``'s page in headless Chromium and encode the frames to ``path``.
+
+    Args:
+        recording: what to film.
+        path: the video to write, ``.mp4`` (H.264), ``.webm`` (VP9) or ``.gif``; its folder is
+            created, a file there is replaced.
+        fps: frames per second of the video (independent of the recording's).
+        size: (width, height) of the video [pixels], even numbers from 64 to 3840.
+        progress: called with (frames done, frames in all) after each frame.
+
+    Returns:
+        The path written.
+
+    Raises:
+        ConfigurationError: an unknown file type, a bad ``fps`` or ``size``.
+        MissingDependencyError: playwright, imageio-ffmpeg or Chromium is not installed.
+    """
+    out = Path(path)
+    style = FORMATS.get(out.suffix.lower())
+    if style is None:
+        raise ConfigurationError(
+            f"path: expected a {', '.join(FORMATS)} file name for a video, got {str(out)!r}"
+        )
+    width, height = _check_size(size)
+    fps = float(fps)
+    if not np.isfinite(fps) or not 1.0 <= fps <= 120.0:
+        raise ConfigurationError(f"fps: expected frames per second in [1, 120], got {fps:g}")
+    write_frames, launch = require()
+    times = frame_times(recording.duration, fps)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory(prefix="pinarm-video-") as folder:
+        page_path = Path(folder) / "page.html"
+        page_path.write_text(recording.html(), encoding="utf-8")
+        partial = Path(folder) / f"video{out.suffix.lower()}"
+        writer = write_frames(
+            str(partial),
+            (width, height),
+            fps=fps,
+            quality=None,
+            macro_block_size=1,
+            ffmpeg_log_level="error",
+            **style,
+        )
+        writer.send(None)
+        try:
+            for k, frame in enumerate(_film(launch, page_path, times, width, height)):
+                writer.send(frame.tobytes())
+                if progress is not None:
+                    progress(k + 1, len(times))
+        finally:
+            writer.close()
+        shutil.move(str(partial), out)
+    return out
+
+
+def require() -> tuple[Callable[..., Any], Callable[[int, int], Any]]:
+    """What video export needs: imageio-ffmpeg's ``write_frames`` and a launcher of Chromium
+    pages; raises :class:`MissingDependencyError` naming what to install when one is missing
+    (so a command can check before it simulates)."""
+    return _encoder(), _launcher()
+
+
+def is_video_file(path: Path) -> bool:
+    """Whether ``path`` is a file of the video type its suffix names (by its first bytes), as
+    :func:`save_video` writes them: MP4's ``ftyp`` box, WebM's EBML header, GIF's signature."""
+    try:
+        with path.open("rb") as f:
+            head = f.read(12)
+    except OSError:
+        return False
+    suffix = path.suffix.lower()
+    if suffix == ".mp4":
+        return head[4:8] == b"ftyp"
+    if suffix == ".webm":
+        return head.startswith(b"\x1a\x45\xdf\xa3")
+    return suffix == ".gif" and head[:6] in (b"GIF87a", b"GIF89a")
+
+
+def parse_size(text: str) -> tuple[int, int]:
+    """``"1280x720"`` as (1280, 720), checked like ``size`` of :func:`save_video`."""
+    parts = text.lower().replace("×", "x").split("x")
+    try:
+        size = tuple(int(p) for p in parts)
+    except ValueError:
+        size = ()
+    if len(size) != 2:
+        raise ConfigurationError(
+            f"size: expected WIDTHxHEIGHT in pixels, e.g. 1280x720, got {text!r}"
+        )
+    return _check_size(size)
+
+
+def _check_size(size: Sequence[int]) -> tuple[int, int]:
+    try:
+        width, height = (int(x) for x in size)
+    except (TypeError, ValueError):
+        raise ConfigurationError(
+            f"size: expected (width, height) in pixels, got {size!r}"
+        ) from None
+    if (width, height) != tuple(size) or not all(
+        64 <= x <= 3840 and x % 2 == 0 for x in (width, height)
+    ):
+        raise ConfigurationError(
+            f"size: expected even whole numbers of pixels from 64 to 3840, got {tuple(size)}"
+        )
+    return width, height
+
+
+def _encoder() -> Callable[..., Any]:
+    """imageio-ffmpeg's ``write_frames``, or an error saying how to install it."""
+    try:
+        import imageio_ffmpeg
+    except ImportError:
+        raise MissingDependencyError(
+            "video export", "the encoder imageio-ffmpeg", INSTALL
+        ) from None
+    try:
+        imageio_ffmpeg.get_ffmpeg_exe()
+    except RuntimeError as err:
+        raise MissingDependencyError(
+            "video export", f"an ffmpeg binary ({err})", f"{INSTALL} (a wheel with its binary)"
+        ) from None
+    write: Callable[..., Any] = imageio_ffmpeg.write_frames
+    return write
+
+
+def chromium_path() -> str:
+    """The Chromium executable on ``PATH`` (:data:`BROWSERS`), or an error saying how to
+    install one."""
+    for name in BROWSERS:
+        found = shutil.which(name)
+        if found:
+            return found
+    raise MissingDependencyError(
+        "video export",
+        "the Chromium browser",
+        "apt-get install chromium (or put chromium on PATH)",
+    )
+
+
+def _launcher() -> Callable[[int, int], Any]:
+    """A function that opens a page of (width, height) CSS pixels in headless Chromium (a context
+    manager), or an error saying what to install."""
+    try:
+        from playwright.sync_api import sync_playwright
+    except ImportError:
+        raise MissingDependencyError("video export", "playwright", INSTALL) from None
+    executable = chromium_path()
+
+    @contextmanager
+    def open_page(width: int, height: int) -> Iterator[Any]:
+        with sync_playwright() as p:
+            browser = p.chromium.launch(
+                executable_path=executable, args=list(CHROMIUM_ARGS), headless=True
+            )
+            try:
+                yield browser.new_page(viewport={"width": width, "height": height})
+            finally:
+                browser.close()
+
+    return open_page
+
+
+def _film(
+    launch: Callable[[int, int], Any], page_path: Path, times: np.ndarray, width: int, height: int
+) -> Iterator[np.ndarray]:
+    """Open the page, wait until it is ready, and yield an RGB frame (height, width, 3) per time."""
+    from PIL import Image
+
+    with launch(width, height) as page:
+        page.goto(page_path.as_uri())
+        page.wait_for_function("window.pinarm && window.pinarm.ready", timeout=120_000)
+        page.evaluate(_CAPTURE)
+        for t in times:
+            page.evaluate(_SEEK, float(t))
+            shot = Image.open(io.BytesIO(page.screenshot(type="png"))).convert("RGB")
+            if shot.size != (width, height):
+                shot = shot.resize((width, height))
+            yield np.asarray(shot, dtype=np.uint8)
