@@ -77,10 +77,11 @@ def open_page(page: Any, path: Path) -> None:
 
 
 def seek(page: Any, time: float) -> np.ndarray:
-    """Pause, seek to a display time [s], wait for a drawn frame; return the screenshot (RGB)."""
+    """Seek to a display time [s] through the page's contract, wait for a drawn frame; return the
+    screenshot (RGB)."""
     from PIL import Image
 
-    page.evaluate(f"() => {{ viewer.animator.pause(); viewer.animator.seek({time}); }}")
+    page.evaluate(f"() => window.pinarm.seek(window.pinarm.t0 + window.pinarm.speed * {time})")
     page.evaluate(FRAME)
     return np.asarray(Image.open(io.BytesIO(page.screenshot())).convert("RGB")).astype(int)
 

@@ -28,6 +28,7 @@ from viz_support import (
     chain_urdf,
     page_commands,
     pose,
+    recorded_commands,
     tracks,
     transform,
     write_stl,
@@ -126,7 +127,7 @@ def test_frames_follow_the_time_base_with_a_speed_factor(arm: pinarm.Arm) -> Non
     rec = viz.record(arm, t, q, fps=48, speed=2.0)
     assert rec.duration == pytest.approx((4.5 - 0.5) / 2.0)
     assert rec.frames == 4 * 48 / 2 + 1
-    clips = tracks(page_commands(rec.html()))
+    clips = tracks(recorded_commands(rec))
     clip = clips[VISUALS + node_name("link2_1")]
     assert clip["fps"] == 48
     assert [k for k, _ in clip[".position"]] == list(range(rec.frames))
@@ -147,7 +148,7 @@ def test_continuous_joint_is_interpolated_on_the_circle(tmp_path: Path) -> None:
     assert (arm.nq, arm.nv) == (2, 1)
     c, s = np.cos(np.deg2rad(120)), np.sin(np.deg2rad(120))
     rec = viz.record(arm, [0.0, 0.4], [[1.0, 0.0], [c, s]])
-    clip = tracks(page_commands(rec.html()))[VISUALS + node_name("wheel_0")]
+    clip = tracks(recorded_commands(rec))[VISUALS + node_name("wheel_0")]
     R = pose(clip, 3)[:3, :3]
     assert np.degrees(np.arctan2(R[1, 0], R[0, 0])) == pytest.approx(30.0, abs=1e-6)
 

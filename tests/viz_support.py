@@ -6,6 +6,7 @@ import base64
 import hashlib
 import re
 import struct
+import zlib
 from pathlib import Path
 from typing import Any
 from xml.sax.saxutils import quoteattr
@@ -17,29 +18,44 @@ from scipy.spatial.transform import Rotation
 HOSTILE = "</script><script>window.__pwned=1;alert(1)</script>"
 
 
+def recorded_commands(rec: Any) -> list[dict[str, Any]]:
+    """A recording's own commands (float64 tracks), as msgpack decodes them."""
+    return [umsgpack.unpackb(c.data) for c in rec.commands]
+
+
+def page_payload(page: str) -> str:
+    """The page's embedded payload (base64 of the deflated scene)."""
+    return page.split('var PAYLOAD = "', 1)[1].split('"', 1)[0]
+
+
 def page_commands(page: str) -> list[dict[str, Any]]:
-    """Decode the commands a page embeds (its base64 strings), with msgpack, in page order."""
-    block = page.split("var commands = [", 1)[1].split("];", 1)[0]
-    return [
-        umsgpack.unpackb(base64.b64decode(s)) for s in re.findall(r'"([A-Za-z0-9+/=]+)"', block)
-    ]
+    """Decode the commands a page embeds, as msgpack decodes meshcat's, in page order."""
+    from pinarm.viz.packing import unpack
+
+    return unpack(page_payload(page))[0]
+
+
+def page_player(page: str) -> dict[str, Any]:
+    """The player's data a page embeds: clock, paths, panel."""
+    from pinarm.viz.packing import unpack
+
+    return dict(unpack(page_payload(page))[1]["player"])
 
 
 def assert_self_contained(page: str) -> None:
-    """The page's inlined script is meshcat 0.3.2's installed bundle, and nothing else in it names
-    a URL, a socket or an external source: it plays offline from file://."""
+    """The page's embedded viewer is meshcat 0.3.2's installed bundle, and nothing else in it
+    names a URL, a socket or an external source: it plays offline from file://."""
     from pinarm.viz.html import viewer_path
 
-    script = page.split('<script nonce="', 1)[1].split(">", 1)[1].split("</script>", 1)[0]
+    packed = page.split('var VIEWER = "', 1)[1].split('"', 1)[0]
+    script = zlib.decompress(base64.b64decode(packed))
     installed = viewer_path().read_bytes()
-    assert (
-        hashlib.sha256(script.strip("\n").encode()).hexdigest()
-        == hashlib.sha256(installed).hexdigest()
-    )
-    rest = page.replace(script, "")
+    assert hashlib.sha256(script).hexdigest() == hashlib.sha256(installed).hexdigest()
+    assert page.count("<script") == 1  # the player; it runs the viewer with the page's nonce
+    rest = page.replace(packed, "")
     assert not re.search(r"(https?|wss?)://", rest)
     # the bundle names XHTML's namespace, and a socket URL only in Viewer.connect(), never called
-    urls = set(re.findall(r"(?:https?|wss?)://[^\"' )]*", script))
+    urls = set(re.findall(r"(?:https?|wss?)://[^\"' )]*", script.decode()))
     assert urls == {"http://www.w3.org/1999/xhtml", "ws://${location.host}`"}
     assert "connect(" not in rest
     assert "default-src 'none'" in rest and "connect-src" not in rest

@@ -1,27 +1,43 @@
 """One self-contained HTML page: meshcat's viewer inline, the scene as embedded commands.
 
-The page needs no network and no server: meshcat 0.3.2's viewer bundle (``main.min.js``) is
-inlined, each command is its msgpack encoding in base64 (an alphabet that cannot close a script),
-and a Content-Security-Policy forbids every fetch, socket and script other than the page's own
-two. Text from the caller (title, labels) is HTML-escaped; no name from a URDF reaches markup.
-The animation starts once the scene is built, its textures are decoded and a first frame has been
-drawn, so a long mesh upload does not eat the first seconds. :func:`iframe` holds a page for a
-notebook cell.
+The page needs no network and no server: meshcat 0.3.2's viewer bundle (``main.min.js``) and the
+scene are embedded deflated and base64-encoded (an alphabet that cannot close a script; see
+:mod:`pinarm.viz.packing`), inflated by the browser's ``DecompressionStream``; the viewer runs as a
+script carrying the page's nonce, and a Content-Security-Policy forbids every fetch, socket and
+other script. Text from the caller (title, labels) is HTML-escaped; no name from a URDF reaches
+markup. Below or beside the 3-D view: play/pause, a time slider, speed, loop and whole-path
+controls, and a plot panel of the recorded signals whose cursor follows the animation.
+
+The page's script contract (for video export and tests), ``window.pinarm``:
+
+- ``ready``: ``true`` once the scene is built, its textures decoded and a first frame drawn
+  (``<body data-pinarm="ready">`` too); ``error``: the message if the page could not start.
+- ``t0``, ``t1`` [s]: the simulation times of the first and last frame; ``fps``, ``speed``,
+  ``frames``, ``duration`` (display seconds at the recorded speed).
+- ``seek(t)``: pause and show simulation time ``t`` [s] (clamped to [t0, t1]): arm, paths, clock,
+  slider and plot cursors; returns a Promise that resolves once that frame has been drawn.
+- ``time()``, ``play()``, ``pause()``, ``playing()``, ``setRate(r)`` (0.25–2), ``setLoop(on)``,
+  ``setWholePath(on)``; ``layout({controls, panel, legend})`` shows or hides those parts (the
+  3-D view resizes) and returns a Promise like ``seek``.
+
+:func:`iframe` holds a page for a notebook cell.
 """
 
 from __future__ import annotations
 
-import base64
 import html
+import re
 import secrets
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from functools import lru_cache
 from importlib import metadata
 from pathlib import Path
+from typing import Any
 
 from pinarm.errors import PinarmError
 from pinarm.viz.command import Command
+from pinarm.viz.packing import deflate64, pack
 
 MESHCAT_VERSION = "0.3.2"
 GENERATOR = '<meta name="generator" content="pinarm, meshcat viewer 0.3.2">'
@@ -85,7 +101,7 @@ def page(
     title: str = "pinarm",
     legend: Sequence[LegendEntry] = (),
     reference: Sequence[float] | None = None,
-    clock: tuple[float, float] | None = None,
+    player: dict[str, Any] | None = None,
 ) -> str:
     """The page that plays ``commands`` in meshcat's viewer.
 
@@ -94,19 +110,40 @@ def page(
         title: the page's title, as text.
         legend: entries with ``label`` and ``color`` (RGB in [0, 1]) shown top left, as text.
         reference: the reference marker's color, to explain it in the legend, or ``None``.
-        clock: ``(t0, speed)``: the legend shows the simulation time t0 + speed · (display
-            time) [s] of the frame on screen; ``None`` shows no clock.
+        player: the animation's clock ``{"clock": {"t0", "t1", "fps", "speed", "frames"}}``, the
+            scene paths of the lines drawn up to the current time (``"paths"``) and the plot
+            panel's data (``"panel"``, see :mod:`pinarm.viz.panel`); ``None`` shows the scene
+            with no controls.
     """
     nonce = secrets.token_urlsafe(16)
-    blobs = ",\n".join(f'"{base64.b64encode(c.data).decode("ascii")}"' for c in commands)
-    return _TEMPLATE.format(
-        nonce=nonce,
-        generator=GENERATOR,
-        title=html.escape(title),
-        legend=_legend(title, legend, reference, clock),
-        viewer=viewer_script(),
-        commands=blobs,
+    script = _fill(
+        _PLAYER.read_text(encoding="utf-8"),
+        VIEWER=viewer_payload(),
+        PAYLOAD=pack(commands, {"player": player}),
     )
+    has_panel = bool(player and player.get("panel"))
+    return _fill(
+        _TEMPLATE,
+        NONCE=nonce,
+        GENERATOR=GENERATOR,
+        TITLE=html.escape(title),
+        CLASS="" if has_panel else "no-panel",
+        CONTROLS=_CONTROLS if player else "",
+        LEGEND=_legend(title, legend, reference),
+        SCRIPT=script,
+    )
+
+
+def _fill(template: str, **values: str) -> str:
+    """``template`` with each ``%%NAME%%`` replaced by ``values[NAME]``, in one pass (so text that
+    is put in is never searched again)."""
+    return re.sub(r"%%([A-Z]+)%%", lambda m: values[m.group(1)], template)
+
+
+@lru_cache(maxsize=1)
+def viewer_payload() -> str:
+    """meshcat's viewer bundle deflated and base64-encoded: 853 kB of script in 290 kB of page."""
+    return deflate64(viewer_script().encode("utf-8"))
 
 
 def iframe(page: str, *, height: int = 480) -> str:
@@ -118,18 +155,8 @@ def iframe(page: str, *, height: int = 480) -> str:
     )
 
 
-def _legend(
-    title: str,
-    entries: Sequence[LegendEntry],
-    reference: Sequence[float] | None,
-    clock: tuple[float, float] | None,
-) -> str:
+def _legend(title: str, entries: Sequence[LegendEntry], reference: Sequence[float] | None) -> str:
     rows = [f'<div class="pinarm-title">{html.escape(title)}</div>']
-    if clock is not None:
-        t0, speed = (float(x) for x in clock)
-        rows.append(
-            f'<div id="pinarm-clock" data-t0="{t0!r}" data-speed="{speed!r}">t = {t0:.2f} s</div>'
-        )
     for entry in entries:
         look = _bands(entry.own_colors) if entry.own_colors else _css(entry.color)
         swatch = f'<span class="swatch" style="background:{look}"></span>'
@@ -140,7 +167,6 @@ def _legend(
     if reference is not None:
         swatch = f'<span class="swatch dot" style="background:{_css(reference)}"></span>'
         rows.append(f"<div>{swatch}reference (desired end-effector position)</div>")
-    rows.append('<div class="hint">Open Controls → Animations: play, pause, drag time</div>')
     return "\n".join(rows)
 
 
@@ -156,86 +182,72 @@ def _css(rgb: Sequence[float]) -> str:
     return f"rgb({r},{g},{b})"
 
 
+_PLAYER = Path(__file__).with_name("player.js")
+
+_CONTROLS = """<div id="pinarm-controls" class="pinarm-ui">
+<button id="pinarm-play" type="button" aria-label="play" title="play / pause (space)">&#9654;</button>
+<input id="pinarm-slider" type="range" min="0" max="1" step="any" value="0" aria-label="time">
+<span id="pinarm-clock">t = 0.00 s</span>
+<label title="playback speed">speed <select id="pinarm-rate">
+<option value="0.25">0.25&times;</option><option value="0.5">0.5&times;</option>
+<option value="1" selected>1&times;</option><option value="2">2&times;</option></select></label>
+<label><input id="pinarm-loop" type="checkbox"> loop</label>
+<label title="draw the end-effector path for the whole run, not only up to now">
+<input id="pinarm-whole" type="checkbox"> whole path</label>
+</div>"""
+
 _TEMPLATE = """<!DOCTYPE html>
 <html lang="en">
 <head>
 <meta charset="utf-8">
-<meta http-equiv="Content-Security-Policy" content="default-src 'none'; script-src 'nonce-{nonce}'; style-src 'unsafe-inline'; img-src data: blob:; worker-src blob:">
-{generator}
-<title>{title}</title>
+<meta http-equiv="Content-Security-Policy" content="default-src 'none'; script-src 'nonce-%%NONCE%%'; style-src 'unsafe-inline'; img-src data: blob:; worker-src blob:">
+%%GENERATOR%%
+<title>%%TITLE%%</title>
 <style>
-body {{ margin: 0; }}
-#meshcat-pane {{ width: 100vw; height: 100vh; overflow: hidden; }}
-#pinarm-legend {{ position: absolute; left: 8px; top: 8px; padding: 6px 10px; font: 13px/1.5 sans-serif;
-  background: rgba(255,255,255,0.85); border-radius: 4px; color: #222; pointer-events: none;
-  max-width: min(34em, calc(100vw - 260px)); }}
-#pinarm-clock {{ font-variant-numeric: tabular-nums; }}
-#pinarm-legend .pinarm-title {{ font-weight: bold; }}
-#pinarm-legend .swatch {{ display: inline-block; width: 14px; height: 10px; margin-right: 6px; }}
-#pinarm-legend .line {{ height: 3px; vertical-align: middle; }}
-#pinarm-legend .dot {{ border-radius: 50%; width: 10px; }}
-#pinarm-legend .hint {{ color: #666; font-size: 11px; }}
+html, body { margin: 0; height: 100%; overflow: hidden; font: 13px/1.4 sans-serif; color: #222; }
+body { display: grid; grid-template-columns: minmax(0, 1fr) clamp(220px, 30vw, 420px);
+  grid-template-rows: minmax(0, 1fr) auto; }
+body.no-panel { grid-template-columns: minmax(0, 1fr); }
+body.no-panel #pinarm-panel { display: none; }
+#pinarm-view { position: relative; grid-column: 1; grid-row: 1; min-height: 0; overflow: hidden; }
+#meshcat-pane { width: 100%; height: 100%; overflow: hidden; }
+#pinarm-panel { grid-column: 2; grid-row: 1 / span 2; display: flex; flex-direction: column;
+  min-height: 0; overflow: hidden; border-left: 1px solid #ddd; background: #fff; padding: 4px 6px; }
+.pinarm-plot { flex: 1 1 0; min-height: 60px; display: flex; flex-direction: column; }
+.pinarm-plot canvas { flex: 1 1 0; min-height: 0; width: 100%; cursor: col-resize; touch-action: none; }
+.pinarm-plot-title { font-size: 11px; color: #444; }
+.pinarm-key { font-size: 11px; color: #444; display: flex; flex-wrap: wrap; gap: 2px 10px; }
+.pinarm-key canvas { vertical-align: middle; margin-right: 3px; }
+#pinarm-controls { grid-column: 1; grid-row: 2; display: flex; align-items: center; gap: 10px;
+  padding: 4px 8px; background: #f2f2f2; border-top: 1px solid #ddd; white-space: nowrap; }
+body.no-panel #pinarm-controls { grid-column: 1; }
+#pinarm-slider { flex: 1 1 auto; min-width: 60px; }
+#pinarm-play { width: 34px; }
+#pinarm-clock { font-variant-numeric: tabular-nums; min-width: 6.5em; }
+#pinarm-legend { position: absolute; left: 8px; top: 8px; padding: 6px 10px;
+  background: rgba(255,255,255,0.85); border-radius: 4px; pointer-events: none;
+  max-width: min(34em, calc(100% - 260px)); }
+#pinarm-legend .pinarm-title { font-weight: bold; }
+#pinarm-legend .swatch { display: inline-block; width: 14px; height: 10px; margin-right: 6px; }
+#pinarm-legend .line { height: 3px; vertical-align: middle; }
+#pinarm-legend .dot { border-radius: 50%; width: 10px; }
+@media (max-aspect-ratio: 1/1) {
+  body { grid-template-columns: minmax(0, 1fr); grid-template-rows: minmax(0, 3fr) auto minmax(0, 2fr); }
+  #pinarm-panel { grid-column: 1; grid-row: 3; border-left: none; border-top: 1px solid #ddd; }
+}
 </style>
 </head>
-<body>
+<body class="%%CLASS%%">
+<div id="pinarm-view">
 <div id="meshcat-pane"></div>
 <div id="pinarm-legend">
-{legend}
+%%LEGEND%%
 </div>
-<script nonce="{nonce}" id="meshcat-viewer">
-{viewer}
-</script>
-<script nonce="{nonce}" id="pinarm-player">
-(function () {{
-  "use strict";
-  var pending = 0;
-  var load = MeshCat.THREE.ImageLoader.prototype.load;
-  MeshCat.THREE.ImageLoader.prototype.load = function (url, onLoad, onProgress, onError) {{
-    pending += 1;
-    var done = function () {{ pending -= 1; }};
-    return load.call(this, url,
-      function (x) {{ done(); if (onLoad) onLoad(x); }}, onProgress,
-      function (e) {{ done(); if (onError) onError(e); }});
-  }};
-  var viewer = new MeshCat.Viewer(document.getElementById("meshcat-pane"));
-  window.viewer = viewer;
-  var commands = [
-{commands}
-  ];
-  for (var i = 0; i < commands.length; i++) {{
-    var text = atob(commands[i]);
-    var bytes = new Uint8Array(text.length);
-    for (var j = 0; j < text.length; j++) bytes[j] = text.charCodeAt(j);
-    viewer.handle_command_bytearray(bytes);
-  }}
-  if (viewer.gui.__folders["Scene"]) viewer.gui.__folders["Scene"].close();
-  var started = Date.now();
-  window.pinarm = {{ready: false}};
-  function start() {{
-    if (pending > 0 && Date.now() - started < 20000) {{ setTimeout(start, 50); return; }}
-    requestAnimationFrame(function () {{
-      viewer.set_dirty();
-      requestAnimationFrame(function () {{
-        viewer.animator.play();
-        window.pinarm.ready = true;
-        document.body.setAttribute("data-pinarm", "playing");
-      }});
-    }});
-  }}
-  var clock = document.getElementById("pinarm-clock");
-  function tick() {{
-    var actions = viewer.animator.actions;
-    if (clock && actions.length > 0) {{
-      var a = actions[0];
-      var shown = Math.max(0, Math.min(a.time, a.getClip().duration));
-      var t = Number(clock.dataset.t0) + Number(clock.dataset.speed) * shown;
-      clock.textContent = "t = " + t.toFixed(2) + " s";
-    }}
-    requestAnimationFrame(tick);
-  }}
-  if (clock) requestAnimationFrame(tick);
-  if (document.readyState === "complete") start(); else window.addEventListener("load", start);
-}})();
+</div>
+<div id="pinarm-panel" class="pinarm-ui"></div>
+%%CONTROLS%%
+<script nonce="%%NONCE%%" id="pinarm-player">
+%%SCRIPT%%
 </script>
 </body>
 </html>

@@ -3,8 +3,9 @@
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 from pinarm.viz.command import Command
 from pinarm.viz.html import LegendEntry, iframe, page
@@ -24,6 +25,7 @@ class Recording:
         title: the page's title (text).
         legend: one entry per arm.
         reference_color: the color of the reference marker and path, or ``None`` without one.
+        panel: the plot panel's data (see :mod:`pinarm.viz.panel`), or ``None`` for no panel.
     """
 
     commands: tuple[Command, ...]
@@ -35,6 +37,7 @@ class Recording:
     title: str
     legend: tuple[LegendEntry, ...]
     reference_color: tuple[float, float, float] | None = None
+    panel: dict[str, Any] | None = field(default=None, repr=False, compare=False)
 
     @property
     def duration(self) -> float:
@@ -48,7 +51,19 @@ class Recording:
             title=self.title,
             legend=self.legend,
             reference=self.reference_color,
-            clock=(self.t0, self.speed),
+            player={
+                "clock": {
+                    "t0": self.t0,
+                    "t1": self.t1,
+                    "fps": self.fps,
+                    "speed": self.speed,
+                    "frames": self.frames,
+                },
+                "paths": [
+                    ["meshcat", f"run{i}", "ee_path", "<object>"] for i in range(len(self.legend))
+                ],
+                "panel": self.panel,
+            },
         )
 
     def save(self, path: str | os.PathLike[str]) -> Path:
