@@ -76,27 +76,33 @@ FORMATS: dict[str, dict[str, Any]] = {
 }
 """How each file type is encoded: H.264 in MP4, VP9 in WebM, a GIF with its own palette."""
 
-_SEEK = """(t) => new Promise((resolve) => {
-  if (window.pinarm && typeof window.pinarm.seek === "function") {
-    window.pinarm.seek(t);
-  } else {
-    viewer.animator.pause();
-    viewer.animator.seek(t);
-  }
-  requestAnimationFrame(() => requestAnimationFrame(resolve));
-})"""
-"""Show display time t [s] and resolve once a frame has been drawn (the page's own seek when it
-has one)."""
+_SEEK = """(t) => {
+  const p = window.pinarm;
+  if (p && typeof p.seek === "function") return p.seek(p.t0 + p.speed * t);
+  viewer.animator.pause();
+  viewer.animator.seek(t);
+  return new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)));
+}"""
+"""Show display time t [s] (simulation time t0 + speed · t, through the page's
+``window.pinarm.seek``) and resolve once that frame has been drawn."""
 
 _CAPTURE = """() => {
-  if (window.pinarm && typeof window.pinarm.pause === "function") window.pinarm.pause();
+  const p = window.pinarm;
+  if (p && typeof p.pause === "function") p.pause();
   if (viewer.gui) viewer.gui.domElement.style.display = "none";
-  document.body.classList.add("pinarm-capture");
-  for (const el of document.querySelectorAll(".hint, [data-pinarm-interactive]")) {
-    el.style.display = "none";
+  for (const el of document.querySelectorAll(".hint")) el.style.display = "none";
+  const clock = document.getElementById("pinarm-clock");
+  const legend = document.getElementById("pinarm-legend");
+  if (clock && legend && !legend.contains(clock)) {  // the clock stays when the controls go
+    const row = document.createElement("div");
+    row.appendChild(clock);
+    legend.insertBefore(row, legend.children[1] || null);
   }
+  if (p && typeof p.layout === "function") return p.layout({controls: false});
+  return null;
 }"""
-"""Hide what only a person with a mouse needs (meshcat's controls, hints)."""
+"""Hide what only a person with a mouse needs (the playback controls, meshcat's menu); the 3-D
+view, the legend, the clock (moved into the legend) and the plot panel stay."""
 
 
 def frame_times(duration: float, fps: float) -> np.ndarray:
