@@ -1,5 +1,8 @@
 """Figures of one run: the angles and their reference, the error and the torque, one panel per joint.
 
+The run is drawn in its controller's color in the study's figures (:mod:`pinarm.style`), the
+reference as a black dotted line, as in the report.
+
 ``pinarm simulate`` writes them as ``tracking.png``, ``error.png`` and ``torque.png``. matplotlib is
 imported when a figure is drawn, not with this module.
 """
@@ -29,6 +32,17 @@ def write_plots(result: SimulationResult, out: Path, title: str) -> list[Path]:
     """
     from matplotlib.figure import Figure
 
+    from pinarm.controllers.factory import kind_of
+    from pinarm.style import CONTROLLER_STYLES, PALETTE
+
+    kind = kind_of(result.controller)
+    color = CONTROLLER_STYLES[kind].color if kind else PALETTE["blue"]
+    looks = {
+        "q": {"color": color},
+        "q_ref": {"color": PALETTE["black"], "ls": ":", "lw": 1.6},
+        "e": {"color": color},
+        "τ": {"color": color},
+    }
     angles = result.q_ref + result.e  # the measured angles, also for continuous joints
     panels = {
         "tracking": ("q [rad]", [(angles, "q"), (result.q_ref, "q_ref")]),
@@ -43,9 +57,7 @@ def write_plots(result: SimulationResult, out: Path, title: str) -> list[Path]:
         axes = fig.subplots(nv, 1, sharex=True, squeeze=False)[:, 0]
         for j, ax in enumerate(axes):
             for data, label in curves:
-                ax.plot(
-                    result.t, data[:, j], label=label, lw=1.2, ls="--" if label == "q_ref" else "-"
-                )
+                ax.plot(result.t, data[:, j], label=label, **({"lw": 1.2} | looks[label]))
             ax.set_ylabel(
                 f"{result.joint_names[j] if j < len(result.joint_names) else j}\n{ylabel}",
                 fontsize=8,

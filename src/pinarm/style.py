@@ -32,18 +32,32 @@ class LineStyle:
         return rgb(self.color)
 
 
+PALETTE: dict[str, str] = {
+    "blue": "#1f77b4",
+    "orange": "#ff7f0e",
+    "green": "#2ca02c",
+    "red": "#d62728",
+    "purple": "#9467bd",
+    "brown": "#8c564b",
+    "gray": "#737373",
+    "light gray": "#b8b8ad",
+    "black": "#000000",
+}
+"""Every color pinarm draws with, by name: matplotlib's ``tab:`` colors, two grays and black.
+Figures, the report and the animations take their colors from here."""
+
 CONTROLLER_STYLES: dict[str, LineStyle] = {
-    "pid": LineStyle("#d62728"),  # tab:red
-    "smc": LineStyle("#1f77b4"),  # tab:blue
-    "ctc": LineStyle("#737373", "--"),  # gray 0.45
-    "none": LineStyle("#b8b8ad"),  # a light neutral gray (the arm left to gravity)
+    "pid": LineStyle(PALETTE["red"]),
+    "smc": LineStyle(PALETTE["blue"]),
+    "ctc": LineStyle(PALETTE["gray"], "--"),
+    "none": LineStyle(PALETTE["light gray"]),  # the arm left to gravity
 }
 """By controller kind (the names of ``pinarm simulate --controller``)."""
 
 SWITCHING_STYLES: dict[str, LineStyle] = {
-    "sign": LineStyle("#ff7f0e"),  # tab:orange
-    "sat": LineStyle("#1f77b4"),  # tab:blue
-    "tanh": LineStyle("#2ca02c", "--"),  # tab:green
+    "sign": LineStyle(PALETTE["orange"]),
+    "sat": LineStyle(PALETTE["blue"]),
+    "tanh": LineStyle(PALETTE["green"], "--"),
 }
 """By the SMC's switching function (experiment D compares them)."""
 
@@ -60,10 +74,8 @@ CONTROLLER_COLORS: dict[str, RGB] = {kind: s.rgb for kind, s in CONTROLLER_STYLE
 """RGB in [0, 1] by controller kind, for the animations."""
 
 
-RUN_TINTS: tuple[RGB, ...] = (
-    (0.12, 0.47, 0.71),  # tab:blue
-    (1.0, 0.50, 0.05),  # tab:orange
-    (0.58, 0.40, 0.74),  # tab:purple
-    (0.55, 0.34, 0.29),  # tab:brown
+RUN_TINTS: tuple[RGB, ...] = tuple(
+    rgb(PALETTE[name]) for name in ("blue", "orange", "purple", "brown", "green")
 )
-"""The default tints of the arms in a comparison of runs that are not named controllers."""
+"""The default tints of the arms in a comparison of runs that are not named controllers (a run
+of a named controller takes its :data:`CONTROLLER_COLORS`)."""

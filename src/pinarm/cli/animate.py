@@ -164,7 +164,6 @@ def run(args: argparse.Namespace) -> int:
     """Simulate, record, write the page (and play it live with ``--live``)."""
     from pinarm import viz
     from pinarm.controllers.factory import label
-    from pinarm.style import CONTROLLER_COLORS
 
     check_out(args.out, force=args.force)
     video = is_video(args.out)
@@ -181,12 +180,8 @@ def run(args: argparse.Namespace) -> int:
     else:
         labelled = [(arm, result, result.controller) for _, result in runs]
         title = f"{arm.name}, {args.reference}: " + " vs ".join(label(k) for k, _ in runs)
-        colors = [
-            CONTROLLER_COLORS[kind] for kind, _ in runs
-        ]  # the study's figures' colors (pinarm.style)
-        rec = viz.record_comparison(
-            labelled, fps=args.fps, speed=args.speed, title=title, colors=colors
-        )
+        # each run in its controller's color in the study's figures (pinarm.style)
+        rec = viz.record_comparison(labelled, fps=args.fps, speed=args.speed, title=title)
     try:
         if video:
             print(f"filming {args.out.name}: {rec.duration:.1f} s at {rec.fps:g} fps …", flush=True)

@@ -35,6 +35,13 @@ def label(kind: str, switching: str | None = None) -> str:
     return f"{name} ({switching})" if switching else name
 
 
+def kind_of(name: str) -> str | None:
+    """The kind of a controller by its display name (``"SMC (sat)"`` → ``"smc"``, the inverse of
+    :func:`label`), or ``None`` for a name that is no kind's."""
+    base = name.split(" (", 1)[0]
+    return next((kind for kind, text in LABELS.items() if text == base), None)
+
+
 def make_controller(kind: str, model_arm: Arm, **gains: Any) -> Controller:
     """A controller of ``kind`` with the given gains (``model_arm`` is the model of SMC and CTC).
 

@@ -9,7 +9,9 @@ import numpy as np
 import numpy.typing as npt
 
 from pinarm.arm import Arm
+from pinarm.controllers.factory import kind_of
 from pinarm.errors import ConfigurationError, ShapeError
+from pinarm.style import CONTROLLER_COLORS
 from pinarm.style import RUN_TINTS as TINTS
 from pinarm.viz.build import Run, build
 from pinarm.viz.recording import Recording
@@ -82,8 +84,9 @@ def record_comparison(
         speed: simulated seconds per displayed second.
         reference: show each run's reference marker and path (from its ``q_ref``).
         title: the page title (default: the labels joined by " vs ").
-        colors: one RGB color in [0, 1] per run, for its tint, path and legend swatch (e.g. to
-            match the colors of plots); default a fixed palette.
+        colors: one RGB color in [0, 1] per run, for its tint, path and legend swatch; default
+            the study's color of each result's controller (PID red, SMC blue, as in the
+            report's figures; :mod:`pinarm.style`) and a fixed palette for other runs.
 
     Examples:
         The paper's arm left to gravity next to the same arm held by a PID, on one clock:
@@ -99,7 +102,7 @@ def record_comparison(
     fps, speed = check_rate(fps, speed)
     if not runs:
         raise ConfigurationError("runs: give at least one (arm, result, label)")
-    tints = _colors(colors, len(runs))
+    tints = _colors(colors, len(runs), [getattr(item[1], "controller", "") for item in runs])
     checked = []
     for i, item in enumerate(runs):
         if len(item) != 3:
@@ -113,10 +116,21 @@ def record_comparison(
     return build(checked, fps=fps, speed=speed, title=name)
 
 
-def _colors(colors: Sequence[Sequence[float]] | None, n: int) -> list[tuple[float, float, float]]:
-    """One RGB tint per run: the given colors, checked, or the default palette."""
+def _colors(
+    colors: Sequence[Sequence[float]] | None, n: int, controllers: Sequence[Any] = ()
+) -> list[tuple[float, float, float]]:
+    """One RGB tint per run: the given colors, checked; or by default the study's color of each
+    run's controller kind (:data:`pinarm.style.CONTROLLER_COLORS`, by the result's
+    ``controller`` name), and the tints of :data:`pinarm.style.RUN_TINTS` not taken yet for the
+    others (and for a second run of the same kind)."""
     if colors is None:
-        return [TINTS[i % len(TINTS)] for i in range(n)]
+        chosen: list[tuple[float, float, float] | None] = []
+        for name in [*controllers, *[""] * (n - len(controllers))][:n]:
+            kind = kind_of(name) if isinstance(name, str) else None
+            color = CONTROLLER_COLORS.get(kind) if kind else None
+            chosen.append(color if color not in chosen else None)
+        spare = iter([t for t in TINTS if t not in chosen] * n)
+        return [c if c is not None else next(spare) for c in chosen]
     rgb = np.asarray(colors, dtype=float)
     if rgb.shape != (n, 3):
         raise ShapeError("colors", (n, 3), rgb.shape)
