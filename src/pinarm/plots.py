@@ -10,7 +10,7 @@ imported when a figure is drawn, not with this module.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
     from pinarm.simulation.result import SimulationResult
@@ -37,7 +37,7 @@ def write_plots(result: SimulationResult, out: Path, title: str) -> list[Path]:
 
     kind = kind_of(result.controller)
     color = CONTROLLER_STYLES[kind].color if kind else PALETTE["blue"]
-    looks = {
+    looks: dict[str, dict[str, Any]] = {
         "q": {"color": color},
         "q_ref": {"color": PALETTE["black"], "ls": ":", "lw": 1.6},
         "e": {"color": color},
@@ -57,7 +57,7 @@ def write_plots(result: SimulationResult, out: Path, title: str) -> list[Path]:
         axes = fig.subplots(nv, 1, sharex=True, squeeze=False)[:, 0]
         for j, ax in enumerate(axes):
             for data, label in curves:
-                ax.plot(result.t, data[:, j], label=label, **({"lw": 1.2} | looks[label]))
+                ax.plot(result.t, data[:, j], label=label, **{"lw": 1.2, **looks[label]})
             ax.set_ylabel(
                 f"{result.joint_names[j] if j < len(result.joint_names) else j}\n{ylabel}",
                 fontsize=8,
