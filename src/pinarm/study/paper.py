@@ -1,4 +1,4 @@
-"""The paper's facts, written once: its Table 2, its printed claims and its errata.
+"""The paper's facts, written once: what it is, its Table 2, its printed claims and its errata.
 
 Everything here is what the paper prints, not what the study measures. The CLI's summary line
 (:func:`table2_text`), the claims' verdicts (:mod:`pinarm.study.analysis.claims`), the report's text
@@ -9,6 +9,35 @@ closed-form model, which corrects the model's errata) all read this module.
 from __future__ import annotations
 
 from collections.abc import Sequence
+
+TITLE = (
+    "Application of PID Controller and Nonlinear Sliding Mode Control on Two Link Robotic "
+    "Manipulator"
+)
+"""The paper's title, as printed."""
+
+AUTHORS: tuple[str, ...] = ()
+"""The authors as the paper prints them: the copy the study was built from
+(``pid_smc_two_link_paper.md``) prints none (no author line under its title)."""
+
+PUBLISHED = "ISSN 2278-0181, Vol. 8 Issue 05, May-2019"
+"""Where it appeared, as its page header prints it (the journal's ISSN, volume and issue)."""
+
+ABOUT = (
+    "a MATLAB/Simulink simulation study of a two-link planar arm with point masses (Table 1), "
+    "modelled by Euler–Lagrange and moved between pick-and-place poses and along a sinusoid by "
+    "an independent-joint PID and by a sliding mode controller (SMC) with a boundary layer. It "
+    "reports settling times and overshoots (Table 2) and claims that the SMC settles faster and "
+    "tracks better, and that its boundary layer removes chattering"
+)
+"""What the paper is and does, in two sentences (no final period)."""
+
+
+def citation() -> str:
+    """The paper named in one sentence: title, authors (or that none are printed), where."""
+    authors = ", ".join(AUTHORS) if AUTHORS else "authors not printed in our copy"
+    return f"“{TITLE}” ({authors}; {PUBLISHED})"
+
 
 TABLE2: dict[str, dict[str, list[float]]] = {
     "pid": {"settling_time": [5.0, 7.0], "overshoot": [71.0, 44.0]},

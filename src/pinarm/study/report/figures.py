@@ -16,6 +16,7 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from pinarm.simulation import SimulationResult
+from pinarm.study.report.sliding import fig_phase_portrait, fig_sliding_variable
 from pinarm.study.runner import StudyResults
 from pinarm.style import CONTROLLER_STYLES, SWITCHING_STYLES
 
@@ -261,6 +262,19 @@ FIGURES: tuple[tuple[str, str, str, Callable[[StudyResults], Figure]], ...] = (
         "Fig. 8 — sinusoidal tracking, joint 2",
         "Joint 2 following the sinusoid, and its error e = q − q_d.",
         lambda r: _tracking(r, 1, "Fig. 8"),
+    ),
+    (
+        "figS_sliding_variable.png",
+        "The SMC's sliding variable s(t)",
+        "s = ė + Λe per joint in B and C, with the boundary layer |s| ≤ Φ shaded.",
+        fig_sliding_variable,
+    ),
+    (
+        "figS_phase_portrait.png",
+        "The SMC's phase portraits (e, ė)",
+        "Each joint's error and its rate in B and C, with the sliding line ė = −Λe (dashed) and "
+        "the boundary layer |ė + Λe| ≤ Φ (shaded).",
+        fig_phase_portrait,
     ),
     (
         "figD_chattering_torque.png",

@@ -70,7 +70,8 @@ def cells(*arrays: Sequence[float] | np.ndarray) -> tuple[float, ...]:
 
 
 def format_value(value: Any, unit: str = "") -> str:
-    """A cell as text: NaN as "never", 4 significant digits, small numbers in e-notation."""
+    """A cell as text: NaN as "never", 4 significant digits, small numbers in e-notation; a
+    percentage to 0.1, and 0 when it rounds to 0 there (round-off such as 9.6e-13 % is 0)."""
     if isinstance(value, str):
         return value
     x = float(value)
@@ -78,8 +79,10 @@ def format_value(value: Any, unit: str = "") -> str:
         return "never"
     if math.isinf(x):
         return "∞"
-    if x == 0:
+    if x == 0 or (unit == "%" and abs(x) < 0.05):
         return "0"
+    if unit == "%":
+        return f"{x:.1f}"
     if abs(x) >= 1e5 or abs(x) < 1e-3:
         return f"{x:.2e}"
-    return f"{x:.4g}" if unit != "%" else f"{x:.1f}"
+    return f"{x:.0f}" if abs(x) >= 1e3 else f"{x:.4g}"  # 25240, not 2.524e+04

@@ -56,6 +56,11 @@ def report_blocks(
     blocks: list[Block] = [
         Heading(1, "PID vs sliding mode control on the paper's two-link arm, rebuilt on Pinocchio"),
         Paragraph(
+            f"**The paper:** {paper.citation()}: {paper.ABOUT}. This report rebuilds its "
+            "experiments from its stated model and control laws, tests its claims and adds "
+            "what it leaves out (a computed-torque baseline, robustness, a common torque limit)."
+        ),
+        Paragraph(
             f"Written by `pinarm compare` (pinarm {__version__}). `config.toml` next to this file "
             "holds every setting; `pinarm compare --config config.toml` reproduces every number "
             f"(`metrics.json`). The simulations took {r.elapsed:.1f} s."
@@ -93,6 +98,10 @@ def report_blocks(
         TableBlock(tables["tracking"]),
         fig["fig7_sine_joint1.png"],
         fig["fig8_sine_joint2.png"],
+        Heading(3, "The sliding mode at work: s(t) and the phase portrait"),
+        Paragraph(_sliding_text(r)),
+        fig["figS_sliding_variable.png"],
+        fig["figS_phase_portrait.png"],
         Heading(3, "D. Chattering: sign vs sat vs tanh"),
         Paragraph(_d_text(r)),
         TableBlock(tables["chattering"]),
@@ -256,6 +265,20 @@ def _c_text(r: StudyResults) -> str:
         + ("holds" if worst["smc"] < worst["pid"] else "fails")
         + ": the PID, without a model, must build every torque from error — including the gravity "
         "torque that changes along the sine — while the model-based controllers feed it forward."
+    )
+
+
+def _sliding_text(r: StudyResults) -> str:
+    smc = r.gains.smc
+    return (
+        "The SMC's sliding variable s = ė + Λe (e = q − q_d) measures how far each joint is "
+        f"from the sliding line ė = −Λe (Λ = {pair(smc['lam'], '1/s')}). A step starts far "
+        "from it; the switching term drives s into the boundary layer |s| ≤ Φ "
+        f"(Φ = {pair(smc['phi'], 'rad/s')}) within the reaching time, and from then on s stays "
+        "inside and the error decays along the line as e ∝ exp(−Λt): the phase portrait's "
+        "trajectory reaches the dashed line and slides along it to the origin. In C the arm "
+        "starts on the reference with a velocity error only, so s starts at ė(0) and the "
+        "trajectory is short."
     )
 
 
