@@ -12,6 +12,7 @@ import pinocchio as pin
 from lxml import etree
 
 from pinarm.arm.arm import Arm
+from pinarm.arm.guard import audit_model, check_file
 from pinarm.arm.meshes import drop_meshes_coal_rejects, drop_unloadable_meshes, resolve_meshes
 from pinarm.arm.native import call_parser, check_mass_matrix
 from pinarm.arm.robots import ROBOTS, default_urdf, example_robot_data_share, registry_path
@@ -56,6 +57,7 @@ def load_arm(
     """
     g = _gravity(gravity)
     path, ee_frame = _resolve_source(source)
+    check_file(path)
     try:
         data = path.read_bytes()
     except OSError as err:
@@ -77,6 +79,7 @@ def arm_from_document(
     """Build an :class:`Arm` from a parsed, checked URDF (see :func:`pinarm.arm.parse_urdf`)."""
     xml = doc.to_string()
     model = call_parser(doc.path, "build the model", lambda: pin.buildModelFromXML(xml))
+    audit_model(model, doc)
     model.name = doc.name
     model.gravity.linear = np.array([0.0, 0.0, -gravity])
     check_mass_matrix(model, doc.path)

@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 from lxml import etree
 
+from pinarm.arm.guard import check_document
 from pinarm.arm.urdf_attributes import check_values, number, unique_name
 from pinarm.arm.urdf_tree import MOVABLE, check_tree
 from pinarm.errors import URDFError
@@ -105,6 +106,7 @@ def parse_urdf(text: bytes | str, path: str | Path = "<string>") -> URDFDocument
     name = root.get("name")
     if not name:
         raise URDFError(path, 'the <robot> element has no name attribute; add name="..."')
+    check_document(root, path)
     masses, principal = _check_links(root, path)
     for link in check_tree(root, path, masses):
         if link in principal:

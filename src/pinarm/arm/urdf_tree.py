@@ -119,14 +119,15 @@ def check_tree(root: etree._Element, path: str, masses: dict[str, float]) -> lis
 
 
 def _descendants(tops: list[str], children: dict[str, list[tuple[str, str, str]]]) -> list[str]:
-    """The links ``tops`` and every link below them."""
-    out: list[str] = []
+    """The links ``tops`` and every link below them, each visited once (linear in the links)."""
+    seen: dict[str, None] = {}
     stack = list(tops)
     while stack:
         link = stack.pop()
-        out.append(link)
-        stack.extend(child for child, _, _ in children.get(link, []))
-    return list(dict.fromkeys(out))
+        if link not in seen:
+            seen[link] = None
+            stack.extend(child for child, _, _ in children.get(link, []))
+    return list(seen)
 
 
 def _check_movable(joint: etree._Element, jtype: str, path: str, where: str) -> None:
