@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import linecache
 import math
 from collections.abc import Callable
 from typing import Any
@@ -19,6 +20,9 @@ from pinarm.references.function import FunctionReference
 
 MAX_SAMPLES = 50_000_000
 """The most samples a run may record (⌊duration / dt⌋ + 1); more is refused before allocating."""
+
+MAX_RUN_BYTES = 4 * 2**30
+"""The most memory [bytes] a run's arrays may take; more is refused before allocating."""
 
 Disturbance = Callable[[float], npt.ArrayLike]
 
@@ -59,20 +63,20 @@ def sampler(reference: Reference) -> Callable[[float], RefSample]:
 
 def step_count(arm: Arm, duration: float, dt: float) -> int:
     """⌊duration / dt⌋ (within 1e-9 steps), at least 1, and at most MAX_SAMPLES − 1."""
-    steps = math.floor(duration / dt + 1e-9)
-    if steps < 1:
+    ratio = duration / dt
+    if ratio < 1.0 - 1e-9:
         raise ConfigurationError(
             f"duration: {duration:g} s is shorter than one step dt = {dt:g} s; give duration >= dt"
         )
-    if steps + 1 > MAX_SAMPLES:
-        columns = 1 + arm.nq + 9 * arm.nv  # t, q, and (at most) nine (N, nv) arrays
-        size = 8.0 * (steps + 1) * columns
+    columns = 1 + arm.nq + 9 * arm.nv  # t, q, and (at most) nine (N, nv) arrays
+    size = 8.0 * (ratio + 1.0) * columns  # inf when duration / dt overflows
+    if ratio + 1.0 > MAX_SAMPLES or size > MAX_RUN_BYTES:
         raise ConfigurationError(
-            f"duration / dt = {duration:g} s / {dt:g} s gives {steps + 1:.3g} samples, more than "
-            f"the {MAX_SAMPLES:.0e} a run may record (they would take {format_bytes(size)} of memory); "
-            "use a larger dt or a shorter duration"
+            f"duration / dt = {duration:g} s / {dt:g} s gives {ratio + 1.0:.3g} samples, more "
+            f"than a run may record ({MAX_SAMPLES:.0e} samples, {format_bytes(MAX_RUN_BYTES)}): "
+            f"they would take {format_bytes(size)} of memory; use a larger dt or a shorter duration"
         )
-    return int(steps)
+    return max(1, math.floor(ratio + 1e-9))
 
 
 def format_bytes(size: float) -> str:
@@ -89,6 +93,11 @@ def control_ratio(control_dt: float | None, dt: float) -> int:
         return 1
     cdt = positive_time(control_dt, "control_dt")
     ratio = cdt / dt
+    if not ratio < 2.0**53:  # round() of it would overflow or lose the integer
+        raise ConfigurationError(
+            f"control_dt: {cdt:g} s is {ratio:.3g} steps dt = {dt:g} s; give a control period "
+            "no longer than the run"
+        )
     whole = round(ratio)
     if whole < 1 or abs(ratio - whole) > 1e-9 * max(ratio, 1.0):
         raise ConfigurationError(
@@ -143,7 +152,14 @@ def torque_limit_vector(arm: Arm, value: float | npt.ArrayLike | str | None) -> 
         raise ConfigurationError(
             f"torque_limit: every entry must be > 0 N·m (inf for none), got {arr.tolist()}"
         )
-    return arr
+    if np.isinf(arr).all():
+        return None  # no joint is limited
+    return np.minimum(arr, NO_LIMIT)
+
+
+NO_LIMIT = 1e300
+"""[N·m] what ``torque_limit=inf`` becomes on a joint when others are limited: no finite torque
+reaches it, and the controllers' arithmetic on it stays finite."""
 
 
 def check_disturbance(disturbance: Disturbance, nv: int) -> None:
@@ -175,3 +191,63 @@ def check_controller_output(
             "np.asarray(tau, dtype=float), or pass a plain function (t, q, v, ref) -> tau "
             "instead, which may return any array-like"
         )
+
+
+def bad_output(err: Exception, controller: Controller, nv: int) -> tuple[float, int, str] | None:
+    """After a loop raised ``err``: which callable failed or returned a bad value, at what time.
+
+    The outputs are checked once, at t = 0 (the probes above); this runs only on failure. It
+    reads the loop's statement and last values (the reference's sample, the controller's torque,
+    the disturbance) from the frame that raised and returns (t, the valid sample count, a
+    message), or ``None`` when no callable is at fault (``err`` is then a bug to re-raise).
+    """
+    tb, frame, line = err.__traceback__, None, ""
+    while tb is not None:
+        if tb.tb_frame.f_code.co_name in ("run_fixed", "run_adaptive"):
+            frame = tb.tb_frame.f_locals
+            line = linecache.getline(tb.tb_frame.f_code.co_filename, tb.tb_lineno)
+        tb = tb.tb_next
+    if frame is None or "t" not in frame:
+        return None
+    t, i = float(frame["t"]), int(frame["i"])
+    names = {
+        "reference(": "the reference",
+        "compute(": f"the controller {controller.name!r}",
+        "dist(": "the disturbance",
+    }
+    for call, who in names.items():
+        if call in line.replace("disturbance(", "dist("):
+            return t, i, f"at t = {t:g} s {who} failed ({type(err).__name__}: {err!s:.100})"
+    outputs = (("reference(", frame.get("ref"), 3), ("compute(", frame.get("u"), 1))
+    if "ext" in frame:  # a disturbance was given and called
+        outputs += (("dist(", frame.get("ext"), 1),)
+    for call, value, rows in outputs:
+        if problem := _output_problem(value, rows, nv):
+            return t, i, f"at t = {t:g} s {names[call]} returned {problem}; the run stops there"
+    return None
+
+
+def _output_problem(value: Any, rows: int, nv: int) -> str:
+    """What is wrong with a callable's output (``""`` if nothing): ``rows`` vectors of size nv."""
+    if value is None:
+        return "None"
+    try:
+        arr = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        return f"{type(value).__name__} {value!r:.40}, not numbers"
+    want = (nv,) if rows == 1 else (rows, nv)
+    if arr.shape != want:
+        return f"shape {arr.shape}, expected {want}"
+    return ""
+
+
+def nonfinite_output(arrays: dict[str, np.ndarray | None], n: int) -> tuple[int, str] | None:
+    """The first of ``n`` samples at which a recorded output (the reference's, the disturbance's)
+    is NaN or infinite, and a message naming it; ``None`` if all are finite (one pass, cheap)."""
+    first, who = n, ""
+    for name, arr in arrays.items():
+        if arr is not None:
+            bad = ~np.isfinite(arr[:first]).all(axis=1)
+            if bad.any():
+                first, who = int(np.argmax(bad)), name
+    return None if not who else (first, f"{who} became NaN or infinite; the run stops there")

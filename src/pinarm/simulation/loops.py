@@ -19,6 +19,10 @@ from pinarm.references.base import RefSample
 VELOCITY_BOUND = 1e6
 """A joint speed beyond this [rad/s or m/s] counts as a blow-up and stops the run."""
 
+ADAPTIVE_BUDGET = 2000
+"""``"adaptive"`` may evaluate the dynamics this many times per sample on average (a smooth run
+takes ~10-50) plus 100,000; beyond it the run stops (stiff: gains far too high for the arm)."""
+
 
 @dataclass
 class Plan:
@@ -40,11 +44,13 @@ class Plan:
 
 
 class Failure(NamedTuple):
-    """Where a run stopped: the time of the bad state, its velocity and the plant torque."""
+    """Where a run stopped: the time of the bad state, its velocity and the plant torque, and
+    what stopped it when that was not the state (a bad output, the adaptive budget)."""
 
     t: float
     v: np.ndarray
     tau: np.ndarray
+    reason: str = ""
 
 
 Outcome = tuple[int, Failure | None]
@@ -164,6 +170,7 @@ def run_adaptive(p: Plan, r: Record) -> Outcome:
     tau = np.zeros(nv)
     s_cur = None
     bound2 = VELOCITY_BOUND * VELOCITY_BOUND
+    budget = [100_000]
     for i in range(p.n_steps + 1):
         t = i * dt
         ref = reference(t)
@@ -187,21 +194,39 @@ def run_adaptive(p: Plan, r: Record) -> Outcome:
         r.a[i] = pin.aba(model, data, q, v, tau_p)
         if i == p.n_steps:
             break
+        if not (np.isfinite(tau_p).all() and np.isfinite(r.a[i]).all()):  # solve_ivp would hang
+            return _valid(r, i + 1), Failure(t, v, np.asarray(tau_p, dtype=float))
         qi = q
+        budget[0] += ADAPTIVE_BUDGET
 
         def rhs(_t: float, y: np.ndarray, qi: np.ndarray = qi, tau_p: np.ndarray = tau_p) -> Any:
+            budget[0] -= 1
+            if budget[0] < 0:
+                raise _OverBudget(_t)
             qs = qi + y[:nv] if euclid else pin.integrate(model, qi, y[:nv])
             return np.concatenate((y[nv:], pin.aba(model, data, qs, y[nv:], tau_p)))
 
-        sol = solve_ivp(
-            rhs, (t, t + dt), np.concatenate((np.zeros(nv), v)), rtol=p.rtol, atol=p.atol
-        )
+        try:
+            sol = solve_ivp(
+                rhs, (t, t + dt), np.concatenate((np.zeros(nv), v)), rtol=p.rtol, atol=p.atol
+            )
+        except _OverBudget as over:
+            why = (
+                f"the adaptive integrator ran out of its budget of dynamics evaluations at "
+                f"t = {over.t:g} s (the system is stiff: gains far too high?); use rk4, smaller dt"
+            )
+            return _valid(r, i + 1), Failure(over.t, v, tau_p, why)
         y = sol.y[:, -1]
         q = qi + y[:nv] if euclid else np.array(pin.integrate(model, qi, y[:nv]))
         v = y[nv:].copy()
         if not (sol.success and v.dot(v) < bound2):
             return _valid(r, i + 1), Failure(float(sol.t[-1]), v, tau_p)
     return p.n_steps + 1, None
+
+
+class _OverBudget(Exception):
+    def __init__(self, t: float) -> None:
+        self.t = t
 
 
 def _valid(r: Record, n: int) -> int:

@@ -18,10 +18,12 @@ from pinarm.simulation.checks import (
     Disturbance,
     as_controller,
     as_reference,
+    bad_output,
     check_controller_output,
     check_disturbance,
     control_ratio,
     initial_configuration,
+    nonfinite_output,
     sampler,
     step_count,
     torque_limit_vector,
@@ -141,7 +143,17 @@ def simulate(
         disturbance, integrator, rtol, atol,
     )  # fmt: skip
     record = _allocate(arm, plan)
-    n, failure = (run_adaptive if integrator == "adaptive" else run_fixed)(plan, record)
+    try:
+        n, failure = (run_adaptive if integrator == "adaptive" else run_fixed)(plan, record)
+    except (TypeError, ValueError) as err:  # a callable's output went bad after t = 0
+        if (bad := bad_output(err, plan.controller, arm.nv)) is None:
+            raise
+        n, failure = bad[1], Failure(bad[0], v_start, v_start, bad[2])
+    refs = {"the reference": record.q_ref, "its velocity": record.v_ref, "its acceleration":
+            record.a_ref, "the disturbance": record.tau_ext}  # fmt: skip
+    if (bad_ref := nonfinite_output(refs, n)) is not None:
+        n, t_bad = bad_ref[0], bad_ref[0] * dt
+        failure = Failure(t_bad, v_start, v_start, f"at t = {t_bad:g} s {bad_ref[1]}")
     return _result(arm, plan, record, n, failure)
 
 
@@ -197,6 +209,8 @@ def _failure_message(arm: Arm, f: Failure, n_valid: int, t_last: float) -> str:
         if n_valid
         else "; no sample is valid"
     )
+    if f.reason:
+        return f.reason + tail
     bad_tau = ~np.isfinite(f.tau)
     if bad_tau.any():
         j = int(np.argmax(bad_tau))
