@@ -218,9 +218,10 @@ def bad_output(err: Exception, controller: Controller, nv: int) -> tuple[float, 
     for call, who in names.items():
         if call in line.replace("disturbance(", "dist("):
             return t, i, f"at t = {t:g} s {who} failed ({type(err).__name__}: {err!s:.100})"
-    outputs = (("reference(", frame.get("ref"), 3), ("compute(", frame.get("u"), 1))
+    outputs: list[tuple[str, Any, int]] = [("reference(", frame.get("ref"), 3)]
+    outputs.append(("compute(", frame.get("u"), 1))
     if "ext" in frame:  # a disturbance was given and called
-        outputs += (("dist(", frame.get("ext"), 1),)
+        outputs.append(("dist(", frame.get("ext"), 1))
     for call, value, rows in outputs:
         if problem := _output_problem(value, rows, nv):
             return t, i, f"at t = {t:g} s {names[call]} returned {problem}; the run stops there"
