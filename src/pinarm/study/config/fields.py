@@ -70,6 +70,10 @@ class Checked:
         """Check that ``name`` is a whole multiple (≥ 1) of ``base`` (both already numbers)."""
         value, unit = getattr(self, name), getattr(self, base)
         ratio = value / unit
+        if not ratio < 2.0**53:  # round() would overflow
+            raise ConfigurationError(
+                f"{name}: {value:g} s is {ratio:.3g} times {base} = {unit:g} s; give a shorter period"
+            )
         if round(ratio) < 1 or abs(ratio - round(ratio)) > 1e-9 * max(ratio, 1.0):
             raise ConfigurationError(
                 f"{name}: must be a whole multiple of {base} = {unit:g} s, got {value:g} s "
@@ -87,7 +91,19 @@ class Checked:
 def _as_float(value: Any, name: str) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise ConfigurationError(f"{name}: expected a number, got {value!r}")
-    x = float(value)
+    try:
+        x = float(value)
+    except OverflowError:
+        x = math.inf
     if not math.isfinite(x):
-        raise ConfigurationError(f"{name}: must be a finite number, got {x}")
+        raise ConfigurationError(f"{name}: must be a finite number, got {value!s:.30}")
+    if abs(x) > MAX_NUMBER:
+        raise ConfigurationError(
+            f"{name}: {x:g} is beyond ±{MAX_NUMBER:g}, the largest magnitude a setting may have"
+        )
     return x
+
+
+MAX_NUMBER = 1e12
+"""The largest magnitude of a number in the study's settings: far beyond any gain, angle or time
+the study uses, and small enough that its arithmetic and plots stay finite."""
