@@ -183,7 +183,8 @@ def test_an_output_path_that_is_a_file_is_a_user_error(
 def test_os_errors_are_user_errors(
     monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    """An OSError that escapes a command is one 'cannot write' line and exit 2, not a bug report."""
+    """An OSError that escapes a command is one line naming the file and exit 2, not a bug report
+    (the file may have been read or written: the line does not guess which)."""
     import pinarm.cli.simulate
 
     def refuse(_args: object) -> int:
@@ -192,7 +193,7 @@ def test_os_errors_are_user_errors(
     monkeypatch.setattr(pinarm.cli.simulate, "run", refuse)
     assert main(["simulate"]) == 2
     err = capsys.readouterr().err.strip()
-    assert err == "pinarm simulate: error: cannot write /nowhere/metrics.json: Permission denied"
+    assert err == "pinarm simulate: error: /nowhere/metrics.json: Permission denied"
 
 
 def test_semi_implicit_integrator_name_and_plain_help(

@@ -9,6 +9,7 @@ Python arguments (``package_dirs=[...]``).
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import warnings
 from collections.abc import Callable, Sequence
@@ -25,6 +26,11 @@ from pinarm.errors import PinarmError
 
 EXIT_ERROR = 2
 EXIT_INTERNAL = 3
+EXIT_PIPE = 141
+"""The status of a command whose output pipe closed (128 + SIGPIPE, as the shell's tools)."""
+
+MAX_MESSAGE = 300
+"""The longest error line [characters]; a longer message is cut with "…"."""
 
 
 COMMANDS: list[Callable[[Any], None]] = [_add_info, add_compare, _add_simulate, _add_animate]
@@ -57,33 +63,52 @@ def main(argv: Sequence[str] | None = None) -> int:
         warnings.simplefilter("default")
         warnings.formatwarning = _format_warning
         try:
-            return int(args.run(args))
+            status = int(args.run(args))
+            sys.stdout.flush()  # a closed pipe shows here, not at exit
+            return status
         except PinarmError as err:
-            print(f"pinarm {args.command}: error: {speak_cli(str(err))}", file=sys.stderr)
+            _error(args.command, speak_cli(str(err)))
             return EXIT_ERROR
+        except BrokenPipeError:  # `pinarm info | head`: the reader left; stop quietly
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+            return EXIT_PIPE
         except OSError as err:  # a file the user named cannot be written or read
-            where = f" {err.filename}" if err.filename else ""
-            print(
-                f"pinarm {args.command}: error: cannot write{where}: {err.strerror or err}",
-                file=sys.stderr,
-            )
+            where = f"{err.filename}: " if err.filename else ""
+            _error(args.command, f"{where}{err.strerror or err}")
             return EXIT_ERROR
         except KeyboardInterrupt:
             print(f"pinarm {args.command}: interrupted", file=sys.stderr)
             return 130
         except Exception as err:
-            print(
-                f"pinarm {args.command}: internal error ({type(err).__name__}: {err}); "
-                "please report it",
-                file=sys.stderr,
+            _error(
+                args.command, f"{type(err).__name__}: {err}", "internal error", "; please report it"
             )
             return EXIT_INTERNAL
         finally:
             warnings.formatwarning = saved_format
 
 
+def one_line(message: str, limit: int = MAX_MESSAGE) -> str:
+    """``message`` on one line (whitespace runs become one space), at most ``limit`` characters:
+    a longer one loses its middle, so that what is wrong (its start) and the fix (its end) stay."""
+    text = " ".join(message.split())
+    if len(text) <= limit:
+        return text
+    head = limit * 2 // 5
+    return text[:head] + "…" + text[len(text) - (limit - head - 1) :]
+
+
+def _error(command: str, message: str, kind: str = "error", tail: str = "") -> None:
+    head = f"pinarm {command}: {kind}: "
+    line = head + one_line(message, MAX_MESSAGE - len(head) - len(tail)) + tail
+    try:
+        print(line, file=sys.stderr)
+    except OSError:  # stderr is gone too
+        pass
+
+
 def _format_warning(message: Any, category: Any, *_: Any, **__: Any) -> str:
-    return f"pinarm: warning: {speak_cli(str(message))}\n"
+    return f"pinarm: warning: {one_line(speak_cli(str(message)), 4 * MAX_MESSAGE)}\n"
 
 
 if __name__ == "__main__":

@@ -232,9 +232,20 @@ def check_per_joint(arm: Any, value: float | list[float], flag: str) -> None:
         )
 
 
+def out_path(text: str) -> Path:
+    """``--out``'s type: a path, not empty (``Path("")`` would be the current folder)."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError("expected a path, got an empty string")
+    return Path(text)
+
+
 def output_folder(out: Path) -> None:
-    """Create a command's output folder up front; a file in the way or no permission is a user
-    error (:class:`ConfigurationError`), raised before any work is done."""
+    """Create a command's output folder up front; a file in the way, a symbolic link or no
+    permission is a user error (:class:`ConfigurationError`), raised before any work is done."""
+    if out.is_symlink():
+        raise ConfigurationError(
+            f"--out: {out} is a symbolic link; give the folder it points to, {out.resolve()}"
+        )
     if out.exists() and not out.is_dir():
         raise ConfigurationError(f"--out: {out} is a file, not a folder; give a folder to write to")
     try:

@@ -22,6 +22,7 @@ from pinarm.cli._shared import (
     build_task,
     default_of,
     load,
+    out_path,
     task_gains,
 )
 from pinarm.errors import ConfigurationError, PinarmError
@@ -53,7 +54,7 @@ def add(sub: Any) -> None:
     p.add_argument("--live", action="store_true", help="also play in a live viewer on 127.0.0.1")
     p.add_argument(
         "--out",
-        type=Path,
+        type=out_path,
         default=Path("out/animate.html"),
         help="the page to write, a .html file (default out/animate.html)",
     )
@@ -85,6 +86,11 @@ def check_out(path: Path, *, force: bool = False) -> None:
         raise ConfigurationError(f"--out: expected a .html file name, got {str(path)!r}")
     if path.is_dir():
         raise ConfigurationError(f"--out: {path} is a folder; give a .html file name")
+    if path.is_symlink() and not force:
+        raise ConfigurationError(
+            f"--out: {path} is a symbolic link (to {path.resolve()}); refusing to write through "
+            "it (give the real path, or pass --force)"
+        )
     if path.exists() and not force and not is_pinarm_page(path):
         raise ConfigurationError(
             f"--out: {path} exists and is not a page pinarm wrote; refusing to overwrite it "

@@ -8,7 +8,7 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from pinarm.cli._shared import output_folder
+from pinarm.cli._shared import out_path, output_folder
 
 
 def add_compare(sub: Any) -> None:
@@ -30,7 +30,11 @@ def add_compare(sub: Any) -> None:
         "their defaults",
     )
     p.add_argument(
-        "--out", metavar="DIR", default="out/compare", help="output folder (default out/compare)"
+        "--out",
+        metavar="DIR",
+        type=out_path,
+        default="out/compare",
+        help="output folder (default out/compare)",
     )
     p.add_argument(
         "--no-animations",

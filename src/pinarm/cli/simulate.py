@@ -24,6 +24,7 @@ from pinarm.cli._shared import (
     check_per_joint,
     default_of,
     load,
+    out_path,
     output_folder,
     parse_numbers,
     task_gains,
@@ -134,7 +135,7 @@ def add(sub: Any) -> None:
     )
     p.add_argument(
         "--out",
-        type=Path,
+        type=out_path,
         default=Path("out/simulate"),
         help="output folder (default out/simulate)",
     )
