@@ -34,6 +34,16 @@ def vector(x: npt.ArrayLike, n: int, name: str) -> np.ndarray:
 _FLOAT64 = np.dtype(np.float64)
 
 
+def finite_result(x: np.ndarray, what: str) -> np.ndarray:
+    """``x`` (a result computed from checked inputs) if it is finite, else a
+    :class:`NonFiniteError`: the inputs were finite but too large for float64 arithmetic."""
+    if not math.isfinite(sum(x.ravel().tolist())) and not np.isfinite(x).all():
+        raise NonFiniteError(
+            what, "overflowed to NaN or infinity: the inputs are finite but too large for float64"
+        )
+    return x
+
+
 def _as_float_array(x: npt.ArrayLike, n: int, name: str) -> np.ndarray:
     if np.iscomplexobj(x):
         raise ShapeError(name, (n,), np.shape(x), "real numbers, got complex values")

@@ -109,9 +109,11 @@ class ShapeError(PinarmError, ValueError):
 class NonFiniteError(PinarmError, ValueError):
     """An input holds NaN or infinity where finite numbers are required."""
 
-    def __init__(self, name: str) -> None:
+    def __init__(self, name: str, problem: str | None = None) -> None:
         self.name = name
-        super().__init__(f"{name}: holds NaN or infinity; every entry must be a finite number")
+        super().__init__(
+            f"{name}: {problem or 'holds NaN or infinity; every entry must be a finite number'}"
+        )
 
 
 class ConfigurationError(PinarmError, ValueError):

@@ -18,7 +18,7 @@ import numpy as np
 import numpy.typing as npt
 import pinocchio as pin
 
-from pinarm._validate import vector
+from pinarm._validate import finite_result, vector
 from pinarm.arm import chart, variants
 from pinarm.errors import ConfigurationError, FrameNotFound
 
@@ -196,7 +196,7 @@ class Arm:
             [[2.12, 0.72], [0.72, 0.32]]
         """
         # Pinocchio's binding fills the lower triangle, which the C++ CRBA leaves untouched
-        return pin.crba(self.model, self.data, vector(q, self.nq, "q"))
+        return finite_result(pin.crba(self.model, self.data, vector(q, self.nq, "q")), "M(q)")
 
     def bias(self, q: npt.ArrayLike, v: npt.ArrayLike) -> np.ndarray:
         """The bias torque h(q, v) = C(q, v) v + g(q), by RNEA at zero acceleration, shape (nv,).
@@ -210,7 +210,7 @@ class Arm:
         """
         q = vector(q, self.nq, "q")
         v = vector(v, self.nv, "v")
-        return pin.nonLinearEffects(self.model, self.data, q, v)
+        return finite_result(pin.nonLinearEffects(self.model, self.data, q, v), "h(q, v)")
 
     def gravity(self, q: npt.ArrayLike) -> np.ndarray:
         """The generalized gravity torque g(q) = ∂P/∂q, shape (nv,) [N·m].
@@ -227,7 +227,7 @@ class Arm:
             [6.86, 1.96]
         """
         q = vector(q, self.nq, "q")
-        return pin.computeGeneralizedGravity(self.model, self.data, q)
+        return finite_result(pin.computeGeneralizedGravity(self.model, self.data, q), "g(q)")
 
     def coriolis_matrix(self, q: npt.ArrayLike, v: npt.ArrayLike) -> np.ndarray:
         """The Coriolis matrix C(q, v), shape (nv, nv), with Ṁ − 2C skew-symmetric.
@@ -236,7 +236,7 @@ class Arm:
         """
         q = vector(q, self.nq, "q")
         v = vector(v, self.nv, "v")
-        return pin.computeCoriolisMatrix(self.model, self.data, q, v)
+        return finite_result(pin.computeCoriolisMatrix(self.model, self.data, q, v), "C(q, v)")
 
     def inverse_dynamics(self, q: npt.ArrayLike, v: npt.ArrayLike, a: npt.ArrayLike) -> np.ndarray:
         """The torque τ = M(q) a + C(q, v) v + g(q) by RNEA, shape (nv,) [N·m].
@@ -249,7 +249,7 @@ class Arm:
         q = vector(q, self.nq, "q")
         v = vector(v, self.nv, "v")
         a = vector(a, self.nv, "a")
-        return pin.rnea(self.model, self.data, q, v, a)
+        return finite_result(pin.rnea(self.model, self.data, q, v, a), "tau")
 
     def forward_dynamics(
         self, q: npt.ArrayLike, v: npt.ArrayLike, tau: npt.ArrayLike
@@ -264,13 +264,14 @@ class Arm:
         q = vector(q, self.nq, "q")
         v = vector(v, self.nv, "v")
         tau = vector(tau, self.nv, "tau")
-        return pin.aba(self.model, self.data, q, v, tau)
+        return finite_result(pin.aba(self.model, self.data, q, v, tau), "a")
 
     def kinetic_energy(self, q: npt.ArrayLike, v: npt.ArrayLike) -> float:
         """The kinetic energy ½ vᵀ M(q) v [J]."""
         q = vector(q, self.nq, "q")
         v = vector(v, self.nv, "v")
-        return float(pin.computeKineticEnergy(self.model, self.data, q, v))
+        energy = np.array([pin.computeKineticEnergy(self.model, self.data, q, v)])
+        return float(finite_result(energy, "kinetic energy")[0])
 
     def potential_energy(self, q: npt.ArrayLike) -> float:
         """The gravitational potential energy Σ mᵢ g zᵢ [J], zero at height z = 0."""

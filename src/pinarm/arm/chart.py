@@ -53,7 +53,8 @@ def joint_error(model: pin.Model, q: npt.ArrayLike, q_d: npt.ArrayLike) -> np.nd
 
 def tangent_limits(model: pin.Model) -> tuple[np.ndarray, np.ndarray]:
     """The joint limits clipped to [−π, π] in joint coordinates, (nv,) each; [−π, π] where a
-    joint has no limits (continuous joints)."""
+    joint has no limits (continuous joints); the limits themselves where they lie wholly outside
+    [−π, π] (a revolute joint limited to [4, 5] rad)."""
     lo = np.full(model.nv, -np.pi)
     hi = np.full(model.nv, np.pi)
     for joint in model.joints[1:]:
@@ -64,6 +65,9 @@ def tangent_limits(model: pin.Model) -> tuple[np.ndarray, np.ndarray]:
             ju = np.array(model.upperPositionLimit[sl_q])
             lo[sl_v] = np.where(np.isfinite(jl), np.maximum(jl, -np.pi), -np.pi)
             hi[sl_v] = np.where(np.isfinite(ju), np.minimum(ju, np.pi), np.pi)
+            outside = lo[sl_v] > hi[sl_v]  # limits wholly outside [−π, π]: keep them as they are
+            lo[sl_v] = np.where(outside, jl, lo[sl_v])
+            hi[sl_v] = np.where(outside, ju, hi[sl_v])
     return lo, hi
 
 

@@ -21,6 +21,7 @@ from __future__ import annotations
 import math
 import os
 import stat
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -58,6 +59,10 @@ class Limits:
 limits = Limits()
 """The limits in force (change its attributes to adjust them)."""
 
+MAX_GRAVITY = 1e6
+"""The largest gravity [m/s²] (10⁵ g): beyond it the dynamics' numbers overflow (the norm of
+the gravity vector is infinite past ~1.3e154) long before any arm is plausible."""
+
 RESERVED_NAMES = ("universe",)
 """Names Pinocchio gives its world joint and frame. A fixed joint of that name loses its child's
 inertia; a moving joint or a link of that name is confused with the world by name lookups.
@@ -79,6 +84,17 @@ def check_file(path: Path) -> None:
             f"the file has {info.st_size} bytes, more than the limit of {limits.max_file_bytes} "
             "(pinarm.arm.limits.max_file_bytes)",
         )
+
+
+def quietly(
+    find: Callable[[str, Sequence[Path]], Path | None], name: str, dirs: Sequence[Path]
+) -> Path | None:
+    """``find(name, dirs)``, or ``None`` where the file system refuses the name (longer than 255
+    bytes, a NUL byte, a loop of links): such a file cannot exist, so it is not found."""
+    try:
+        return find(name, dirs)
+    except (OSError, ValueError):
+        return None
 
 
 def check_document(root: etree._Element, path: str) -> None:

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 import os
 from collections.abc import Sequence
 from pathlib import Path
@@ -12,7 +11,7 @@ import pinocchio as pin
 from lxml import etree
 
 from pinarm.arm.arm import Arm
-from pinarm.arm.guard import audit_model, check_file
+from pinarm.arm.guard import MAX_GRAVITY, audit_model, check_file
 from pinarm.arm.meshes import drop_meshes_coal_rejects, drop_unloadable_meshes, resolve_meshes
 from pinarm.arm.native import call_parser, check_mass_matrix
 from pinarm.arm.robots import ROBOTS, default_urdf, example_robot_data_share, registry_path
@@ -120,9 +119,10 @@ def _gravity(gravity: float) -> float:
         g = float(gravity)
     except (TypeError, ValueError) as err:
         raise ConfigurationError(f"gravity must be a number [m/s²], got {gravity!r}") from err
-    if not math.isfinite(g) or g < 0:
+    if not (0 <= g <= MAX_GRAVITY):
         raise ConfigurationError(
-            f"gravity must be a finite magnitude >= 0 m/s² (along -z), got {g}"
+            f"gravity must be a finite magnitude >= 0 m/s² (along -z) and <= {MAX_GRAVITY:g}, "
+            f"got {g}"
         )
     return g
 

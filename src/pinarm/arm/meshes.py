@@ -19,6 +19,7 @@ from urllib.parse import unquote, urlparse
 import numpy as np
 from lxml import etree
 
+from pinarm.arm.guard import quietly
 from pinarm.arm.urdf import URDFDocument
 from pinarm.errors import MeshLoadWarning, MeshNotFoundWarning
 
@@ -49,7 +50,7 @@ def resolve_meshes(doc: URDFDocument, search_dirs: Sequence[Path]) -> list[Path]
     dirs = [Path(d) for d in search_dirs]
     for mesh in list(doc.root.iter("mesh")):
         filename = mesh.get("filename") or ""
-        found = _find_mesh(filename, dirs)
+        found = quietly(_find_mesh, filename, dirs)
         if found is not None:
             mesh.set("filename", str(found))
             continue
