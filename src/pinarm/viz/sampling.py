@@ -17,6 +17,9 @@ from pinarm.errors import ConfigurationError, ShapeError
 
 FPS_RANGE = (30.0, 60.0)
 
+MAX_FRAMES = 100_000
+"""The most frames a recording may have (55 min at 30 frames/s)."""
+
 
 def check_rate(fps: float, speed: float) -> tuple[float, float]:
     """Validate the display rate [frames/s] (30–60) and the speed factor (> 0)."""
@@ -46,8 +49,19 @@ def trajectory(
 
 
 def frame_times(t0: float, t1: float, fps: float, speed: float) -> np.ndarray:
-    """The simulation time of every display frame from ``t0`` to ``t1`` [s] (the last one is t1)."""
-    count = int(np.ceil((t1 - t0) / speed * fps - 1e-9)) + 1
+    """The simulation time of every display frame from ``t0`` to ``t1`` [s] (the last one is t1).
+
+    Raises:
+        ConfigurationError: more than :data:`MAX_FRAMES` frames, before any is made.
+    """
+    frames = float(np.ceil((t1 - t0) / speed * fps - 1e-9)) + 1.0  # inf past float range
+    if not frames <= MAX_FRAMES:
+        raise ConfigurationError(
+            f"the recording would have {frames:.3g} frames ({(t1 - t0) / speed:.3g} s of display "
+            f"at speed {speed:g}), more than the {MAX_FRAMES} a page may hold (each takes memory "
+            "for every link); raise speed or record a shorter span"
+        )
+    count = int(frames)
     return np.minimum(t0 + speed * np.arange(count) / fps, t1)
 
 
