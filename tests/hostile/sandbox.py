@@ -38,7 +38,9 @@ def alarm(*_):
     raise Hang()
 
 signal.signal(signal.SIGALRM, alarm)
-cases, timeout = json.loads(sys.stdin.read())
+cases, timeout, preload = json.loads(sys.stdin.read())
+for module in preload:  # imported before the clock starts
+    __import__(module)
 for name, code in cases.items():
     print("START " + name, flush=True)
     ns = {"pinarm": pinarm}
@@ -71,9 +73,11 @@ def run_cases(
     timeout: int = CASE_TIMEOUT,
     memory: int = MEMORY_LIMIT,
     cwd: str | Path | None = None,
+    preload: tuple[str, ...] = (),
 ) -> dict[str, dict[str, Any]]:
     """Run every case in one child; returns each case's outcome (a dict with ``outcome``,
-    ``type``, ``message``, ``result``, ``seconds``). After a crash, the cases left are re-run in a
+    ``type``, ``message``, ``result``, ``seconds``); ``preload`` names modules imported before
+    the first case. After a crash, the cases left are re-run in a
     new child, so that one crash does not hide the others' outcomes."""
     results: dict[str, dict[str, Any]] = {}
     todo = dict(cases)
@@ -83,7 +87,7 @@ def run_cases(
         try:
             run = subprocess.run(
                 [sys.executable, "-c", CHILD],
-                input=json.dumps([todo, timeout]),
+                input=json.dumps([todo, timeout, preload]),
                 capture_output=True,
                 text=True,
                 timeout=timeout * len(todo) + 60,

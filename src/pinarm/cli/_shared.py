@@ -196,6 +196,11 @@ def task_gains(
             check_per_joint(arm, value, flag)
         if min(value if isinstance(value, list) else [value]) < 0:
             raise ConfigurationError(f"{flag}: must be >= 0, got {value}")
+    if not 0 < control_period <= task.duration:  # the design rules would overflow
+        raise ConfigurationError(
+            f"--control-dt: must be > 0 s and at most the run's duration {task.duration:g} s, "
+            f"got {control_period:g} s"
+        )
     bound = args.disturbance_bound
     spec = rules.DesignSpec(
         payload_bound=args.payload_bound,
@@ -352,7 +357,17 @@ def _pose(arm: Any, value: Any, default: np.ndarray, name: str) -> np.ndarray:
         raise ConfigurationError(
             f"--{name}: expected 1 or {arm.nv} numbers (one per joint), got {arr.size}"
         )
+    if not (np.abs(arr) <= MAX_POSE).all():
+        raise ConfigurationError(
+            f"--{name}: every entry must be a finite number within ±{MAX_POSE:g} [rad or m], "
+            f"got {arr.tolist()}"
+        )
     return np.array(arr)
+
+
+MAX_POSE = 1e6
+"""The largest magnitude of a pose, amplitude or step given on the command line [rad or m]: the
+gain rules, the metrics and the plots stay finite well beyond any real joint's range."""
 
 
 def _inside_limits(arm: Any, pose: np.ndarray) -> np.ndarray:
