@@ -78,7 +78,11 @@ need not change (the notebooks' test carries its own ``@pytest.mark.slow``)."""
 
 
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
-    """Mark the ``SLOW`` tests ``slow`` (``pytest -m "not slow"`` is the quick loop)."""
+    """Mark the ``SLOW`` tests ``slow`` (``pytest -m "not slow"`` is the quick loop); skip the
+    long ``fuzz`` runs unless ``-m`` names them (``pytest -m fuzz``)."""
+    long_fuzz = "fuzz" in (config.option.markexpr or "")
     for item in items:
         if item.nodeid.startswith(SLOW):
             item.add_marker(pytest.mark.slow)
+        if "fuzz" in item.keywords and not long_fuzz:
+            item.add_marker(pytest.mark.skip(reason="a long fuzz run: select it with -m fuzz"))

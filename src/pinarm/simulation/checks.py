@@ -17,6 +17,7 @@ from pinarm.controllers.function import FunctionController
 from pinarm.errors import ConfigurationError, ShapeError
 from pinarm.references.base import Reference, RefSample
 from pinarm.references.function import FunctionReference
+from pinarm.simulation.loops import VELOCITY_BOUND
 
 MAX_SAMPLES = 50_000_000
 """The most samples a run may record (⌊duration / dt⌋ + 1); more is refused before allocating."""
@@ -115,13 +116,29 @@ def initial_configuration(
             return arm.neutral()
         q = vector(reference.start, arm.nv, "reference.start")
     else:
-        q = np.asarray(q0, dtype=np.float64)
+        try:
+            shape = np.shape(q0)
+        except ValueError:  # ragged
+            shape = ()
+        q = vector(q0, shape[0] if len(shape) == 1 else arm.nq, "q0")
         if q.shape != (arm.nq,) and q.shape != (arm.nv,):
             raise ShapeError("q0", (arm.nq,), q.shape)
-        q = vector(q, q.shape[0], "q0")
         if q.shape == (arm.nq,):
             return q.copy()
     return arm.configuration(q)
+
+
+def start_velocity(nv: int, v0: npt.ArrayLike | None) -> np.ndarray:
+    """The start velocity, shape (nv,): zeros by default, else finite and below the blow-up bound."""
+    if v0 is None:
+        return np.zeros(nv)
+    v = vector(v0, nv, "v0").copy()
+    if not (np.abs(v) < VELOCITY_BOUND).all():
+        raise ConfigurationError(
+            f"v0: every joint speed must be below {VELOCITY_BOUND:g} rad/s (the simulator stops "
+            f"a run beyond it), got {v.tolist()}"
+        )
+    return v
 
 
 def torque_limit_vector(arm: Arm, value: float | npt.ArrayLike | str | None) -> np.ndarray | None:
@@ -175,7 +192,8 @@ def check_controller_output(
 ) -> None:
     """One probe call of the fast path at the start state (the caller resets afterwards)."""
     controller.reset()
-    tau = controller.compute(0.0, q.copy(), v.copy(), reference(0.0))
+    with np.errstate(all="ignore"):  # a huge start makes a huge torque: the run reports it
+        tau = controller.compute(0.0, q.copy(), v.copy(), reference(0.0))
     where = (
         f"torque returned by the controller function {controller.name!r}"
         if isinstance(controller, FunctionController)

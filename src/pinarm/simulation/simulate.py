@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from pinarm._validate import positive_time, vector
+from pinarm._validate import positive_time
 from pinarm.arm import Arm
 from pinarm.controllers.base import Controller
 from pinarm.errors import ConfigurationError
@@ -25,6 +25,7 @@ from pinarm.simulation.checks import (
     initial_configuration,
     nonfinite_output,
     sampler,
+    start_velocity,
     step_count,
     torque_limit_vector,
 )
@@ -130,7 +131,7 @@ def simulate(
     q_start = initial_configuration(arm, reference, q0)
     if reference is None:
         reference = Step(arm.angles(q_start))
-    v_start = np.zeros(arm.nv) if v0 is None else vector(v0, arm.nv, "v0").copy()
+    v_start = start_velocity(arm.nv, v0)
     limit = torque_limit_vector(arm, torque_limit)
     if disturbance is not None:
         check_disturbance(disturbance, arm.nv)
@@ -143,18 +144,29 @@ def simulate(
         disturbance, integrator, rtol, atol,
     )  # fmt: skip
     record = _allocate(arm, plan)
-    try:
-        n, failure = (run_adaptive if integrator == "adaptive" else run_fixed)(plan, record)
-    except (TypeError, ValueError) as err:  # a callable's output went bad after t = 0
-        if (bad := bad_output(err, plan.controller, arm.nv)) is None:
-            raise
-        n, failure = bad[1], Failure(bad[0], v_start, v_start, bad[2])
+    n, failure = _run(plan, record, arm.nv)
+    return _result(arm, plan, record, n, failure)
+
+
+def _run(plan: Plan, record: Record, nv: int) -> tuple[int, Failure | None]:
+    """The loop, with numpy's floating-point warnings off (a blow-up is detected and reported in
+    the result), a callable's bad output after t = 0 turned into a failure naming it, and a
+    reference or disturbance that became NaN cut off where it did."""
+    with np.errstate(all="ignore"):
+        try:
+            n, failure = (run_adaptive if plan.integrator == "adaptive" else run_fixed)(
+                plan, record
+            )
+        except (TypeError, ValueError) as err:  # a callable's output went bad after t = 0
+            if (bad := bad_output(err, plan.controller, nv)) is None:
+                raise
+            n, failure = bad[1], Failure(bad[0], plan.v0, plan.v0, bad[2])
     refs = {"the reference": record.q_ref, "its velocity": record.v_ref, "its acceleration":
             record.a_ref, "the disturbance": record.tau_ext}  # fmt: skip
     if (bad_ref := nonfinite_output(refs, n)) is not None:
-        n, t_bad = bad_ref[0], bad_ref[0] * dt
-        failure = Failure(t_bad, v_start, v_start, f"at t = {t_bad:g} s {bad_ref[1]}")
-    return _result(arm, plan, record, n, failure)
+        n, t_bad = bad_ref[0], bad_ref[0] * plan.dt
+        failure = Failure(t_bad, plan.v0, plan.v0, f"at t = {t_bad:g} s {bad_ref[1]}")
+    return n, failure
 
 
 def _allocate(arm: Arm, plan: Plan) -> Record:
