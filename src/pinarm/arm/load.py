@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 import os
 from collections.abc import Sequence
 from pathlib import Path
@@ -12,6 +11,7 @@ import pinocchio as pin
 from lxml import etree
 
 from pinarm.arm.arm import Arm
+from pinarm.arm.guard import MAX_GRAVITY, audit_model, check_file
 from pinarm.arm.meshes import drop_meshes_coal_rejects, drop_unloadable_meshes, resolve_meshes
 from pinarm.arm.native import call_parser, check_mass_matrix
 from pinarm.arm.robots import ROBOTS, default_urdf, example_robot_data_share, registry_path
@@ -56,6 +56,7 @@ def load_arm(
     """
     g = _gravity(gravity)
     path, ee_frame = _resolve_source(source)
+    check_file(path)
     try:
         data = path.read_bytes()
     except OSError as err:
@@ -77,6 +78,7 @@ def arm_from_document(
     """Build an :class:`Arm` from a parsed, checked URDF (see :func:`pinarm.arm.parse_urdf`)."""
     xml = doc.to_string()
     model = call_parser(doc.path, "build the model", lambda: pin.buildModelFromXML(xml))
+    audit_model(model, doc)
     model.name = doc.name
     model.gravity.linear = np.array([0.0, 0.0, -gravity])
     check_mass_matrix(model, doc.path)
@@ -133,9 +135,10 @@ def _gravity(gravity: float) -> float:
         g = float(gravity)
     except (TypeError, ValueError) as err:
         raise ConfigurationError(f"gravity must be a number [m/s²], got {gravity!r}") from err
-    if not math.isfinite(g) or g < 0:
+    if not (0 <= g <= MAX_GRAVITY):
         raise ConfigurationError(
-            f"gravity must be a finite magnitude >= 0 m/s² (along -z), got {g}"
+            f"gravity must be a finite magnitude >= 0 m/s² (along -z) and <= {MAX_GRAVITY:g}, "
+            f"got {g}"
         )
     return g
 

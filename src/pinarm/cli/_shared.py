@@ -214,6 +214,11 @@ def task_gains(
             check_per_joint(arm, value, flag)
         if min(value if isinstance(value, list) else [value]) < 0:
             raise ConfigurationError(f"{flag}: must be >= 0, got {value}")
+    if not 0 < control_period <= task.duration:  # the design rules would overflow
+        raise ConfigurationError(
+            f"--control-dt: must be > 0 s and at most the run's duration {task.duration:g} s, "
+            f"got {control_period:g} s"
+        )
     bound = args.disturbance_bound
     spec = rules.DesignSpec(
         payload_bound=args.payload_bound,
@@ -291,9 +296,20 @@ def check_per_joint(arm: Any, value: float | list[float], flag: str) -> None:
         )
 
 
+def out_path(text: str) -> Path:
+    """``--out``'s type: a path, not empty (``Path("")`` would be the current folder)."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError("expected a path, got an empty string")
+    return Path(text)
+
+
 def output_folder(out: Path) -> None:
-    """Create a command's output folder up front; a file in the way or no permission is a user
-    error (:class:`ConfigurationError`), raised before any work is done."""
+    """Create a command's output folder up front; a file in the way, a symbolic link or no
+    permission is a user error (:class:`ConfigurationError`), raised before any work is done."""
+    if out.is_symlink():
+        raise ConfigurationError(
+            f"--out: {out} is a symbolic link; give the folder it points to, {out.resolve()}"
+        )
     if out.exists() and not out.is_dir():
         raise ConfigurationError(f"--out: {out} is a file, not a folder; give a folder to write to")
     try:
@@ -400,7 +416,17 @@ def _pose(arm: Any, value: Any, default: np.ndarray, name: str) -> np.ndarray:
         raise ConfigurationError(
             f"--{name}: expected 1 or {arm.nv} numbers (one per joint), got {arr.size}"
         )
+    if not (np.abs(arr) <= MAX_POSE).all():
+        raise ConfigurationError(
+            f"--{name}: every entry must be a finite number within ±{MAX_POSE:g} [rad or m], "
+            f"got {arr.tolist()}"
+        )
     return np.array(arr)
+
+
+MAX_POSE = 1e6
+"""The largest magnitude of a pose, amplitude or step given on the command line [rad or m]: the
+gain rules, the metrics and the plots stay finite well beyond any real joint's range."""
 
 
 def _inside_limits(arm: Any, pose: np.ndarray) -> np.ndarray:

@@ -25,6 +25,7 @@ from pinarm.cli._shared import (
     explicit_gains,
     load,
     option_default,
+    out_path,
     output_folder,
     parse_numbers,
     task_gains,
@@ -139,7 +140,7 @@ def add(sub: Any) -> None:
     )
     p.add_argument(
         "--out",
-        type=Path,
+        type=out_path,
         default=Path("out/simulate"),
         help="output folder (default out/simulate)",
     )
