@@ -163,12 +163,6 @@ BAD_URDFS: list[BadURDF] = [
         'add effort="..."',
     ),
     BadURDF(
-        "limits_swapped",
-        mutate('lower="-1" upper="1"', 'lower="1" upper="-1"'),
-        JOINT_J1,
-        "swap them",
-    ),
-    BadURDF(
         "nan_in_origin",
         mutate('xyz="0 0 0" rpy', 'xyz="0 nan 0" rpy'),
         JOINT_J1,

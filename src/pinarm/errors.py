@@ -28,6 +28,17 @@ class MeshLoadWarning(PinarmWarning):
     loads, that visual or collision geometry is skipped."""
 
 
+class URDFWarning(PinarmWarning):
+    """Something in a URDF was ignored or reinterpreted the way urdfdom (ROS's parser) reads it;
+    the model loads. The message names the file, the element and what was done."""
+
+
+class PhysicsWarning(PinarmWarning):
+    """A non-physical inertia (triangle inequality, negative principal moment) accepted because
+    the arm was loaded with ``strict=False``; the message names the link and the size of the
+    violation."""
+
+
 class URDFError(PinarmError, ValueError):
     """A URDF file is unreadable, malformed, unsafe or physically implausible.
 

@@ -26,6 +26,7 @@ def load_arm(
     *,
     package_dirs: PathLike | Sequence[PathLike] | None = None,
     gravity: float = 9.81,
+    strict: bool = True,
 ) -> Arm:
     """Load a fixed-base arm from a URDF.
 
@@ -36,6 +37,12 @@ def load_arm(
         package_dirs: extra folders in which ``package://`` and relative mesh paths are resolved,
             after the URDF's folder and its parents and example-robot-data's share folder.
         gravity: magnitude of gravity [m/s²], pointing along −z (the paper uses 9.8).
+        strict: refuse non-physical inertias (triangle inequality, negative principal moments)
+            and malformed visuals. With ``False`` such a file loads, with a
+            :class:`~pinarm.errors.PhysicsWarning` naming the link and the size of the violation
+            (a malformed visual is skipped with a :class:`~pinarm.errors.URDFWarning`). What
+            makes the dynamics undefined (singular M, NaN, a massless moving subtree) is refused
+            in both modes.
 
     Returns:
         The :class:`Arm`.
@@ -60,7 +67,7 @@ def load_arm(
         data = path.read_bytes()
     except OSError as err:
         raise URDFError(path, f"cannot read the file: {err.strerror or err}") from err
-    doc = parse_urdf(data, path)
+    doc = parse_urdf(data, path, strict=strict)
     dirs = _search_dirs(path, package_dirs)
     resolve_meshes(doc, dirs)
     drop_unloadable_meshes(doc)
@@ -76,8 +83,11 @@ def arm_from_document(
 ) -> Arm:
     """Build an :class:`Arm` from a parsed, checked URDF (see :func:`pinarm.arm.parse_urdf`)."""
     xml = doc.to_string()
-    model = call_parser(doc.path, "build the model", lambda: pin.buildModelFromXML(xml))
+    model = call_parser(
+        doc.path, "build the model", lambda: pin.buildModelFromXML(xml), strict=doc.strict
+    )
     model.name = doc.name
+    _remove_limits(model, doc.unlimited)
     model.gravity.linear = np.array([0.0, 0.0, -gravity])
     check_mass_matrix(model, doc.path)
     dirs = [str(d) for d in package_dirs]
@@ -88,6 +98,7 @@ def arm_from_document(
                 doc.path,
                 "load the geometry",
                 lambda: pin.buildGeomFromUrdfString(m, text, geom_type, package_dirs=dirs),
+                strict=doc.strict,
             )
 
         try:
@@ -110,6 +121,17 @@ def arm_from_document(
         link_masses=doc.link_masses,
         joint_axes=doc.joint_axes(),
     )
+
+
+def _remove_limits(model: pin.Model, joints: Sequence[str]) -> None:
+    """Set the position limits of ``joints`` to ±inf (their URDF limits read as "no limit")."""
+    lower, upper = model.lowerPositionLimit.copy(), model.upperPositionLimit.copy()
+    for name in joints:
+        if model.existJointName(name):
+            joint = model.joints[model.getJointId(name)]
+            sl = slice(joint.idx_q, joint.idx_q + joint.nq)
+            lower[sl], upper[sl] = -np.inf, np.inf
+    model.lowerPositionLimit, model.upperPositionLimit = lower, upper
 
 
 def _gravity(gravity: float) -> float:

@@ -21,7 +21,7 @@ from typing import TypeVar
 import numpy as np
 import pinocchio as pin
 
-from pinarm.errors import PinarmWarning, URDFError
+from pinarm.errors import PinarmWarning, URDFError, URDFWarning
 
 T = TypeVar("T")
 
@@ -64,11 +64,12 @@ def captured_stderr() -> Iterator[Captured]:
             result.lines = [line.strip() for line in result.text.splitlines() if line.strip()]
 
 
-def call_parser(path: str, what: str, parse: Callable[[], T]) -> T:
+def call_parser(path: str, what: str, parse: Callable[[], T], *, strict: bool = True) -> T:
     """Run one of Pinocchio's URDF parsers with its C++ output caught.
 
-    An exception, or an ``Error`` line that urdfdom prints when it skips an element, becomes a
-    :class:`URDFError`; other output becomes a :class:`PinarmWarning`.
+    An exception, or (with ``strict``) an ``Error`` line that urdfdom prints when it skips an
+    element, becomes a :class:`URDFError`; other output becomes a :class:`PinarmWarning`
+    (:class:`URDFWarning` for the skipped elements when not ``strict``).
     """
     failure: Exception | None = None
     with captured_stderr() as cpp:
@@ -76,6 +77,14 @@ def call_parser(path: str, what: str, parse: Callable[[], T]) -> T:
             result = parse()
         except (RuntimeError, ValueError) as err:
             failure = err
+    if failure is None and cpp.errors and not strict:
+        warnings.warn(
+            f"{path}: Pinocchio's URDF parser skipped what it could not read (strict=False): "
+            f"{'; '.join(cpp.errors)}",
+            URDFWarning,
+            stacklevel=4,
+        )
+        return result
     if failure is not None or cpp.errors:
         reason = "; ".join(cpp.errors) or str(failure)
         raise URDFError(path, f"Pinocchio could not {what}: {reason}") from failure

@@ -16,6 +16,7 @@ from collections.abc import Container
 import numpy as np
 from lxml import etree
 
+from pinarm.arm.urdf_lenient import Report, owner
 from pinarm.errors import URDFError
 
 SHAPES: dict[str, tuple[str, ...]] = {
@@ -33,16 +34,6 @@ OPTIONAL_NUMBERS: dict[str, tuple[str, ...]] = {
     "mimic": ("multiplier", "offset"),
 }
 """Per-joint elements whose attributes, when present, must be finite numbers."""
-
-
-def owner(el: etree._Element) -> str | None:
-    """The link or joint that holds ``el``, as ``"link 'name'"``, or ``None`` at the top level."""
-    node: etree._Element | None = el
-    while node is not None:
-        if node.tag in ("link", "joint"):
-            return f"{node.tag} '{node.get('name')}'"
-        node = node.getparent()
-    return None
 
 
 def numbers(el: etree._Element, attr: str, n: int, path: str, *, required: bool = True) -> None:
@@ -106,25 +97,32 @@ def number(el: etree._Element, attr: str, path: str, where: str, default: float 
     return value
 
 
-def check_values(root: etree._Element, path: str) -> None:
+def check_values(root: etree._Element, path: str, report: Report | None = None) -> None:
     """Check every origin, geometry, colour and joint property that urdfdom parses.
+
+    A malformed ``<visual>`` or ``<collision>`` (which urdfdom drops) and a material named but
+    defined nowhere raise, or with ``report.strict`` false are removed with a warning.
 
     Raises:
         URDFError: a value is missing, not a number, not finite or of the wrong length.
     """
+    report = report or Report(path)
     for origin in root.iter("origin"):
         for attr in ("xyz", "rpy"):
             numbers(origin, attr, 3, path, required=False)
-    _check_materials(root, path)
+    _check_materials(root, path, report)
     for kind in ("visual", "collision"):
-        for element in root.iter(kind):
-            _check_geometry(element, path)
+        for element in list(root.iter(kind)):
+            try:
+                _check_geometry(element, path)
+            except URDFError as err:
+                report.drop(element, err.problem, err.element)
     joints = {joint.get("name") for joint in root.findall("joint")}
     for joint in root.findall("joint"):
         for mimic in joint.findall("mimic"):
-            if mimic.get("joint") not in joints:
-                raise URDFError(
-                    path,
+            if mimic.get("joint") not in joints:  # urdfdom ignores it
+                report.drop(
+                    mimic,
                     f"<mimic joint={mimic.get('joint')!r}> names no joint of the robot; "
                     "name an existing joint or remove the <mimic>",
                     owner(mimic),
@@ -135,7 +133,7 @@ def check_values(root: etree._Element, path: str) -> None:
                     numbers(el, attr, 1, path, required=False)
 
 
-def _check_materials(root: etree._Element, path: str) -> None:
+def _check_materials(root: etree._Element, path: str, report: Report) -> None:
     for color in root.iter("color"):
         numbers(color, "rgba", 4, path)
         if any(not 0.0 <= float(x) <= 1.0 for x in (color.get("rgba") or "").split()):
@@ -151,22 +149,29 @@ def _check_materials(root: etree._Element, path: str) -> None:
             raise URDFError(
                 path, f"material {name!r} is defined twice; give materials unique names"
             )
-        if material.find("color") is None and material.find("texture") is None:
+        if not _has_colour(material):
             raise URDFError(
                 path, f"material {name!r} has neither <color> nor <texture>; add a color"
             )
         defined.add(name)
+    # urdfdom also registers a material defined inline in a visual, by name, for later visuals
+    defined |= {
+        m.get("name") or "" for m in root.iterfind("link/visual/material") if _has_colour(m)
+    }
     for visual in root.iter("visual"):
         for material in visual.findall("material"):
             name = material.get("name") or ""
-            bare = material.find("color") is None and material.find("texture") is None
-            if bare and name not in defined:
-                raise URDFError(
-                    path,
+            if not _has_colour(material) and name not in defined:
+                report.drop(
+                    material,
                     f"material {name!r} is not defined; define it at the top level "
                     f'(<material name="{name}"><color rgba="..."/></material>) or give it a color',
                     owner(material),
                 )
+
+
+def _has_colour(material: etree._Element) -> bool:
+    return material.find("color") is not None or material.find("texture") is not None
 
 
 def _check_geometry(element: etree._Element, path: str) -> None:

@@ -12,27 +12,34 @@ import numpy as np
 from lxml import etree
 
 from pinarm.arm.urdf_attributes import floats, number, unique_name
+from pinarm.arm.urdf_lenient import Report
 from pinarm.errors import URDFError
 
 JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
 MOVABLE = ("revolute", "continuous", "prismatic")
 
 
-def check_tree(root: etree._Element, path: str, masses: dict[str, float]) -> list[str]:
+def check_tree(
+    root: etree._Element, path: str, masses: dict[str, float], report: Report | None = None
+) -> tuple[list[str], list[str]]:
     """Check every joint and the tree they form; return the links that move.
 
     Args:
         root: the ``<robot>`` element.
         path: the file's name, for messages.
         masses: every link's mass [kg], by name.
+        report: where warnings go (a joint whose lower limit exceeds its upper one).
 
     Returns:
-        The links beyond a movable joint (the ones whose inertia enters the dynamics).
+        The links beyond a movable joint (the ones whose inertia enters the dynamics), and the
+        joints whose limits read as "no position limit" (lower > upper, pybullet's convention).
 
     Raises:
         URDFError: a malformed or free-floating joint, a link that is the child of two joints,
             several roots or a cycle, no movable joint, or a joint that moves no mass.
     """
+    report = report or Report(path)
+    unlimited: list[str] = []
     parent_of: dict[str, str] = {}
     children: dict[str, list[tuple[str, str, str]]] = {}
     names: set[str] = set()
@@ -78,8 +85,8 @@ def check_tree(root: etree._Element, path: str, masses: dict[str, float]) -> lis
             for attr in ("xyz", "rpy"):
                 if origin.get(attr) is not None:
                     floats(origin.get(attr), 3, path, where, f"origin {attr}")
-        if jtype in MOVABLE:
-            _check_movable(joint, jtype, path, where)
+        if jtype in MOVABLE and _check_movable(joint, jtype, path, where, report):
+            unlimited.append(jname)
     roots = [name for name in masses if name not in parent_of]
     if not roots:
         raise URDFError(
@@ -115,7 +122,7 @@ def check_tree(root: etree._Element, path: str, masses: dict[str, float]) -> lis
                 "downstream of the joint a positive mass",
                 f"joint '{jname}'",
             )
-    return _descendants([child for _, child in movable], children)
+    return _descendants([child for _, child in movable], children), unlimited
 
 
 def _descendants(tops: list[str], children: dict[str, list[tuple[str, str, str]]]) -> list[str]:
@@ -129,7 +136,10 @@ def _descendants(tops: list[str], children: dict[str, list[tuple[str, str, str]]
     return list(dict.fromkeys(out))
 
 
-def _check_movable(joint: etree._Element, jtype: str, path: str, where: str) -> None:
+def _check_movable(
+    joint: etree._Element, jtype: str, path: str, where: str, report: Report
+) -> bool:
+    """Check a movable joint's axis and limits; ``True`` if lower > upper reads as no limit."""
     axis_el = joint.find("axis")
     if axis_el is not None:
         axis = floats(axis_el.get("xyz"), 3, path, where, "axis xyz")
@@ -138,7 +148,7 @@ def _check_movable(joint: etree._Element, jtype: str, path: str, where: str) -> 
     limit = joint.find("limit")
     if limit is None:
         if jtype == "continuous":
-            return
+            return False
         raise URDFError(
             path,
             f'a {jtype} joint needs <limit lower="..." upper="..." effort="..." velocity="..."/>',
@@ -146,11 +156,17 @@ def _check_movable(joint: etree._Element, jtype: str, path: str, where: str) -> 
         )
     lower = number(limit, "lower", path, where, 0.0)
     upper = number(limit, "upper", path, where, 0.0)
-    if jtype != "continuous" and lower > upper:
-        raise URDFError(path, f"limit lower={lower} exceeds upper={upper}; swap them", where)
     for attr in ("effort", "velocity"):
         if number(limit, attr, path, where, None) < 0:
             raise URDFError(path, f"limit {attr} must be >= 0", where)
+    if jtype != "continuous" and lower > upper:
+        report.note(
+            f"limit lower={lower:g} exceeds upper={upper:g}: read as no position limit "
+            "(pybullet's way of writing it); swap them if the joint has limits",
+            where,
+        )
+        return True
+    return False
 
 
 def _subtree_masses(
