@@ -10,9 +10,10 @@ from typing import Any
 import numpy as np
 import pytest
 
-from pinarm import analytic
+from pinarm import PhysicsWarning, analytic
 from pinarm.analytic import PAPER, TwoLinkParameters
 from pinarm.cli import main
+from pinarm.cli._shared import speak_cli
 from two_link_urdf import write_two_link_urdf
 
 ZERO = np.zeros(2)
@@ -91,3 +92,33 @@ def test_json_for_ur5_is_consistent(capsys: pytest.CaptureFixture[str]) -> None:
     np.testing.assert_array_equal(M, M.T)
     assert np.linalg.eigvalsh(M).min() > 0
     assert summary["total_mass"] == pytest.approx(sum(link["mass"] for link in summary["links"]))
+
+
+def test_no_strict_loads_a_non_physical_inertia_with_a_warning(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """``pinarm info`` refuses a triangle-inequality violation, pointing at ``--no-strict``; with
+    ``--no-strict`` it prints the arm and the PhysicsWarning on stderr."""
+    from bad_urdfs import INERTIA, VALID
+
+    path = tmp_path / "thin.urdf"
+    path.write_text(
+        VALID.replace(INERTIA, 'ixx="0.001" ixy="0" ixz="0" iyy="0.001" iyz="0" izz="0.01"')
+    )
+    assert main(["info", str(path)]) != 0
+    err = capsys.readouterr().err
+    assert "triangle inequality" in err and "load it with --no-strict" in err
+    with pytest.warns(PhysicsWarning, match="80 % below I3") as caught:
+        assert main(["info", str(path), "--no-strict"]) == 0
+    assert capsys.readouterr().out.startswith("probe")
+    assert "(--no-strict)" in speak_cli(str(caught[0].message))
+
+
+@pytest.mark.parametrize("command", ["info", "simulate", "animate"])
+def test_every_loading_command_has_no_strict(
+    command: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """``--no-strict`` is an option of every command that loads an arm."""
+    with pytest.raises(SystemExit):
+        main([command, "--help"])
+    assert "--no-strict" in capsys.readouterr().out

@@ -79,6 +79,8 @@ class CommandParser(argparse.ArgumentParser):
 CLI_WORDS = (
     ("package_dirs=[...]", "--package-dir DIR"),
     ("package_dirs: ", "--package-dir: "),
+    ("load it with strict=False", "load it with --no-strict"),
+    ("(strict=False)", "(--no-strict)"),
 )
 """(Python argument, CLI flag) pairs: the loader's messages name its arguments, the CLI its flags."""
 
@@ -106,7 +108,8 @@ def add_arm_flags(p: argparse.ArgumentParser, *, study: bool = False) -> None:
 
 
 def add_load_flags(p: argparse.ArgumentParser, *, study: bool = False) -> None:
-    """``--package-dir`` and ``--gravity``, for a command that names its arm otherwise."""
+    """``--package-dir``, ``--gravity`` and ``--no-strict``, for a command that names its arm
+    otherwise."""
     p.add_argument(
         "--package-dir",
         action="append",
@@ -120,12 +123,22 @@ def add_load_flags(p: argparse.ArgumentParser, *, study: bool = False) -> None:
         default=STUDY_GRAVITY if study else default_of(load_arm, "gravity"),
         help=f"gravity [m/s²] (default %(default)s, {'the study' if study else 'load_arm'}'s)",
     )
+    p.add_argument(
+        "--no-strict",
+        dest="strict",
+        action="store_false",
+        default=default_of(load_arm, "strict"),
+        help="load a URDF whose inertias are non-physical (triangle inequality, slightly "
+        "negative moments) with a warning instead of refusing it; malformed visuals are skipped",
+    )
 
 
 def load(args: argparse.Namespace) -> Any:
     """The arm the flags name (``--arm`` or ``pinarm info``'s SOURCE, ``--package-dir``,
-    ``--gravity``)."""
-    return load_arm(args.arm, package_dirs=args.package_dir, gravity=args.gravity)
+    ``--gravity``, ``--no-strict``)."""
+    return load_arm(
+        args.arm, package_dirs=args.package_dir, gravity=args.gravity, strict=args.strict
+    )
 
 
 def add_controller_flag(p: argparse.ArgumentParser) -> None:
