@@ -196,9 +196,11 @@ def test_continuous_joints_match_revolute_joints(paper_arm: pinarm.Arm, tmp_path
     assert (cont.nq, cont.nv) == (4, 2)
     a = simulate(cont, ZeroTorque(), None, 1.0, q0=RAISED)
     b = simulate(paper_arm, ZeroTorque(), None, 1.0, q0=RAISED)
-    assert a.q.shape == (1001, 4) and a.q_ref.shape == (1001, 2)
-    angles = np.arctan2(a.q[:, 1::2], a.q[:, 0::2])
+    assert a.configuration.shape == (1001, 4)
+    assert a.q.shape == a.q_ref.shape == (1001, 2)  # joint angles, like the revolute twin's
+    angles = np.arctan2(a.configuration[:, 1::2], a.configuration[:, 0::2])
     np.testing.assert_allclose(np.angle(np.exp(1j * (angles - b.q))), 0.0, atol=1e-10)
+    np.testing.assert_allclose(a.q, b.q, atol=1e-10)  # unwrapped: no jump at ±π
     np.testing.assert_allclose(a.v, b.v, atol=1e-10)
 
 
@@ -209,7 +211,9 @@ def test_continuous_joints_track_across_pi(tmp_path: Path) -> None:
     r = simulate(cont, SlidingMode(cont, 5.0, 10.0, 0.05), ref, 1.5, integrator="euler")
     assert r.success
     assert np.abs(r.e).max() < 1e-2
-    np.testing.assert_allclose(np.arctan2(r.q[-1, 1], r.q[-1, 0]), 3.6 - 2 * np.pi, atol=1e-3)
+    c = r.configuration[-1]
+    np.testing.assert_allclose(np.arctan2(c[1], c[0]), 3.6 - 2 * np.pi, atol=1e-3)
+    np.testing.assert_allclose(r.q[-1], [3.6, 0.5], atol=1e-3)  # the angle, unwrapped past π
 
 
 @pytest.mark.parametrize(

@@ -19,6 +19,9 @@ FIGURES = ("tracking", "error", "torque")
 def write_plots(result: SimulationResult, out: Path, title: str) -> list[Path]:
     """Write tracking.png (q and q_ref), error.png (e) and torque.png (τ), one panel per joint.
 
+    Each panel's axis is labelled in its joint's units: rad and N·m for a revolute or continuous
+    joint, m and N for a prismatic one (``result.position_units``, ``result.effort_units``).
+
     Args:
         result: the run.
         out: an existing folder to write the figures to.
@@ -29,13 +32,14 @@ def write_plots(result: SimulationResult, out: Path, title: str) -> list[Path]:
     """
     from matplotlib.figure import Figure
 
-    angles = result.q_ref + result.e  # the measured angles, also for continuous joints
-    panels = {
-        "tracking": ("q [rad]", [(angles, "q"), (result.q_ref, "q_ref")]),
-        "error": ("e = q − q_ref [rad]", [(result.e, "e")]),
-        "torque": ("τ [N·m]", [(result.tau, "τ")]),
-    }
     nv = result.e.shape[1]
+    position = result.position_units or ("rad",) * nv
+    effort = result.effort_units or ("N·m",) * nv
+    panels = {
+        "tracking": (lambda j: f"q [{position[j]}]", [(result.q, "q"), (result.q_ref, "q_ref")]),
+        "error": (lambda j: f"e = q − q_ref [{position[j]}]", [(result.e, "e")]),
+        "torque": (lambda j: f"τ [{effort[j]}]", [(result.tau, "τ")]),
+    }
     paths = []
     for name in FIGURES:
         ylabel, curves = panels[name]
@@ -47,7 +51,7 @@ def write_plots(result: SimulationResult, out: Path, title: str) -> list[Path]:
                     result.t, data[:, j], label=label, lw=1.2, ls="--" if label == "q_ref" else "-"
                 )
             ax.set_ylabel(
-                f"{result.joint_names[j] if j < len(result.joint_names) else j}\n{ylabel}",
+                f"{result.joint_names[j] if j < len(result.joint_names) else j}\n{ylabel(j)}",
                 fontsize=8,
             )
             ax.grid(alpha=0.3)

@@ -1,7 +1,10 @@
 """The :class:`Arm`: one object that owns a Pinocchio model and exposes its dynamics terms.
 
-Conventions: joint positions ``q`` [rad or m] have the model's ``nq`` entries, velocities ``v``
-[rad/s or m/s], accelerations ``a`` and torques ``tau`` [N·m or N] have ``nv`` entries. The equation
+Conventions: joint positions ``q`` [rad or m] are either the model's configuration (``nq``
+entries, Pinocchio's: a continuous joint is its (cos θ, sin θ) pair) or the joint positions
+(``nv`` entries: angles and displacements from the neutral pose); every method tells them apart by
+their length. Velocities ``v`` [rad/s or m/s], accelerations ``a`` and torques ``tau`` [N·m or N]
+have ``nv`` entries; :attr:`Arm.position_units` and friends give each entry's unit. The equation
 of motion is
 
 .. math::
@@ -19,8 +22,8 @@ import numpy.typing as npt
 import pinocchio as pin
 
 from pinarm._validate import vector
-from pinarm.arm import chart, variants
-from pinarm.errors import ConfigurationError, FrameNotFound
+from pinarm.arm import chart, units, variants
+from pinarm.errors import ConfigurationError, FrameNotFound, ShapeError
 
 GeometryLoader = Callable[[pin.Model, pin.GeometryType], pin.GeometryModel]
 """Builds a model's visual or collision geometry (:func:`~pinarm.arm.load.arm_from_document`)."""
@@ -46,6 +49,11 @@ class Arm:
         link_masses: the mass of every URDF link [kg], as read from the file, scaled by
             :meth:`with_scaled_masses`, with an entry ``"payload at FRAME"`` per
             :meth:`with_payload`.
+        joint_kinds: ``"rotation"`` (revolute, continuous) or ``"translation"`` (prismatic) per
+            velocity entry, shape (nv,).
+        position_units, velocity_units, acceleration_units, effort_units: the unit of each
+            entry, shape (nv,): ``"rad"``, ``"rad/s"``, ``"rad/s²"``, ``"N·m"`` for a rotation,
+            ``"m"``, ``"m/s"``, ``"m/s²"``, ``"N"`` for a translation.
     """
 
     def __init__(
@@ -71,6 +79,11 @@ class Arm:
         self._geometry: dict[str, pin.GeometryModel] = {}
         self.link_masses: dict[str, float] = dict(link_masses or {})
         self.joint_axes = dict(joint_axes or {})
+        self.joint_kinds: tuple[str, ...] = units.joint_kinds(model)
+        self.position_units = units.units(self.joint_kinds, "position")
+        self.velocity_units = units.units(self.joint_kinds, "velocity")
+        self.acceleration_units = units.units(self.joint_kinds, "acceleration")
+        self.effort_units = units.units(self.joint_kinds, "effort")
         self.ee_frame: str = ee_frame if ee_frame is not None else chart.default_ee_frame(model)
         self._ee_id = self.frame_id(self.ee_frame)
 
@@ -144,14 +157,24 @@ class Arm:
         """Joint coordinates of a configuration, measured from the neutral pose, shape (nv,).
 
         For an arm of revolute and prismatic joints (nq = nv) this is ``q`` itself; a continuous
-        joint's (cos θ, sin θ) pair becomes its angle θ in (−π, π] [rad or m].
+        joint's (cos θ, sin θ) pair becomes its angle θ in (−π, π] [rad or m]. Joint positions
+        (nv,) come back as they are.
         """
+        x = np.asarray(q, dtype=np.float64)
+        if self.nq != self.nv and x.shape == (self.nv,):
+            return x.copy()
         return chart.angles(self.model, q)
 
     def configuration(self, angles: npt.ArrayLike) -> np.ndarray:
         """The configuration of joint coordinates from the neutral pose, shape (nq,); the inverse
         of :meth:`angles` (a continuous joint's angle becomes its (cos θ, sin θ) pair)."""
         return chart.configuration(self.model, angles)
+
+    def trajectory_angles(self, configurations: npt.ArrayLike) -> np.ndarray:
+        """The joint positions of a sampled trajectory, rows (N, nq) → (N, nv) [rad or m]: each
+        row's :meth:`angles`, a continuous joint's angle unwrapped along the rows so that it
+        turns past ±π without jumping."""
+        return chart.trajectory_angles(self.model, configurations)
 
     def joint_error(self, q: npt.ArrayLike, q_d: npt.ArrayLike) -> np.ndarray:
         """The position error e = q ⊖ q_d, shape (nv,) [rad or m].
@@ -171,10 +194,39 @@ class Arm:
         lo, hi = self.tangent_limits()
         return self.configuration(rng.uniform(lo, hi))
 
+    def joint_limits(self) -> tuple[np.ndarray, np.ndarray]:
+        """Lower and upper position limits of :meth:`angles`, shape (nv,) each [rad or m];
+        ``∓inf`` for a joint without limits (continuous joints)."""
+        return chart.joint_limits(self.model)
+
     def tangent_limits(self) -> tuple[np.ndarray, np.ndarray]:
         """Lower and upper bounds of :meth:`angles`, shape (nv,) each: the joint limits clipped to
         [−π, π], and [−π, π] for a joint without limits (the range random poses are drawn from)."""
         return chart.tangent_limits(self.model)
+
+    def as_configuration(self, q: npt.ArrayLike) -> np.ndarray:
+        """``q`` as a configuration, shape (nq,): a configuration as it is, joint positions (nv,)
+        through :meth:`configuration` (the two have different lengths when nq ≠ nv).
+
+        Raises:
+            ShapeError: ``q`` has neither nq nor nv entries.
+            NonFiniteError: ``q`` holds NaN or infinity.
+        """
+        if self.nq == self.nv:
+            return vector(q, self.nq, "q")
+        try:
+            shape = np.shape(q)
+        except ValueError:  # ragged: let vector say what is wrong
+            return vector(q, self.nq, "q")
+        if shape == (self.nv,):
+            return self.configuration(vector(q, self.nv, "q"))
+        if shape != (self.nq,):
+            raise ShapeError(
+                f"q (a configuration (nq={self.nq},) or joint positions (nv={self.nv},))",
+                (self.nq,),
+                shape,
+            )
+        return vector(q, self.nq, "q")
 
     # -- dynamics terms -------------------------------------------------------------------------
 
@@ -182,7 +234,7 @@ class Arm:
         """The joint-space inertia matrix M(q) by CRBA: symmetric positive definite, (nv, nv).
 
         Args:
-            q: configuration, shape (nq,) [rad or m].
+            q: configuration (nq,) or joint positions (nv,) [rad or m].
 
         Returns:
             M(q) [kg·m² for revolute joints].
@@ -196,19 +248,19 @@ class Arm:
             [[2.12, 0.72], [0.72, 0.32]]
         """
         # Pinocchio's binding fills the lower triangle, which the C++ CRBA leaves untouched
-        return pin.crba(self.model, self.data, vector(q, self.nq, "q"))
+        return pin.crba(self.model, self.data, self.as_configuration(q))
 
     def bias(self, q: npt.ArrayLike, v: npt.ArrayLike) -> np.ndarray:
         """The bias torque h(q, v) = C(q, v) v + g(q), by RNEA at zero acceleration, shape (nv,).
 
         Args:
-            q: configuration, shape (nq,).
+            q: configuration (nq,) or joint positions (nv,) [rad or m].
             v: joint velocity, shape (nv,) [rad/s].
 
         Returns:
             h [N·m].
         """
-        q = vector(q, self.nq, "q")
+        q = self.as_configuration(q)
         v = vector(v, self.nv, "v")
         return pin.nonLinearEffects(self.model, self.data, q, v)
 
@@ -226,7 +278,7 @@ class Arm:
             >>> arm.gravity([math.pi / 3, 0.0]).round(4).tolist()
             [6.86, 1.96]
         """
-        q = vector(q, self.nq, "q")
+        q = self.as_configuration(q)
         return pin.computeGeneralizedGravity(self.model, self.data, q)
 
     def coriolis_matrix(self, q: npt.ArrayLike, v: npt.ArrayLike) -> np.ndarray:
@@ -234,7 +286,7 @@ class Arm:
 
         ``C(q, v) @ v`` is the Coriolis and centrifugal torque [N·m].
         """
-        q = vector(q, self.nq, "q")
+        q = self.as_configuration(q)
         v = vector(v, self.nv, "v")
         return pin.computeCoriolisMatrix(self.model, self.data, q, v)
 
@@ -242,11 +294,11 @@ class Arm:
         """The torque τ = M(q) a + C(q, v) v + g(q) by RNEA, shape (nv,) [N·m].
 
         Args:
-            q: configuration, shape (nq,).
+            q: configuration (nq,) or joint positions (nv,) [rad or m].
             v: joint velocity, shape (nv,) [rad/s].
             a: joint acceleration, shape (nv,) [rad/s²].
         """
-        q = vector(q, self.nq, "q")
+        q = self.as_configuration(q)
         v = vector(v, self.nv, "v")
         a = vector(a, self.nv, "a")
         return pin.rnea(self.model, self.data, q, v, a)
@@ -257,24 +309,24 @@ class Arm:
         """The acceleration a = M(q)⁻¹ (τ − C(q, v) v − g(q)) by ABA, shape (nv,) [rad/s²].
 
         Args:
-            q: configuration, shape (nq,).
+            q: configuration (nq,) or joint positions (nv,) [rad or m].
             v: joint velocity, shape (nv,) [rad/s].
             tau: joint torque, shape (nv,) [N·m].
         """
-        q = vector(q, self.nq, "q")
+        q = self.as_configuration(q)
         v = vector(v, self.nv, "v")
         tau = vector(tau, self.nv, "tau")
         return pin.aba(self.model, self.data, q, v, tau)
 
     def kinetic_energy(self, q: npt.ArrayLike, v: npt.ArrayLike) -> float:
         """The kinetic energy ½ vᵀ M(q) v [J]."""
-        q = vector(q, self.nq, "q")
+        q = self.as_configuration(q)
         v = vector(v, self.nv, "v")
         return float(pin.computeKineticEnergy(self.model, self.data, q, v))
 
     def potential_energy(self, q: npt.ArrayLike) -> float:
         """The gravitational potential energy Σ mᵢ g zᵢ [J], zero at height z = 0."""
-        q = vector(q, self.nq, "q")
+        q = self.as_configuration(q)
         return float(pin.computePotentialEnergy(self.model, self.data, q))
 
     # -- kinematics -----------------------------------------------------------------------------
@@ -282,11 +334,11 @@ class Arm:
     def frame_position(self, q: npt.ArrayLike, frame: str) -> np.ndarray:
         """The position of a frame's origin in the world, shape (3,) [m]."""
         fid = self.frame_id(frame)
-        return self._frame_position(vector(q, self.nq, "q"), fid)
+        return self._frame_position(self.as_configuration(q), fid)
 
     def end_effector_position(self, q: npt.ArrayLike) -> np.ndarray:
         """The position of the end-effector frame (``ee_frame``) in the world, shape (3,) [m]."""
-        return self._frame_position(vector(q, self.nq, "q"), self._ee_id)
+        return self._frame_position(self.as_configuration(q), self._ee_id)
 
     def _frame_position(self, q: np.ndarray, fid: int) -> np.ndarray:
         pin.forwardKinematics(self.model, self.data, q)

@@ -26,6 +26,18 @@ def angles(model: pin.Model, q: npt.ArrayLike) -> np.ndarray:
     return np.array(pin.difference(model, pin.neutral(model), q))
 
 
+def trajectory_angles(model: pin.Model, rows: npt.ArrayLike) -> np.ndarray:
+    """Joint coordinates of configurations (N, nq) → (N, nv), continuous joints unwrapped."""
+    q = np.asarray(rows, dtype=np.float64)
+    if model.nq == model.nv:
+        return q.copy()
+    out = np.array([angles(model, qi) for qi in q]).reshape(len(q), model.nv)
+    for joint in model.joints[1:]:
+        if joint.nq == 2 and joint.nv == 1:  # a continuous joint: (cos θ, sin θ) → θ
+            out[:, joint.idx_v] = np.unwrap(out[:, joint.idx_v])
+    return out
+
+
 def configuration(model: pin.Model, coordinates: npt.ArrayLike) -> np.ndarray:
     """The configuration (nq,) of joint coordinates (nv,) measured from the neutral pose."""
     a = np.asarray(coordinates, dtype=np.float64)
@@ -51,20 +63,25 @@ def joint_error(model: pin.Model, q: npt.ArrayLike, q_d: npt.ArrayLike) -> np.nd
     return np.array(pin.difference(model, q_d, q))
 
 
-def tangent_limits(model: pin.Model) -> tuple[np.ndarray, np.ndarray]:
-    """The joint limits clipped to [−π, π] in joint coordinates, (nv,) each; [−π, π] where a
-    joint has no limits (continuous joints)."""
-    lo = np.full(model.nv, -np.pi)
-    hi = np.full(model.nv, np.pi)
+def joint_limits(model: pin.Model) -> tuple[np.ndarray, np.ndarray]:
+    """The position limits in joint coordinates, (nv,) each; ±inf where a joint has none
+    (continuous joints, and limits that read as none)."""
+    lo = np.full(model.nv, -np.inf)
+    hi = np.full(model.nv, np.inf)
     for joint in model.joints[1:]:
         if joint.nq == joint.nv:
             sl_q = slice(joint.idx_q, joint.idx_q + joint.nq)
             sl_v = slice(joint.idx_v, joint.idx_v + joint.nv)
-            jl = np.array(model.lowerPositionLimit[sl_q])
-            ju = np.array(model.upperPositionLimit[sl_q])
-            lo[sl_v] = np.where(np.isfinite(jl), np.maximum(jl, -np.pi), -np.pi)
-            hi[sl_v] = np.where(np.isfinite(ju), np.minimum(ju, np.pi), np.pi)
+            lo[sl_v] = model.lowerPositionLimit[sl_q]
+            hi[sl_v] = model.upperPositionLimit[sl_q]
     return lo, hi
+
+
+def tangent_limits(model: pin.Model) -> tuple[np.ndarray, np.ndarray]:
+    """The joint limits clipped to [−π, π] in joint coordinates, (nv,) each; [−π, π] where a
+    joint has no limits (continuous joints)."""
+    lo, hi = joint_limits(model)
+    return np.maximum(lo, -np.pi), np.minimum(hi, np.pi)
 
 
 def frame_index(model: pin.Model) -> dict[str, int]:

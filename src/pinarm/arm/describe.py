@@ -8,14 +8,19 @@ import numpy as np
 import pinocchio as pin
 
 from pinarm.arm.arm import Arm
+from pinarm.arm.units import UNITS, common
 
 
 def arm_summary(arm: Arm) -> dict[str, Any]:
     """Joints, links, masses, sizes, gravity, and M and g at the neutral configuration.
 
-    Units: lengths [m], angles [rad], masses [kg], torques [N·m], M [kg·m²] (revolute joints).
+    Units: lengths [m], masses [kg]; each joint's position, velocity and effort in its own units
+    (``rad``, ``rad/s``, ``N·m`` for revolute and continuous joints, ``m``, ``m/s``, ``N`` for
+    prismatic ones; ``units`` per joint); M [kg·m², kg·m or kg by joint pair]. ``neutral`` is
+    the neutral pose as joint positions (nv,), ``configuration`` as Pinocchio's vector (nq,).
     """
     q0 = arm.neutral()
+    kinds = iter(arm.joint_kinds)
     joints = []
     for name, joint in zip(arm.joint_names, arm.model.joints[1:], strict=True):
         jtype, axis = arm.joint_axes.get(name, (str(joint.shortname()), (float("nan"),) * 3))
@@ -36,8 +41,10 @@ def arm_summary(arm: Arm) -> dict[str, Any]:
                 "velocity": _finite_or_none(arm.model.velocityLimit[sv]),
                 "nq": int(joint.nq),
                 "nv": int(joint.nv),
+                "units": dict(UNITS[next(kinds)]) if joint.nv == 1 else None,
             }
         )
+    root = arm.model.frames[1].name if len(arm.model.frames) > 1 else "universe"
     return {
         "name": arm.name,
         "urdf": str(arm.urdf_path) if arm.urdf_path else None,
@@ -47,9 +54,11 @@ def arm_summary(arm: Arm) -> dict[str, Any]:
         "total_mass": arm.total_mass,
         "moving_mass": arm.moving_mass,
         "ee_frame": arm.ee_frame,
+        "base": {"root_link": root, "fixed": True},
         "joints": joints,
         "links": [{"name": k, "mass": v} for k, v in arm.link_masses.items()],
-        "neutral": q0.tolist(),
+        "neutral": arm.angles(q0).tolist(),
+        "configuration": q0.tolist(),
         "mass_matrix": arm.mass_matrix(q0).tolist(),
         "gravity_torque": arm.gravity(q0).tolist(),
         "end_effector": arm.end_effector_position(q0).tolist(),
@@ -58,10 +67,11 @@ def arm_summary(arm: Arm) -> dict[str, Any]:
             "angle": "rad",
             "mass": "kg",
             "gravity": "m/s^2",
-            "torque": "N*m (N for prismatic joints)",
-            "mass_matrix": "kg*m^2 (kg for prismatic)",
-            "effort": "N*m or N",
-            "velocity": "rad/s or m/s",
+            "position": list(arm.position_units),
+            "torque": [u.replace("·", "*") for u in arm.effort_units],
+            "mass_matrix": "kg*m^2, kg*m or kg (rotation-rotation, mixed, translation pairs)",
+            "effort": [u.replace("·", "*") for u in arm.effort_units],
+            "velocity": list(arm.velocity_units),
         },
         "pinocchio": pin.__version__,
     }
@@ -87,10 +97,11 @@ def format_summary(s: dict[str, Any]) -> str:
         f"  dof: nq = {s['nq']}, nv = {s['nv']}    total mass: {s['total_mass']:.4g} kg "
         f"(moving: {s['moving_mass']:.4g} kg)    "
         f"gravity: {s['gravity']:g} m/s² along -z    end effector: {s['ee_frame']}",
+        f"  fixed base: the root link {s['base']['root_link']!r} is bolted to the world",
         "",
         "joints",
     ]
-    header = ("name", "type", "axis", "lower", "upper", "effort", "velocity")
+    header = ("name", "type", "axis", "lower", "upper", "effort", "velocity", "units")
     rows = [header] + [
         (
             j["name"],
@@ -100,25 +111,35 @@ def format_summary(s: dict[str, Any]) -> str:
             _fmt(j["upper"]),
             _fmt(j["effort"]),
             _fmt(j["velocity"]),
+            _units(j["units"]),
         )
         for j in s["joints"]
     ]
     widths = [max(len(r[i]) for r in rows) for i in range(len(header))]
     for r in rows:
         lines.append("  " + "  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)).rstrip())
-    lines.append("  (limits in rad or m; effort in N·m or N; velocity in rad/s or m/s)")
+    lines.append("  (units: of lower/upper, effort and velocity)")
     lines += ["", "links"]
     width = max([len(k["name"]) for k in s["links"]] + [4])
     for link in s["links"]:
         lines.append(f"  {link['name'].ljust(width)}  {link['mass']:.4g} kg")
     q0 = np.array(s["neutral"])
+    position = common(s["units"]["position"])
+    effort = common([u.replace("*", "·") for u in s["units"]["effort"]])
+    inertia = "kg·m²" if position == "rad" else "kg" if position == "m" else "kg·m², kg·m, kg"
     with np.printoptions(precision=5, suppress=True, linewidth=100):
         lines += [
             "",
-            f"at the neutral configuration q0 = {q0}:",
-            "  M(q0) [kg·m²] =",
+            f"at the neutral pose q0 = {q0} [{position}]:",
+            f"  M(q0) [{inertia}] =",
             *("    " + line for line in str(np.array(s["mass_matrix"])).splitlines()),
-            f"  g(q0) [N·m]   = {np.array(s['gravity_torque'])}",
+            f"  g(q0) [{effort}]   = {np.array(s['gravity_torque'])}",
             f"  end effector  = {np.array(s['end_effector'])} m",
         ]
     return "\n".join(lines)
+
+
+def _units(units: dict[str, str] | None) -> str:
+    if units is None:
+        return "-"
+    return f"{units['position']}, {units['effort']}, {units['velocity']}"

@@ -272,7 +272,8 @@ SETTLE_TIME = 1.0
 """Pick-and-place runs this long [s] after the task ends when no duration is given."""
 
 SWING = 0.5
-"""The default step [rad]: + on even joints, − on odd ones."""
+"""The default step [rad, or m for a prismatic joint]: + on even joints, − on odd ones (then
+kept inside the limits)."""
 
 
 class Task(NamedTuple):
@@ -307,9 +308,12 @@ def build_task(
 ) -> Task:
     """The task of ``pinarm simulate`` and ``pinarm animate`` (the defaults of their flags).
 
-    The arm starts at rest at ``start`` (default neutral); the step target (and the pick pose) is
-    ``start`` + :data:`SWING` on even joints and − :data:`SWING` on odd ones, kept 10 % of the
-    range inside the limits (:meth:`~pinarm.Arm.tangent_limits`); the place pose mirrors it.
+    The arm starts at rest at ``start`` (default neutral, a joint whose neutral position is
+    outside its limits moved 10 % of its range inside them; a ``start`` outside the limits is
+    refused, naming the joint); the step target (and the pick pose) is ``start`` + :data:`SWING`
+    on even joints and − :data:`SWING` on odd ones, kept 10 % of the range inside the limits
+    (:meth:`~pinarm.Arm.joint_limits`); the place pose mirrors it. Poses are joint positions
+    [rad or m per joint].
 
     Args:
         arm: the arm.
@@ -324,7 +328,7 @@ def build_task(
         raise ConfigurationError(
             f"--reference: expected one of {', '.join(REFERENCES)}, got {reference_kind!r}"
         )
-    home = _pose(arm, start, np.zeros(arm.nv), "start")
+    home = _check_inside_limits(arm, _pose(arm, start, _default_start(arm), "start"), "start")
     swing = SWING * np.where(np.arange(arm.nv) % 2 == 0, 1.0, -1.0)
     pick = _pose(arm, target, _inside_limits(arm, home + swing), "target")
     reference: Step | Sinusoid | PickAndPlace
@@ -358,6 +362,30 @@ def _pose(arm: Any, value: Any, default: np.ndarray, name: str) -> np.ndarray:
 
 
 def _inside_limits(arm: Any, pose: np.ndarray) -> np.ndarray:
-    lo, hi = arm.tangent_limits()
-    margin = 0.1 * (hi - lo)
+    """``pose`` clipped to 10 % of each joint's range inside its limits (joints without limits
+    are left as they are)."""
+    lo, hi = arm.joint_limits()
+    span = hi - lo
+    margin = np.where(np.isfinite(span), 0.1 * span, 0.0)
     return np.clip(pose, lo + margin, hi - margin)
+
+
+def _default_start(arm: Any) -> np.ndarray:
+    """The neutral pose, with each joint whose neutral position lies outside its limits moved
+    10 % of its range inside them (Kinova's neutral pose is outside the limits of 3 joints)."""
+    lo, hi = arm.joint_limits()
+    neutral = np.zeros(arm.nv)
+    outside = (neutral < lo) | (neutral > hi)
+    return np.where(outside, _inside_limits(arm, neutral), neutral)
+
+
+def _check_inside_limits(arm: Any, pose: np.ndarray, name: str) -> np.ndarray:
+    """Refuse a pose the user gave that lies outside a joint's limits, naming the joint."""
+    lo, hi = arm.joint_limits()
+    for j in np.flatnonzero((pose < lo) | (pose > hi)):
+        unit = arm.position_units[j]
+        raise ConfigurationError(
+            f"--{name}: joint {arm.joint_names[j]!r} at {pose[j]:g} {unit} is outside its limits "
+            f"[{lo[j]:g}, {hi[j]:g}] {unit}; give a position inside them"
+        )
+    return pose

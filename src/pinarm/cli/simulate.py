@@ -239,15 +239,27 @@ def print_summary(result: Any, metrics: dict[str, Any], out: Path) -> None:
     gains = {k: v for k, v in setup["gains"].items() if not isinstance(v, str)}
     columns = {k: v if isinstance(v, list) else [v] * len(names) for k, v in gains.items()}
     track, torque = metrics["tracking"] or {}, metrics["torque"]
-    columns["RMS e [rad]"] = track.get("rms", [None] * len(names))
-    columns["max |e| [rad]"] = track.get("max", [None] * len(names))
-    columns["peak |τ| [N·m]"] = torque["peak"] or [None] * len(names)
+    units = metrics["units"]["joints"]
+    position, effort = units["position"], [u.replace("*", "·") for u in units["effort"]]
+    one = len(set(position)) == 1 and len(set(effort)) == 1  # else each row says its units
+    e_unit, tau_unit = (f" [{position[0]}]", f" [{effort[0]}]") if one and names else ("", "")
+    if not one:
+        columns["units"] = [f"{p}, {f}" for p, f in zip(position, effort, strict=True)]
+    columns[f"RMS e{e_unit}"] = track.get("rms", [None] * len(names))
+    columns[f"max |e|{e_unit}"] = track.get("max", [None] * len(names))
+    columns[f"peak |τ|{tau_unit}"] = torque["peak"] or [None] * len(names)
     w = max(5, *(len(n) for n in names)) if names else 5
     widths = [max(11, len(head) + 2) for head in columns]
     rows = [("joint", list(columns))]
     for j, name in enumerate(names):
-        rows.append((name, ["-" if c[j] is None else f"{c[j]:.4g}" for c in columns.values()]))
+        rows.append((name, [_cell(c[j]) for c in columns.values()]))
     for first, cells in rows:
         right = "".join(f"{x:>{c}}" for x, c in zip(cells, widths, strict=True))
         print(f"  {first:<{w}}{right}")
     print(f"  wrote {out}/metrics.json, tracking.png, error.png, torque.png")
+
+
+def _cell(value: Any) -> str:
+    if value is None:
+        return "-"
+    return value if isinstance(value, str) else f"{value:.4g}"

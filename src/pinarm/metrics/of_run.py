@@ -76,12 +76,7 @@ def experiment_metrics(
             "peak": peak_torque(t, tau).tolist() if enough else None,
             "rms": rms_torque(t, tau).tolist() if enough else None,
         },
-        "units": {
-            "error": "rad (m for prismatic)",
-            "torque": "N*m (N)",
-            "time": "s",
-            "overshoot": "%",
-        },
+        "units": _units(result, e.shape[1]),
     }
     if enough and t[-1] > transient:
         out["tracking_after_transient"] = tracking_metrics(t, e, after=transient).as_dict()
@@ -99,3 +94,19 @@ def experiment_metrics(
         ]
     jsonable: dict[str, Any] = to_jsonable(out)
     return jsonable
+
+
+def _units(result: Run, nv: int) -> dict[str, Any]:
+    """The units of the metrics: ``error`` and ``torque`` the joints' common unit (``"rad or m"``
+    when they differ), and ``joints`` each joint's position, velocity and effort unit."""
+    position = tuple(getattr(result, "position_units", ())) or ("rad",) * nv
+    velocity = tuple(getattr(result, "velocity_units", ())) or ("rad/s",) * nv
+    effort = tuple(getattr(result, "effort_units", ())) or ("N·m",) * nv
+    ascii_effort = [u.replace("·", "*") for u in effort]
+    return {
+        "error": " or ".join(dict.fromkeys(position)),
+        "torque": " or ".join(dict.fromkeys(ascii_effort)),
+        "time": "s",
+        "overshoot": "%",
+        "joints": {"position": list(position), "velocity": list(velocity), "effort": ascii_effort},
+    }

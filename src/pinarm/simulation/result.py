@@ -16,9 +16,10 @@ class SimulationResult:
 
     Attributes:
         t: sample times, shape (N,) [s], ``t[i] = i · dt``.
-        q: configurations, shape (N, nq) [rad or m] (``nq == nv`` unless the arm has continuous
-            joints, whose configuration is (cos θ, sin θ)).
-        v: joint velocities, shape (N, nv) [rad/s].
+        q: joint positions, shape (N, nv) [rad or m]: angles and displacements from the
+            neutral pose, a continuous joint's angle unwrapped over time (see ``configuration``
+            for Pinocchio's vectors).
+        v: joint velocities, shape (N, nv) [rad/s or m/s].
         a: joint accelerations, shape (N, nv) [rad/s²], from ABA at (q, v, τ + τ_ext).
         tau: the controller's torque after the torque limit, shape (N, nv) [N·m]; held between
             control updates.
@@ -39,6 +40,12 @@ class SimulationResult:
         dt: the integration (and sampling) step [s].
         control_dt: the control period [s], a multiple of ``dt``.
         joint_names: the names of the moving joints.
+        configuration: Pinocchio's configurations, shape (N, nq) (``nq == nv`` unless the arm
+            has continuous joints, whose configuration is (cos θ, sin θ)); what
+            :func:`pinarm.viz.record` and the arm's methods take. Defaults to ``q``.
+        position_units, velocity_units, effort_units: each joint's unit, shape (nv,)
+            (``"rad"``/``"m"``, ``"rad/s"``/``"m/s"``, ``"N·m"``/``"N"``; see
+            :attr:`pinarm.Arm.position_units`); empty when not known.
     """
 
     t: np.ndarray
@@ -60,8 +67,14 @@ class SimulationResult:
     dt: float = 0.0
     control_dt: float = 0.0
     joint_names: tuple[str, ...] = ()
+    configuration: np.ndarray | None = None
+    position_units: tuple[str, ...] = ()
+    velocity_units: tuple[str, ...] = ()
+    effort_units: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
+        if self.configuration is None:
+            object.__setattr__(self, "configuration", self.q)
         for value in self.__dict__.values():
             if isinstance(value, np.ndarray):
                 value.flags.writeable = False

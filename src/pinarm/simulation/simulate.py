@@ -170,8 +170,9 @@ def _result(arm: Arm, plan: Plan, r: Record, n: int, failure: Failure | None) ->
     def cut(x: np.ndarray | None) -> Any:
         return None if x is None else x[:n].copy()
 
-    q, q_ref = r.q[:n].copy(), r.q_ref[:n].copy()
-    e = arm.joint_error(q, q_ref)
+    configuration, q_ref = r.q[:n].copy(), r.q_ref[:n].copy()
+    e = arm.joint_error(configuration, q_ref)
+    q = arm.trajectory_angles(configuration)
     t_end = plan.n_steps * plan.dt
     message = (
         f"reached t = {t_end:g} s"
@@ -185,6 +186,8 @@ def _result(arm: Arm, plan: Plan, r: Record, n: int, failure: Failure | None) ->
         message=message, tau_cmd=cut(r.tau_cmd), tau_ext=cut(r.tau_ext),
         controller=plan.controller.name, integrator=plan.integrator, dt=plan.dt,
         control_dt=plan.dt * plan.ratio, joint_names=arm.joint_names,
+        configuration=configuration, position_units=arm.position_units,
+        velocity_units=arm.velocity_units, effort_units=arm.effort_units,
     )  # fmt: skip
 
 

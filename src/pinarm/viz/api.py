@@ -141,19 +141,31 @@ def _run(
         if q is not None:
             raise ConfigurationError("q: give either a result with .t and .q, or t and q, not both")
         result = trajectory_or_t
-        t, qs = trajectory(result.t, result.q, arm.nq)
+        configurations = getattr(result, "configuration", None)
+        t, qs = trajectory(result.t, _configurations(arm, result.q, configurations), arm.nq)
         if reference is None:
             reference = getattr(result, "q_ref", None)
         controller = getattr(result, "controller", None)
     else:
         if q is None:
             raise ConfigurationError("q: required when the second argument is an array of times")
-        t, qs = trajectory(trajectory_or_t, q, arm.nq)
+        t, qs = trajectory(trajectory_or_t, _configurations(arm, q, None), arm.nq)
         controller = None
     q_ref = None if reference is None or reference is False else _reference(arm, reference, t.size)
     if label is None:
         label = f"{arm.name}: {controller}" if controller else arm.name
     return Run(arm=arm, t=t, q=qs, q_ref=q_ref, label=label, tint=tint)
+
+
+def _configurations(arm: Arm, q: Any, configurations: Any) -> Any:
+    """Configurations (N, nq): ``configurations`` when given, else ``q``, whose rows of joint
+    positions (N, nv) become configurations when nq ≠ nv."""
+    if configurations is not None:
+        return configurations
+    rows = np.asarray(q, dtype=float)
+    if arm.nq != arm.nv and rows.ndim == 2 and rows.shape[1] == arm.nv:
+        return np.array([arm.configuration(r) for r in rows]).reshape(len(rows), arm.nq)
+    return q
 
 
 def _reference(arm: Arm, reference: npt.ArrayLike, n: int) -> np.ndarray:

@@ -1,0 +1,123 @@
+"""An arm of revolute, continuous, prismatic and fixed joints runs end to end, in its own units:
+simulate → step_info → viz.record → ``pinarm simulate`` → ``pinarm animate``."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import pinarm
+from mixed_arm import write_mixed_arm
+from pinarm.cli import main
+from pinarm.metrics import step_info
+
+TARGET = [0.4, 2.0, 0.15]
+"""Shoulder 0.4 rad, elbow 2 rad, slide 0.15 m (inside its 0 … 0.2 m)."""
+
+
+@pytest.fixture(scope="module")
+def arm(tmp_path_factory: pytest.TempPathFactory) -> pinarm.Arm:
+    return pinarm.load_arm(write_mixed_arm(tmp_path_factory.mktemp("mixed")))
+
+
+def test_the_arm_has_its_joint_types_and_units(arm: pinarm.Arm) -> None:
+    """nq = 4, nv = 3; units rad/rad/m, N·m/N·m/N; the fixed joint is no degree of freedom."""
+    assert (arm.nq, arm.nv) == (4, 3)
+    assert arm.joint_names == ("shoulder", "elbow", "slide")
+    assert arm.position_units == ("rad", "rad", "m")
+    assert arm.velocity_units == ("rad/s", "rad/s", "m/s")
+    assert arm.effort_units == ("N·m", "N·m", "N")
+
+
+def test_methods_take_joint_positions_or_configurations(arm: pinarm.Arm) -> None:
+    """M, g, RNEA and forward kinematics agree whether q is given as nv positions or as the nq
+    configuration; any other length is a ShapeError naming both."""
+    q = np.array([0.3, 2.5, 0.1])
+    c = arm.configuration(q)
+    assert c.shape == (4,)
+    np.testing.assert_array_equal(arm.mass_matrix(q), arm.mass_matrix(c))
+    np.testing.assert_array_equal(arm.gravity(q), arm.gravity(c))
+    np.testing.assert_array_equal(arm.end_effector_position(q), arm.end_effector_position(c))
+    v, a = np.array([0.1, -0.2, 0.3]), np.array([1.0, 0.5, -1.0])
+    np.testing.assert_array_equal(arm.inverse_dynamics(q, v, a), arm.inverse_dynamics(c, v, a))
+    np.testing.assert_allclose(arm.angles(c), q, atol=1e-15)
+    with pytest.raises(pinarm.ShapeError, match=r"configuration \(nq=4,\) or joint positions"):
+        arm.gravity([0.0, 0.0])
+
+
+def test_simulate_gives_joint_positions_and_step_info_works(arm: pinarm.Arm) -> None:
+    """result.q is (N, nv) joint positions reaching the target; result.configuration is (N, nq);
+    step_info takes result.q as it is."""
+    ctc = pinarm.ComputedTorquePD(arm, kp=100.0, kd=20.0)
+    result = pinarm.simulate(arm, ctc, pinarm.Step(TARGET), 2.0)
+    assert result.success
+    assert result.q.shape == (result.n_samples, 3)
+    assert result.configuration.shape == (result.n_samples, 4)
+    np.testing.assert_allclose(result.q[-1], TARGET, atol=1e-3)
+    assert result.position_units == ("rad", "rad", "m") and result.effort_units[2] == "N"
+    info = step_info(result.t, result.q, 0.0, TARGET)
+    assert len(info) == 3 and all(np.isfinite(i.settling_time) for i in info)
+    recording = pinarm.viz.record(arm, result, fps=30)
+    assert recording.frames > 1
+
+
+def test_pinarm_simulate_and_animate_run_with_the_right_units(
+    arm: pinarm.Arm, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """``pinarm simulate`` writes metrics.json with each joint's units and prints them in its
+    table; the default step target keeps the slide inside 0 … 0.2 m; ``pinarm animate`` writes
+    its page."""
+    urdf = str(arm.urdf_path)
+    out = tmp_path / "run"
+    assert main(["simulate", "--arm", urdf, "--controller", "ctc", "--duration", "1.5",
+                 "--out", str(out)]) == 0  # fmt: skip
+    table = capsys.readouterr().out
+    metrics = json.loads((out / "metrics.json").read_text())
+    assert metrics["units"]["joints"]["position"] == ["rad", "rad", "m"]
+    assert metrics["units"]["joints"]["effort"] == ["N*m", "N*m", "N"]
+    assert metrics["units"]["error"] == "rad or m"
+    assert "rad, N·m" in table and "m, N" in table
+    target = metrics["step_info"]
+    assert target[2] is not None  # the slide moved
+    lo, hi = arm.joint_limits()
+    assert lo[2] <= json.loads(json.dumps(metrics["setup"]["start"]))[2] <= hi[2]
+    page = tmp_path / "mixed.html"
+    assert main(["animate", "--arm", urdf, "--controller", "ctc", "--reference", "step",
+                 "--duration", "1", "--out", str(page)]) == 0  # fmt: skip
+    assert page.stat().st_size > 0
+
+
+def test_a_start_outside_the_limits_is_refused_naming_the_joint(
+    arm: pinarm.Arm, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """--start with the slide at 0.5 m (limit 0.2 m) is refused, naming the joint and the unit."""
+    argv = ["simulate", "--arm", str(arm.urdf_path), "--start", "0,0,0.5", "--out", str(tmp_path)]
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert "--start: joint 'slide' at 0.5 m is outside its limits [0, 0.2] m" in err
+
+
+def test_the_default_start_is_inside_kinovas_limits() -> None:
+    """Kinova's neutral pose is outside the limits of joints 2, 3 and 5: the CLI's default start
+    moves those joints inside, and its step target stays inside too."""
+    from pinarm.cli._shared import build_task
+
+    kinova = pinarm.load_arm("kinova")
+    task = build_task(kinova, "step")
+    lo, hi = kinova.joint_limits()
+    for pose in (task.start, task.reference.target):
+        assert np.all((lo <= pose) & (pose <= hi)), pose
+
+
+def test_pinarm_info_states_units_and_the_fixed_base(
+    arm: pinarm.Arm, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """``pinarm info`` shows the slide in m and N, q0 as 3 joint positions and the fixed base."""
+    assert main(["info", str(arm.urdf_path)]) == 0
+    out = capsys.readouterr().out
+    assert "m, N, m/s" in out and "rad, N·m, rad/s" in out
+    assert "fixed base: the root link 'base' is bolted to the world" in out
+    assert "q0 = [0. 0. 0.] [rad or m]" in out
