@@ -12,6 +12,7 @@ import pinocchio as pin
 from lxml import etree
 
 from pinarm.arm.arm import Arm
+from pinarm.arm.lock import Locked, locked_positions, reduce
 from pinarm.arm.meshes import drop_meshes_coal_rejects, drop_unloadable_meshes, resolve_meshes
 from pinarm.arm.native import call_parser, check_mass_matrix
 from pinarm.arm.robots import ROBOTS, default_urdf, example_robot_data_share, registry_path
@@ -27,6 +28,7 @@ def load_arm(
     package_dirs: PathLike | Sequence[PathLike] | None = None,
     gravity: float = 9.81,
     strict: bool = True,
+    locked: Locked | None = None,
 ) -> Arm:
     """Load a fixed-base arm from a URDF.
 
@@ -43,6 +45,10 @@ def load_arm(
             (a malformed visual is skipped with a :class:`~pinarm.errors.URDFWarning`). What
             makes the dynamics undefined (singular M, NaN, a massless moving subtree) is refused
             in both modes.
+        locked: joints to weld, each at a position [rad or m] (``{"panda_finger_joint1": 0.02}``)
+            or, given as names, at its neutral position: the arm is Pinocchio's reduced model
+            (``buildReducedModel``), without those degrees of freedom. A registry robot may lock
+            joints itself (``"panda_arm"`` is Panda with its fingers locked).
 
     Returns:
         The :class:`Arm`.
@@ -62,7 +68,7 @@ def load_arm(
         ('ee', [1.8, 0.0, 0.0])
     """
     g = _gravity(gravity)
-    path, ee_frame = _resolve_source(source)
+    path, ee_frame, preset = _resolve_source(source)
     try:
         data = path.read_bytes()
     except OSError as err:
@@ -71,7 +77,8 @@ def load_arm(
     dirs = _search_dirs(path, package_dirs)
     resolve_meshes(doc, dirs)
     drop_unloadable_meshes(doc)
-    return arm_from_document(doc, gravity=g, ee_frame=ee_frame, package_dirs=dirs)
+    lock = {**dict.fromkeys(preset), **locked_positions(locked)}
+    return arm_from_document(doc, gravity=g, ee_frame=ee_frame, package_dirs=dirs, locked=lock)
 
 
 def arm_from_document(
@@ -80,8 +87,10 @@ def arm_from_document(
     gravity: float = 9.81,
     ee_frame: str | None = None,
     package_dirs: Sequence[Path] = (),
+    locked: Locked | None = None,
 ) -> Arm:
-    """Build an :class:`Arm` from a parsed, checked URDF (see :func:`pinarm.arm.parse_urdf`)."""
+    """Build an :class:`Arm` from a parsed, checked URDF (see :func:`pinarm.arm.parse_urdf`);
+    ``locked`` as :func:`load_arm`'s."""
     xml = doc.to_string()
     model = call_parser(
         doc.path, "build the model", lambda: pin.buildModelFromXML(xml), strict=doc.strict
@@ -91,8 +100,19 @@ def arm_from_document(
     model.gravity.linear = np.array([0.0, 0.0, -gravity])
     check_mass_matrix(model, doc.path)
     dirs = [str(d) for d in package_dirs]
+    full, lock = model, locked_positions(locked)
+    if lock:
+        model, lock_ids, lock_q = reduce(full, lock)
+        model.name = doc.name
+        check_mass_matrix(model, doc.path)
 
     def load_geometry(m: pin.Model, geom_type: pin.GeometryType) -> pin.GeometryModel:
+        if lock:  # the geometry of the full model, reduced as the model was
+            geometry = _load_geometry(full, geom_type)
+            return pin.buildReducedModel(full, geometry, lock_ids, lock_q)[1]
+        return _load_geometry(m, geom_type)
+
+    def _load_geometry(m: pin.Model, geom_type: pin.GeometryType) -> pin.GeometryModel:
         def build(text: str) -> pin.GeometryModel:
             return call_parser(
                 doc.path,
@@ -146,9 +166,11 @@ def _gravity(gravity: float) -> float:
     return g
 
 
-def _resolve_source(source: PathLike | None) -> tuple[Path, str | None]:
+def _resolve_source(source: PathLike | None) -> tuple[Path, str | None, tuple[str, ...]]:
+    """The URDF file, its end-effector frame (``None``: the default) and the joints a registry
+    entry locks."""
     if source is None:
-        return default_urdf(), "ee"
+        return default_urdf(), "ee", ()
     if not isinstance(source, (str, os.PathLike)):
         raise ConfigurationError(
             f"source must be None, a path to a URDF file or a robot name, got {type(source).__name__}"
@@ -160,16 +182,16 @@ def _resolve_source(source: PathLike | None) -> tuple[Path, str | None]:
         )
     path = Path(text).expanduser()
     if path.is_file():
-        return path.resolve(), None
+        return path.resolve(), None, ()
     if path.is_dir():
         raise URDFError(path, "is a folder; give the path of the .urdf file inside it")
     looks_like_path = text.lower().endswith((".urdf", ".xml")) or os.sep in text or "/" in text
     if looks_like_path:
         raise URDFError(path, "no such file; check the path")
     if text.strip().lower() in ("two_link", "paper"):
-        return default_urdf(), "ee"
+        return default_urdf(), "ee", ()
     urdf, entry = registry_path(text)
-    return urdf, entry.ee_frame if entry.name in ROBOTS else None
+    return urdf, entry.ee_frame if entry.name in ROBOTS else None, entry.locked
 
 
 def _search_dirs(urdf: Path, extra: PathLike | Sequence[PathLike] | None) -> list[Path]:

@@ -20,12 +20,14 @@ class RobotEntry:
         subpath: the URDF's path below example-robot-data's ``robots`` folder.
         ee_frame: the end-effector frame.
         description: one line for listings.
+        locked: joints locked at their neutral position (see ``load_arm(locked=...)``).
     """
 
     name: str
     subpath: str
     ee_frame: str
     description: str
+    locked: tuple[str, ...] = ()
 
 
 ROBOTS: dict[str, RobotEntry] = {
@@ -35,6 +37,13 @@ ROBOTS: dict[str, RobotEntry] = {
         RobotEntry("ur5", "ur_description/urdf/ur5_robot.urdf", "tool0", "Universal Robots UR5"),
         RobotEntry("ur10", "ur_description/urdf/ur10_robot.urdf", "tool0", "Universal Robots UR10"),
         RobotEntry("panda", "panda_description/urdf/panda.urdf", "panda_hand", "Franka Panda"),
+        RobotEntry(
+            "panda_arm",
+            "panda_description/urdf/panda.urdf",
+            "panda_hand",
+            "Franka Panda, its fingers locked (7 DoF)",
+            ("panda_finger_joint1", "panda_finger_joint2"),
+        ),
         RobotEntry(
             "kinova",
             "kinova_description/robots/kinova.urdf",

@@ -81,6 +81,7 @@ CLI_WORDS = (
     ("package_dirs: ", "--package-dir: "),
     ("load it with strict=False", "load it with --no-strict"),
     ("(strict=False)", "(--no-strict)"),
+    ("locked: ", "--lock: "),
 )
 """(Python argument, CLI flag) pairs: the loader's messages name its arguments, the CLI its flags."""
 
@@ -108,8 +109,8 @@ def add_arm_flags(p: argparse.ArgumentParser, *, study: bool = False) -> None:
 
 
 def add_load_flags(p: argparse.ArgumentParser, *, study: bool = False) -> None:
-    """``--package-dir``, ``--gravity`` and ``--no-strict``, for a command that names its arm
-    otherwise."""
+    """``--package-dir``, ``--gravity``, ``--no-strict`` and ``--lock``, for a command that names
+    its arm otherwise."""
     p.add_argument(
         "--package-dir",
         action="append",
@@ -131,14 +132,42 @@ def add_load_flags(p: argparse.ArgumentParser, *, study: bool = False) -> None:
         help="load a URDF whose inertias are non-physical (triangle inequality, slightly "
         "negative moments) with a warning instead of refusing it; malformed visuals are skipped",
     )
+    p.add_argument(
+        "--lock",
+        action="append",
+        type=parse_lock,
+        default=None,
+        metavar="NAME[=VALUE]",
+        help="weld a joint at VALUE [rad or m] (default: its neutral position), repeatable; "
+        "e.g. --lock panda_finger_joint1=0.02",
+    )
 
 
 def load(args: argparse.Namespace) -> Any:
     """The arm the flags name (``--arm`` or ``pinarm info``'s SOURCE, ``--package-dir``,
-    ``--gravity``, ``--no-strict``)."""
+    ``--gravity``, ``--no-strict``, ``--lock``)."""
     return load_arm(
-        args.arm, package_dirs=args.package_dir, gravity=args.gravity, strict=args.strict
+        args.arm,
+        package_dirs=args.package_dir,
+        gravity=args.gravity,
+        strict=args.strict,
+        locked=dict(args.lock or []),
     )
+
+
+def parse_lock(text: str) -> tuple[str, float | None]:
+    """Parse ``--lock NAME`` or ``--lock NAME=VALUE``."""
+    name, sep, value = text.partition("=")
+    if not name.strip():
+        raise argparse.ArgumentTypeError(f"expected NAME or NAME=VALUE, got {text!r}")
+    if not sep:
+        return name.strip(), None
+    try:
+        return name.strip(), float(value)
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected NAME=VALUE with VALUE a number [rad or m], got {text!r}"
+        ) from None
 
 
 def add_controller_flag(p: argparse.ArgumentParser) -> None:
