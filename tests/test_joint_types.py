@@ -121,3 +121,24 @@ def test_pinarm_info_states_units_and_the_fixed_base(
     assert "m, N, m/s" in out and "rad, N·m, rad/s" in out
     assert "fixed base: the root link 'base' is bolted to the world" in out
     assert "q0 = [0. 0. 0.] [rad or m]" in out
+
+
+def test_joint_dynamics_are_read_from_the_urdf(arm: pinarm.Arm, tmp_path: Path) -> None:
+    """Arm.damping, Arm.friction and Arm.armature (nv,) hold <dynamics damping friction
+    armature>, 0 where absent; copies and locked arms keep them; ``pinarm info`` shows them."""
+    np.testing.assert_array_equal(arm.damping, [0.1, 0.0, 2.0])
+    np.testing.assert_array_equal(arm.friction, [0.05, 0.0, 0.0])
+    np.testing.assert_array_equal(arm.armature, [0.0, 0.0, 0.0])
+    text = Path(arm.urdf_path).read_text().replace('damping="2.0"', 'damping="2.0" armature="0.3"')
+    path = tmp_path / "armature.urdf"
+    path.write_text(text)
+    geared = pinarm.load_arm(path)
+    np.testing.assert_array_equal(geared.armature, [0.0, 0.0, 0.3])
+    np.testing.assert_array_equal(geared.with_payload(0.5).armature, [0.0, 0.0, 0.3])
+    locked = pinarm.load_arm(path, locked=["elbow"])
+    np.testing.assert_array_equal(locked.damping, [0.1, 2.0])
+    np.testing.assert_array_equal(locked.armature, [0.0, 0.3])
+    np.testing.assert_array_equal(geared.mass_matrix([0, 0, 0]), arm.mass_matrix([0, 0, 0]))
+    summary = pinarm.arm.arm_summary(geared)
+    assert [j["damping"] for j in summary["joints"]] == [0.1, 0.0, 2.0]
+    assert "armature" in pinarm.arm.format_summary(summary)

@@ -46,6 +46,15 @@ class Arm:
         joint_names: the names of the moving joints, in model order.
         ee_frame: the name of the end-effector frame.
         joint_axes: every moving joint's URDF type and axis, by name.
+        damping: each joint's viscous damping from the URDF's ``<dynamics damping>``, shape (nv,)
+            [N·m·s/rad, or N·s/m for a prismatic joint]; 0 where the file gives none.
+        friction: each joint's dry (Coulomb) friction from ``<dynamics friction>``, shape (nv,)
+            [N·m or N].
+        armature: each joint's reflected rotor inertia from ``<dynamics armature>`` (an
+            extension some tools write), shape (nv,) [kg·m² or kg].
+
+        The three are read and exposed, not applied: :meth:`mass_matrix`, the dynamics terms and
+        :func:`pinarm.simulate`'s plant do not include them.
         link_masses: the mass of every URDF link [kg], as read from the file, scaled by
             :meth:`with_scaled_masses`, with an entry ``"payload at FRAME"`` per
             :meth:`with_payload`.
@@ -66,6 +75,7 @@ class Arm:
         geometry_loader: GeometryLoader | None = None,
         link_masses: dict[str, float] | None = None,
         joint_axes: dict[str, tuple[str, tuple[float, float, float]]] | None = None,
+        armature: dict[str, float] | None = None,
     ) -> None:
         self.model = model
         self.data = model.createData()
@@ -79,6 +89,13 @@ class Arm:
         self._geometry: dict[str, pin.GeometryModel] = {}
         self.link_masses: dict[str, float] = dict(link_masses or {})
         self.joint_axes = dict(joint_axes or {})
+        self.damping = np.array(model.damping, dtype=float)
+        self.friction = np.array(model.friction, dtype=float)
+        self.armature = np.zeros(self.nv)
+        for name, value in (armature or {}).items():
+            if model.existJointName(name):
+                joint = model.joints[model.getJointId(name)]
+                self.armature[joint.idx_v : joint.idx_v + joint.nv] = value
         self.joint_kinds: tuple[str, ...] = units.joint_kinds(model)
         self.position_units = units.units(self.joint_kinds, "position")
         self.velocity_units = units.units(self.joint_kinds, "velocity")
@@ -409,6 +426,14 @@ class Arm:
             geometry_loader=self._geometry_loader,
             link_masses=link_masses,
             joint_axes=self.joint_axes,
+            armature=self._armature_by_joint(),
         )
         arm._geometry = self._geometry
         return arm
+
+    def _armature_by_joint(self) -> dict[str, float]:
+        return {
+            name: float(self.armature[joint.idx_v])
+            for name, joint in zip(self.joint_names, self.model.joints[1:], strict=True)
+            if joint.nv == 1
+        }

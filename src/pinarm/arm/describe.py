@@ -39,6 +39,9 @@ def arm_summary(arm: Arm) -> dict[str, Any]:
                 else _finite_or_none(arm.model.upperPositionLimit[sq]),
                 "effort": _finite_or_none(arm.model.effortLimit[sv]),
                 "velocity": _finite_or_none(arm.model.velocityLimit[sv]),
+                "damping": _finite_or_none(arm.damping[sv]),
+                "friction": _finite_or_none(arm.friction[sv]),
+                "armature": _finite_or_none(arm.armature[sv]),
                 "nq": int(joint.nq),
                 "nv": int(joint.nv),
                 "units": dict(UNITS[next(kinds)]) if joint.nv == 1 else None,
@@ -101,7 +104,9 @@ def format_summary(s: dict[str, Any]) -> str:
         "",
         "joints",
     ]
-    header = ("name", "type", "axis", "lower", "upper", "effort", "velocity", "units")
+    armature = any(j.get("armature") for j in s["joints"])
+    header = ("name", "type", "axis", "lower", "upper", "effort", "velocity", "damping",
+              "friction", *(("armature",) if armature else ()), "units")  # fmt: skip
     rows = [header] + [
         (
             j["name"],
@@ -111,6 +116,9 @@ def format_summary(s: dict[str, Any]) -> str:
             _fmt(j["upper"]),
             _fmt(j["effort"]),
             _fmt(j["velocity"]),
+            _fmt(j.get("damping")),
+            _fmt(j.get("friction")),
+            *((_fmt(j.get("armature")),) if armature else ()),
             _units(j["units"]),
         )
         for j in s["joints"]
@@ -118,7 +126,10 @@ def format_summary(s: dict[str, Any]) -> str:
     widths = [max(len(r[i]) for r in rows) for i in range(len(header))]
     for r in rows:
         lines.append("  " + "  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)).rstrip())
-    lines.append("  (units: of lower/upper, effort and velocity)")
+    lines.append(
+        "  (units: of lower/upper, effort and velocity; damping in effort·s per position unit "
+        "and friction in the effort unit, from <dynamics>, not applied by the simulator)"
+    )
     lines += ["", "links"]
     width = max([len(k["name"]) for k in s["links"]] + [4])
     for link in s["links"]:

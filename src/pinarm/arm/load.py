@@ -140,6 +140,7 @@ def arm_from_document(
         geometry_loader=load_geometry,
         link_masses=doc.link_masses,
         joint_axes=doc.joint_axes(),
+        armature=doc.joint_armature(),
     )
 
 

@@ -65,6 +65,15 @@ class URDFDocument:
                 out[joint.get("name", "")] = (jtype, (x, y, z))
         return out
 
+    def joint_armature(self) -> dict[str, float]:
+        """Every joint's ``<dynamics armature>`` [kg·m² or kg], where the file gives one."""
+        out: dict[str, float] = {}
+        for joint in self.root.findall("joint"):
+            dynamics = joint.find("dynamics")
+            if dynamics is not None and dynamics.get("armature") is not None:
+                out[joint.get("name", "")] = float(dynamics.get("armature", "0"))
+        return out
+
     def to_string(self) -> str:
         """The (possibly rewritten) XML as text, for Pinocchio's parser."""
         return etree.tostring(self.root, encoding="unicode")

@@ -28,7 +28,7 @@ SHAPES: dict[str, tuple[str, ...]] = {
 """The geometry elements and their required attributes."""
 
 OPTIONAL_NUMBERS: dict[str, tuple[str, ...]] = {
-    "dynamics": ("damping", "friction"),
+    "dynamics": ("damping", "friction", "armature"),
     "safety_controller": ("soft_lower_limit", "soft_upper_limit", "k_position", "k_velocity"),
     "calibration": ("rising", "falling"),
     "mimic": ("multiplier", "offset"),
