@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 import os
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
@@ -15,6 +15,7 @@ from pinarm.arm.arm import Arm
 from pinarm.arm.lock import Locked, locked_positions, reduce
 from pinarm.arm.meshes import drop_meshes_coal_rejects, drop_unloadable_meshes, resolve_meshes
 from pinarm.arm.native import call_parser, check_mass_matrix
+from pinarm.arm.packages import PackageMap, ancestors, ros_package_path
 from pinarm.arm.robots import ROBOTS, default_urdf, example_robot_data_share, registry_path
 from pinarm.arm.urdf import URDFDocument, parse_urdf
 from pinarm.errors import ConfigurationError, URDFError
@@ -25,7 +26,7 @@ PathLike = str | os.PathLike[str]
 def load_arm(
     source: PathLike | None = None,
     *,
-    package_dirs: PathLike | Sequence[PathLike] | None = None,
+    package_dirs: PathLike | Sequence[PathLike] | Mapping[str, PathLike] | None = None,
     gravity: float = 9.81,
     strict: bool = True,
     locked: Locked | None = None,
@@ -36,8 +37,11 @@ def load_arm(
         source: ``None`` for the paper's two-link arm (``urdf/two_link.urdf``); a path to a URDF
             file; or the name of a robot shipped by example-robot-data (``"ur5"``, ``"panda"``, …,
             see :func:`pinarm.robot_names`).
-        package_dirs: extra folders in which ``package://`` and relative mesh paths are resolved,
-            after the URDF's folder and its parents and example-robot-data's share folder.
+        package_dirs: where ``package://PKG/...`` and relative mesh paths are resolved: folders
+            to search (a package is a folder whose ``package.xml`` names it, see
+            :mod:`pinarm.arm.packages`), or a mapping ``{"PKG": folder}``. Also searched: the
+            package above the URDF (at most 6 levels up, never past the home folder),
+            ``ROS_PACKAGE_PATH`` and example-robot-data's share folder.
         gravity: magnitude of gravity [m/s²], pointing along −z (the paper uses 9.8).
         strict: refuse non-physical inertias (triangle inequality, negative principal moments)
             and malformed visuals. With ``False`` such a file loads, with a
@@ -74,8 +78,8 @@ def load_arm(
     except OSError as err:
         raise URDFError(path, f"cannot read the file: {err.strerror or err}") from err
     doc = parse_urdf(data, path, strict=strict)
-    dirs = _search_dirs(path, package_dirs)
-    resolve_meshes(doc, dirs)
+    dirs, packages = _search_dirs(path, package_dirs)
+    resolve_meshes(doc, dirs, packages)
     drop_unloadable_meshes(doc)
     lock = {**dict.fromkeys(preset), **locked_positions(locked)}
     return arm_from_document(doc, gravity=g, ee_frame=ee_frame, package_dirs=dirs, locked=lock)
@@ -195,18 +199,25 @@ def _resolve_source(source: PathLike | None) -> tuple[Path, str | None, tuple[st
     return urdf, entry.ee_frame if entry.name in ROBOTS else None, entry.locked
 
 
-def _search_dirs(urdf: Path, extra: PathLike | Sequence[PathLike] | None) -> list[Path]:
-    dirs: list[Path] = []
-    folder = urdf.parent
-    dirs.extend([folder, *folder.parents])
-    share = example_robot_data_share()
-    if share is not None:
-        dirs.append(share)
-    if isinstance(extra, (str, os.PathLike)):
+def _search_dirs(
+    urdf: Path, extra: PathLike | Sequence[PathLike] | Mapping[str, PathLike] | None
+) -> tuple[list[Path], PackageMap]:
+    """The folders mesh names are resolved in, and the package map (:mod:`pinarm.arm.packages`)."""
+    explicit: dict[str, Path] = {}
+    if isinstance(extra, Mapping):
+        explicit = {str(k): _folder(v) for k, v in extra.items()}
+        extra = list(explicit.values())
+    elif isinstance(extra, (str, os.PathLike)):
         extra = [extra]
-    for d in extra or ():
-        p = Path(os.fspath(d)).expanduser()
-        if not p.is_dir():
-            raise ConfigurationError(f"package_dirs: {p} is not a folder")
-        dirs.append(p.resolve())
-    return list(dict.fromkeys(dirs))
+    given = [_folder(d) for d in extra or ()]
+    share = example_robot_data_share()
+    roots = [*given, *ros_package_path(), *([share] if share is not None else [])]
+    dirs = list(dict.fromkeys([*ancestors(urdf.parent), *roots]))
+    return dirs, PackageMap(urdf.parent, explicit, roots)
+
+
+def _folder(d: PathLike) -> Path:
+    p = Path(os.fspath(d)).expanduser()
+    if not p.is_dir():
+        raise ConfigurationError(f"package_dirs: {p} is not a folder")
+    return p.resolve()

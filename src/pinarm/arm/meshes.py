@@ -19,6 +19,7 @@ from urllib.parse import unquote, urlparse
 import numpy as np
 from lxml import etree
 
+from pinarm.arm.packages import PackageMap
 from pinarm.arm.urdf import URDFDocument
 from pinarm.errors import MeshLoadWarning, MeshNotFoundWarning
 
@@ -30,11 +31,14 @@ MESH_SUFFIXES = frozenset(
 """Suffixes of formats that assimp (Pinocchio's mesh reader, through coal) can read."""
 
 
-def resolve_meshes(doc: URDFDocument, search_dirs: Sequence[Path]) -> list[Path]:
+def resolve_meshes(
+    doc: URDFDocument, search_dirs: Sequence[Path], packages: PackageMap | None = None
+) -> list[Path]:
     """Rewrite every ``<mesh filename>`` to an absolute path; drop geometry whose mesh is missing.
 
-    ``package://PKG/REST`` resolves to ``D/PKG/REST`` (or ``D/REST`` when ``D`` is named ``PKG``)
-    for each search folder ``D``; a relative name resolves against the URDF's folder, then its
+    ``package://PKG/REST`` resolves to ``REST`` in the folder of package PKG
+    (:class:`~pinarm.arm.packages.PackageMap`), or else to ``D/PKG/REST`` (or ``D/REST`` when
+    ``D`` is named ``PKG``) for each search folder ``D``; a relative name resolves against the URDF's folder, then its
     parents and the search folders. A mesh that cannot be found is reported by a
     :class:`MeshNotFoundWarning` naming the file and the folders searched, and its ``<visual>`` or
     ``<collision>`` is removed, so the model still loads for dynamics.
@@ -42,21 +46,23 @@ def resolve_meshes(doc: URDFDocument, search_dirs: Sequence[Path]) -> list[Path]
     Args:
         doc: the parsed URDF (modified in place).
         search_dirs: folders to search, in order.
+        packages: where packages are (default: looked for under ``search_dirs``).
 
     Returns:
         The folders searched, for messages.
     """
     dirs = [Path(d) for d in search_dirs]
+    packages = packages if packages is not None else PackageMap(None, roots=dirs)
     for mesh in list(doc.root.iter("mesh")):
         filename = mesh.get("filename") or ""
-        found = _find_mesh(filename, dirs)
+        found = _find_mesh(filename, dirs, packages)
         if found is not None:
             mesh.set("filename", str(found))
             continue
         drop_geometry(
             doc.path,
             mesh,
-            f"not found (searched {', '.join(str(d) for d in dirs) or 'nowhere'}); the model "
+            f"not found (searched {', '.join(str(d) for d in _searched(dirs, packages)) or 'nowhere'}); the model "
             "loads for dynamics, this geometry is skipped. Pass package_dirs=[...] with the "
             "folder that holds it.",
             MeshNotFoundWarning,
@@ -136,17 +142,15 @@ def drop_geometry(
         owner.remove(element)
 
 
-def _find_mesh(filename: str, dirs: Sequence[Path]) -> Path | None:
+def _searched(dirs: Sequence[Path], packages: PackageMap) -> list[Path]:
+    return list(dict.fromkeys([*packages.searched, *dirs]))
+
+
+def _find_mesh(filename: str, dirs: Sequence[Path], packages: PackageMap) -> Path | None:
     if not filename:
         return None
     if filename.startswith("package://"):
-        rest = filename[len("package://") :]
-        package, _, sub = rest.partition("/")
-        for d in dirs:
-            for candidate in (d / package / sub, d / sub if d.name == package else None):
-                if candidate is not None and candidate.is_file():
-                    return candidate.resolve()
-        return None
+        return packages.resolve(filename)
     if filename.startswith("file://"):
         candidate = Path(unquote(urlparse(filename).path))
         return candidate.resolve() if candidate.is_file() else None
