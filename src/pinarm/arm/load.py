@@ -6,6 +6,7 @@ import math
 import os
 from collections.abc import Mapping, Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pinocchio as pin
@@ -18,6 +19,7 @@ from pinarm.arm.native import call_parser, check_mass_matrix
 from pinarm.arm.packages import PackageMap, ancestors, ros_package_path
 from pinarm.arm.robots import ROBOTS, default_urdf, example_robot_data_share, registry_path
 from pinarm.arm.urdf import URDFDocument, parse_urdf
+from pinarm.arm.xacro_expand import expand_xacro, is_xacro
 from pinarm.errors import ConfigurationError, URDFError
 
 PathLike = str | os.PathLike[str]
@@ -30,6 +32,7 @@ def load_arm(
     gravity: float = 9.81,
     strict: bool = True,
     locked: Locked | None = None,
+    xacro_args: Mapping[str, Any] | None = None,
 ) -> Arm:
     """Load a fixed-base arm from a URDF.
 
@@ -53,6 +56,9 @@ def load_arm(
             or, given as names, at its neutral position: the arm is Pinocchio's reduced model
             (``buildReducedModel``), without those degrees of freedom. A registry robot may lock
             joints itself (``"panda_arm"`` is Panda with its fingers locked).
+        xacro_args: arguments of a ``.xacro`` source (``{"arm_id": "fr3"}``), which is expanded
+            without ROS by the ``xacro`` package (``pip install 'pinarm[xacro]'``), its
+            ``$(find PKG)`` resolved like ``package://`` paths.
 
     Returns:
         The :class:`Arm`.
@@ -73,12 +79,15 @@ def load_arm(
     """
     g = _gravity(gravity)
     path, ee_frame, preset = _resolve_source(source)
-    try:
-        data = path.read_bytes()
-    except OSError as err:
-        raise URDFError(path, f"cannot read the file: {err.strerror or err}") from err
-    doc = parse_urdf(data, path, strict=strict)
     dirs, packages = _search_dirs(path, package_dirs)
+    if is_xacro(path):
+        data = expand_xacro(path, xacro_args, packages)
+    else:
+        try:
+            data = path.read_bytes()
+        except OSError as err:
+            raise URDFError(path, f"cannot read the file: {err.strerror or err}") from err
+    doc = parse_urdf(data, path, strict=strict)
     resolve_meshes(doc, dirs, packages)
     drop_unloadable_meshes(doc)
     lock = {**dict.fromkeys(preset), **locked_positions(locked)}
@@ -190,7 +199,9 @@ def _resolve_source(source: PathLike | None) -> tuple[Path, str | None, tuple[st
         return path.resolve(), None, ()
     if path.is_dir():
         raise URDFError(path, "is a folder; give the path of the .urdf file inside it")
-    looks_like_path = text.lower().endswith((".urdf", ".xml")) or os.sep in text or "/" in text
+    looks_like_path = (
+        text.lower().endswith((".urdf", ".xml", ".xacro")) or os.sep in text or "/" in text
+    )
     if looks_like_path:
         raise URDFError(path, "no such file; check the path")
     if text.strip().lower() in ("two_link", "paper"):
