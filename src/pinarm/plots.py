@@ -22,6 +22,9 @@ FIGURES = ("tracking", "error", "torque")
 def write_plots(result: SimulationResult, out: Path, title: str) -> list[Path]:
     """Write tracking.png (q and q_ref), error.png (e) and torque.png (τ), one panel per joint.
 
+    Each panel's axis is labelled in its joint's units: rad and N·m for a revolute or continuous
+    joint, m and N for a prismatic one (``result.position_units``, ``result.effort_units``).
+
     Args:
         result: the run.
         out: an existing folder to write the figures to.
@@ -43,13 +46,14 @@ def write_plots(result: SimulationResult, out: Path, title: str) -> list[Path]:
         "e": {"color": color},
         "τ": {"color": color},
     }
-    angles = result.q_ref + result.e  # the measured angles, also for continuous joints
-    panels = {
-        "tracking": ("q [rad]", [(angles, "q"), (result.q_ref, "q_ref")]),
-        "error": ("e = q − q_ref [rad]", [(result.e, "e")]),
-        "torque": ("τ [N·m]", [(result.tau, "τ")]),
-    }
     nv = result.e.shape[1]
+    position = result.position_units or ("rad",) * nv
+    effort = result.effort_units or ("N·m",) * nv
+    panels = {
+        "tracking": (lambda j: f"q [{position[j]}]", [(result.q, "q"), (result.q_ref, "q_ref")]),
+        "error": (lambda j: f"e = q − q_ref [{position[j]}]", [(result.e, "e")]),
+        "torque": (lambda j: f"τ [{effort[j]}]", [(result.tau, "τ")]),
+    }
     paths = []
     for name in FIGURES:
         ylabel, curves = panels[name]
@@ -59,7 +63,7 @@ def write_plots(result: SimulationResult, out: Path, title: str) -> list[Path]:
             for data, label in curves:
                 ax.plot(result.t, data[:, j], label=label, **{"lw": 1.2, **looks[label]})
             ax.set_ylabel(
-                f"{result.joint_names[j] if j < len(result.joint_names) else j}\n{ylabel}",
+                f"{result.joint_names[j] if j < len(result.joint_names) else j}\n{ylabel(j)}",
                 fontsize=8,
             )
             ax.grid(alpha=0.3)

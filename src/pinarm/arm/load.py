@@ -3,8 +3,9 @@
 from __future__ import annotations
 
 import os
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pinocchio as pin
@@ -12,10 +13,13 @@ from lxml import etree
 
 from pinarm.arm.arm import Arm
 from pinarm.arm.guard import MAX_GRAVITY, audit_model, check_file
+from pinarm.arm.lock import Locked, locked_positions, reduce
 from pinarm.arm.meshes import drop_meshes_coal_rejects, drop_unloadable_meshes, resolve_meshes
 from pinarm.arm.native import call_parser, check_mass_matrix
+from pinarm.arm.packages import PackageMap, ancestors, ros_package_path
 from pinarm.arm.robots import ROBOTS, default_urdf, example_robot_data_share, registry_path
 from pinarm.arm.urdf import URDFDocument, parse_urdf
+from pinarm.arm.xacro_expand import expand_xacro, is_xacro
 from pinarm.errors import ConfigurationError, URDFError
 
 PathLike = str | os.PathLike[str]
@@ -24,8 +28,11 @@ PathLike = str | os.PathLike[str]
 def load_arm(
     source: PathLike | None = None,
     *,
-    package_dirs: PathLike | Sequence[PathLike] | None = None,
+    package_dirs: PathLike | Sequence[PathLike] | Mapping[str, PathLike] | None = None,
     gravity: float = 9.81,
+    strict: bool = True,
+    locked: Locked | None = None,
+    xacro_args: Mapping[str, Any] | None = None,
 ) -> Arm:
     """Load a fixed-base arm from a URDF.
 
@@ -33,9 +40,25 @@ def load_arm(
         source: ``None`` for the paper's two-link arm (``urdf/two_link.urdf``); a path to a URDF
             file; or the name of a robot shipped by example-robot-data (``"ur5"``, ``"panda"``, …,
             see :func:`pinarm.robot_names`).
-        package_dirs: extra folders in which ``package://`` and relative mesh paths are resolved,
-            after the URDF's folder and its parents and example-robot-data's share folder.
+        package_dirs: where ``package://PKG/...`` and relative mesh paths are resolved: folders
+            to search (a package is a folder whose ``package.xml`` names it, see
+            :mod:`pinarm.arm.packages`), or a mapping ``{"PKG": folder}``. Also searched: the
+            package above the URDF (at most 6 levels up, never past the home folder),
+            ``ROS_PACKAGE_PATH`` and example-robot-data's share folder.
         gravity: magnitude of gravity [m/s²], pointing along −z (the paper uses 9.8).
+        strict: refuse non-physical inertias (triangle inequality, negative principal moments)
+            and malformed visuals. With ``False`` such a file loads, with a
+            :class:`~pinarm.errors.PhysicsWarning` naming the link and the size of the violation
+            (a malformed visual is skipped with a :class:`~pinarm.errors.URDFWarning`). What
+            makes the dynamics undefined (singular M, NaN, a massless moving subtree) is refused
+            in both modes.
+        locked: joints to weld, each at a position [rad or m] (``{"panda_finger_joint1": 0.02}``)
+            or, given as names, at its neutral position: the arm is Pinocchio's reduced model
+            (``buildReducedModel``), without those degrees of freedom. A registry robot may lock
+            joints itself (``"panda_arm"`` is Panda with its fingers locked).
+        xacro_args: arguments of a ``.xacro`` source (``{"arm_id": "fr3"}``), which is expanded
+            without ROS by the ``xacro`` package (``pip install 'pinarm[xacro]'``), its
+            ``$(find PKG)`` resolved like ``package://`` paths.
 
     Returns:
         The :class:`Arm`.
@@ -55,17 +78,21 @@ def load_arm(
         ('ee', [1.8, 0.0, 0.0])
     """
     g = _gravity(gravity)
-    path, ee_frame = _resolve_source(source)
+    path, ee_frame, preset = _resolve_source(source)
     check_file(path)
-    try:
-        data = path.read_bytes()
-    except OSError as err:
-        raise URDFError(path, f"cannot read the file: {err.strerror or err}") from err
-    doc = parse_urdf(data, path)
-    dirs = _search_dirs(path, package_dirs)
-    resolve_meshes(doc, dirs)
+    dirs, packages = _search_dirs(path, package_dirs)
+    if is_xacro(path):
+        data = expand_xacro(path, xacro_args, packages)
+    else:
+        try:
+            data = path.read_bytes()
+        except OSError as err:
+            raise URDFError(path, f"cannot read the file: {err.strerror or err}") from err
+    doc = parse_urdf(data, path, strict=strict)
+    resolve_meshes(doc, dirs, packages)
     drop_unloadable_meshes(doc)
-    return arm_from_document(doc, gravity=g, ee_frame=ee_frame, package_dirs=dirs)
+    lock = {**dict.fromkeys(preset), **locked_positions(locked)}
+    return arm_from_document(doc, gravity=g, ee_frame=ee_frame, package_dirs=dirs, locked=lock)
 
 
 def arm_from_document(
@@ -74,14 +101,26 @@ def arm_from_document(
     gravity: float = 9.81,
     ee_frame: str | None = None,
     package_dirs: Sequence[Path] = (),
+    locked: Locked | None = None,
 ) -> Arm:
-    """Build an :class:`Arm` from a parsed, checked URDF (see :func:`pinarm.arm.parse_urdf`)."""
+    """Build an :class:`Arm` from a parsed, checked URDF (see :func:`pinarm.arm.parse_urdf`);
+    ``locked`` as :func:`load_arm`'s."""
     xml = doc.to_string()
-    model = call_parser(doc.path, "build the model", lambda: pin.buildModelFromXML(xml))
+    model = call_parser(
+        doc.path, "build the model", lambda: pin.buildModelFromXML(xml), strict=doc.strict
+    )
     audit_model(model, doc)
     model.name = doc.name
+    _remove_limits(model, doc.unlimited)
     model.gravity.linear = np.array([0.0, 0.0, -gravity])
     check_mass_matrix(model, doc.path)
+    full, lock = model, locked_positions(locked)
+    lock_ids: list[int] = []
+    lock_q = None
+    if lock:
+        model, lock_ids, lock_q = reduce(full, lock)
+        model.name = doc.name
+        check_mass_matrix(model, doc.path)
     if ee_frame is not None and not any(f.name == ee_frame for f in model.frames):
         ee_frame = None
     return Arm(
@@ -89,9 +128,18 @@ def arm_from_document(
         name=doc.name,
         urdf_path=doc.path if doc.path != "<string>" else None,
         ee_frame=ee_frame,
-        geometry_loader=GeometryBuilder(xml, doc.path, [str(d) for d in package_dirs]),
+        geometry_loader=GeometryBuilder(
+            xml,
+            doc.path,
+            [str(d) for d in package_dirs],
+            strict=doc.strict,
+            full=full if lock else None,
+            lock_ids=lock_ids,
+            lock_q=lock_q,
+        ),
         link_masses=doc.link_masses,
         joint_axes=doc.joint_axes(),
+        armature=doc.joint_armature(),
     )
 
 
@@ -103,14 +151,37 @@ class GeometryBuilder:
         xml: the checked URDF text.
         path: the URDF's path (for messages), or ``"<string>"``.
         package_dirs: the folders meshes are resolved in.
+        strict: :func:`load_arm`'s ``strict`` (how the parser's complaints are taken).
+        full: for a locked arm, the model before locking; its geometry is built and reduced as
+            the model was (``lock_ids``, ``lock_q``: :func:`pinarm.arm.lock.reduce`'s).
     """
 
-    def __init__(self, xml: str, path: str, package_dirs: Sequence[str]) -> None:
+    def __init__(
+        self,
+        xml: str,
+        path: str,
+        package_dirs: Sequence[str],
+        *,
+        strict: bool = True,
+        full: pin.Model | None = None,
+        lock_ids: Sequence[int] = (),
+        lock_q: np.ndarray | None = None,
+    ) -> None:
         self.xml = xml
         self.path = path
         self.package_dirs = list(package_dirs)
+        self.strict = strict
+        self.full = full
+        self.lock_ids = list(lock_ids)
+        self.lock_q = lock_q
 
     def __call__(self, m: pin.Model, geom_type: pin.GeometryType) -> pin.GeometryModel:
+        if self.full is not None:  # the geometry of the full model, reduced as the model was
+            geometry = self._build(self.full, geom_type)
+            return pin.buildReducedModel(self.full, geometry, self.lock_ids, self.lock_q)[1]
+        return self._build(m, geom_type)
+
+    def _build(self, m: pin.Model, geom_type: pin.GeometryType) -> pin.GeometryModel:
         def build(text: str) -> pin.GeometryModel:
             return call_parser(
                 self.path,
@@ -118,6 +189,7 @@ class GeometryBuilder:
                 lambda: pin.buildGeomFromUrdfString(
                     m, text, geom_type, package_dirs=self.package_dirs
                 ),
+                strict=self.strict,
             )
 
         try:
@@ -128,6 +200,17 @@ class GeometryBuilder:
             if not drop_meshes_coal_rejects(root, self.path, element):
                 raise
             return build(etree.tostring(root, encoding="unicode"))
+
+
+def _remove_limits(model: pin.Model, joints: Sequence[str]) -> None:
+    """Set the position limits of ``joints`` to ±inf (their URDF limits read as "no limit")."""
+    lower, upper = model.lowerPositionLimit.copy(), model.upperPositionLimit.copy()
+    for name in joints:
+        if model.existJointName(name):
+            joint = model.joints[model.getJointId(name)]
+            sl = slice(joint.idx_q, joint.idx_q + joint.nq)
+            lower[sl], upper[sl] = -np.inf, np.inf
+    model.lowerPositionLimit, model.upperPositionLimit = lower, upper
 
 
 def _gravity(gravity: float) -> float:
@@ -143,9 +226,11 @@ def _gravity(gravity: float) -> float:
     return g
 
 
-def _resolve_source(source: PathLike | None) -> tuple[Path, str | None]:
+def _resolve_source(source: PathLike | None) -> tuple[Path, str | None, tuple[str, ...]]:
+    """The URDF file, its end-effector frame (``None``: the default) and the joints a registry
+    entry locks."""
     if source is None:
-        return default_urdf(), "ee"
+        return default_urdf(), "ee", ()
     if not isinstance(source, (str, os.PathLike)):
         raise ConfigurationError(
             f"source must be None, a path to a URDF file or a robot name, got {type(source).__name__}"
@@ -157,30 +242,39 @@ def _resolve_source(source: PathLike | None) -> tuple[Path, str | None]:
         )
     path = Path(text).expanduser()
     if path.is_file():
-        return path.resolve(), None
+        return path.resolve(), None, ()
     if path.is_dir():
         raise URDFError(path, "is a folder; give the path of the .urdf file inside it")
-    looks_like_path = text.lower().endswith((".urdf", ".xml")) or os.sep in text or "/" in text
+    looks_like_path = (
+        text.lower().endswith((".urdf", ".xml", ".xacro")) or os.sep in text or "/" in text
+    )
     if looks_like_path:
         raise URDFError(path, "no such file; check the path")
     if text.strip().lower() in ("two_link", "paper"):
-        return default_urdf(), "ee"
+        return default_urdf(), "ee", ()
     urdf, entry = registry_path(text)
-    return urdf, entry.ee_frame if entry.name in ROBOTS else None
+    return urdf, entry.ee_frame if entry.name in ROBOTS else None, entry.locked
 
 
-def _search_dirs(urdf: Path, extra: PathLike | Sequence[PathLike] | None) -> list[Path]:
-    dirs: list[Path] = []
-    folder = urdf.parent
-    dirs.extend([folder, *folder.parents])
-    share = example_robot_data_share()
-    if share is not None:
-        dirs.append(share)
-    if isinstance(extra, (str, os.PathLike)):
+def _search_dirs(
+    urdf: Path, extra: PathLike | Sequence[PathLike] | Mapping[str, PathLike] | None
+) -> tuple[list[Path], PackageMap]:
+    """The folders mesh names are resolved in, and the package map (:mod:`pinarm.arm.packages`)."""
+    explicit: dict[str, Path] = {}
+    if isinstance(extra, Mapping):
+        explicit = {str(k): _folder(v) for k, v in extra.items()}
+        extra = list(explicit.values())
+    elif isinstance(extra, (str, os.PathLike)):
         extra = [extra]
-    for d in extra or ():
-        p = Path(os.fspath(d)).expanduser()
-        if not p.is_dir():
-            raise ConfigurationError(f"package_dirs: {p} is not a folder")
-        dirs.append(p.resolve())
-    return list(dict.fromkeys(dirs))
+    given = [_folder(d) for d in extra or ()]
+    share = example_robot_data_share()
+    roots = [*given, *ros_package_path(), *([share] if share is not None else [])]
+    dirs = list(dict.fromkeys([*ancestors(urdf.parent), *roots]))
+    return dirs, PackageMap(urdf.parent, explicit, roots)
+
+
+def _folder(d: PathLike) -> Path:
+    p = Path(os.fspath(d)).expanduser()
+    if not p.is_dir():
+        raise ConfigurationError(f"package_dirs: {p} is not a folder")
+    return p.resolve()

@@ -80,6 +80,9 @@ class CommandParser(argparse.ArgumentParser):
 CLI_WORDS = (
     ("package_dirs=[...]", "--package-dir DIR"),
     ("package_dirs: ", "--package-dir: "),
+    ("load it with strict=False", "load it with --no-strict"),
+    ("(strict=False)", "(--no-strict)"),
+    ("locked: ", "--lock: "),
 )
 """(Python argument, CLI flag) pairs: the loader's messages name its arguments, the CLI its flags."""
 
@@ -107,7 +110,8 @@ def add_arm_flags(p: argparse.ArgumentParser, *, study: bool = False) -> None:
 
 
 def add_load_flags(p: argparse.ArgumentParser, *, study: bool = False) -> None:
-    """``--package-dir`` and ``--gravity``, for a command that names its arm otherwise."""
+    """``--package-dir``, ``--gravity``, ``--no-strict`` and ``--lock``, for a command that names
+    its arm otherwise."""
     p.add_argument(
         "--package-dir",
         action="append",
@@ -121,12 +125,50 @@ def add_load_flags(p: argparse.ArgumentParser, *, study: bool = False) -> None:
         default=STUDY_GRAVITY if study else default_of(load_arm, "gravity"),
         help=f"gravity [m/s²] (default %(default)s, {'the study' if study else 'load_arm'}'s)",
     )
+    p.add_argument(
+        "--no-strict",
+        dest="strict",
+        action="store_false",
+        default=default_of(load_arm, "strict"),
+        help="load a URDF whose inertias are non-physical (triangle inequality, slightly "
+        "negative moments) with a warning instead of refusing it; malformed visuals are skipped",
+    )
+    p.add_argument(
+        "--lock",
+        action="append",
+        type=parse_lock,
+        default=None,
+        metavar="NAME[=VALUE]",
+        help="weld a joint at VALUE [rad or m] (default: its neutral position), repeatable; "
+        "e.g. --lock panda_finger_joint1=0.02",
+    )
 
 
 def load(args: argparse.Namespace) -> Any:
     """The arm the flags name (``--arm`` or ``pinarm info``'s SOURCE, ``--package-dir``,
-    ``--gravity``)."""
-    return load_arm(args.arm, package_dirs=args.package_dir, gravity=args.gravity)
+    ``--gravity``, ``--no-strict``, ``--lock``)."""
+    return load_arm(
+        args.arm,
+        package_dirs=args.package_dir,
+        gravity=args.gravity,
+        strict=args.strict,
+        locked=dict(args.lock or []),
+    )
+
+
+def parse_lock(text: str) -> tuple[str, float | None]:
+    """Parse ``--lock NAME`` or ``--lock NAME=VALUE``."""
+    name, sep, value = text.partition("=")
+    if not name.strip():
+        raise argparse.ArgumentTypeError(f"expected NAME or NAME=VALUE, got {text!r}")
+    if not sep:
+        return name.strip(), None
+    try:
+        return name.strip(), float(value)
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected NAME=VALUE with VALUE a number [rad or m], got {text!r}"
+        ) from None
 
 
 class Given(argparse.Action):
@@ -334,7 +376,8 @@ SETTLE_TIME = 1.0
 """Pick-and-place runs this long [s] after the task ends when no duration is given."""
 
 SWING = 0.5
-"""The default step [rad]: + on even joints, − on odd ones."""
+"""The default step [rad, or m for a prismatic joint]: + on even joints, − on odd ones (then
+kept inside the limits)."""
 
 
 class Task(NamedTuple):
@@ -369,9 +412,12 @@ def build_task(
 ) -> Task:
     """The task of ``pinarm simulate`` and ``pinarm animate`` (the defaults of their flags).
 
-    The arm starts at rest at ``start`` (default neutral); the step target (and the pick pose) is
-    ``start`` + :data:`SWING` on even joints and − :data:`SWING` on odd ones, kept 10 % of the
-    range inside the limits (:meth:`~pinarm.Arm.tangent_limits`); the place pose mirrors it.
+    The arm starts at rest at ``start`` (default neutral, a joint whose neutral position is
+    outside its limits moved 10 % of its range inside them; a ``start`` outside the limits is
+    refused, naming the joint); the step target (and the pick pose) is ``start`` + :data:`SWING`
+    on even joints and − :data:`SWING` on odd ones, kept 10 % of the range inside the limits
+    (:meth:`~pinarm.Arm.joint_limits`); the place pose mirrors it. Poses are joint positions
+    [rad or m per joint].
 
     Args:
         arm: the arm.
@@ -386,7 +432,7 @@ def build_task(
         raise ConfigurationError(
             f"--reference: expected one of {', '.join(REFERENCES)}, got {reference_kind!r}"
         )
-    home = _pose(arm, start, np.zeros(arm.nv), "start")
+    home = _check_inside_limits(arm, _pose(arm, start, _default_start(arm), "start"), "start")
     swing = SWING * np.where(np.arange(arm.nv) % 2 == 0, 1.0, -1.0)
     pick = _pose(arm, target, _inside_limits(arm, home + swing), "target")
     reference: Step | Sinusoid | PickAndPlace
@@ -430,6 +476,30 @@ gain rules, the metrics and the plots stay finite well beyond any real joint's r
 
 
 def _inside_limits(arm: Any, pose: np.ndarray) -> np.ndarray:
-    lo, hi = arm.tangent_limits()
-    margin = 0.1 * (hi - lo)
+    """``pose`` clipped to 10 % of each joint's range inside its limits (joints without limits
+    are left as they are)."""
+    lo, hi = arm.joint_limits()
+    span = hi - lo
+    margin = np.where(np.isfinite(span), 0.1 * span, 0.0)
     return np.clip(pose, lo + margin, hi - margin)
+
+
+def _default_start(arm: Any) -> np.ndarray:
+    """The neutral pose, with each joint whose neutral position lies outside its limits moved
+    10 % of its range inside them (Kinova's neutral pose is outside the limits of 3 joints)."""
+    lo, hi = arm.joint_limits()
+    neutral = np.zeros(arm.nv)
+    outside = (neutral < lo) | (neutral > hi)
+    return np.where(outside, _inside_limits(arm, neutral), neutral)
+
+
+def _check_inside_limits(arm: Any, pose: np.ndarray, name: str) -> np.ndarray:
+    """Refuse a pose the user gave that lies outside a joint's limits, naming the joint."""
+    lo, hi = arm.joint_limits()
+    for j in np.flatnonzero((pose < lo) | (pose > hi)):
+        unit = arm.position_units[j]
+        raise ConfigurationError(
+            f"--{name}: joint {arm.joint_names[j]!r} at {pose[j]:g} {unit} is outside its limits "
+            f"[{lo[j]:g}, {hi[j]:g}] {unit}; give a position inside them"
+        )
+    return pose

@@ -29,9 +29,10 @@ class SimulationResult:
 
     Attributes:
         t: sample times, shape (N,) [s], ``t[i] = i · dt``.
-        q: configurations, shape (N, nq) [rad or m] (``nq == nv`` unless the arm has continuous
-            joints, whose configuration is (cos θ, sin θ)).
-        v: joint velocities, shape (N, nv) [rad/s].
+        q: joint positions, shape (N, nv) [rad or m]: angles and displacements from the
+            neutral pose, a continuous joint's angle unwrapped over time (see ``configuration``
+            for Pinocchio's vectors).
+        v: joint velocities, shape (N, nv) [rad/s or m/s].
         a: joint accelerations, shape (N, nv) [rad/s²], from ABA at (q, v, τ + τ_ext).
         tau: the controller's torque after the torque limit, shape (N, nv) [N·m]; held between
             control updates.
@@ -62,6 +63,12 @@ class SimulationResult:
         switching_law: the sliding-mode controller's law (Λ, K, Φ) for the verdict's sampled
             stability check, or ``None`` for other controllers.
         delay: the sensor's delay [control periods].
+        configuration: Pinocchio's configurations, shape (N, nq) (``nq == nv`` unless the arm
+            has continuous joints, whose configuration is (cos θ, sin θ)); what
+            :func:`pinarm.viz.record` and the arm's methods take. Defaults to ``q``.
+        position_units, velocity_units, effort_units: each joint's unit, shape (nv,)
+            (``"rad"``/``"m"``, ``"rad/s"``/``"m/s"``, ``"N·m"``/``"N"``; see
+            :attr:`pinarm.Arm.position_units`); empty when not known.
     """
 
     t: np.ndarray
@@ -90,7 +97,14 @@ class SimulationResult:
     switching_law: SwitchingLaw | None = field(default=None, repr=False)
     delay: int = 0
 
+    configuration: np.ndarray | None = None
+    position_units: tuple[str, ...] = ()
+    velocity_units: tuple[str, ...] = ()
+    effort_units: tuple[str, ...] = ()
+
     def __post_init__(self) -> None:
+        if self.configuration is None:
+            object.__setattr__(self, "configuration", self.q)
         for value in list(self.__dict__.values()):
             if isinstance(value, np.ndarray):
                 value.flags.writeable = False

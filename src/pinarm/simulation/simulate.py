@@ -222,8 +222,9 @@ def _result(arm: Arm, plan: Plan, r: Record, n: int, failure: Failure | None) ->
     def cut(x: np.ndarray | None) -> Any:
         return None if x is None else x[:n].copy()
 
-    q, q_ref = r.q[:n].copy(), r.q_ref[:n].copy()
-    e = arm.joint_error(q, q_ref)
+    configuration, q_ref = r.q[:n].copy(), r.q_ref[:n].copy()
+    e = arm.joint_error(configuration, q_ref)
+    q = arm.trajectory_angles(configuration)
     t_end = plan.n_steps * plan.dt
     message = (
         f"reached t = {t_end:g} s"
@@ -241,6 +242,8 @@ def _result(arm: Arm, plan: Plan, r: Record, n: int, failure: Failure | None) ->
         events=() if plan.stops is None else tuple(plan.stops.events),
         switching_law=_switching_law(plan.controller),
         delay=0 if plan.sensor is None else plan.sensor.delay,
+        configuration=configuration, position_units=arm.position_units,
+        velocity_units=arm.velocity_units, effort_units=arm.effort_units,
     )  # fmt: skip
 
 
