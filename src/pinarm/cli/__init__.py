@@ -21,13 +21,20 @@ from pinarm.cli.animate import add as _add_animate
 from pinarm.cli.compare import add_compare
 from pinarm.cli.info import add as _add_info
 from pinarm.cli.simulate import add as _add_simulate
+from pinarm.cli.sweep import add as _add_sweep
 from pinarm.errors import PinarmError
 
 EXIT_ERROR = 2
 EXIT_INTERNAL = 3
 
 
-COMMANDS: list[Callable[[Any], None]] = [_add_info, add_compare, _add_simulate, _add_animate]
+COMMANDS: list[Callable[[Any], None]] = [
+    _add_info,
+    add_compare,
+    _add_simulate,
+    _add_animate,
+    _add_sweep,
+]
 
 
 def build_parser() -> argparse.ArgumentParser:

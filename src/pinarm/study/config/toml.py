@@ -114,15 +114,24 @@ def load_config(path: str | Path, *, arm: Arm | None = None) -> StudyConfig:
         ConfigurationError: the file is missing, not TOML, or holds an unknown key or bad value.
     """
     path = Path(path)
+    return config_from_dict(read_toml(path), source=str(path), arm=arm)
+
+
+def read_toml(path: str | Path) -> dict[str, Any]:
+    """A TOML file's tables (``pinarm compare`` and ``pinarm sweep`` read their configs so).
+
+    Raises:
+        ConfigurationError: the file is missing or not TOML.
+    """
+    path = Path(path)
     try:
         text = path.read_text(encoding="utf-8")
     except OSError as err:
         raise ConfigurationError(f"{path}: cannot read the config file ({err.strerror})") from err
     try:
-        data = tomllib.loads(text)
+        return tomllib.loads(text)
     except tomllib.TOMLDecodeError as err:
         raise ConfigurationError(f"{path}: not valid TOML: {err}") from err
-    return config_from_dict(data, source=str(path), arm=arm)
 
 
 def save_config(config: StudyConfig, path: str | Path, *, gains: StudyGains | None = None) -> Path:
