@@ -20,6 +20,7 @@ from pinarm.controllers.base import Controller
 from pinarm.errors import ConfigurationError
 from pinarm.references.base import Reference
 from pinarm.references.step import Step
+from pinarm.simulation import simulate_batch
 from pinarm.sweep.metrics import batch_metrics
 from pinarm.sweep.space import PLANT_PARAMETERS, STATE_PARAMETERS, split_name
 
@@ -145,8 +146,6 @@ def run_chunk(
         columns: their parameter values, by name, each shape (b,).
         keep: global indices whose trajectories to send back.
     """
-    from pinarm.sweep.batch import simulate_batch
-
     arm = case.arm
     angles0 = case.per_joint(columns, "q0", case.q0)
     v0 = case.per_joint(columns, "v0", case.v0)
