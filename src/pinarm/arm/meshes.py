@@ -12,8 +12,8 @@ drops those that fail, so that one bad file costs its visual, not the whole geom
 from __future__ import annotations
 
 import warnings
-from functools import partial
 from collections.abc import Sequence
+from functools import partial
 from pathlib import Path
 from urllib.parse import unquote, urlparse
 
