@@ -53,7 +53,15 @@ class URDFError(PinarmError, ValueError):
         self.element = element
         self.problem = problem
         where = f"{self.path}: {element}: " if element else f"{self.path}: "
-        super().__init__(where + problem)
+        super().__init__(one_line(where + problem))
+
+
+def one_line(text: str) -> str:
+    """``text`` with its line breaks and other control characters escaped (``\\n``), so that a
+    name read from a file cannot split a message over lines."""
+    if text.isprintable():
+        return text
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
 
 
 class UnknownRobotError(PinarmError, KeyError):

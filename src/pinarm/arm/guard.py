@@ -24,15 +24,12 @@ import stat
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import Protocol
 
 import pinocchio as pin
 from lxml import etree
 
 from pinarm.errors import URDFError
-
-if TYPE_CHECKING:
-    from pinarm.arm.urdf import URDFDocument
 
 MOVABLE = ("revolute", "continuous", "prismatic")
 
@@ -44,14 +41,15 @@ class Limits:
     Attributes:
         max_links: the most ``<link>`` (and ``<joint>``) elements a URDF may hold.
         max_nv: the most moving joints (degrees of freedom); Pinocchio's ``Data`` takes about
-            37 MiB at 100 and grows like nv³.
+            37 MiB at 100, 264 MiB at 200 and grows like nv³ (256 allows
+            example-robot-data's largest robot, Tiago dual, 101).
         max_depth: the most joints between the root link and any link; Pinocchio's parser recurses
             once per level and overflows the C stack past about 3,600.
         max_file_bytes: the largest URDF file [bytes] read.
     """
 
     max_links: int = 1000
-    max_nv: int = 100
+    max_nv: int = 256
     max_depth: int = 1000
     max_file_bytes: int = 64 * 2**20
 
@@ -157,7 +155,19 @@ def tree_depth(parent_of: dict[str | None, str | None]) -> int:
 MASS_RTOL = 1e-9
 
 
-def audit_model(model: pin.Model, doc: URDFDocument) -> None:
+class Parsed(Protocol):
+    """What :func:`audit_model` reads of a parsed URDF (a :class:`pinarm.arm.urdf.URDFDocument`,
+    which imports this module, so it is named by its shape)."""
+
+    @property
+    def root(self) -> etree._Element: ...
+    @property
+    def path(self) -> str: ...
+    @property
+    def link_masses(self) -> dict[str, float]: ...
+
+
+def audit_model(model: pin.Model, doc: Parsed) -> None:
     """Refuse a model that differs from its URDF: a link or joint missing, or a mass moved or lost.
 
     Every URDF link must be a body frame, every fixed joint a frame and every moving joint a
