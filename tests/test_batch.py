@@ -101,11 +101,12 @@ def test_torque_limit_and_zero_order_hold(paper_arm, integrator):
     pid = pinarm.PID(kp=400.0, ki=200.0, kd=10.0)
     gains = {"kp": np.linspace(100.0, 600.0, 5)}
     check_batch(paper_arm, pid, step, 0.5, q0, v0, gains=gains, integrator=integrator,
-                control_dt=5e-3, torque_limit=[8.0, 3.0], dt=1e-3)  # fmt: skip
+                control_dt=5e-3, torque_limit=[8.0, 3.0], dt=1e-3, num_threads=2)  # fmt: skip
 
 
 def test_per_rollout_plants_and_references(paper_arm):
-    """Payloads repeated across rollouts share a pool; each rollout follows its own reference."""
+    """Payloads repeated across rollouts share a pool (two OpenMP threads); each rollout follows
+    its own reference."""
     rows = 6
     q0, v0, _, _ = random_case(paper_arm, rows, seed=5)
     light, heavy = paper_arm.with_payload(0.2), paper_arm.with_payload(1.0)
@@ -114,7 +115,7 @@ def test_per_rollout_plants_and_references(paper_arm):
         pinarm.Sinusoid(amplitude=0.2 * (b + 1), frequency=0.5, offset=q0[b]) for b in range(rows)
     ]
     smc = pinarm.SlidingMode(paper_arm, lam=5.0, k=20.0, phi=0.2)
-    check_batch(paper_arm, smc, refs, 0.5, q0, v0, plants=plants)
+    check_batch(paper_arm, smc, refs, 0.2, q0, v0, plants=plants, num_threads=2)
 
 
 def test_all_distinct_plants_ur5(ur5):

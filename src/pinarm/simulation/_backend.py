@@ -81,41 +81,44 @@ class BatchOutput:
 
 
 class _Plant:
-    """ABA for the active rows, one call per plant block."""
+    """ABA for the active rows: one ``abaInParallel`` call per plant block of several rows,
+    one ``pin.aba`` per single-row block (a Monte-Carlo whose plants all differ)."""
 
     def __init__(self, models: tuple[pin.Model, ...], group: np.ndarray, threads: int) -> None:
         self.models = models
         self.threads = threads
-        self.pools = [pin.ModelPool(m, threads) for m in models]
         self.datas = [m.createData() for m in models]
+        self.pools: dict[int, pin.ModelPool] = {}
         self.set_rows(group)
 
     def set_rows(self, group: np.ndarray) -> None:
-        """The active rows' plants (non-decreasing): the blocks (plant, start, stop)."""
+        """The active rows' plants (non-decreasing): blocks of rows sharing a plant."""
         ids = np.arange(len(self.models))
         starts = np.searchsorted(group, ids, "left")
         stops = np.searchsorted(group, ids, "right")
-        self.blocks = [
-            (int(g), int(a), int(b)) for g, a, b in zip(ids, starts, stops, strict=True) if b > a
-        ]
-        self.rows = len(group)
+        self.blocks: list[tuple[int, int, pin.ModelPool, int]] = []
+        self.singles: list[tuple[int, pin.Model, pin.Data]] = []
+        for g, a, b in zip(ids.tolist(), starts.tolist(), stops.tolist(), strict=True):
+            if b - a == 1:
+                self.singles.append((a, self.models[g], self.datas[g]))
+            elif b > a:
+                if g not in self.pools:
+                    self.pools[g] = pin.ModelPool(self.models[g], self.threads)
+                self.blocks.append((a, b, self.pools[g], min(self.threads, b - a)))
+        self.whole = len(self.blocks) == 1 and not self.singles
 
     def __call__(self, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
-        if len(self.blocks) == 1:
-            g, _, _ = self.blocks[0]
-            return self._aba(g, q, v, tau)
+        parallel = pin.abaInParallel
+        if self.whole:
+            _, _, pool, nt = self.blocks[0]
+            return np.asarray(parallel(nt, pool, q.T, v.T, tau.T)).T
         out = np.empty(v.shape)
-        for g, a, b in self.blocks:
-            out[a:b] = self._aba(g, q[a:b], v[a:b], tau[a:b])
+        for a, b, pool, nt in self.blocks:
+            parallel(nt, pool, q[a:b].T, v[a:b].T, tau[a:b].T, out[a:b].T)
+        aba = pin.aba
+        for a, model, data in self.singles:
+            out[a] = aba(model, data, q[a], v[a], tau[a], WORLD)
         return out
-
-    def _aba(self, g: int, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
-        n = q.shape[0]
-        if n == 1:
-            return np.asarray(pin.aba(self.models[g], self.datas[g], q[0], v[0], tau[0], WORLD))[
-                None, :
-            ]
-        return np.asarray(pin.abaInParallel(min(self.threads, n), self.pools[g], q.T, v.T, tau.T)).T
 
 
 def run_numpy(p: BatchPlan) -> BatchOutput:

@@ -86,9 +86,10 @@ def simulate_batch(
             (ComputedTorquePD).
         keep: which trajectories to return: ``"all"``, ``"final"`` (none: only the final
             states and outcomes, no (B, N, nv) arrays) or a list of rollout indices.
-        num_threads: OpenMP threads of the parallel calls; default Pinocchio's
-            ``omp_get_max_threads()`` (set ``OMP_NUM_THREADS``, and ``OMP_WAIT_POLICY`` before
-            the first import of Pinocchio).
+        num_threads: OpenMP threads of the parallel calls; default one per 128 rollouts, at
+            most Pinocchio's ``omp_get_max_threads()`` (``OMP_NUM_THREADS``). On a machine
+            whose cores are busy with other work, fewer threads (or ``OMP_WAIT_POLICY=passive``,
+            set before Pinocchio is first imported) can be much faster.
 
     Returns:
         The :class:`BatchResult`.
@@ -127,7 +128,7 @@ def simulate_batch(
     indices = batch_plan.kept(keep, rows)
     batch_plan.check_memory(arm, len(indices), n_steps + 1)
     controller.bind(arm, limit)
-    threads = int(pin.omp_get_max_threads()) if num_threads is None else int(num_threads)
+    threads = _threads(num_threads, rows)
     if threads < 1:
         raise ConfigurationError(f"num_threads: expected a count >= 1, got {num_threads}")
     vectorised = type(controller) in GAIN_NAMES and arm.nq == arm.nv
@@ -155,6 +156,17 @@ def simulate_batch(
     with np.errstate(all="ignore"):
         out = run_numpy(plan)
     return _result(arm, controller, plan, out, order, indices)
+
+
+ROLLOUTS_PER_THREAD = 128
+"""The default thread count is one per this many rollouts (at most OpenMP's maximum): a small
+batch costs less on one thread than an OpenMP team's fork and join at every call."""
+
+
+def _threads(num_threads: int | None, rows: int) -> int:
+    if num_threads is not None:
+        return int(num_threads)
+    return max(1, min(int(pin.omp_get_max_threads()), rows // ROLLOUTS_PER_THREAD))
 
 
 def _integrator(name: str) -> str:
