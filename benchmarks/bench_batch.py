@@ -11,8 +11,9 @@ paper's arm), keep="final", grouped and all-distinct plants (a Monte-Carlo over 
 the effect of OpenMP's thread count and wait policy (each policy in its own process, since
 OpenMP reads ``OMP_WAIT_POLICY`` once at start-up).
 
-Run: ``.venv/bin/python benchmarks/bench_batch.py [--quick]`` (a few minutes; ``--quick`` in
-well under one).
+Run: ``.venv/bin/python benchmarks/bench_batch.py [--quick] [--threads N] [--cpu-time]``
+(a few minutes on a quiet machine; ``--quick`` about one). On a machine whose cores are shared
+with other work, wall times measure the neighbours: compare with ``--threads 1 --cpu-time``.
 """
 
 from __future__ import annotations
@@ -32,13 +33,18 @@ ROLLOUT_STEPS = {"paper": 300_000, "ur5": 150_000, "panda": 100_000}
 """Rollout-steps per timed repeat at B = 1024 (fewer steps per rollout for smaller B)."""
 
 
+CLOCK = time.perf_counter
+"""Wall time; ``--cpu-time`` swaps in the process's CPU time (meaningful with ``--threads 1`` on
+a machine whose cores other work shares, where wall time measures the neighbours)."""
+
+
 def best_rate(fn: Callable[[], Any], work: int, repeat: int = 3) -> float:
-    """``work`` / the best wall time of ``repeat`` calls [work/s]."""
+    """``work`` / the best time of ``repeat`` calls [work/s]."""
     best = float("inf")
     for _ in range(repeat):
-        start = time.perf_counter()
+        start = CLOCK()
         fn()
-        best = min(best, time.perf_counter() - start)
+        best = min(best, CLOCK() - start)
     return work / best
 
 
@@ -149,6 +155,7 @@ def run_worker(
     args = [sys.executable, __file__, "--worker", "--threads", str(threads), *names]
     args += ["--quick"] if quick else []
     args += ["--probe"] if probe else []
+    args += ["--cpu-time"] if CLOCK is time.process_time else []
     done = subprocess.run(args, env=env, capture_output=True, text=True, check=True)
     result: dict[str, Any] = json.loads(done.stdout.strip().splitlines()[-1])
     return result
@@ -183,6 +190,9 @@ def main() -> None:
     parser.add_argument(
         "--policy", default="active", help="OMP_WAIT_POLICY of the main table (default: active)"
     )
+    parser.add_argument(
+        "--cpu-time", action="store_true", help="time by process CPU time (use with --threads 1)"
+    )
     parser.add_argument("--worker", action="store_true", help=argparse.SUPPRESS)
     parser.add_argument("--probe", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args()
@@ -190,12 +200,15 @@ def main() -> None:
     if set(args.arms) - set(ARMS):
         parser.error(f"arms: choose from {', '.join(ARMS)}")
     threads = args.threads or os.cpu_count() or 1
+    global CLOCK
+    CLOCK = time.process_time if args.cpu_time else time.perf_counter
     if args.worker:
         rates = {name: measure(name, args.quick, threads, args.probe) for name in args.arms}
         print(json.dumps(rates))
         return
     rates = run_worker(args.arms, args.quick, threads, args.policy)
-    report(rates, f"OMP_WAIT_POLICY={args.policy}, {threads} threads")
+    clock = "CPU time" if args.cpu_time else "wall time"
+    report(rates, f"OMP_WAIT_POLICY={args.policy}, {threads} threads, {clock}")
     policy: dict[str, float] = {}
     for name in ("active", "passive", None):
         r = run_worker(["paper"], args.quick, threads, name, probe=True)["paper"]

@@ -102,3 +102,15 @@ def test_batch_inputs_survive_pickling(panda):
     got = pinarm.simulate_batch(arm2, smc2, step2, 0.1, q0=q0, v0=v0, plants=plants2)
     np.testing.assert_array_equal(got.q, expected.q)
     assert pickle.loads(pickle.dumps(got)).message == got.message
+
+
+def test_one_rollout(ur5):
+    """B = 1 (run as simulate) and its keep='final' (stepped as a batch) end in the same state."""
+    q0, v0, step, _ = random_case(ur5, 1, seed=13)
+    smc = pinarm.SlidingMode(ur5, lam=5.0, k=20.0, phi=0.2)
+    batch = check_batch(ur5, smc, step, 0.2, q0, v0, gains={"k": [30.0]})
+    final = pinarm.simulate_batch(
+        ur5, smc, step, 0.2, q0=q0, v0=v0, gains={"k": [30.0]}, keep="final"
+    )
+    np.testing.assert_array_equal(final.final_q, batch.final_q)
+    assert final.message == batch.message

@@ -61,8 +61,8 @@ def simulate_batch(
     are stepped in one call, so a grid over a few payloads batches well, while B plants that all
     differ cost B small calls per stage. The PID, sliding-mode, computed-torque and zero-torque
     laws are vectorised in numpy (the model-based ones' M̂ q̈_cmd + ĥ through
-    ``rneaInParallel``); any other controller, and arms with continuous joints (nq ≠ nv), run
-    as one :func:`simulate` per rollout. A rollout that blows up is marked failed with its time
+    ``rneaInParallel``); any other controller, arms with continuous joints (nq ≠ nv) and a
+    batch of one rollout run as one :func:`simulate` per rollout. A rollout that blows up is marked failed with its time
     and joint; the others go on.
 
     Args:
@@ -132,7 +132,7 @@ def simulate_batch(
     if threads < 1:
         raise ConfigurationError(f"num_threads: expected a count >= 1, got {num_threads}")
     vectorised = type(controller) in GAIN_NAMES and arm.nq == arm.nv
-    if not vectorised:
+    if not vectorised or (rows == 1 and len(indices) == 1):  # one kept rollout: simulate is faster
         if gains and type(controller) not in GAIN_NAMES:
             raise ConfigurationError(
                 f"gains: only {', '.join(c.__name__ for c in GAIN_NAMES)} take per-rollout "
@@ -267,7 +267,7 @@ def _sequential(
     gains: Mapping[str, npt.ArrayLike] | None, indices: np.ndarray, n_steps: int,
 ) -> BatchResult:  # fmt: skip
     """One :func:`simulate` per rollout: the path of controllers simulate_batch cannot
-    vectorise, and of arms with continuous joints."""
+    vectorise, of arms with continuous joints, and of a batch of one kept rollout."""
     rows = len(q0)
     table = batch_gains(controller, gains, rows) if gains else {}
     runs = []
