@@ -61,8 +61,8 @@ def simulate_batch(
     are stepped in one call, so a grid over a few payloads batches well, while B plants that all
     differ cost B small calls per stage. The PID, sliding-mode, computed-torque and zero-torque
     laws are vectorised in numpy (the model-based ones' M̂ q̈_cmd + ĥ through
-    ``rneaInParallel``); any other controller, and arms with continuous joints (nq ≠ nv), run
-    as one :func:`simulate` per rollout. A rollout that blows up is marked failed with its time
+    ``rneaInParallel``); any other controller, arms with continuous joints (nq ≠ nv) and a
+    batch of one rollout run as one :func:`simulate` per rollout. A rollout that blows up is marked failed with its time
     and joint; the others go on.
 
     Args:
@@ -86,9 +86,10 @@ def simulate_batch(
             (ComputedTorquePD).
         keep: which trajectories to return: ``"all"``, ``"final"`` (none: only the final
             states and outcomes, no (B, N, nv) arrays) or a list of rollout indices.
-        num_threads: OpenMP threads of the parallel calls; default Pinocchio's
-            ``omp_get_max_threads()`` (set ``OMP_NUM_THREADS``, and ``OMP_WAIT_POLICY`` before
-            the first import of Pinocchio).
+        num_threads: OpenMP threads of the parallel calls; default one per 128 rollouts, at
+            most Pinocchio's ``omp_get_max_threads()`` (``OMP_NUM_THREADS``). On a machine
+            whose cores are busy with other work, fewer threads (or ``OMP_WAIT_POLICY=passive``,
+            set before Pinocchio is first imported) can be much faster.
 
     Returns:
         The :class:`BatchResult`.
@@ -127,11 +128,11 @@ def simulate_batch(
     indices = batch_plan.kept(keep, rows)
     batch_plan.check_memory(arm, len(indices), n_steps + 1)
     controller.bind(arm, limit)
-    threads = int(pin.omp_get_max_threads()) if num_threads is None else int(num_threads)
+    threads = _threads(num_threads, rows)
     if threads < 1:
         raise ConfigurationError(f"num_threads: expected a count >= 1, got {num_threads}")
     vectorised = type(controller) in GAIN_NAMES and arm.nq == arm.nv
-    if not vectorised:
+    if not vectorised or (rows == 1 and len(indices) == 1):  # one kept rollout: simulate is faster
         if gains and type(controller) not in GAIN_NAMES:
             raise ConfigurationError(
                 f"gains: only {', '.join(c.__name__ for c in GAIN_NAMES)} take per-rollout "
@@ -155,6 +156,17 @@ def simulate_batch(
     with np.errstate(all="ignore"):
         out = run_numpy(plan)
     return _result(arm, controller, plan, out, order, indices)
+
+
+ROLLOUTS_PER_THREAD = 128
+"""The default thread count is one per this many rollouts (at most OpenMP's maximum): a small
+batch costs less on one thread than an OpenMP team's fork and join at every call."""
+
+
+def _threads(num_threads: int | None, rows: int) -> int:
+    if num_threads is not None:
+        return int(num_threads)
+    return max(1, min(int(pin.omp_get_max_threads()), rows // ROLLOUTS_PER_THREAD))
 
 
 def _integrator(name: str) -> str:
@@ -255,7 +267,7 @@ def _sequential(
     gains: Mapping[str, npt.ArrayLike] | None, indices: np.ndarray, n_steps: int,
 ) -> BatchResult:  # fmt: skip
     """One :func:`simulate` per rollout: the path of controllers simulate_batch cannot
-    vectorise, and of arms with continuous joints."""
+    vectorise, of arms with continuous joints, and of a batch of one kept rollout."""
     rows = len(q0)
     table = batch_gains(controller, gains, rows) if gains else {}
     runs = []
