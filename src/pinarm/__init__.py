@@ -26,6 +26,7 @@ from pinarm.errors import (
     URDFError,
 )
 from pinarm.references import (
+    CartesianPickAndPlace,
     FunctionReference,
     PickAndPlace,
     Quintic,
@@ -50,6 +51,7 @@ def __getattr__(name: str) -> object:
 
 __all__ = [  # noqa: RUF022 (plain sorted(), as tests/test_smoke.py checks)
     "Arm",
+    "CartesianPickAndPlace",
     "ComputedTorquePD",
     "ConfigurationError",
     "Controller",
