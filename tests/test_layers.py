@@ -11,8 +11,8 @@ through the root.
 The layers, from top to bottom (a module may import its own layer package and lower layers; the
 ``|`` siblings are independent and may not import each other):
 
-    pinarm.cli > pinarm.study > pinarm.viz | pinarm.plots > pinarm.simulation > pinarm.controllers
-    > pinarm.references > pinarm.arm | pinarm.metrics | pinarm.analytic
+    pinarm.cli > pinarm.study > pinarm.viz | pinarm.plots | pinarm.design > pinarm.simulation
+    > pinarm.controllers > pinarm.references > pinarm.arm | pinarm.metrics | pinarm.analytic
     > pinarm.style | pinarm._validate > pinarm.errors
 
 The package root ``pinarm/__init__.py`` (the public API) is exempt; nothing else may import the
@@ -32,7 +32,7 @@ ROOT = "pinarm"
 LAYERS: tuple[tuple[str, ...], ...] = (
     ("pinarm.cli",),
     ("pinarm.study",),
-    ("pinarm.viz", "pinarm.plots"),
+    ("pinarm.viz", "pinarm.plots", "pinarm.design"),
     ("pinarm.simulation",),
     ("pinarm.controllers",),
     ("pinarm.references",),

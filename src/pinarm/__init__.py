@@ -1,6 +1,6 @@
 """pinarm: a robot arm's rigid-body dynamics to load, check, control, measure and watch."""
 
-from pinarm import metrics
+from pinarm import design, metrics
 from pinarm._version import __version__ as __version__
 from pinarm.arm import Arm, load_arm, robot_names
 from pinarm.controllers import (
@@ -78,6 +78,7 @@ __all__ = [  # noqa: RUF022 (plain sorted(), as tests/test_smoke.py checks)
     "URDFError",
     "UnknownRobotError",
     "ZeroTorque",
+    "design",
     "load_arm",
     "metrics",
     "robot_names",

@@ -14,6 +14,12 @@ the loop as disturbances. A triple closed-loop pole at −ω gives
 
 .. math:: K_d = 3 J \omega,\qquad K_p = 3 J \omega^2,\qquad K_i = J \omega^3.
 
+**PID with a pole ratio** — :func:`pid_pole_ratio` (used by :func:`pinarm.design.pid_from_spec`
+to trade overshoot for speed): a double pole at −ω and the third at −αω,
+:math:`J (s + \omega)^2 (s + \alpha\omega)`, so
+:math:`K_d = (2 + \alpha) J \omega,\ K_p = (1 + 2\alpha) J \omega^2,\ K_i = \alpha J \omega^3`;
+α = 1 is the triple pole.
+
 **SMC, design rule** — :func:`smc_robust` (used by ``pinarm compare``, and by ``pinarm simulate``
 and ``animate`` by default): Λ = ω; the switching gain :math:`K_i = F_i + \eta_i` covers the
 acceleration error :math:`F_i = \max_q |(\hat M^{-1}(\Delta g + d))_i|` that an unknown payload (its
@@ -127,6 +133,22 @@ def pid_triple_pole(
     w = check_bandwidth(bandwidth)
     j = largest_inertia(arm, poses) if inertia is None else inertia
     return {"kp": _list(3 * j * w**2), "ki": _list(j * w**3), "kd": _list(3 * j * w)}
+
+
+def pid_pole_ratio(
+    arm: Arm, bandwidth: float, ratio: float, *, inertia: np.ndarray | None = None
+) -> Gains:
+    """The PID's gains for poles −ω, −ω, −αω on the worst-case inertia (the module docstring);
+    ``ratio`` is α > 0 (1: :func:`pid_triple_pole`)."""
+    w = check_bandwidth(bandwidth)
+    if not (np.isfinite(ratio) and ratio > 0):
+        raise ConfigurationError(f"ratio: the third pole's ratio α must be > 0, got {ratio}")
+    j = largest_inertia(arm) if inertia is None else inertia
+    return {
+        "kp": _list((1 + 2 * ratio) * j * w**2),
+        "ki": _list(ratio * j * w**3),
+        "kd": _list((2 + ratio) * j * w),
+    }
 
 
 def ctc_critical(arm: Arm, bandwidth: float) -> Gains:
