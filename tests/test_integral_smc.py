@@ -97,3 +97,19 @@ def test_the_factory_builds_the_new_kinds_from_their_rules(paper_arm, kind, rule
     step = pinarm.Step([0.5, -0.5], initial=[0.0, 0.0])
     r = pinarm.simulate(paper_arm.with_payload(0.25), controller, step, 4.0)
     assert r.success and np.abs(r.e[-1]).max() < 1e-3
+
+
+def test_anti_windup_holds_the_integral_while_the_torque_limit_clamps(paper_arm) -> None:
+    """A 1 rad step under a tight limit: without anti-windup the integral winds up and the arm
+    overshoots by half the step or more; with it, the arm settles and overshoots far less."""
+    step = pinarm.Step([1.0, -1.0], initial=[0.0, 0.0])
+    runs = {}
+    for anti_windup in (True, False):
+        ismc = pinarm.IntegralSMC(paper_arm, 10.0, 25.0, 20.0, 0.2, anti_windup=anti_windup)
+        r = pinarm.simulate(paper_arm, ismc, step, 6.0, torque_limit=[15.0, 4.0])
+        runs[anti_windup] = pinarm.metrics.step_info(r.t, r.q, [0.0, 0.0], [1.0, -1.0]), r
+    (held, r_held), (wound, _) = runs[True], runs[False]
+    assert np.abs(r_held.e[-1]).max() < 1e-4
+    assert max(i.overshoot for i in wound) > 45.0
+    assert max(i.overshoot for i in held) < 0.5 * max(i.overshoot for i in wound)
+    assert np.abs(r_held.tau).max(axis=0) == pytest.approx([15.0, 4.0])  # it did clamp

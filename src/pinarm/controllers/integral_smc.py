@@ -49,8 +49,13 @@ class IntegralSMC(SlidingMode):
     :math:`\\sigma_k = \\sigma_{k-1} + (e_{k-1} + e_k)(t_k - t_{k-1})/2`, with σ_0 on the first
     call after :meth:`reset` (on a sampled loop this follows the continuous closed loop about 20
     times more closely than backward rectangles; both are first order in the period, through the
-    torque's zero-order hold). There is no anti-windup: under a torque limit that clips for long,
-    the integral keeps running.
+    torque's zero-order hold).
+
+    **Anti-windup** (conditional integration, as :class:`~pinarm.PID`'s): when :meth:`bind` gave
+    a torque limit, joint i's integral is held at its previous value for a step in which its
+    tentative torque exceeds the limit and the integration would push |s_i| further out
+    (:math:`|\\tau_i| > \\tau_{max,i}` and :math:`s_i\\, \\Delta\\sigma_i > 0`), so the integral
+    does not wind up while the actuators cannot follow.
 
     After every call, :attr:`s` holds the sliding variable [rad/s] and :attr:`integral` σ [rad·s].
 
@@ -62,6 +67,7 @@ class IntegralSMC(SlidingMode):
         phi: Φ, the boundary layer's width [rad/s], > 0 (not used by ``"sign"``).
         switching: ``"sign"``, ``"sat"`` or ``"tanh"``.
         start_on_surface: start the integral where s = 0 (above), or at zero.
+        anti_windup: hold the integral while the torque limit clamps (above).
 
     Examples:
         On the first call the integral puts s on the surface, so the switching term is zero and
@@ -89,10 +95,12 @@ class IntegralSMC(SlidingMode):
         switching: str = "sat",
         *,
         start_on_surface: bool = True,
+        anti_windup: bool = True,
     ) -> None:
         super().__init__(model_arm, lam, k, phi, switching)
         self.ki = broadcast(gain(ki, "ki", positive=True), model_arm.nv, "ki")
         self.start_on_surface = bool(start_on_surface)
+        self.anti_windup = bool(anti_windup)
         self.name = f"integral SMC ({switching})"
         self.integral = np.zeros(model_arm.nv)
         self._e_last = np.zeros(model_arm.nv)
@@ -109,14 +117,33 @@ class IntegralSMC(SlidingMode):
         e = self.error(q, ref.q)
         ed = v - ref.v
         lam, ki = self.lam, self.ki
+        held = self.integral
         if self._t_last is None:
-            self.integral = -(ed + lam * e) / ki if self.start_on_surface else np.zeros_like(e)
-            self._e_last = e
+            held = -(ed + lam * e) / ki if self.start_on_surface else np.zeros_like(e)
+            new = held
         else:
-            self.integral = self.integral + 0.5 * (e + self._e_last) * (t - self._t_last)
+            new = held + 0.5 * (e + self._e_last) * (t - self._t_last)
         self._e_last = e
         self._t_last = t
-        s = ed + lam * e + ki * self.integral
+        tau = self._torque(q, v, ref, e, ed, new)
+        limit = self.torque_limit
+        if limit is not None and self.anti_windup:
+            s = self.s
+            assert s is not None
+            wind = (np.abs(tau) > limit) & (s * (new - held) > 0.0)
+            if wind.any():
+                new = np.where(wind, held, new)
+                tau = self._torque(q, v, ref, e, ed, new)
+        self.integral = new
+        return tau
+
+    def _torque(
+        self, q: np.ndarray, v: np.ndarray, ref: RefSample, e: np.ndarray, ed: np.ndarray,
+        integral: np.ndarray,
+    ) -> np.ndarray:  # fmt: skip
+        """τ for the integral ``integral``; :attr:`s` is set."""
+        lam, ki = self.lam, self.ki
+        s = ed + lam * e + ki * integral
         self.s = s
         a = ref.a - lam * ed - ki * e - self.k * self._phi_fn(s)
         return self.inverse_dynamics(q, v, a)
@@ -125,5 +152,6 @@ class IntegralSMC(SlidingMode):
         return (
             f"IntegralSMC(model_arm={self.model_arm.name!r}, lam={self.lam.tolist()}, "
             f"ki={self.ki.tolist()}, k={self.k.tolist()}, phi={self.phi.tolist()}, "
-            f"switching={self.switching!r}, start_on_surface={self.start_on_surface})"
+            f"switching={self.switching!r}, start_on_surface={self.start_on_surface}, "
+            f"anti_windup={self.anti_windup})"
         )
