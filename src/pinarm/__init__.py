@@ -5,6 +5,7 @@ from pinarm._version import __version__ as __version__
 from pinarm.arm import Arm, load_arm, robot_names
 from pinarm.controllers import (
     PID,
+    AdaptiveSMC,
     ComputedTorquePD,
     Controller,
     FunctionController,
@@ -50,6 +51,7 @@ def __getattr__(name: str) -> object:
 
 
 __all__ = [  # noqa: RUF022 (plain sorted(), as tests/test_smoke.py checks)
+    "AdaptiveSMC",
     "Arm",
     "CartesianPickAndPlace",
     "ComputedTorquePD",

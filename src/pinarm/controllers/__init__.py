@@ -1,6 +1,7 @@
 """Joint-torque controllers: ``compute(t, q, v, ref) -> tau`` for a :class:`~pinarm.RefSample`
 ``ref``, with ``bind``, ``setup`` and ``reset``."""
 
+from pinarm.controllers.adaptive_smc import AdaptiveSMC
 from pinarm.controllers.base import Controller, ModelBasedController
 from pinarm.controllers.computed_torque import ComputedTorquePD
 from pinarm.controllers.function import FunctionController
@@ -11,6 +12,7 @@ from pinarm.controllers.super_twisting import SuperTwistingSMC
 from pinarm.controllers.zero import ZeroTorque
 
 __all__ = [  # noqa: RUF022 (plain sorted())
+    "AdaptiveSMC",
     "ComputedTorquePD",
     "Controller",
     "FunctionController",
