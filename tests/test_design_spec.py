@@ -21,8 +21,9 @@ def achieved(arm: pinarm.Arm, d: design.SpecDesign, step: float = 0.5) -> tuple[
     """The settling time and overshoot of the design's gains, simulated afresh (worst joint)."""
     start = np.zeros(arm.nv)
     target = start + step
-    r = pinarm.simulate(arm, d.controller(arm), pinarm.Step(target, initial=start),
-                        3 * d.spec_settling_time)  # fmt: skip
+    r = pinarm.simulate(
+        arm, d.controller(arm), pinarm.Step(target, initial=start), 3 * d.spec_settling_time
+    )
     infos = metrics.step_info(r.t, r.q, start, target)
     return max(i.settling_time for i in infos), max(i.overshoot for i in infos)
 

@@ -28,8 +28,9 @@ def test_the_integral_removes_the_offset_the_boundary_layer_leaves(mass) -> None
     lam, ki, k, phi = 4.0, 4.0, 3.0, 0.3
     delta = FORCE / MASS
     step = pinarm.Step([0.5], initial=[0.0])
-    smc = pinarm.simulate(mass, pinarm.SlidingMode(mass, lam, k, phi), step, 8.0,
-                          disturbance=constant_force)  # fmt: skip
+    smc = pinarm.simulate(
+        mass, pinarm.SlidingMode(mass, lam, k, phi), step, 8.0, disturbance=constant_force
+    )
     assert smc.e[-1, 0] == pytest.approx(phi * delta / (k * lam), rel=1e-6)
     ismc = pinarm.IntegralSMC(mass, lam, ki, k, phi)
     r = pinarm.simulate(mass, ismc, step, 8.0, disturbance=constant_force)
@@ -80,10 +81,12 @@ def test_the_factory_builds_the_new_kinds_from_their_rules(paper_arm, kind, rule
     formulas from the same rule's SMC gains."""
     assert kind in KINDS and kind in LABELS and kind in CONTROLLER_STYLES
     w = 4.0
-    smc = default_gains(paper_arm, "smc", w, rule=rule, largest_step=[0.5, 0.5],
-                        control_period=1e-3)  # fmt: skip
-    gains = default_gains(paper_arm, kind, w, rule=rule, largest_step=[0.5, 0.5],
-                          control_period=1e-3)  # fmt: skip
+    smc = default_gains(
+        paper_arm, "smc", w, rule=rule, largest_step=[0.5, 0.5], control_period=1e-3
+    )
+    gains = default_gains(
+        paper_arm, kind, w, rule=rule, largest_step=[0.5, 0.5], control_period=1e-3
+    )
     if kind == "super-twisting":
         lip = w * np.array(smc["k"])
         assert gains["lam"] == smc["lam"]

@@ -45,9 +45,13 @@ def mass(tmp_path_factory: pytest.TempPathFactory) -> pinarm.Arm:
 def run(arm, controller, step, dt, duration=4.0, disturbance=None):
     """The run's t, s and ṡ = ë + Λ ė (from the recorded accelerations)."""
     r = pinarm.simulate(
-        arm, controller, pinarm.Step([step], initial=[0.0]), duration, dt=dt,
+        arm,
+        controller,
+        pinarm.Step([step], initial=[0.0]),
+        duration,
+        dt=dt,
         disturbance=disturbance,
-    )  # fmt: skip
+    )
     assert r.success and r.s is not None
     s_dot = (r.a - r.a_ref)[:, 0] + LAM * (r.v - r.v_ref)[:, 0]
     return r.t, r.s[:, 0], s_dot, r

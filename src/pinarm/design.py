@@ -120,14 +120,24 @@ class _Run:
 class _Search:
     """One spec on one arm: the step, the runs, and the gains of the rule for (ω, α)."""
 
-    def __init__(self, arm: Arm, kind: str, settling_time: float, overshoot: float,
-                 step: npt.ArrayLike, start: npt.ArrayLike | None, torque_limit: Any,
-                 dt: float, control_dt: float | None) -> None:  # fmt: skip
+    def __init__(
+        self,
+        arm: Arm,
+        kind: str,
+        settling_time: float,
+        overshoot: float,
+        step: npt.ArrayLike,
+        start: npt.ArrayLike | None,
+        torque_limit: Any,
+        dt: float,
+        control_dt: float | None,
+    ) -> None:
         self.arm, self.kind, self.ts, self.os = arm, kind, settling_time, overshoot
         self.start = np.zeros(arm.nv) if start is None else vector(start, arm.nv, "start")
         steps = np.asarray(step, dtype=float)
-        self.step = vector(np.full(arm.nv, float(steps)) if steps.ndim == 0 else steps, arm.nv,
-                           "step")  # fmt: skip
+        self.step = vector(
+            np.full(arm.nv, float(steps)) if steps.ndim == 0 else steps, arm.nv, "step"
+        )
         if not np.any(self.step != 0):
             raise ConfigurationError("step: every joint's step is zero; give a step to settle")
         self.moving = self.step != 0
@@ -139,22 +149,33 @@ class _Search:
         if self.kind == "pid":
             return rules.pid_pole_ratio(self.arm, w, ratio, inertia=self.inertia)
         period = self.dt if self.control_dt is None else self.control_dt
-        return default_gains(self.arm, self.kind, w, largest_step=np.abs(self.step),
-                             control_period=period, spec=self.spec)  # fmt: skip
+        return default_gains(
+            self.arm,
+            self.kind,
+            w,
+            largest_step=np.abs(self.step),
+            control_period=period,
+            spec=self.spec,
+        )
 
     def run(self, gains: dict[str, Any]) -> _Run:
         target = self.start + self.step
         result = simulate(
-            self.arm, make_controller(self.kind, self.arm, **gains), Step(target, initial=self.start),
-            RUN_LENGTH * self.ts, dt=self.dt, control_dt=self.control_dt,
+            self.arm,
+            make_controller(self.kind, self.arm, **gains),
+            Step(target, initial=self.start),
+            RUN_LENGTH * self.ts,
+            dt=self.dt,
+            control_dt=self.control_dt,
             torque_limit=self.torque_limit,
-        )  # fmt: skip
+        )
         peak = tuple(float(x) for x in np.abs(result.tau).max(axis=0))
         if not result.success:
             return _Run(math.inf, math.inf, peak)
         cols = np.flatnonzero(self.moving)
-        infos = step_info(result.t, result.q[:, cols], self.start[cols], target[cols],
-                          SETTLING_BAND)  # fmt: skip
+        infos = step_info(
+            result.t, result.q[:, cols], self.start[cols], target[cols], SETTLING_BAND
+        )
         infos = infos if isinstance(infos, tuple) else (infos,)
         ts = max(i.settling_time for i in infos)
         return _Run(math.inf if math.isnan(ts) else ts, max(i.overshoot for i in infos), peak)
@@ -163,19 +184,14 @@ class _Search:
         """The ω whose settling time is within tolerance of the spec, and its run."""
         w, lo, hi = 6.0 / self.ts, 0.0, math.inf
         best: tuple[float, _Run] | None = None
-        stalled = 0
+        stalled = 0  # runs since the best gap to the spec last shrank by 1 %
         for _ in range(MAX_RUNS):
             r = self.run(self.gains(w, ratio))
             gap = abs(r.settling_time - self.ts)
-            if best is None or gap < abs(best[1].settling_time - self.ts):
-                stalled = (
-                    0
-                    if best is None or gap < 0.99 * abs(best[1].settling_time - self.ts)
-                    else stalled
-                )
+            best_gap = math.inf if best is None else abs(best[1].settling_time - self.ts)
+            stalled = 0 if gap < 0.99 * best_gap else stalled + 1
+            if gap < best_gap:
                 best = (w, r)
-            else:
-                stalled += 1
             if abs(r.settling_time / self.ts - 1) <= 0.8 * SETTLING_TOLERANCE or stalled >= 4:
                 break
             if r.settling_time > self.ts:
@@ -192,9 +208,14 @@ class _Search:
         raise InfeasibleSpecError(
             f"settling_time: {self.ts:g} s is out of reach for the {self.kind} rule on the arm "
             f"{self.arm.name!r}{self._limit()}: the closest found is "
-            f"{best[1].settling_time:.4g} s (ω = {best[0]:.4g} rad/s); ask for a slower settling "
-            f"time{' or a larger torque limit' if self.torque_limit is not None else ''}"
+            f"{best[1].settling_time:.4g} s (ω = {best[0]:.4g} rad/s); {self._advice(best[1])}"
         )
+
+    def _advice(self, closest: _Run) -> str:
+        if closest.settling_time < self.ts:
+            return "ask for a faster settling time"
+        more = " or a larger torque limit" if self.torque_limit is not None else ""
+        return f"ask for a slower settling time{more}"
 
     def _limit(self) -> str:
         return "" if self.torque_limit is None else f" under the torque limit {self.torque_limit}"
@@ -250,8 +271,16 @@ def gains_from_spec(
             failure = failure or err
             continue
         if run.overshoot <= overshoot + OVERSHOOT_TOLERANCE:
-            return SpecDesign(kind, search.gains(w, ratio), w, run.settling_time, run.overshoot,
-                              run.peak_torque, settling_time, overshoot)  # fmt: skip
+            return SpecDesign(
+                kind,
+                search.gains(w, ratio),
+                w,
+                run.settling_time,
+                run.overshoot,
+                run.peak_torque,
+                settling_time,
+                overshoot,
+            )
         tried.append(run.overshoot)
     if not tried:
         assert failure is not None
