@@ -139,3 +139,16 @@ def test_an_unknown_frame_and_bad_times(paper_arm) -> None:
         pinarm.CartesianPickAndPlace(paper_arm, "nope", PAPER_POINTS, 1.0, 0.5)
     with pytest.raises(pinarm.ConfigurationError, match="move_time"):
         pinarm.CartesianPickAndPlace(paper_arm, "ee", PAPER_POINTS, 0.0, 0.5)
+
+
+def test_the_task_sample_is_the_frame_of_the_joint_reference(tasks) -> None:
+    """task_sample(t) is where q_d(t) puts the frame, and its derivatives are consistent."""
+    h = 1e-6
+    for arm, task in tasks:
+        for t in np.linspace(-0.5, task.duration + 0.5, 157) + 1.234e-4:
+            x, xd, xdd = task.task_sample(t)
+            fk = arm.frame_position(arm.configuration(task(t).q), task.frame)
+            assert np.linalg.norm(fk - x) < 1e-5
+            (xp, xdp, _), (xm, xdm, _) = task.task_sample(t + h), task.task_sample(t - h)
+            assert np.abs((xp - xm) / (2 * h) - xd).max() < 1e-6 * (1 + np.abs(xd).max())
+            assert np.abs((xdp - xdm) / (2 * h) - xdd).max() < 1e-5 * (1 + np.abs(xdd).max())

@@ -6,6 +6,7 @@ from pinarm.controllers.base import Controller, ModelBasedController
 from pinarm.controllers.computed_torque import ComputedTorquePD
 from pinarm.controllers.function import FunctionController
 from pinarm.controllers.integral_smc import IntegralSMC
+from pinarm.controllers.operational_space import OperationalSpaceController
 from pinarm.controllers.pid import PID
 from pinarm.controllers.sliding_mode import SlidingMode
 from pinarm.controllers.super_twisting import SuperTwistingSMC
@@ -18,6 +19,7 @@ __all__ = [  # noqa: RUF022 (plain sorted())
     "FunctionController",
     "IntegralSMC",
     "ModelBasedController",
+    "OperationalSpaceController",
     "PID",
     "SlidingMode",
     "SuperTwistingSMC",

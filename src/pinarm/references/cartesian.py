@@ -121,6 +121,7 @@ class CartesianPickAndPlace(Reference):
             if index == 0:
                 home = sol
         route = [*range(len(self.points)), 0]
+        self._route = route
         poses, self._splines = [home.angles], []  # type: list[np.ndarray], list[CubicSpline]
         for a, b in itertools.pairwise(route):
             sigmas, knots = self._leg(a, b, poses[-1])
@@ -212,10 +213,7 @@ class CartesianPickAndPlace(Reference):
             hold = self.joint_poses[k if tau <= 0.0 else k + 1]
             zero = np.zeros(self.n)
             return RefSample(hold.copy(), zero, zero.copy())
-        big_t = self.move_time
-        sigma = tau * tau * tau * (10.0 + tau * (-15.0 + 6.0 * tau))
-        sigma_d = tau * tau * (30.0 + tau * (-60.0 + 30.0 * tau)) / big_t
-        sigma_dd = tau * (60.0 + tau * (-180.0 + 120.0 * tau)) / (big_t * big_t)
+        sigma, sigma_d, sigma_dd = _time_scaling(tau, self.move_time)
         breaks = self._breaks[k]
         i = min(bisect.bisect_right(breaks, sigma) - 1, len(breaks) - 2)
         x = sigma - breaks[i]
@@ -235,6 +233,19 @@ class CartesianPickAndPlace(Reference):
         )
         q, v, a = basis @ self._coefficients[k][i]
         return RefSample(q, v, a)
+
+    def task_sample(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The frame's target in task space at time ``t`` [s]: position [m], velocity [m/s] and
+        acceleration [m/s²], shape (3,) each, exact (the straight line and its time scaling)."""
+        k = int((t - self.t0) // self._period)
+        k = 0 if k < 0 else min(k, len(self._splines) - 1)
+        tau = float(t - self.t0 - k * self._period) / self.move_time
+        pa, pb = self.points[self._route[k]], self.points[self._route[k + 1]]
+        if tau <= 0.0 or tau >= 1.0:
+            return (pa if tau <= 0.0 else pb).copy(), np.zeros(3), np.zeros(3)
+        sigma, sigma_d, sigma_dd = _time_scaling(tau, self.move_time)
+        d = pb - pa
+        return pa + sigma * d, sigma_d * d, sigma_dd * d
 
     @property
     def start(self) -> np.ndarray:
@@ -271,6 +282,14 @@ def _points(points: Any) -> tuple[tuple[str, ...], np.ndarray]:
                 f"points: point {name!r} = {p.tolist()} is not finite; give 3 finite numbers [m]"
             )
     return tuple(names), frozen(arr)
+
+
+def _time_scaling(tau: float, duration: float) -> tuple[float, float, float]:
+    """σ, σ̇, σ̈ of the quintic time scaling 10τ³ − 15τ⁴ + 6τ⁵ at τ = t / duration."""
+    sigma = tau * tau * tau * (10.0 + tau * (-15.0 + 6.0 * tau))
+    sigma_d = tau * tau * (30.0 + tau * (-60.0 + 30.0 * tau)) / duration
+    sigma_dd = tau * (60.0 + tau * (-180.0 + 120.0 * tau)) / (duration * duration)
+    return sigma, sigma_d, sigma_dd
 
 
 def _fmt(p: np.ndarray) -> str:
