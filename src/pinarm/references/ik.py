@@ -78,6 +78,16 @@ class PositionIK:
         self.data = self.model.createData()
         self.lo, self.hi = joint_bounds(arm)
 
+    def __getstate__(self) -> dict[str, object]:
+        """Pickle without the scratch ``data`` (rebuilt on unpickling)."""
+        state = dict(self.__dict__)
+        del state["data"]
+        return state
+
+    def __setstate__(self, state: dict[str, object]) -> None:
+        self.__dict__.update(state)
+        self.data = self.model.createData()
+
     def position(self, angles: np.ndarray) -> np.ndarray:
         """The frame's origin in the world at the joint coordinates ``angles`` [m], shape (3,)."""
         pin.forwardKinematics(self.model, self.data, self.arm.configuration(angles))
