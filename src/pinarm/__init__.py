@@ -1,14 +1,16 @@
 """pinarm: a robot arm's rigid-body dynamics to load, check, control, measure and watch."""
 
-from pinarm import metrics
+from pinarm import design, metrics
 from pinarm._version import __version__ as __version__
 from pinarm.arm import Arm, load_arm, robot_names
 from pinarm.controllers import (
     PID,
+    AdaptiveSMC,
     ComputedTorquePD,
     Controller,
     FunctionController,
     IntegralSMC,
+    OperationalSpaceController,
     SlidingMode,
     SuperTwistingSMC,
     ZeroTorque,
@@ -28,6 +30,7 @@ from pinarm.errors import (
     URDFWarning,
 )
 from pinarm.references import (
+    CartesianPickAndPlace,
     FunctionReference,
     PickAndPlace,
     Quintic,
@@ -58,8 +61,10 @@ def __getattr__(name: str) -> object:
 
 
 __all__ = [  # noqa: RUF022 (plain sorted(), as tests/test_smoke.py checks)
+    "AdaptiveSMC",
     "Arm",
     "BatchResult",
+    "CartesianPickAndPlace",
     "ComputedTorquePD",
     "ConfigurationError",
     "Controller",
@@ -71,6 +76,7 @@ __all__ = [  # noqa: RUF022 (plain sorted(), as tests/test_smoke.py checks)
     "MeshLoadWarning",
     "MeshNotFoundWarning",
     "NonFiniteError",
+    "OperationalSpaceController",
     "PID",
     "PhysicsWarning",
     "PickAndPlace",
@@ -90,6 +96,7 @@ __all__ = [  # noqa: RUF022 (plain sorted(), as tests/test_smoke.py checks)
     "URDFWarning",
     "UnknownRobotError",
     "ZeroTorque",
+    "design",
     "load_arm",
     "metrics",
     "robot_names",
