@@ -82,3 +82,50 @@ def test_the_library_and_the_cli_agree(tmp_path: Path) -> None:
     assert m["tracking"]["rms"] == pytest.approx(rms.tolist(), rel=1e-12)
     no_delay = pinarm.simulate(arm, smc, pinarm.Step(target), 1.0, q0=arm.neutral())
     assert not np.allclose(pinarm.metrics.rms_error(no_delay.t, no_delay.e), rms, rtol=1e-6)
+
+
+def _write(tmp_path: Path, text: str) -> Path:
+    path = tmp_path / "sim.toml"
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+def test_a_config_file_runs_like_its_flags(tmp_path: Path) -> None:
+    flags = ["--controller", "pid", "--duration", "0.5", "--kp", "30,20", "--delay", "1"]
+    flags += ["--noise", "1e-4", "--seed", "5", "--limits", "on", "--gravity", "9.8"]
+    assert main(["simulate", *flags, "--out", str(tmp_path / "flags")]) == 0
+    path = _write(
+        tmp_path,
+        'controller = "pid"\nduration = 0.5\nkp = [30, 20]\ndelay = 1\nnoise = 1e-4\n'
+        'seed = 5\nlimits = "on"\ngravity = 9.8\n',
+    )
+    assert main(["simulate", "--config", str(path), "--out", str(tmp_path / "file")]) == 0
+    a, b = _metrics(tmp_path / "flags"), _metrics(tmp_path / "file")
+    assert b["setup"].pop("config") == str(path)
+    assert a["setup"].pop("config") is None
+    assert a == b
+
+
+def test_the_command_line_wins_over_the_file(tmp_path: Path) -> None:
+    path = _write(tmp_path, 'controller = "pid"\nduration = 0.4\ndelay = 2\n')
+    out = tmp_path / "run"
+    assert main(["simulate", "--config", str(path), "--delay", "1", "--out", str(out)]) == 0
+    m = _metrics(out)
+    assert m["setup"]["controller"] == "pid" and m["setup"]["duration"] == 0.4
+    assert m["setup"]["sensor"]["delay"] == 1
+
+
+@pytest.mark.parametrize(
+    "text, words",
+    [
+        ("frobnicate = 1\n", "unknown key 'frobnicate'"),
+        ('friction = "dry"\n', "friction: expected one of 'none', 'urdf', got 'dry'"),
+        ('dt = "fast"\n', "dt: "),
+        ("limits = [\n", "not valid TOML"),
+    ],
+)
+def test_a_bad_config_file_is_one_line(tmp_path: Path, capfd, text, words) -> None:
+    path = _write(tmp_path, text)
+    assert main(["simulate", "--config", str(path), "--out", str(tmp_path / "x")]) == EXIT_ERROR
+    _, err = capfd.readouterr()
+    assert len(err.splitlines()) == 1 and words in err and str(path) in err

@@ -63,6 +63,7 @@ class CommandParser(argparse.ArgumentParser):
         parsed, extras = super().parse_known_args(args, namespace)
         if extras:
             self.error(f"unrecognized arguments: {' '.join(extras)}")
+        parsed.argv_of_command = list(args) if args is not None else None  # for --config
         for name, value in vars(parsed).items():
             if isinstance(value, Deferred):
                 setattr(parsed, name, value.read())

@@ -29,6 +29,7 @@ from pinarm.cli._shared import (
     parse_numbers,
     task_gains,
 )
+from pinarm.cli.config_file import add_config_flag, apply_config
 from pinarm.cli.plant import add_plant_flags, plant_options, plant_setup, verdict_lines
 from pinarm.errors import ConfigurationError
 
@@ -123,6 +124,7 @@ def add(sub: Any) -> None:
         help="clip |τ| per joint: numbers or 'urdf'",
     )
     add_plant_flags(p)
+    add_config_flag(p)
     p.add_argument(
         "--payload",
         type=float,
@@ -154,6 +156,7 @@ def run(args: argparse.Namespace) -> int:
     from pinarm.references import Step
     from pinarm.simulation import simulate
 
+    args = apply_config(args)
     output_folder(args.out)
     model_arm = load(args)
     plant = model_arm.with_payload(args.payload) if args.payload else model_arm
@@ -201,23 +204,27 @@ def run(args: argparse.Namespace) -> int:
     )
     target = task.reference.target if isinstance(task.reference, Step) else None
     metrics = experiment_metrics(result, transient, start=task.start, step_target=target)
-    metrics["setup"] = {
-        "arm": model_arm.name,
-        "source": str(model_arm.urdf_path),
-        "gravity": args.gravity,
-        "payload": args.payload,
-        "controller": args.controller,
-        "controller_name": controller.name,
-        "gains": gains | extra,
-        "gain_rule": {"rule": args.gain_rule, "bandwidth": args.bandwidth, "given": given},
-        "reference": repr(task.reference),
-        "start": task.start.tolist(),
-        "duration": duration,
-        "dt": args.dt,
-        "control_dt": result.control_dt,
-        "integrator": result.integrator,
-        "torque_limit": limit,
-    } | plant_setup(plant_kw)
+    metrics["setup"] = (
+        {
+            "arm": model_arm.name,
+            "source": str(model_arm.urdf_path),
+            "gravity": args.gravity,
+            "payload": args.payload,
+            "controller": args.controller,
+            "controller_name": controller.name,
+            "gains": gains | extra,
+            "gain_rule": {"rule": args.gain_rule, "bandwidth": args.bandwidth, "given": given},
+            "reference": repr(task.reference),
+            "start": task.start.tolist(),
+            "duration": duration,
+            "dt": args.dt,
+            "control_dt": result.control_dt,
+            "integrator": result.integrator,
+            "torque_limit": limit,
+        }
+        | plant_setup(plant_kw)
+        | {"config": None if args.config is None else str(args.config)}
+    )
     metrics["verdict"] = verdict(result).as_dict()
     with open(args.out / "metrics.json", "w", encoding="utf-8") as fh:
         json.dump(metrics, fh, indent=2, allow_nan=False)

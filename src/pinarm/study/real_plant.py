@@ -102,6 +102,8 @@ def _controller(key: str, config: StudyConfig, gains: StudyGains, arm: Arm) -> A
 
 def _friction_accel(arm: Arm, run: Any, after: float) -> np.ndarray:
     """max over every 10th sample from ``after`` on of |M(q)⁻¹ τ_f| [rad/s²]."""
+    if run.tau_friction is None:  # zero friction
+        return np.zeros(arm.nv)
     rows = np.flatnonzero(run.t >= after)[::10]
     acc = [np.linalg.solve(arm.mass_matrix(run.q[i]), run.tau_friction[i]) for i in rows]
     return np.max(np.abs(acc), axis=0)

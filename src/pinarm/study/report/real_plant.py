@@ -49,7 +49,23 @@ def _f_text(r: StudyResults) -> str:
         cond: max(float(np.max(f.rms[cond][k])) for k in CONTROLLERS if k != "pid")
         for cond in conditions(r.config)
     }
-    last = conditions(r.config)[-1]
+    text = (
+        "Experiment C's sinusoid again, now on a plant with joint friction that no controller "
+        "models, and with the controller measuring the state one or more control periods late. "
+        "With friction the sliding-mode controllers' worst RMS error is "
+        f"{format_value(worst['friction'], 'rad')} rad (ideal plant: "
+        f"{format_value(worst['ideal'], 'rad')} rad)"
+    )
+    if c.delays:
+        d = max(c.delays)
+        ideal = f.runs["ideal"]["smc-sat"]
+        speed = np.sqrt(np.mean(ideal.v[ideal.t >= c.window_start] ** 2, axis=0))
+        floor = float(np.max(speed)) * d * c.control_dt
+        text += (
+            f"; with a delay of {d} period(s) {format_value(worst[f'delay {d}'], 'rad')} rad, "
+            "next to what reading the state d·T late alone costs on this motion, "
+            f"RMS(q̇)·d·T = {format_value(floor, 'rad')} rad"
+        )
     sign_tv = float(np.max(f.variation["friction"]["smc-sign"]))
     bad = [
         f"{controller_label(k)} ({condition_label(cond, c.control_dt)})"
@@ -58,14 +74,9 @@ def _f_text(r: StudyResults) -> str:
         if (f.verdicts[cond][k].radius or 0.0) >= 1.0
     ]
     return (
-        "Experiment C's sinusoid again, now on a plant with joint friction that no controller "
-        "models, and with the controller measuring the state one or more control periods late. "
-        f"With friction the sliding-mode controllers' worst RMS error is "
-        f"{format_value(worst['friction'], 'rad')} rad (ideal plant: "
-        f"{format_value(worst['ideal'], 'rad')} rad); with the longest delay "
-        f"{format_value(worst[last], 'rad')} rad. The sign law chatters hardest under friction "
-        f"(total variation up to {format_value(sign_tv, 'N·m/s')} N·m/s); sat and tanh stay "
-        "smooth and super-twisting keeps a continuous torque without a boundary layer. "
+        text + ". The sign law's torque total variation under friction reaches "
+        f"{format_value(sign_tv, 'N·m/s')} N·m/s; sat and tanh stay smooth, and super-twisting "
+        "keeps a continuous torque without a boundary layer. "
         + (
             "The sampled boundary-layer loop stays inside its stability bound (K·T/Φ < "
             "2 sin(π / (2(2d + 1))), see pinarm.metrics.verdict) in every run."
