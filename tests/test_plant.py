@@ -40,6 +40,25 @@ def test_friction_dissipates_exactly_the_work_of_its_torque(paper_arm, viscous, 
     assert energy[-1] - energy[0] == pytest.approx(work, rel=1e-6, abs=1e-7)
 
 
+def test_the_adaptive_integrator_sees_the_same_friction(paper_arm) -> None:
+    """solve_ivp (rtol 1e-9) with friction in its right-hand side: the same energy balance."""
+    friction = pinarm.Friction(viscous=0.1, coulomb=0.2, v_s=0.05)
+    run = pinarm.simulate(
+        paper_arm,
+        pinarm.ZeroTorque(),
+        None,
+        1.0,
+        dt=1e-3,
+        q0=RAISED,
+        friction=friction,
+        integrator="adaptive",
+    )
+    work = simpson(np.sum(run.tau_friction * run.v, axis=1), x=run.t)
+    energy = _energy(paper_arm, run)
+    assert work < -0.05
+    assert energy[-1] - energy[0] == pytest.approx(work, rel=1e-5)
+
+
 def test_without_friction_the_unactuated_arm_keeps_its_energy(paper_arm) -> None:
     run = pinarm.simulate(
         paper_arm, pinarm.ZeroTorque(), None, 3.0, dt=5e-4, q0=RAISED, friction=pinarm.Friction()

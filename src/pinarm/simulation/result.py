@@ -32,7 +32,9 @@ class SimulationResult:
         q: configurations, shape (N, nq) [rad or m] (``nq == nv`` unless the arm has continuous
             joints, whose configuration is (cos θ, sin θ)).
         v: joint velocities, shape (N, nv) [rad/s].
-        a: joint accelerations, shape (N, nv) [rad/s²], from ABA at (q, v, τ + τ_ext).
+        a: joint accelerations, shape (N, nv) [rad/s²], from ABA at (q, v, τ + τ_ext + τ_f)
+            (τ_f: the plant's friction, if any); at a stop (``joint_limits``) the unconstrained
+            acceleration, which the clamp then cancels.
         tau: the controller's torque after the torque limit, shape (N, nv) [N·m]; held between
             control updates.
         q_ref: desired positions, shape (N, nv) [rad or m] (angles from the neutral pose).
