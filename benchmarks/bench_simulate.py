@@ -128,11 +128,13 @@ def bench(name: str, arm: pinarm.Arm, repeat: int, plant: bool = False) -> dict[
     q_d = q0 + 0.3 * np.where(np.arange(arm.nv) % 2 == 0, 1.0, -1.0)
     q_d = np.clip(q_d, arm.lower, arm.upper)
     best = {"pinarm": np.inf, "bare crba+nle": np.inf, "bare rnea": np.inf}
+    if plant:
+        best["pinarm ideal"] = np.inf  # the same process, interleaved: the plant's own cost
     finals: dict[str, np.ndarray] = {}
     for _ in range(repeat):
         for label in best:
-            if label == "pinarm":
-                elapsed, final = timed(pinarm_run, arm, q0, q_d, plant=plant)
+            if label.startswith("pinarm"):
+                elapsed, final = timed(pinarm_run, arm, q0, q_d, plant=label == "pinarm" and plant)
             else:
                 rnea = label == "bare rnea"
                 elapsed, final = timed(bare_loop, arm.model, q0, q_d, rnea=rnea, plant=plant)
@@ -167,7 +169,6 @@ def main() -> None:
     print(
         f"{'':10} {'':>3} {'[steps/s]':>14} {'[steps/s]':>16} {'[steps/s]':>14} {'(crba)':>8} {'(rnea)':>8}"
     )
-    ideal: dict[str, float] = {}
     for plant in (False, True) if args.plant else (False,):
         if plant:
             print(
@@ -178,8 +179,9 @@ def main() -> None:
             arm = pinarm.load_arm(name, gravity=9.8)
             best = bench(name, arm, args.repeat, plant)
             rate = {k: N_STEPS / v for k, v in best.items()}
-            tail = f"  ({best['pinarm'] / ideal[name]:.3f} × pinarm without)" if plant else ""
-            ideal[name] = best["pinarm"]
+            tail = (
+                f"  ({best['pinarm'] / best['pinarm ideal']:.3f} × pinarm without)" if plant else ""
+            )
             print(
                 f"{name:10} {arm.nv:>3} {rate['pinarm']:>14,.0f} {rate['bare crba+nle']:>16,.0f} "
                 f"{rate['bare rnea']:>14,.0f} {best['pinarm'] / best['bare crba+nle']:>8.3f} "

@@ -179,7 +179,8 @@ class Stops:
         self.pressed = np.zeros(nq, dtype=bool)
         self.fast = np.zeros(arm.nv, dtype=bool)
         self.any_pressed = self.any_fast = False
-        self.check_speed = bool(np.isfinite(self.vmax).any())
+        slowest = float(self.vmax.min()) if arm.nv else np.inf
+        self.vmin2 = slowest * slowest  # |v_j| > vmax_j implies v·v > min(vmax)²
         self.events: list[Event] = []
 
     @staticmethod
@@ -190,13 +191,12 @@ class Stops:
         """The state after step ``i`` (time i · dt), clamped; records the events of that time."""
         if self.any_pressed or (q > self.hi).any() or (q < self.lo).any():
             q, v = self._clamp(i * self.dt, q, v)
-        if self.check_speed:
+        if self.any_fast or v.dot(v) > self.vmin2:
             fast = np.abs(v) > self.vmax
-            if self.any_fast or fast.any():
-                for iv in np.flatnonzero(fast & ~self.fast):
-                    ev = Event(i * self.dt, self.names[iv], "velocity", float(v[iv]))
-                    self.events.append(ev)
-                self.fast, self.any_fast = fast, bool(fast.any())
+            for iv in np.flatnonzero(fast & ~self.fast):
+                ev = Event(i * self.dt, self.names[iv], "velocity", float(v[iv]))
+                self.events.append(ev)
+            self.fast, self.any_fast = fast, bool(fast.any())
         return q, v
 
     def _clamp(self, t: float, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
