@@ -33,7 +33,9 @@ class SimulationResult:
             neutral pose, a continuous joint's angle unwrapped over time (see ``configuration``
             for Pinocchio's vectors).
         v: joint velocities, shape (N, nv) [rad/s or m/s].
-        a: joint accelerations, shape (N, nv) [rad/s²], from ABA at (q, v, τ + τ_ext).
+        a: joint accelerations, shape (N, nv) [rad/s²], from ABA at (q, v, τ + τ_ext + τ_f)
+            (τ_f: the plant's friction, if any); at a stop (``joint_limits``) the unconstrained
+            acceleration, which the clamp then cancels.
         tau: the controller's torque after the torque limit, shape (N, nv) [N·m]; held between
             control updates.
         q_ref: desired positions, shape (N, nv) [rad or m] (angles from the neutral pose).
