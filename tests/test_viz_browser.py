@@ -253,8 +253,9 @@ def test_ur5_draws_every_triangle_pinocchio_loaded_where_pinocchio_puts_it(
     page: Any, tmp_path: Path
 ) -> None:
     """UR5 (multi-material .dae meshes): each visual draws as many triangles as Pinocchio loaded,
-    with a material, and their bounding box equals that of the vertices of Pinocchio's triangles
-    under oMg (1e-3 m)."""
+    with a material, and their bounding box equals that of Pinocchio's vertices under oMg
+    (1e-3 m). (All the vertices: coal's loader reuses the first mesh's vertices for the later
+    meshes of a Collada node, so its triangles miss some; the page draws the file's triangles.)"""
     arm = pinarm.load_arm("ur5")
     q = np.array([0.3, -1.0, 1.2, -0.5, 0.8, 0.2])
     rec = viz.record(arm, [0.0, 1.0], np.stack([q, q]), reference=False)
@@ -268,9 +269,7 @@ def test_ur5_draws_every_triangle_pinocchio_loaded_where_pinocchio_puts_it(
     pin.updateGeometryPlacements(arm.model, data, arm.visual_model, gdata)
     for g, placement, (count, low, high) in zip(geoms, gdata.oMg, drawn, strict=True):
         mesh = g.geometry
-        triangles = [mesh.tri_indices(k) for k in range(mesh.num_tris)]
-        used = sorted({int(t[j]) for t in triangles for j in range(3)})
-        vertices = np.asarray(mesh.vertices())[used] @ placement.rotation.T + placement.translation
+        vertices = np.asarray(mesh.vertices()) @ placement.rotation.T + placement.translation
         assert count == mesh.num_tris, g.name
         np.testing.assert_allclose(low, vertices.min(axis=0), atol=1e-3, err_msg=g.name)
         np.testing.assert_allclose(high, vertices.max(axis=0), atol=1e-3, err_msg=g.name)

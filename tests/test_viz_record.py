@@ -223,19 +223,35 @@ def test_page_embeds_meshcat_0_3_2_viewer_and_fetches_nothing(arm: pinarm.Arm) -
     assert_self_contained(page)
 
 
-def test_only_visual_meshes_are_embedded_for_ur5() -> None:
-    """UR5: one node per visual .dae mesh, holding Pinocchio's triangles, no collision geometry."""
+def test_ur5_meshes_are_split_by_material_with_pinocchios_triangles_and_vertices() -> None:
+    """UR5 (.dae, several materials per file): each visual's node holds one mesh per color; the
+    parts together have Pinocchio's triangle count and exactly Pinocchio's vertex positions
+    (assimp and pycollada read the same file), in the files' colors; no collision geometry."""
+    from scipy.spatial import cKDTree
+
     ur5 = pinarm.load_arm("ur5")
     cmds = page_commands(viz.record(ur5, [0.0, 0.1], np.zeros((2, 6))).html())
     objects = [c for c in by_type(cmds, "set_object") if c["path"].startswith(VISUALS)]
-    visuals = ur5.visual_model.geometryObjects
-    assert len(objects) == len(visuals) == 7
-    for c, g in zip(objects, visuals, strict=True):
-        assert c["path"] == VISUALS + node_name(g.name) + "/geometry"
-        data = c["object"]["geometries"][0]["data"]
-        n = len(data["attributes"]["position"]["array"].data) // 12  # float32 x, y, z
-        assert n == len(g.geometry.vertices())
-        assert len(data["index"]["array"].data) // 4 == 3 * g.geometry.num_tris  # uint32
+    colors = set()
+    for g in ur5.visual_model.geometryObjects:
+        prefix = VISUALS + node_name(g.name) + "/geometry/material"
+        parts = [c for c in objects if c["path"].startswith(prefix)]
+        assert parts, g.name
+        triangles, points = 0, []
+        for c in parts:
+            data = c["object"]["geometries"][0]["data"]
+            xyz = np.frombuffer(data["attributes"]["position"]["array"].data, "<f4").reshape(-1, 3)
+            faces = np.frombuffer(data["index"]["array"].data, "<u4").reshape(-1, 3)
+            assert faces.max() < len(xyz) and len(np.unique(faces)) == len(xyz)
+            triangles += len(faces)
+            points.append(xyz)
+            colors.add(c["object"]["materials"][0]["color"])
+        assert triangles == g.geometry.num_tris, g.name
+        ours, theirs = np.vstack(points), np.asarray(g.geometry.vertices())
+        for a, b in ((ours, theirs), (theirs, ours)):
+            assert cKDTree(b).query(a)[0].max() < 1e-5, g.name  # 16-bit quantised: ≤ 4 µm
+    assert len(colors) >= 4  # UR5's grays, black and blue
+    assert len(objects) == sum(1 for c in objects if "/geometry/material" in c["path"])
     assert not [c for c in cmds if "collision" in c["path"] and c["type"] != "set_property"]
 
 

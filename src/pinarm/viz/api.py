@@ -12,6 +12,7 @@ from pinarm.arm import Arm
 from pinarm.errors import ConfigurationError, ShapeError
 from pinarm.style import RUN_TINTS as TINTS
 from pinarm.viz.build import Run, build
+from pinarm.viz.panel import signals_of
 from pinarm.viz.recording import Recording
 from pinarm.viz.sampling import check_rate, trajectory
 
@@ -146,6 +147,7 @@ def _run(
             reference = getattr(result, "q_ref", None)
         controller = getattr(result, "controller", None)
     else:
+        result = None
         if q is None:
             raise ConfigurationError("q: required when the second argument is an array of times")
         t, qs = trajectory(trajectory_or_t, q, arm.nq)
@@ -153,7 +155,9 @@ def _run(
     q_ref = None if reference is None or reference is False else _reference(arm, reference, t.size)
     if label is None:
         label = f"{arm.name}: {controller}" if controller else arm.name
-    return Run(arm=arm, t=t, q=qs, q_ref=q_ref, label=label, tint=tint)
+    joints = [arm.model.names[j] for j in range(1, arm.model.njoints) if arm.model.nvs[j] > 0]
+    signals = signals_of(result, t, qs, arm.nv, joints)
+    return Run(arm=arm, t=t, q=qs, q_ref=q_ref, label=label, tint=tint, signals=signals)
 
 
 def _reference(arm: Arm, reference: npt.ArrayLike, n: int) -> np.ndarray:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import meshcat
 import meshcat.geometry as mg
@@ -15,14 +16,29 @@ from meshcat.commands import SetAnimation
 from pinarm.arm import Arm
 from pinarm.viz.camera import FIELD_OF_VIEW_DEG, frame_points
 from pinarm.viz.html import LegendEntry
+from pinarm.viz.panel import Signals, panel_data
 from pinarm.viz.recorder import Recorder
 from pinarm.viz.recording import Recording
 from pinarm.viz.sampling import frame_times, interpolate
-from pinarm.viz.scene import ArmScene
+from pinarm.viz.scene import ArmScene, hex_color
 
 REFERENCE_COLOR = (0.17, 0.63, 0.17)
 PATH_COLOR = (0.84, 0.15, 0.16)
 BACKGROUND = ([0.98, 0.98, 0.98], [0.80, 0.83, 0.87])
+MESHCAT_GRID_CELL = 0.5
+"""The cell of meshcat's floor grid [m] (``THREE.GridHelper(20, 40)``), scaled to the arms' size."""
+VIEW_ASPECT = 1.2
+"""The width/height the camera frames for when the plot panel takes the right third of a 16:9
+window (a notebook's 480 px iframe gives about 1.4)."""
+
+
+def grid_cell(points: np.ndarray) -> float:
+    """A round grid cell for a scene of these points [m]: 1, 2 or 5 · 10^k, about a fifth of
+    the scene's extent (so the 40-cell grid spans about eight times the arms' reach)."""
+    extent = float(np.ptp(points, axis=0).max()) or 1.0
+    raw = extent / 5
+    base = 10.0 ** np.floor(np.log10(raw))
+    return float(min((base * m for m in (1, 2, 5, 10)), key=lambda c: abs(np.log(c / raw))))
 
 
 @dataclass(frozen=True)
@@ -36,6 +52,7 @@ class Run:
         q_ref: reference configurations, shape (N, nq), or ``None``.
         label: the name shown in the legend.
         tint: RGB in [0, 1] blended into the arm's colors, or ``None``.
+        signals: the signals the plot panel shows, or ``None``.
     """
 
     arm: Arm
@@ -44,6 +61,7 @@ class Run:
     q_ref: np.ndarray | None
     label: str
     tint: tuple[float, float, float] | None
+    signals: Signals | None = None
 
 
 def build(runs: Sequence[Run], *, fps: float, speed: float, title: str) -> Recording:
@@ -73,7 +91,9 @@ def build(runs: Sequence[Run], *, fps: float, speed: float, title: str) -> Recor
             radius = 0.03 * max(float(np.ptp(pts, axis=0).max()), 0.5)
             node["reference/marker"].set_object(
                 mg.Sphere(radius),
-                mg.MeshLambertMaterial(color=_hex(REFERENCE_COLOR), opacity=0.6, transparent=True),
+                mg.MeshLambertMaterial(
+                    color=hex_color(REFERENCE_COLOR), opacity=0.6, transparent=True
+                ),
             )
             for k, p in enumerate(ref):
                 with animation.at_frame(root, k) as frame:
@@ -81,15 +101,18 @@ def build(runs: Sequence[Run], *, fps: float, speed: float, title: str) -> Recor
             node["reference/marker"].set_transform(_translation(ref[0]))
         own = () if run.tint is not None else _own_colors(scene)
         legend.append(LegendEntry(run.label, color, scene.skipped, own_colors=own))
-    framing = frame_points(np.vstack(cloud))
+    panel = _panel(runs)
+    points = np.vstack(cloud)
+    framing = frame_points(points, aspect=VIEW_ASPECT if panel else 16 / 9)
     shift = _translation(-framing.center)
     root.set_transform(shift)
+    scale = np.diag([*[grid_cell(points) / MESHCAT_GRID_CELL] * 3, 1.0])
     grid = root["/Grid"]
     if framing.planar:
         behind = _translation([0.0, 0.3 * spacing if len(runs) > 1 else 0.3, 0.0])
-        grid.set_transform(shift @ behind @ _rotation_x(np.pi / 2))
+        grid.set_transform(shift @ behind @ _rotation_x(np.pi / 2) @ scale)
     else:
-        grid.set_transform(shift)
+        grid.set_transform(shift @ scale)
     root["/Axes"].set_transform(shift)
     if len(runs) > 1:
         root["/Axes"].set_property("visible", False)  # the world origin is no run's base
@@ -109,7 +132,16 @@ def build(runs: Sequence[Run], *, fps: float, speed: float, title: str) -> Recor
         title=title,
         legend=tuple(legend),
         reference_color=REFERENCE_COLOR if any(r.q_ref is not None for r in runs) else None,
+        panel=panel,
     )
+
+
+def _panel(runs: Sequence[Run]) -> dict[str, Any] | None:
+    signals = [r.signals for r in runs]
+    if any(s is None for s in signals):
+        return None
+    colors = [r.tint if r.tint is not None else PATH_COLOR for r in runs]
+    return panel_data([s for s in signals if s is not None], colors if len(runs) > 1 else None)
 
 
 def _layout(
@@ -153,10 +185,10 @@ def _animate_arm(
 def _own_colors(scene: ArmScene) -> tuple[tuple[float, float, float], ...]:
     """The distinct colors of an arm's visuals, in model order (at most four), for its swatch."""
     colors: list[tuple[float, float, float]] = []
-    for g in scene.visual_model.geometryObjects:
-        r, g_, b = (round(float(c), 3) for c in np.asarray(g.meshColor)[:3])
-        if (r, g_, b) not in colors:
-            colors.append((r, g_, b))
+    for color in scene.colors:
+        r, g, b = (round(float(c), 3) for c in color)
+        if (r, g, b) not in colors:
+            colors.append((r, g, b))
     return tuple(colors[:4])
 
 
@@ -171,14 +203,9 @@ def _line(
 ) -> None:
     geometry = mg.PointsGeometry(np.asarray(points, dtype=np.float32).T)
     material = mg.LineBasicMaterial(
-        color=_hex(rgb), linewidth=2, opacity=opacity, transparent=opacity < 1.0
+        color=hex_color(rgb), linewidth=2, opacity=opacity, transparent=opacity < 1.0
     )
     vis.set_object(mg.Line(geometry, material))
-
-
-def _hex(rgb: Sequence[float]) -> int:
-    r, g, b = (round(255 * float(np.clip(c, 0.0, 1.0))) for c in rgb)
-    return (r << 16) | (g << 8) | b
 
 
 def _translation(p: Sequence[float] | np.ndarray) -> np.ndarray:

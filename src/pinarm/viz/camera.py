@@ -39,11 +39,13 @@ class Framing:
         return [x, z, -y]
 
 
-def frame_points(points: np.ndarray, *, aspect: float = 16 / 9, margin: float = 1.25) -> Framing:
+def frame_points(points: np.ndarray, *, aspect: float = 16 / 9, margin: float = 1.1) -> Framing:
     """A camera for a cloud of points that must stay in view, shape (M, 3) [m].
 
     Points that all lie in one plane y = const get a side view looking along +y (x to the right,
-    z up), like the paper's figures; otherwise a three-quarter view from +x, −y, +z.
+    z up), like the paper's figures; otherwise a three-quarter view from +x, −y, +z. The camera
+    is as close as it can be with every corner of the points' box (grown by 12 % of its extent,
+    for the links' own size) inside the view of width/height ``aspect``, then ``margin`` farther.
     """
     lo = points.min(axis=0)
     hi = points.max(axis=0)
@@ -52,9 +54,13 @@ def frame_points(points: np.ndarray, *, aspect: float = 16 / 9, margin: float = 
     half = 0.5 * (hi - lo) + 0.12 * extent  # room for the links' and the base's own size
     planar = bool(hi[1] - lo[1] <= 1e-6 * extent)
     direction = SIDE_VIEW if planar else OBLIQUE_VIEW
+    right = np.cross(-direction, [0.0, 0.0, 1.0])
+    right /= np.linalg.norm(right)
+    up = np.cross(right, -direction)
     tan = np.tan(FIELD_OF_VIEW / 2)
-    if planar:
-        distance = max(half[2], half[0] / aspect) / tan
-    else:
-        distance = float(np.linalg.norm(half)) / tan
+    corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]) * half
+    need = corners @ direction + np.maximum(
+        np.abs(corners @ right) / (tan * aspect), np.abs(corners @ up) / tan
+    )
+    distance = float(need.max())
     return Framing(center=center, eye=direction * distance * margin, planar=planar)

@@ -6,12 +6,13 @@ them, except that every typed array and every animation track is a reference int
 
 - ``{"@": ["f32", offset, n]}``: a Float32Array, byte-shuffled (all first bytes, then all second bytes
   …), which deflates smooth data well; lossless.
-- ``{"@": ["q16", offset, n, size, lo, step]}``: an indexed mesh's vertex positions quantised to 16 bits per axis
-  over the mesh's bounding box, value = lo + step · u. The error is at most step / 2 = extent /
+- ``{"@": ["q16", offset, n, size, lo, step]}``: an indexed mesh's vertex positions quantised to
+  16 bits per axis over the mesh's bounding box, value = lo + step · u, sent as the differences
+  of consecutive u modulo 2^16 (shuffled). The error is at most step / 2 = extent /
   131 070 of the mesh's own box (UR5's largest link: 4 µm), far below a pixel for any view that
   shows the whole mesh on a screen narrower than 65 000 px.
 - ``{"@": ["u16" | "u32" | "u8" | "i32", offset, n, type]}``: integers (indices are sent as 16 bits when
-  they fit), restored as the original ``type``.
+  they fit, as differences modulo 2^16 like ``q16``), restored as the original ``type``.
 - an animation track's ``keys`` become ``times`` and ``values`` (Float32Array, as three.js keeps
   them anyway), which ``THREE.AnimationClip.parse`` takes as they are.
 
@@ -62,6 +63,17 @@ def _shuffle(raw: bytes, width: int) -> bytes:
     return np.frombuffer(raw, np.uint8).reshape(-1, width).T.tobytes()
 
 
+def _delta(u: np.ndarray) -> bytes:
+    """Integers below 2^16 (along axis 0 of an (n,) or (n, k) array) as their differences
+    modulo 2^16, which deflate better: neighbouring vertices and indices are close."""
+    return (np.diff(u, axis=0, prepend=0) % 65536).astype("<u2").tobytes()
+
+
+def _undelta(raw: bytes, size: int) -> np.ndarray:
+    d = np.frombuffer(raw, "<u2").astype(np.int64).reshape(-1, size)
+    return (np.cumsum(d, axis=0) % 65536).reshape(-1)
+
+
 def _unshuffle(raw: bytes, width: int) -> bytes:
     return np.frombuffer(raw, np.uint8).reshape(width, -1).T.tobytes()
 
@@ -80,9 +92,10 @@ def pack(commands: Sequence[Command], extra: dict[str, Any] | None = None) -> st
 def _encode(obj: Any, buf: _Buffer) -> Any:
     if isinstance(obj, dict):
         if _is_mesh(obj):  # an indexed triangle mesh: its vertices are quantised
-            position = obj["attributes"]["position"]
-            attributes = {k: _encode(v, buf) for k, v in obj["attributes"].items()}
-            attributes["position"] = {**position, "array": _quantised(position, buf)}
+            attributes = {
+                k: {**v, "array": _quantised(v, buf)} if k == "position" else _encode(v, buf)
+                for k, v in obj["attributes"].items()
+            }
             rest = {k: _encode(v, buf) for k, v in obj.items() if k != "attributes"}
             return {**rest, "attributes": attributes}
         if "keys" in obj and isinstance(obj["keys"], list) and "name" in obj:
@@ -113,8 +126,8 @@ def _quantised(obj: dict[str, Any], buf: _Buffer) -> dict[str, Any]:
     lo = v.min(axis=0)
     step = (v.max(axis=0) - lo) / 65535.0
     step[step == 0] = 1.0
-    u = np.rint((v - lo) / step).astype("<u2")
-    raw = _shuffle(u.tobytes(), 2)
+    u = np.rint((v - lo) / step).astype(np.int64)
+    raw = _shuffle(_delta(u), 2)
     return {"@": ["q16", buf.add(raw), int(v.size), size, lo.tolist(), step.tolist()]}
 
 
@@ -126,7 +139,7 @@ def _ext(ext: umsgpack.Ext, buf: _Buffer) -> dict[str, Any]:
     name, dtype = _TYPES[ext.type]
     values = np.frombuffer(ext.data, dtype)
     if name == "Uint32Array" and (values.size == 0 or values.max() < 65536):
-        raw = _shuffle(values.astype("<u2").tobytes(), 2)
+        raw = _shuffle(_delta(values.astype(np.int64)), 2)
         return {"@": ["u16", buf.add(raw), int(values.size), name]}
     kind = {"Uint8Array": "u8", "Int32Array": "i32", "Uint32Array": "u32"}[name]
     return {"@": [kind, buf.add(values.tobytes()), int(values.size), name]}
@@ -189,10 +202,10 @@ def _array(ref: list[Any], binary: bytes) -> np.ndarray:
         return np.frombuffer(_unshuffle(binary[offset : offset + 4 * n], 4), "<f4").astype(float)
     if kind == "q16":
         size = int(ref[3])
-        u = np.frombuffer(_unshuffle(binary[offset : offset + 2 * n], 2), "<u2").reshape(-1, size)
+        u = _undelta(_unshuffle(binary[offset : offset + 2 * n], 2), size).reshape(-1, size)
         return (np.asarray(ref[4]) + np.asarray(ref[5]) * u).reshape(-1)
     if kind == "u16":
-        return np.frombuffer(_unshuffle(binary[offset : offset + 2 * n], 2), "<u2")
+        return _undelta(_unshuffle(binary[offset : offset + 2 * n], 2), 1)
     dtype = {"u32": "<u4", "u8": "u1", "i32": "<i4"}[kind]
     width = np.dtype(dtype).itemsize
     return np.frombuffer(binary[offset : offset + width * n], dtype)

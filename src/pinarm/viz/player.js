@@ -45,11 +45,19 @@
       if (kind === "f32") return new Float32Array(unshuffle(off, count, 4));
       if (kind === "q16") {
         var u = new Uint16Array(unshuffle(off, count, 2)), size = ref[3], lo = ref[4], st = ref[5];
-        var out = new Float32Array(count);
-        for (var i = 0; i < count; i++) { var c = i % size; out[i] = lo[c] + st[c] * u[i]; }
+        var out = new Float32Array(count), acc = [0, 0, 0, 0];
+        for (var i = 0; i < count; i++) {
+          var c = i % size;
+          acc[c] = (acc[c] + u[i]) & 0xffff;
+          out[i] = lo[c] + st[c] * acc[c];
+        }
         return out;
       }
-      if (kind === "u16") return new TYPES[ref[3]](new Uint16Array(unshuffle(off, count, 2)));
+      if (kind === "u16") {
+        var d = new Uint16Array(unshuffle(off, count, 2)), ints = new TYPES[ref[3]](count), a = 0;
+        for (var j = 0; j < count; j++) { a = (a + d[j]) & 0xffff; ints[j] = a; }
+        return ints;
+      }
       if (ref[3] === "bytes") return bin.slice(off, off + count);
       var T = TYPES[ref[3]];
       return new T(bin.slice(off, off + count * T.BYTES_PER_ELEMENT).buffer);

@@ -1,0 +1,140 @@
+"""The page's plot panel: the recorded signals as small time series, one plot per signal.
+
+From a result: the joint errors e [rad], the torques τ [N·m] and, for a sliding mode controller,
+the sliding variable s [rad/s]; from bare arrays of t and q: the joint positions q. In a
+comparison each run's lines take its color and the joints are told apart by dashes; a single run
+colors its joints. A line of more than 2 · :data:`BUCKETS` samples keeps each bucket's minimum
+and maximum (so chattering stays visible), and values keep 4 significant digits of the line's
+largest magnitude (an error below 1/20 000 of the plot's height, under a pixel).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+BUCKETS = 400
+SIGNALS = (
+    ("e", "joint error e", "rad"),
+    ("tau", "torque \u03c4", "N\u00b7m"),
+    ("s", "sliding variable s", "rad/s"),
+    ("q", "joint position q", "rad"),
+)
+JOINT_COLORS = ("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2")
+DASHES: tuple[tuple[int, ...], ...] = ((), (6, 3), (2, 2), (8, 3, 2, 3), (4, 4), (1, 3))
+
+
+@dataclass(frozen=True)
+class Signals:
+    """One run's recorded signals on its own time base.
+
+    Attributes:
+        t: sample times, shape (N,) [s].
+        series: by name (``"e"``, ``"tau"``, ``"s"``, ``"q"``), shape (N, n joints).
+        joints: the joints' names.
+    """
+
+    t: np.ndarray
+    series: dict[str, np.ndarray] = field(default_factory=dict)
+    joints: tuple[str, ...] = ()
+
+
+def signals_of(
+    result: Any, t: np.ndarray, q: np.ndarray, nv: int, joints: Sequence[str]
+) -> Signals:
+    """The signals of a result (``e``, ``tau``, ``s`` where present), or of ``q`` alone."""
+    series: dict[str, np.ndarray] = {}
+    for name in ("e", "tau", "s"):
+        value = getattr(result, name, None) if result is not None else None
+        if value is None:
+            continue
+        arr = np.asarray(value, dtype=float)
+        if arr.ndim == 2 and arr.shape[0] == t.size and np.isfinite(arr).all():
+            series[name] = arr
+    if not series and q.shape[1] == nv:
+        series["q"] = q
+    names = tuple(getattr(result, "joint_names", ()) or ()) or tuple(joints)
+    return Signals(t=t, series=series, joints=names)
+
+
+def panel_data(
+    runs: Sequence[Signals], colors: Sequence[tuple[float, float, float]] | None
+) -> dict[str, Any] | None:
+    """The panel as JSON-ready data for the page (``None`` when no run has a signal).
+
+    Args:
+        runs: each run's signals.
+        colors: each run's color (RGB in [0, 1]) in a comparison, or ``None`` for a single run
+            (whose joints get a color each).
+    """
+    present = [name for name, _, _ in SIGNALS if any(name in r.series for r in runs)]
+    if not present:
+        return None
+    times, plots = [], []
+    for r in runs:
+        times.append(_round(_bucket_times(r.t), 5))
+    for name, title, unit in SIGNALS:
+        if name not in present:
+            continue
+        lines = []
+        for i, r in enumerate(runs):
+            if name not in r.series:
+                continue
+            y = r.series[name]
+            for j in range(y.shape[1]):
+                color = _hex(colors[i]) if colors is not None else JOINT_COLORS[j % 7]
+                dash = DASHES[j % len(DASHES)] if colors is not None else ()
+                lines.append(
+                    {"run": i, "color": color, "dash": list(dash), "y": _line(r.t, y[:, j])}
+                )
+        plots.append({"title": title, "unit": unit, "lines": lines})
+    joints = max((r.joints for r in runs), key=len)
+    key = [
+        {
+            "label": joints[j] if j < len(joints) else f"joint {j + 1}",
+            "color": "#444" if colors is not None else JOINT_COLORS[j % 7],
+            "dash": list(DASHES[j % len(DASHES)]) if colors is not None else [],
+        }
+        for j in range(max(y.shape[1] for r in runs for y in r.series.values()))
+    ]
+    t0 = min(float(r.t[0]) for r in runs)
+    t1 = max(float(r.t[-1]) for r in runs)
+    return {"t0": t0, "t1": t1, "times": times, "plots": plots, "key": key}
+
+
+def _edges(n: int) -> np.ndarray | None:
+    return None if n <= 2 * BUCKETS else np.linspace(0, n, BUCKETS + 1).astype(int)
+
+
+def _bucket_times(t: np.ndarray) -> np.ndarray:
+    edges = _edges(t.size)
+    if edges is None:
+        return t
+    return np.column_stack([t[edges[:-1]], t[edges[1:] - 1]]).reshape(-1)
+
+
+def _line(t: np.ndarray, y: np.ndarray) -> list[float]:
+    edges = _edges(t.size)
+    if edges is not None:
+        lo = np.minimum.reduceat(y, edges[:-1])
+        hi = np.maximum.reduceat(y, edges[:-1])
+        rising = y[edges[:-1]] <= y[edges[1:] - 1]
+        y = np.column_stack([np.where(rising, lo, hi), np.where(rising, hi, lo)]).reshape(-1)
+    return _round(y, 4)
+
+
+def _round(y: np.ndarray, digits: int) -> list[float]:
+    """``y`` rounded to ``digits`` significant digits of its largest magnitude."""
+    top = float(np.max(np.abs(y))) if y.size else 0.0
+    if top == 0.0 or not np.isfinite(top):
+        return [float(v) for v in y]
+    decimals = digits - 1 - int(np.floor(np.log10(top)))
+    return [float(v) for v in np.round(y, decimals)]
+
+
+def _hex(color: tuple[float, float, float]) -> str:
+    r, g, b = (max(0, min(255, round(255 * float(c)))) for c in color)
+    return f"#{r:02x}{g:02x}{b:02x}"
