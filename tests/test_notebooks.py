@@ -42,6 +42,12 @@ def test_notebook_runs_top_to_bottom(path: Path, tmp_path: Path) -> None:
         kernel_name="python3",
         resources={"metadata": {"path": str(path.parent)}},
     )
+    # nbclient mimics the Output widget (ipywidgets' interact draws into one) by sending its
+    # state back to the kernel on the shell channel while it awaits the cell's reply on that same
+    # channel; that reply is then sometimes seen only when the wait times out (jupyter/nbclient
+    # #312: notebook 02's sliders cell took 599 s of 600). Without the mimicry the outputs land in
+    # the cell, where the error check below sees them; the sliders are still built (checked).
+    client.widget_registry = {}
     start = time.perf_counter()
     client.execute()
     print(f"{path.name}: {time.perf_counter() - start:.1f} s")
@@ -53,3 +59,6 @@ def test_notebook_runs_top_to_bottom(path: Path, tmp_path: Path) -> None:
         if out.output_type == "error"
     ]
     assert not errors
+    if path.name.startswith("02"):
+        models = {state.get("_model_name") for state in client.widget_state.values()}
+        assert {"FloatSliderModel", "FloatLogSliderModel"} <= models

@@ -3,11 +3,11 @@
 from __future__ import annotations
 
 import sys
-import warnings
+from typing import Any
 
 from pinarm.errors import PinarmError
 from pinarm.viz.html import iframe
-from pinarm.viz.recording import Recording
+from pinarm.viz.recording import Recording, inline
 
 
 def in_kernel() -> bool:
@@ -37,9 +37,17 @@ def show(recording: Recording, *, height: int = 480) -> None:
             "pinarm.viz.show: no Jupyter kernel is running, so there is nowhere to display the "
             "animation; write it with rec.save('run.html') and open that file in a browser"
         )
-    from IPython.display import HTML, display
+    from IPython.display import display
 
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", UserWarning)  # "Consider using IPython.display.IFrame"
-        obj = HTML(iframe(recording.html(), height=height))
-    display(obj)
+    display(_Inline(recording, iframe(recording.html(), height=height)))
+
+
+class _Inline:
+    """The iframe holding a page, for ``display``: one HTML element and one line of text."""
+
+    def __init__(self, recording: Recording, element: str) -> None:
+        self.recording = recording
+        self.data = element
+
+    def _repr_mimebundle_(self, include: Any = None, exclude: Any = None) -> dict[str, str]:
+        return inline(self.recording, self.data)

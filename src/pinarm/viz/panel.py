@@ -4,7 +4,7 @@ From a result: the joint errors e [rad], the torques τ [N·m] and, for a slidin
 the sliding variable s [rad/s]; from bare arrays of t and q: the joint positions q. In a
 comparison each run's lines take its color and the joints are told apart by dashes; a single run
 colors its joints. A line of more than 2 · :data:`BUCKETS` samples keeps each bucket's minimum
-and maximum (so chattering stays visible), and values keep 4 significant digits of the line's
+and maximum (so chattering stays visible), and values keep 5 significant digits of the line's
 largest magnitude (an error below 1/20 000 of the plot's height, under a pixel).
 """
 
@@ -123,7 +123,7 @@ def _line(t: np.ndarray, y: np.ndarray) -> list[float]:
         hi = np.maximum.reduceat(y, edges[:-1])
         rising = y[edges[:-1]] <= y[edges[1:] - 1]
         y = np.column_stack([np.where(rising, lo, hi), np.where(rising, hi, lo)]).reshape(-1)
-    return _round(y, 4)
+    return _round(y, 5)
 
 
 def _round(y: np.ndarray, digits: int) -> list[float]:

@@ -136,7 +136,7 @@
   function makePlayer(viewer, cfg) {
     var c = cfg.clock, fps = c.fps, speed = c.speed, t0 = c.t0;
     var duration = (c.frames - 1) / fps;  // display seconds at the recorded speed
-    var st = { tau: 0, playing: false, rate: 1, loop: false, whole: false, last: null };
+    var st = { tau: 0, playing: false, rate: 1, loop: false, whole: false, last: 0 };
     var $ = function (id) { return document.getElementById(id); };
     var ui = {
       play: $("pinarm-play"), slider: $("pinarm-slider"), clock: $("pinarm-clock"),
@@ -163,34 +163,38 @@
       if (panel) panel.cursor(t);
       viewer.set_dirty();
     }
+    function advance(now) {  // move the clock on to the wall time `now` [ms] while playing
+      var tau = st.tau + (now - st.last) / 1000 * st.rate;
+      st.last = now;
+      if (tau >= duration) {
+        if (st.loop && duration > 0) tau = tau % duration;
+        else { show(duration); setPlaying(false); return; }
+      }
+      show(tau);
+    }
     function setPlaying(on) {
+      if (st.playing && !on) { st.playing = false; advance(performance.now()); }
       if (on && st.tau >= duration - 1e-9) show(0);
       st.playing = on;
-      st.last = null;
+      st.last = performance.now();
       ui.play.textContent = on ? "\u275a\u275a" : "\u25b6";
       ui.play.setAttribute("aria-label", on ? "pause" : "play");
       document.body.setAttribute("data-pinarm-playing", on ? "1" : "0");
+    }
+    function setRate(r) {
+      if (st.playing) advance(performance.now());
+      st.rate = Number(r);
     }
     function play() { setPlaying(true); }
     function pause() { setPlaying(false); }
     function seekSim(t) { pause(); show((t - t0) / speed); }
     function tick(now) {
-      if (st.playing) {
-        if (st.last !== null) {
-          var tau = st.tau + (now - st.last) / 1000 * st.rate;
-          if (tau >= duration) {
-            if (st.loop && duration > 0) tau = tau % duration;
-            else { tau = duration; setPlaying(false); }
-          }
-          show(tau);
-        }
-        st.last = now;
-      }
+      if (st.playing) advance(Math.max(now, st.last));
       requestAnimationFrame(tick);
     }
     ui.play.addEventListener("click", function () { setPlaying(!st.playing); });
     ui.slider.addEventListener("input", function () { pause(); show(Number(ui.slider.value)); });
-    ui.rate.addEventListener("change", function () { st.rate = Number(ui.rate.value); st.last = null; });
+    ui.rate.addEventListener("change", function () { setRate(ui.rate.value); });
     ui.loop.addEventListener("change", function () { st.loop = ui.loop.checked; });
     ui.whole.addEventListener("change", function () { st.whole = ui.whole.checked; show(st.tau); });
     document.addEventListener("keydown", function (e) {
@@ -214,7 +218,7 @@
     api.play = play;
     api.pause = pause;
     api.seek = function (t) { seekSim(Number(t)); return nextFrame(); };
-    api.setRate = function (r) { st.rate = Number(r); ui.rate.value = String(r); st.last = null; };
+    api.setRate = function (r) { setRate(r); ui.rate.value = String(r); };
     api.setLoop = function (on) { st.loop = !!on; ui.loop.checked = st.loop; };
     api.setWholePath = function (on) { st.whole = !!on; ui.whole.checked = st.whole; show(st.tau); };
     api.layout = function (o) {

@@ -80,3 +80,18 @@ class Recording:
 
     def _repr_html_(self) -> str:
         return iframe(self.html())
+
+    def _repr_mimebundle_(self, include: Any = None, exclude: Any = None) -> dict[str, str]:
+        """What Jupyter shows for a bare ``rec``: the page once, in an iframe's ``srcdoc`` (JupyterLab,
+        classic Notebook and VS Code all draw it), and one line of text, not the commands."""
+        return inline(self, iframe(self.html()))
+
+
+def inline(recording: Recording, element: str) -> dict[str, str]:
+    """A display bundle: ``element`` (an iframe holding the page) as HTML, one line as text."""
+    names = ", ".join(entry.label for entry in recording.legend)
+    text = (
+        f"<pinarm recording {recording.title!r}: {recording.duration:.2f} s, "
+        f"{recording.frames} frames at {recording.fps:g} fps, {names}>"
+    )
+    return {"text/html": element, "text/plain": text}
