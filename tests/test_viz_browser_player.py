@@ -10,7 +10,11 @@ import pytest
 
 import pinarm
 import pinarm.viz as viz
-from test_viz_browser import FRAME, browser, page, seek  # noqa: F401  (fixtures)
+import test_viz_browser as base
+from test_viz_browser import FRAME, seek
+
+browser = base.browser  # the fixtures: Debian's Chromium, one page per test
+page = base.page
 
 PATH_LINE = "['meshcat', 'run0', 'ee_path', '<object>']"
 
@@ -92,13 +96,17 @@ def test_clicking_and_dragging_in_a_plot_seeks_the_animation(page: Any, smc_page
 
 
 def test_play_pause_speed_loop_and_the_slider(page: Any, smc_page: Path) -> None:
-    """The page autoplays; the button pauses; at 2× speed 0.5 s of wall time shows about 1 s; the
+    """The button plays and pauses; at 2× speed 0.5 s of wall time shows about 1 s; the
     slider seeks; with loop the clock wraps past the end instead of stopping there."""
     ready(page, smc_page)
-    assert page.evaluate("window.pinarm.playing()") is True
-    page.click("#pinarm-play")
-    assert page.evaluate("window.pinarm.playing()") is False
+    assert page.evaluate("document.body.dataset.pinarm") == "ready"
     page.evaluate("window.pinarm.seek(0)")
+    assert page.evaluate("window.pinarm.playing()") is False
+    toggled = page.evaluate(
+        """() => { const b = document.getElementById('pinarm-play'); b.click();
+      const on = pinarm.playing(); b.click(); return [on, pinarm.playing()]; }"""
+    )
+    assert toggled == [True, False]
     page.select_option("#pinarm-rate", "2")
     shown, wall = page.evaluate(
         """() => new Promise(done => {
