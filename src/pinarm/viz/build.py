@@ -32,13 +32,17 @@ VIEW_ASPECT = 1.2
 window (a notebook's 480 px iframe gives about 1.4)."""
 
 
-def grid_cell(points: np.ndarray) -> float:
-    """A round grid cell for a scene of these points [m]: 1, 2 or 5 · 10^k, about a fifth of
-    the scene's extent (so the 40-cell grid spans about eight times the arms' reach)."""
+def grid_cell(points: np.ndarray, camera_distance: float | None = None) -> float:
+    """A round grid cell for a scene of these points [m]: the largest 1, 2 or 5 · 10^k up to a
+    fifth of the scene's extent. For a floor grid, also small enough that the grid's 20-cell
+    half-width stays within 80 % of the camera's distance: lines that pass under and behind the
+    camera are not drawn (meshcat's 20 m grid showed UR5 only a far strip of floor)."""
     extent = float(np.ptp(points, axis=0).max()) or 1.0
     raw = extent / 5
+    if camera_distance is not None:
+        raw = min(raw, 0.8 * camera_distance / 20)
     base = 10.0 ** np.floor(np.log10(raw))
-    return float(min((base * m for m in (1, 2, 5, 10)), key=lambda c: abs(np.log(c / raw))))
+    return float(max(base * m for m in (1, 2, 5, 10) if base * m <= raw * (1 + 1e-9)))
 
 
 @dataclass(frozen=True)
@@ -106,7 +110,8 @@ def build(runs: Sequence[Run], *, fps: float, speed: float, title: str) -> Recor
     framing = frame_points(points, aspect=VIEW_ASPECT if panel else 16 / 9)
     shift = _translation(-framing.center)
     root.set_transform(shift)
-    scale = np.diag([*[grid_cell(points) / MESHCAT_GRID_CELL] * 3, 1.0])
+    floor = None if framing.planar else float(np.linalg.norm(framing.eye))
+    scale = np.diag([*[grid_cell(points, floor) / MESHCAT_GRID_CELL] * 3, 1.0])
     grid = root["/Grid"]
     if framing.planar:
         behind = _translation([0.0, 0.3 * spacing if len(runs) > 1 else 0.3, 0.0])
