@@ -218,8 +218,9 @@ body.no-panel #pinarm-panel { display: none; }
 .pinarm-plot-title { font-size: 11px; color: #444; }
 .pinarm-key { font-size: 11px; color: #444; display: flex; flex-wrap: wrap; gap: 2px 10px; }
 .pinarm-key canvas { vertical-align: middle; margin-right: 3px; }
-#pinarm-controls { grid-column: 1; grid-row: 2; display: flex; align-items: center; gap: 10px;
-  padding: 4px 8px; background: #f2f2f2; border-top: 1px solid #ddd; white-space: nowrap; }
+#pinarm-controls { grid-column: 1; grid-row: 2; display: flex; flex-wrap: wrap; align-items: center;
+  gap: 4px 10px; padding: 4px 8px; background: #f2f2f2; border-top: 1px solid #ddd; }
+#pinarm-controls label { white-space: nowrap; }
 body.no-panel #pinarm-controls { grid-column: 1; }
 #pinarm-slider { flex: 1 1 auto; min-width: 60px; }
 #pinarm-play { width: 34px; }

@@ -304,12 +304,12 @@
       g.strokeStyle = "#ddd";
       g.lineWidth = 1;
       g.setLineDash([]);
-      ticks(plot.lo, plot.hi, 3).forEach(function (v) {
+      ticks(plot.lo, plot.hi, Math.max(1, Math.min(4, Math.floor((h - m.t - m.b) / 28)))).forEach(function (v) {
         g.beginPath(); g.moveTo(m.l, Y(v)); g.lineTo(w - m.r, Y(v)); g.stroke();
         g.textAlign = "right"; g.textBaseline = "middle";
         g.fillText(fmt(v), m.l - 4, Y(v));
       });
-      ticks(data.t0, data.t1, 5).forEach(function (t) {
+      ticks(data.t0, data.t1, Math.max(2, Math.min(8, Math.floor((w - m.l - m.r) / 50)))).forEach(function (t) {
         g.textAlign = "center"; g.textBaseline = "top";
         g.fillText(fmt(t), X(t), h - m.b + 3);
       });
@@ -341,7 +341,7 @@
     if (!(span > 0)) return [lo];
     var step = Math.pow(10, Math.floor(Math.log10(span / n)));
     var err = span / n / step;
-    step *= err >= 5 ? 5 : err >= 2 ? 2 : 1;
+    step *= err > 5 ? 10 : err > 2 ? 5 : err > 1 ? 2 : 1;  // the smallest round step ≥ span / n
     var out = [];
     for (var v = Math.ceil(lo / step) * step; v <= hi + 1e-9 * span; v += step) out.push(Math.abs(v) < 1e-12 * span ? 0 : v);
     return out;
