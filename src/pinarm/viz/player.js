@@ -142,8 +142,9 @@
       play: $("pinarm-play"), slider: $("pinarm-slider"), clock: $("pinarm-clock"),
       rate: $("pinarm-rate"), loop: $("pinarm-loop"), whole: $("pinarm-whole")
     };
-    viewer.animator.play();
+    viewer.animator.play();  // activates the clips; the page's clock drives them from here
     viewer.animator.pause();
+    viewer.animator.folder.domElement.style.display = "none";  // meshcat's own player: not in sync
     var paths = cfg.paths.map(function (p) {
       var o = viewer.scene_tree.find(p).object;
       return o && o.geometry ? o : null;
@@ -198,7 +199,7 @@
     ui.loop.addEventListener("change", function () { st.loop = ui.loop.checked; });
     ui.whole.addEventListener("change", function () { st.whole = ui.whole.checked; show(st.tau); });
     document.addEventListener("keydown", function (e) {
-      if (e.target && e.target.tagName === "INPUT" && e.target.type !== "checkbox") return;
+      if (e.target !== document.body && e.target.tagName !== "CANVAS") return;  // a control has it
       if (e.key === " ") { e.preventDefault(); setPlaying(!st.playing); }
       else if (e.key === "ArrowRight") { pause(); show(st.tau + 1 / fps); }
       else if (e.key === "ArrowLeft") { pause(); show(st.tau - 1 / fps); }
@@ -227,7 +228,7 @@
         var el = $(shown[k]);
         if (el) el.style.display = o[k] ? "" : "none";
       });
-      document.body.classList.toggle("no-panel", !panel || (o && o.panel === false));
+      if (o && "panel" in o) document.body.classList.toggle("no-panel", !panel || !o.panel);
       viewer.set_3d_pane_size();
       if (panel) panel.draw();
       show(st.tau);
