@@ -45,13 +45,20 @@ def deflate64(data: bytes) -> str:
 
 
 class _Buffer:
+    """The binary part; an array met twice (the same arm in every run of a comparison) is
+    stored once and referenced twice."""
+
     def __init__(self) -> None:
         self.data = bytearray()
+        self.seen: dict[bytes, int] = {}
 
     def add(self, raw: bytes) -> int:
+        if raw in self.seen:
+            return self.seen[raw]
         offset = len(self.data)
         self.data += raw
         self.data += b"\0" * (-len(self.data) % 4)
+        self.seen[raw] = offset
         return offset
 
     def f32(self, values: np.ndarray) -> dict[str, Any]:

@@ -305,12 +305,12 @@
       g.strokeStyle = "#ddd";
       g.lineWidth = 1;
       g.setLineDash([]);
-      ticks(plot.lo, plot.hi, Math.max(1, Math.min(4, Math.floor((h - m.t - m.b) / 28)))).forEach(function (v) {
+      ticks(plot.lo, plot.hi, Math.max(2, Math.min(6, Math.floor((h - m.t - m.b) / 22)))).forEach(function (v) {
         g.beginPath(); g.moveTo(m.l, Y(v)); g.lineTo(w - m.r, Y(v)); g.stroke();
         g.textAlign = "right"; g.textBaseline = "middle";
         g.fillText(fmt(v), m.l - 4, Y(v));
       });
-      ticks(data.t0, data.t1, Math.max(2, Math.min(8, Math.floor((w - m.l - m.r) / 50)))).forEach(function (t) {
+      ticks(data.t0, data.t1, Math.max(2, Math.min(10, Math.floor((w - m.l - m.r) / 40)))).forEach(function (t) {
         g.textAlign = "center"; g.textBaseline = "top";
         g.fillText(fmt(t), X(t), h - m.b + 3);
       });
