@@ -13,7 +13,7 @@ import pinarm.viz as viz
 from pinarm.style import CONTROLLER_COLORS
 from pinarm.viz.packing import pack, unpack
 from pinarm.viz.panel import BUCKETS
-from viz_support import page_payload, page_player
+from viz_support import by_type, page_payload, page_player, recorded_commands, transform
 
 
 @pytest.fixture(scope="module")
@@ -141,3 +141,74 @@ def test_jupyter_gets_the_page_once_and_one_line_of_text(
     shown_data, _ = DisplayFormatter().format(obj)
     assert set(shown_data) == {"text/html", "text/plain"}
     assert sum(value.count(marker) for value in shown_data.values()) == 1
+
+
+def _ndc(point: np.ndarray, eye: np.ndarray, aspect: float) -> np.ndarray:
+    """A point's normalised device coordinates for a camera at ``eye`` (three.js coordinates,
+    y up) looking at the origin with meshcat's 45° vertical field of view."""
+    forward = -eye / np.linalg.norm(eye)
+    right = np.cross(forward, [0.0, 1.0, 0.0])
+    right /= np.linalg.norm(right)
+    up = np.cross(right, forward)
+    d = point - eye
+    tan = np.tan(np.deg2rad(45.0) / 2)
+    return np.array([d @ right / (d @ forward) / (tan * aspect), d @ up / (d @ forward) / tan])
+
+
+@pytest.mark.parametrize("robot", ["two_link", "ur5"])
+def test_camera_frames_every_arm_of_a_comparison(robot: str) -> None:
+    """Every joint and end-effector position of both runs, at every 10th frame, projects inside
+    the 3-D view (aspect 1.2 beside the panel), by forward kinematics and the recorded camera."""
+    import pinocchio as pin
+
+    arm = pinarm.load_arm(robot if robot != "two_link" else None)
+    t = np.linspace(0, 2, 41)
+    waves = [0.6 * np.sin(np.outer(t, np.arange(1, arm.nq + 1)) + k) for k in (0.0, 1.0)]
+    runs = [(arm, SimpleNamespace(t=t, q=q), f"run {k}") for k, q in enumerate(waves)]
+    rec = viz.record_comparison(runs)
+    cmds = recorded_commands(rec)
+    (cam,) = [c for c in by_type(cmds, "set_property") if c["property"] == "position"]
+    eye = np.array(cam["value"])
+    root = transform(cmds, "/meshcat")
+    data = arm.model.createData()
+    for k, q in enumerate(waves):
+        base = root @ transform(cmds, f"/meshcat/run{k}")
+        for qi in q[::10]:
+            pin.forwardKinematics(arm.model, data, qi)
+            points = [m.translation for m in data.oMi] + [arm.end_effector_position(qi)]
+            for p in points:
+                x, y, z = (base @ np.r_[p, 1.0])[:3]
+                u, v = _ndc(np.array([x, z, -y]), eye, 1.2)
+                assert abs(u) < 1 and abs(v) < 1, (k, p)
+
+
+def test_floor_grid_lies_in_front_of_the_camera_and_tints_reach_the_parts() -> None:
+    """UR5: the floor grid's half-width (meshcat's 10 m, scaled) is within the camera's distance;
+    in a comparison each Collada part is 80 % the run's tint and 20 % the file's color."""
+    ur5 = pinarm.load_arm("ur5")
+    t = np.linspace(0, 1, 11)
+    q = 0.3 * np.sin(np.outer(t, np.arange(1, 7)))
+    tint = (1.0, 0.0, 0.0)
+    rec = viz.record_comparison([(ur5, SimpleNamespace(t=t, q=q), "a")], colors=[tint])
+    cmds = recorded_commands(rec)
+    (cam,) = [c for c in by_type(cmds, "set_property") if c["property"] == "position"]
+    scale = np.linalg.norm(transform(cmds, "/Grid")[:3, 0])
+    assert 10.0 * scale <= 0.8 * np.linalg.norm(cam["value"])
+    base = viz.record(ur5, t, q)  # the same parts in the file's colors
+    plain = {
+        c["path"]: c["object"]["materials"][0]["color"]
+        for c in recorded_commands(base)
+        if "/geometry/material" in c["path"]
+    }
+    tinted = {
+        c["path"]: c["object"]["materials"][0]["color"]
+        for c in cmds
+        if "/geometry/material" in c["path"]
+    }
+    assert set(plain) == set(tinted) and len(plain) >= 7
+    for path, color in plain.items():
+        rgb = np.array([(color >> 16) & 255, (color >> 8) & 255, color & 255]) / 255
+        want = 0.2 * rgb + 0.8 * np.array(tint)
+        got = tinted[path]
+        got_rgb = np.array([(got >> 16) & 255, (got >> 8) & 255, got & 255]) / 255
+        np.testing.assert_allclose(got_rgb, want, atol=1.5 / 255)
