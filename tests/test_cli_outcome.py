@@ -126,6 +126,40 @@ def test_animate_compare_with_controller_is_an_error(
     assert not out.exists()
 
 
+@pytest.mark.parametrize(
+    ("args", "words"),
+    [
+        (
+            ["--controller", "pid", "--lam", "3"],
+            "--lam: --controller pid has no such gain; it takes --kp, --ki, --kd",
+        ),
+        (["--controller", "none", "--kp", "3"], "--kp: --controller none has no such gain"),
+        (
+            ["--controller", "ctc", "--switching", "sign"],
+            "--switching: applies to --controller smc only, not ctc",
+        ),
+        (["--derivative", "error"], "--derivative: applies to --controller pid only, not smc"),
+    ],
+)
+def test_simulate_options_another_controller_takes_are_errors(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], args: list[str], words: str
+) -> None:
+    """A gain or option the chosen controller does not take is one error line, not ignored."""
+    assert main(["simulate", "--duration", "0.1", *args, "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and words in err
+    assert not (tmp_path / "metrics.json").exists()
+
+
+def test_animate_size_without_a_video_is_an_error(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """--size with an .html --out would be ignored: it is an error instead."""
+    argv = ["animate", "--size", "640x360", "--out", str(tmp_path / "a.html")]
+    assert main(argv) == 2
+    assert "--size: applies to a video --out" in capsys.readouterr().err
+
+
 def test_animate_video_out_refuses_a_file_that_is_not_a_video(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:

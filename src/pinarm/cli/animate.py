@@ -15,6 +15,7 @@ from typing import Any
 
 from pinarm.cli._shared import (
     Deferred,
+    Given,
     add_arm_flags,
     add_controller_flag,
     add_gain_flags,
@@ -61,6 +62,7 @@ def add(sub: Any) -> None:
     )
     p.add_argument(
         "--size",
+        action=Given,
         default="1280x720",
         metavar="WxH",
         help="a video's width and height in pixels (default %(default)s)",
@@ -167,6 +169,10 @@ def run(args: argparse.Namespace) -> int:
 
     check_out(args.out, force=args.force)
     video = is_video(args.out)
+    if "size" in getattr(args, "given", ()) and not video:
+        raise ConfigurationError(
+            f"--size: applies to a video --out ({', '.join(VIDEOS)}), not {args.out.name!r}"
+        )
     if video:
         from pinarm.viz.video import parse_size, require
 

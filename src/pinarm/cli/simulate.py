@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from pinarm.cli._shared import (
+    Given,
     add_arm_flags,
     add_controller_flag,
     add_gain_flags,
@@ -104,12 +105,14 @@ def add(sub: Any) -> None:
         c.add_argument(f"--{name}", type=parse_numbers, default=None, help=what)
     c.add_argument(
         "--switching",
+        action=Given,
         choices=SWITCHING,
         default=default_of(SlidingMode, "switching"),
         help="SMC switching (default %(default)s)",
     )
     c.add_argument(
         "--derivative",
+        action=Given,
         choices=("measurement", "error"),
         default=default_of(PID, "derivative"),
         help="PID damping term (default %(default)s)",
@@ -184,6 +187,7 @@ def run(args: argparse.Namespace) -> int:
     )
     control_period = args.dt if args.control_dt is None else args.control_dt
     gains = task_gains(model_arm, args.controller, task, args, control_period)
+    check_controller_options(args, gains)
     given = []
     for name in gains:
         value = getattr(args, name, None)
@@ -246,6 +250,29 @@ def run(args: argparse.Namespace) -> int:
     if args.parquet is not None:
         print(f"  wrote {write_parquet(result, plant, args.parquet)}")
     return 0 if result.success else 1
+
+
+GAIN_FLAGS = ("kp", "ki", "kd", "lam", "k", "phi")
+"""The gain flags; each controller kind takes some of them (:func:`~pinarm.controllers.factory.
+default_gains` names which)."""
+
+OPTION_OF = {"switching": "smc", "derivative": "pid"}
+"""The options that only one controller kind takes."""
+
+
+def check_controller_options(args: argparse.Namespace, gains: dict[str, Any]) -> None:
+    """A gain flag the chosen controller does not take (``--lam`` with ``--controller pid``), or
+    ``--switching`` / ``--derivative`` with another controller, is an error, not ignored."""
+    kind = args.controller
+    takes = ", ".join(f"--{g}" for g in gains) or "no gains"
+    for name in GAIN_FLAGS:
+        if getattr(args, name, None) is not None and name not in gains:
+            raise ConfigurationError(
+                f"--{name}: --controller {kind} has no such gain; it takes {takes}"
+            )
+    for name, owner in OPTION_OF.items():
+        if name in getattr(args, "given", ()) and kind != owner:
+            raise ConfigurationError(f"--{name}: applies to --controller {owner} only, not {kind}")
 
 
 def print_summary(result: Any, metrics: dict[str, Any], out: Path) -> None:
