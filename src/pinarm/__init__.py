@@ -8,7 +8,9 @@ from pinarm.controllers import (
     ComputedTorquePD,
     Controller,
     FunctionController,
+    IntegralSMC,
     SlidingMode,
+    SuperTwistingSMC,
     ZeroTorque,
 )
 from pinarm.errors import (
@@ -17,11 +19,13 @@ from pinarm.errors import (
     MeshLoadWarning,
     MeshNotFoundWarning,
     NonFiniteError,
+    PhysicsWarning,
     PinarmError,
     PinarmWarning,
     ShapeError,
     UnknownRobotError,
     URDFError,
+    URDFWarning,
 )
 from pinarm.references import (
     FunctionReference,
@@ -32,7 +36,14 @@ from pinarm.references import (
     Sinusoid,
     Step,
 )
-from pinarm.simulation import SimulationResult, simulate
+from pinarm.simulation import (
+    BatchResult,
+    Friction,
+    Sensor,
+    SimulationResult,
+    simulate,
+    simulate_batch,
+)
 
 _LAZY = ("analytic", "study", "viz")
 """Subpackages imported on first use (``pinarm.viz`` loads meshcat, ``pinarm.study`` matplotlib)."""
@@ -48,32 +59,40 @@ def __getattr__(name: str) -> object:
 
 __all__ = [  # noqa: RUF022 (plain sorted(), as tests/test_smoke.py checks)
     "Arm",
+    "BatchResult",
     "ComputedTorquePD",
     "ConfigurationError",
     "Controller",
     "FrameNotFound",
+    "Friction",
     "FunctionController",
     "FunctionReference",
+    "IntegralSMC",
     "MeshLoadWarning",
     "MeshNotFoundWarning",
     "NonFiniteError",
     "PID",
+    "PhysicsWarning",
     "PickAndPlace",
     "PinarmError",
     "PinarmWarning",
     "Quintic",
     "RefSample",
     "Reference",
+    "Sensor",
     "ShapeError",
     "SimulationResult",
     "Sinusoid",
     "SlidingMode",
     "Step",
+    "SuperTwistingSMC",
     "URDFError",
+    "URDFWarning",
     "UnknownRobotError",
     "ZeroTorque",
     "load_arm",
     "metrics",
     "robot_names",
     "simulate",
+    "simulate_batch",
 ]

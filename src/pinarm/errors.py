@@ -28,6 +28,17 @@ class MeshLoadWarning(PinarmWarning):
     loads, that visual or collision geometry is skipped."""
 
 
+class URDFWarning(PinarmWarning):
+    """Something in a URDF was ignored or reinterpreted the way urdfdom (ROS's parser) reads it;
+    the model loads. The message names the file, the element and what was done."""
+
+
+class PhysicsWarning(PinarmWarning):
+    """A non-physical inertia (triangle inequality, negative principal moment) accepted because
+    the arm was loaded with ``strict=False``; the message names the link and the size of the
+    violation."""
+
+
 class URDFError(PinarmError, ValueError):
     """A URDF file is unreadable, malformed, unsafe or physically implausible.
 
@@ -109,9 +120,11 @@ class ShapeError(PinarmError, ValueError):
 class NonFiniteError(PinarmError, ValueError):
     """An input holds NaN or infinity where finite numbers are required."""
 
-    def __init__(self, name: str) -> None:
+    def __init__(self, name: str, problem: str | None = None) -> None:
         self.name = name
-        super().__init__(f"{name}: holds NaN or infinity; every entry must be a finite number")
+        super().__init__(
+            f"{name}: {problem or 'holds NaN or infinity; every entry must be a finite number'}"
+        )
 
 
 class ConfigurationError(PinarmError, ValueError):

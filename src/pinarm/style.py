@@ -1,6 +1,7 @@
 """How each controller looks, in figures and animations alike (no matplotlib, no meshcat).
 
-One color and line style per controller kind (``"pid"``, ``"smc"``, ``"ctc"``, ``"none"``) and per
+One color and line style per controller kind (``"pid"``, ``"smc"``, ``"ctc"``, ``"none"``,
+``"super-twisting"``, ``"integral-smc"``) and per
 SMC switching function (``"sign"``, ``"sat"``, ``"tanh"``). Colors are matplotlib's ``tab:``
 palette written as hex, so :mod:`matplotlib` takes them as they are and the animations turn them
 into RGB with :func:`rgb`.
@@ -39,6 +40,7 @@ PALETTE: dict[str, str] = {
     "red": "#d62728",
     "purple": "#9467bd",
     "brown": "#8c564b",
+    "cyan": "#17becf",
     "gray": "#737373",
     "light gray": "#b8b8ad",
     "black": "#000000",
@@ -51,6 +53,8 @@ CONTROLLER_STYLES: dict[str, LineStyle] = {
     "smc": LineStyle(PALETTE["blue"]),
     "ctc": LineStyle(PALETTE["gray"], "--"),
     "none": LineStyle(PALETTE["light gray"]),  # the arm left to gravity
+    "super-twisting": LineStyle(PALETTE["purple"], "-."),
+    "integral-smc": LineStyle(PALETTE["cyan"], ":"),
 }
 """By controller kind (the names of ``pinarm simulate --controller``)."""
 
@@ -58,8 +62,10 @@ SWITCHING_STYLES: dict[str, LineStyle] = {
     "sign": LineStyle(PALETTE["orange"]),
     "sat": LineStyle(PALETTE["blue"]),
     "tanh": LineStyle(PALETTE["green"], "--"),
+    "super-twisting": CONTROLLER_STYLES["super-twisting"],
 }
-"""By the SMC's switching function (experiment D compares them)."""
+"""By the SMC's switching function (experiment D compares them; the super-twisting SMC, which
+needs none, stands beside them)."""
 
 
 def rgb(color: str) -> RGB:

@@ -23,6 +23,7 @@ from pinarm.cli._shared import (
     build_task,
     default_of,
     load,
+    out_path,
     task_gains,
 )
 from pinarm.errors import ConfigurationError, PinarmError
@@ -54,7 +55,7 @@ def add(sub: Any) -> None:
     p.add_argument("--live", action="store_true", help="also play in a live viewer on 127.0.0.1")
     p.add_argument(
         "--out",
-        type=Path,
+        type=out_path,
         default=Path("out/animate.html"),
         help="the page to write, a .html file (default out/animate.html); or a video, .mp4, "
         ".webm or .gif, filmed from the page by headless Chromium at --fps (needs chromium and "
@@ -110,6 +111,11 @@ def check_out(path: Path, *, force: bool = False) -> None:
         )
     if path.is_dir():
         raise ConfigurationError(f"--out: {path} is a folder; give a .html file name")
+    if path.is_symlink() and not force:
+        raise ConfigurationError(
+            f"--out: {path} is a symbolic link (to {path.resolve()}); refusing to write through "
+            "it (give the real path, or pass --force)"
+        )
     if is_video(path):
         from pinarm.viz.video import is_video_file
 

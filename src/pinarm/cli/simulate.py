@@ -15,20 +15,23 @@ import re
 from pathlib import Path
 from typing import Any
 
+from pinarm._validate import positive_time
 from pinarm.cli._shared import (
-    Given,
     add_arm_flags,
     add_controller_flag,
     add_gain_flags,
     add_task_flags,
     build_task,
-    check_per_joint,
     default_of,
+    explicit_gains,
     load,
+    option_default,
+    out_path,
     output_folder,
     parse_numbers,
     task_gains,
 )
+from pinarm.cli.plant import add_plant_flags, plant_options, plant_setup, verdict_lines
 from pinarm.cli.summary import number, print_outcome, print_table
 from pinarm.errors import ConfigurationError
 
@@ -44,7 +47,6 @@ def plain(text: str) -> str:
 
 def add(sub: Any) -> None:
     """Register ``pinarm simulate``."""
-    from pinarm.controllers import PID, SlidingMode
     from pinarm.controllers.sliding_mode import SWITCHING
     from pinarm.simulation import simulate
     from pinarm.simulation.simulate import INTEGRATOR_ALIASES, INTEGRATORS
@@ -96,26 +98,26 @@ def add(sub: Any) -> None:
     c = add_gain_flags(p)
     for name, what in (
         ("kp", "PID / CTC proportional"),
-        ("ki", "PID integral"),
+        ("ki", "PID integral; integral-smc K_i [1/s²]"),
         ("kd", "PID / CTC derivative"),
-        ("lam", "SMC Λ [1/s]"),
-        ("k", "SMC K [rad/s²]"),
-        ("phi", "SMC Φ [rad/s]"),
+        ("lam", "SMC / super-twisting / integral-smc Λ [1/s]"),
+        ("k", "SMC / integral-smc K [rad/s²]"),
+        ("phi", "SMC / integral-smc Φ [rad/s]"),
+        ("k1", "super-twisting k1 [(rad/s)^½/s]"),
+        ("k2", "super-twisting k2 [rad/s³]"),
     ):
         c.add_argument(f"--{name}", type=parse_numbers, default=None, help=what)
     c.add_argument(
         "--switching",
-        action=Given,
         choices=SWITCHING,
-        default=default_of(SlidingMode, "switching"),
-        help="SMC switching (default %(default)s)",
+        default=None,
+        help=f"SMC / integral-smc switching (default {option_default('switching')})",
     )
     c.add_argument(
         "--derivative",
-        action=Given,
         choices=("measurement", "error"),
-        default=default_of(PID, "derivative"),
-        help="PID damping term (default %(default)s)",
+        default=None,
+        help=f"PID damping term (default {option_default('derivative')})",
     )
     p.add_argument(
         "--torque-limit",
@@ -123,6 +125,7 @@ def add(sub: Any) -> None:
         metavar="N·m|urdf",
         help="clip |τ| per joint: numbers or 'urdf'",
     )
+    add_plant_flags(p)
     p.add_argument(
         "--payload",
         type=float,
@@ -138,7 +141,7 @@ def add(sub: Any) -> None:
     )
     p.add_argument(
         "--out",
-        type=Path,
+        type=out_path,
         default=Path("out/simulate"),
         help="output folder (default out/simulate)",
     )
@@ -163,6 +166,7 @@ def run(args: argparse.Namespace) -> int:
     """Run the experiment, write the plots and metrics.json, print a summary."""
     from pinarm.cli.export import check_parquet, write_csv, write_parquet
     from pinarm.controllers.factory import make_controller
+    from pinarm.metrics import verdict
     from pinarm.metrics.of_run import experiment_metrics
     from pinarm.plots import write_plots
     from pinarm.references import Step
@@ -185,18 +189,10 @@ def run(args: argparse.Namespace) -> int:
         dwell_time=args.dwell_time,
         duration=args.duration,
     )
+    positive_time(args.dt, "--dt")  # named as --dt, before it becomes the control period
     control_period = args.dt if args.control_dt is None else args.control_dt
     gains = task_gains(model_arm, args.controller, task, args, control_period)
-    check_controller_options(args, gains)
-    given = []
-    for name in gains:
-        value = getattr(args, name, None)
-        if value is not None:
-            check_per_joint(model_arm, value, f"--{name}")
-            gains[name] = value
-            given.append(name)
-    extra = {"switching": args.switching} if args.controller == "smc" else {}
-    extra = {"derivative": args.derivative} if args.controller == "pid" else extra
+    given, extra = explicit_gains(model_arm, args.controller, gains, args)
     controller = make_controller(args.controller, model_arm, **gains, **extra)
     duration = task.duration
     transient = TRANSIENT if args.transient is None else args.transient
@@ -211,6 +207,7 @@ def run(args: argparse.Namespace) -> int:
             limit = parse_numbers(limit)
         except argparse.ArgumentTypeError as err:
             raise ConfigurationError(f"--torque-limit: {err}; or 'urdf'") from None
+    plant_kw = plant_options(args)
     result = simulate(
         plant,
         controller,
@@ -221,6 +218,7 @@ def run(args: argparse.Namespace) -> int:
         integrator=args.integrator,
         control_dt=args.control_dt,
         torque_limit=limit,
+        **plant_kw,
     )
     target = task.reference.target if isinstance(task.reference, Step) else None
     metrics = experiment_metrics(result, transient, start=task.start, step_target=target)
@@ -240,7 +238,8 @@ def run(args: argparse.Namespace) -> int:
         "control_dt": result.control_dt,
         "integrator": result.integrator,
         "torque_limit": limit,
-    }
+    } | plant_setup(plant_kw)
+    metrics["verdict"] = verdict(result).as_dict()
     with open(args.out / "metrics.json", "w", encoding="utf-8") as fh:
         json.dump(metrics, fh, indent=2, allow_nan=False)
     write_plots(result, args.out, f"{model_arm.name}: {controller.name}, {args.reference}")
@@ -252,34 +251,10 @@ def run(args: argparse.Namespace) -> int:
     return 0 if result.success else 1
 
 
-GAIN_FLAGS = ("kp", "ki", "kd", "lam", "k", "phi")
-"""The gain flags; each controller kind takes some of them (:func:`~pinarm.controllers.factory.
-default_gains` names which)."""
-
-OPTION_OF = {"switching": "smc", "derivative": "pid"}
-"""The options that only one controller kind takes."""
-
-
-def check_controller_options(args: argparse.Namespace, gains: dict[str, Any]) -> None:
-    """A gain flag the chosen controller does not take (``--lam`` with ``--controller pid``), or
-    ``--switching`` / ``--derivative`` with another controller, is an error, not ignored."""
-    kind = args.controller
-    takes = ", ".join(f"--{g}" for g in gains) or "no gains"
-    for name in GAIN_FLAGS:
-        if getattr(args, name, None) is not None and name not in gains:
-            raise ConfigurationError(
-                f"--{name}: --controller {kind} has no such gain; it takes {takes}"
-            )
-    for name, owner in OPTION_OF.items():
-        if name in getattr(args, "given", ()) and kind != owner:
-            raise ConfigurationError(f"--{name}: applies to --controller {owner} only, not {kind}")
-
-
 def print_summary(result: Any, metrics: dict[str, Any], out: Path) -> None:
-    """The console summary: the outcome and the gain rule, the gains used per joint, then what
+    """The console summary: the verdict and the gain rule, the gains used per joint, then what
     happened per joint (:func:`pinarm.cli.summary.print_outcome`)."""
-    status = "ok" if result.success else "FAILED"
-    print(f"{result.controller}: {status} — {result.message}")
+    print("\n".join(verdict_lines(result)))
     setup = metrics["setup"]
     rule = setup["gain_rule"]
     given = f"; given: {', '.join(rule['given'])}" if rule["given"] else ""

@@ -50,6 +50,11 @@ def outcome(metrics: Mapping[str, Any]) -> tuple[str, dict[str, list[str]]]:
     n = len(names)
     none = [None] * n
     columns: dict[str, list[str]] = {}
+    position, effort = joint_units(metrics, n)
+    one = len(set(position)) <= 1 and len(set(effort)) <= 1  # else each row says its units
+    e_unit, tau_unit = (f" [{position[0]}]", f" [{effort[0]}]") if one and n else ("", "")
+    if not one:
+        columns["units"] = [f"{p}, {f}" for p, f in zip(position, effort, strict=True)]
     infos = metrics.get("step_info")
     if infos is not None:
         band = 100 * default_of(step_info, "settling_band")
@@ -67,10 +72,19 @@ def outcome(metrics: Mapping[str, Any]) -> tuple[str, dict[str, list[str]]]:
         track = after or metrics.get("tracking") or {}
         when = f"after the {after['after']:g} s transient" if after else "over the whole run"
         heading = f"tracking error {when}:"
-        columns["RMS e [rad]"] = [number(x) for x in track.get("rms", none)]
-        columns["max |e| [rad]"] = [number(x) for x in track.get("max", none)]
-    columns["peak |τ| [N·m]"] = [number(x) for x in (metrics["torque"]["peak"] or none)]
+        columns[f"RMS e{e_unit}"] = [number(x) for x in track.get("rms", none)]
+        columns[f"max |e|{e_unit}"] = [number(x) for x in track.get("max", none)]
+    columns[f"peak |τ|{tau_unit}"] = [number(x) for x in (metrics["torque"]["peak"] or none)]
     return heading, columns
+
+
+def joint_units(metrics: Mapping[str, Any], n: int) -> tuple[list[str], list[str]]:
+    """Each joint's position and effort unit from ``metrics.json``'s ``units`` (rad and N·m
+    where it does not say)."""
+    joints = (metrics.get("units") or {}).get("joints") or {}
+    position = list(joints.get("position") or ["rad"] * n)
+    effort = [u.replace("*", "·") for u in joints.get("effort") or ["N·m"] * n]
+    return position, effort
 
 
 def print_outcome(metrics: Mapping[str, Any]) -> None:
