@@ -15,7 +15,6 @@ import re
 from pathlib import Path
 from typing import Any
 
-from pinarm._validate import positive_time
 from pinarm.cli._shared import (
     add_arm_flags,
     add_controller_flag,
@@ -189,7 +188,6 @@ def run(args: argparse.Namespace) -> int:
         dwell_time=args.dwell_time,
         duration=args.duration,
     )
-    positive_time(args.dt, "--dt")  # named as --dt, before it becomes the control period
     control_period = args.dt if args.control_dt is None else args.control_dt
     gains = task_gains(model_arm, args.controller, task, args, control_period)
     given, extra = explicit_gains(model_arm, args.controller, gains, args)
