@@ -126,6 +126,15 @@ def test_animate_compare_with_controller_is_an_error(
     assert not out.exists()
 
 
+def test_animate_size_without_a_video_is_an_error(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """--size with an .html --out would be ignored: it is an error instead."""
+    argv = ["animate", "--size", "640x360", "--out", str(tmp_path / "a.html")]
+    assert main(argv) == 2
+    assert "--size: applies to a video --out" in capsys.readouterr().err
+
+
 def test_animate_video_out_refuses_a_file_that_is_not_a_video(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
