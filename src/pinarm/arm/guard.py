@@ -2,10 +2,10 @@
 
 Pinocchio's URDF parser recurses once per link (its C stack overflows past about 3,600 links,
 killing the process with no message) and its ``Data`` grows like nv³ (measured with
-``benchmarks/fuzz_urdf.py --data-memory``: 6 MiB at nv = 50, 37 MiB at 100, 264 MiB at 200,
-856 MiB at 300). :func:`check_document` therefore counts the links, the joints, the moving joints
-and the depth of the tree — with loops, no recursion, in linear time — and refuses a file beyond
-:data:`limits` before any C++ code runs. The limits are stated here and adjustable::
+``benchmarks/fuzz_urdf.py --data-memory``: 6 MiB at nv = 50, 37 MiB at 100, 115 MiB at 150,
+264 MiB at 200; 856 MiB at 300). :func:`check_document` therefore counts the links, the joints,
+the moving joints and the depth of the tree — with loops, no recursion, in linear time — and
+refuses a file beyond :data:`limits` before any C++ code runs. The limits are stated here and adjustable::
 
     import pinarm.arm
     pinarm.arm.limits.max_nv = 200   # accept bigger arms (each Data then takes ~260 MiB)
