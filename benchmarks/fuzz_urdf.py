@@ -78,9 +78,16 @@ for path in paths:
         arm = pinarm.load_arm(path)
         out["outcome"] = "loaded"
         expected = truth(path)
-        M = arm.mass_matrix(arm.neutral())
-        wrong = not (np.isfinite(M).all() and np.allclose(M, M.T)
-                     and np.linalg.eigvalsh(M).min() > 0)
+        # M symmetric, positive semi-definite everywhere and definite somewhere (an arm may be
+        # singular at some poses, such as a point mass on a joint's axis at q = 0)
+        rng = np.random.default_rng(0)
+        eig, wrong = [], False
+        for q in [arm.neutral()] + [arm.random_configuration(rng) for _ in range(3)]:
+            M = arm.mass_matrix(q)
+            wrong |= not (np.isfinite(M).all() and np.allclose(M, M.T))
+            eig.append(np.linalg.eigvalsh(M))
+        scale = max(float(np.abs(e).max()) for e in eig)
+        wrong |= min(e.min() for e in eig) < -1e-9 * scale or max(e.min() for e in eig) <= 0
         if expected is not None:
             mass, moving = expected
             wrong |= abs(arm.total_mass - mass) > 1e-9 * max(1.0, abs(mass))

@@ -7,12 +7,36 @@ what is wrong and what would fix it.
 
 from __future__ import annotations
 
+import re
 from collections.abc import Sequence
 from pathlib import Path
+
+MAX_MESSAGE = 2000
+"""The longest message [characters] an error carries; a name or value from a file that would
+make it longer (a 100,000-character link name) is cut with "…"."""
+
+_LONG_WORD = re.compile(r"""[^\s'"<>=,;:/()\[\]]{80,}""")
+"""A run of 80 or more characters without a space or a delimiter: a name or a value from a file
+(paths and sentences have separators); linear to find."""
+
+
+def short(message: str) -> str:
+    """``message`` with each word over 80 characters cut in its middle, at most
+    :data:`MAX_MESSAGE` characters (its middle cut when longer)."""
+    if len(message) <= 200:
+        return message
+    message = _LONG_WORD.sub(lambda m: f"{m[0][:40]}…{m[0][-8:]}", message)
+    if len(message) > MAX_MESSAGE:
+        half = MAX_MESSAGE // 2
+        message = message[:half] + " … " + message[-half:]
+    return message
 
 
 class PinarmError(Exception):
     """Base class of every error raised by pinarm."""
+
+    def __str__(self) -> str:
+        return short(super().__str__())
 
 
 class PinarmWarning(UserWarning):
@@ -59,7 +83,7 @@ class UnknownRobotError(PinarmError, KeyError):
         super().__init__(name)
 
     def __str__(self) -> str:
-        return (
+        return short(
             f"unknown robot {self.name!r}: not a URDF file and not one of the robots shipped by "
             f"example-robot-data that pinarm knows: {', '.join(self.valid)}. "
             "Give a path to a .urdf file or one of these names."
@@ -80,7 +104,9 @@ class FrameNotFound(PinarmError, KeyError):
         super().__init__(name)
 
     def __str__(self) -> str:
-        return f"frame {self.name!r} does not exist; the arm's frames are: {', '.join(self.frames)}"
+        return short(
+            f"frame {self.name!r} does not exist; the arm's frames are: {', '.join(self.frames)}"
+        )
 
 
 class ShapeError(PinarmError, ValueError):

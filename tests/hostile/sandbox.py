@@ -2,7 +2,8 @@
 
 A crash (a signal, such as the C stack overflow of a deep URDF), a hang or an exhausted memory limit
 in a case ends the child, not the test session: the parent reports it as that case's outcome.
-Each case is a snippet of Python run with ``pinarm`` imported; it may set ``result`` to a value to
+A case's ``seconds`` is the CPU time it took (the machine may be shared), ``wall`` its wall
+time. Each case is a snippet of Python run with ``pinarm`` imported; it may set ``result`` to a value to
 report. Its outcome is ``"ok"``, ``"error"`` (a :class:`pinarm.PinarmError`), ``"raw"`` (any other
 exception), ``"timeout"`` or ``"crash"``.
 """
@@ -44,7 +45,7 @@ for module in preload:  # imported before the clock starts
 for name, code in cases.items():
     print("START " + name, flush=True)
     ns = {"pinarm": pinarm}
-    start = time.perf_counter()
+    start, wall = time.process_time(), time.perf_counter()
     signal.alarm(timeout)
     try:
         exec(compile(code, name, "exec"), ns)
@@ -57,7 +58,8 @@ for name, code in cases.items():
         out = {"outcome": "raw", "type": type(err).__name__, "message": str(err)[:2000]}
     finally:
         signal.alarm(0)
-    out["seconds"] = time.perf_counter() - start
+    out["seconds"] = time.process_time() - start  # CPU time: other processes do not count
+    out["wall"] = time.perf_counter() - wall
     print("RESULT " + json.dumps({name: out}), flush=True)
 """
 

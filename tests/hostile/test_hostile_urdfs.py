@@ -37,6 +37,11 @@ def _files(folder: Path) -> dict[str, tuple[str, str, str]]:
         "name_unicode": (tool_arm(tool="outil-é-工具-🦾"), "ok", ""),
         "name_newline": (tool_arm(tool="a&#10;b"), "ok", ""),
         "name_long": (tool_arm(tool="t" * 100_000), "ok", ""),
+        "name_1e6_missing": (  # the refusal's message was 2 MB: names are cut
+            tool_arm(tool="t" * 10**6).replace('child link="t', 'child link="u'),
+            "error",
+            "…",
+        ),
         "root_joint_name": (tool_arm(tool_joint="root_joint"), "ok", ""),
         "mesh_name_300_bytes": (
             tool_arm().replace(
@@ -104,7 +109,7 @@ def test_case_ends_in_a_result_or_a_named_error(outcomes: dict[str, Any], case: 
     assert needle in text, result
     if outcome == "error":
         assert result["seconds"] < FAST, result
-        assert "\n" not in result["message"]
+        assert "\n" not in result["message"] and len(result["message"]) <= 2000
 
 
 def test_reserved_name_check_off_the_audit_still_refuses(monkeypatch: pytest.MonkeyPatch) -> None:
