@@ -8,6 +8,7 @@ from typing import Any
 
 from pinarm.arm.load import load_arm
 from pinarm.cli._shared import add_load_flags, default_of, load
+from pinarm.errors import PinarmError
 
 
 def add(sub: Any) -> None:
@@ -37,7 +38,14 @@ def run(args: argparse.Namespace) -> int:
     arm = load(args)
     summary = arm_summary(arm)
     if args.json:
-        print(json.dumps(summary, indent=2))
+        try:  # JSON has no NaN or Infinity: never print them as if it had
+            text = json.dumps(summary, indent=2, allow_nan=False)
+        except ValueError:
+            raise PinarmError(
+                "the arm's summary holds a number that is not finite (NaN or infinity), which "
+                "JSON cannot carry; check the URDF's masses, lengths and --gravity"
+            ) from None
+        print(text)
     else:
         print(format_summary(summary))
     return 0
