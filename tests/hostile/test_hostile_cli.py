@@ -62,6 +62,8 @@ def _argvs(folder: Path) -> dict[str, list[str]]:
         "compare_config_int400": ["compare", "--config", str(folder / "int400.toml")],
         "compare_config_control_dt": ["compare", "--config", str(folder / "cdt.toml")],
         "compare_out_empty": ["compare", "--out", ""],
+        "unknown_command": ["bogus"],
+        "unknown_option": ["info", "--bogus"],
     }
 
 
@@ -86,7 +88,7 @@ def test_bad_command_is_one_short_line_and_exit_2(outcomes: dict[str, Any], case
     status, stderr = json.loads(eval(result["result"]))  # the repr of a JSON string
     lines = stderr.strip().splitlines()
     assert status == 2, stderr
-    assert len(lines) == 1 or lines[0].startswith("usage:"), stderr  # argparse prints its usage
+    assert len(lines) == 1, stderr
     assert "error:" in lines[-1] and "internal error" not in stderr, stderr
     assert len(lines[-1]) <= MAX_LINE, lines[-1]
 

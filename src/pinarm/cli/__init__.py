@@ -38,7 +38,7 @@ COMMANDS: list[Callable[[Any], None]] = [_add_info, add_compare, _add_simulate, 
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser with every subcommand."""
-    parser = argparse.ArgumentParser(
+    parser = CommandParser(
         prog="pinarm",
         description="Load, check, control, measure and watch a robot arm's rigid-body dynamics.",
     )

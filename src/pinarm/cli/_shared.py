@@ -14,7 +14,7 @@ import inspect
 import os
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import Any, NamedTuple
+from typing import Any, NamedTuple, NoReturn
 
 import numpy as np
 
@@ -66,6 +66,10 @@ class CommandParser(argparse.ArgumentParser):
             if isinstance(value, Deferred):
                 setattr(parsed, name, value.read())
         return parsed, extras
+
+    def error(self, message: str) -> NoReturn:
+        """One line on stderr and exit 2 (argparse would print the whole usage first)."""
+        self.exit(2, f"{self.prog}: error: {message}\n")
 
     def format_help(self) -> str:
         for action in self._actions:
@@ -196,9 +200,9 @@ def task_gains(
             check_per_joint(arm, value, flag)
         if min(value if isinstance(value, list) else [value]) < 0:
             raise ConfigurationError(f"{flag}: must be >= 0, got {value}")
-    if not 0 < control_period <= task.duration:  # the design rules would overflow
+    if control_period > task.duration:  # the design rules would overflow (simulate checks > 0)
         raise ConfigurationError(
-            f"--control-dt: must be > 0 s and at most the run's duration {task.duration:g} s, "
+            f"--control-dt: must be at most the run's duration {task.duration:g} s, "
             f"got {control_period:g} s"
         )
     bound = args.disturbance_bound
