@@ -7,7 +7,8 @@ address space is limited (RLIMIT_AS) and whose every case has a timeout. Prints 
 
     cases, loaded, refused (PinarmError), crashes (a signal), hangs (timeout), raw exceptions,
     silent wrong loads (loaded, but the model's mass, joint count or mass matrix disagrees with an
-    independent reading of the XML), the worst load time and the children's peak memory.
+    independent reading of the XML), the worst load time (CPU and wall: the machine may be
+    shared) and the children's peak memory.
 
 It exits 1 if any crash, hang, raw exception or silent wrong load occurred.
 
@@ -71,7 +72,7 @@ signal.signal(signal.SIGALRM, alarm)
 paths, timeout = json.loads(sys.stdin.read())
 for path in paths:
     print("START " + path, flush=True)
-    start = time.perf_counter()
+    start, wall = time.process_time(), time.perf_counter()
     signal.alarm(timeout)
     out = {}
     try:
@@ -104,7 +105,8 @@ for path in paths:
         out["error"] = f"{type(err).__name__}: {str(err)[:200]}"
     finally:
         signal.alarm(0)
-    out["seconds"] = time.perf_counter() - start
+    out["seconds"] = time.process_time() - start
+    out["wall"] = time.perf_counter() - wall
     out["rss"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
     print("RESULT " + json.dumps([path, out]), flush=True)
 """
@@ -231,7 +233,7 @@ def campaign(n_cases: int, seed: int) -> int:
     rng = np.random.default_rng(seed)
     sources = seeds()
     counts = dict.fromkeys(("loaded", "refused", "crash", "hang", "raw", "wrong"), 0)
-    worst_time, worst_rss, long_messages = 0.0, 0, 0
+    worst_time, worst_wall, worst_rss, long_messages = 0.0, 0.0, 0, 0
     examples: dict[str, str] = {}
     start = time.perf_counter()
     with tempfile.TemporaryDirectory() as tmp:
@@ -251,13 +253,14 @@ def campaign(n_cases: int, seed: int) -> int:
                     examples[outcome] = f"{kept}: {out.get('error', '')}"
                 if outcome in ("loaded", "refused"):
                     worst_time = max(worst_time, float(out["seconds"]))  # type: ignore[arg-type]
+                    worst_wall = max(worst_wall, float(out["wall"]))  # type: ignore[arg-type]
                 worst_rss = max(worst_rss, int(out["rss"]))  # type: ignore[call-overload]
                 long_messages += bool(out.get("long_message"))
     print(
         f"cases={n_cases} loaded={counts['loaded']} refused={counts['refused']} "
         f"crashes={counts['crash']} hangs={counts['hang']} raw_exceptions={counts['raw']} "
         f"silent_wrong_loads={counts['wrong']} messages_over_2000_chars={long_messages} "
-        f"worst_load_s={worst_time:.3f} peak_child_rss_MiB={worst_rss / 2**20:.0f} "
+        f"worst_load_cpu_s={worst_time:.3f} worst_load_wall_s={worst_wall:.3f} peak_child_rss_MiB={worst_rss / 2**20:.0f} "
         f"wall_s={time.perf_counter() - start:.0f}"
     )
     for outcome, example in examples.items():
