@@ -70,8 +70,10 @@ def _files(folder: Path) -> dict[str, tuple[str, str, str]]:
     with big.open("wb") as fh:  # sparse: no disk used
         fh.truncate(guard.limits.max_file_bytes + 1)
     special = {
-        "fifo": (f"pinarm.load_arm({str(folder / 'fifo.urdf')!r})", "error", ""),
-        "device": ("pinarm.load_arm('/dev/zero')", "error", ""),
+        "fifo": (f"pinarm.load_arm({str(folder / 'fifo.urdf')!r})", "error", "not a regular"),
+        "device": ("pinarm.load_arm('/dev/zero')", "error", "not a regular"),
+        "name_too_long": (f"pinarm.load_arm({'x' * 5000 + '.urdf'!r})", "error", "too long"),
+        "name_nul": ("pinarm.load_arm('a\\x00b.urdf')", "error", "null"),
         "huge_file": (f"pinarm.load_arm({str(big)!r})", "error", "max_file_bytes"),
         "deep_raised_links": (
             "from pinarm.arm import guard\nguard.limits.max_links = 10**6\n"

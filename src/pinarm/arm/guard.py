@@ -69,6 +69,20 @@ inertia; a moving joint or a link of that name is confused with the world by nam
 (``root_joint`` is reserved only when a root joint is added, which pinarm never does.)"""
 
 
+def check_source(path: Path) -> None:
+    """Refuse a path the file system cannot look up (a name over 255 bytes, a NUL byte) or that
+    names a pipe, a socket or a device; a missing path passes (it may be a robot's name)."""
+    try:
+        info = os.stat(path)
+    except (FileNotFoundError, NotADirectoryError):
+        return
+    except (OSError, ValueError) as err:
+        reason = err.strerror if isinstance(err, OSError) and err.strerror else str(err)
+        raise URDFError(path, f"cannot look the file up: {reason}") from None
+    if not (stat.S_ISREG(info.st_mode) or stat.S_ISDIR(info.st_mode)):
+        raise URDFError(path, "is not a regular file (a pipe, socket or device); give a URDF file")
+
+
 def check_file(path: Path) -> None:
     """Refuse a path that is not a regular file, or a file larger than ``limits.max_file_bytes``,
     before reading it (a FIFO or a device would block or never end)."""

@@ -11,7 +11,7 @@ import pinocchio as pin
 from lxml import etree
 
 from pinarm.arm.arm import Arm
-from pinarm.arm.guard import MAX_GRAVITY, audit_model, check_file
+from pinarm.arm.guard import MAX_GRAVITY, audit_model, check_file, check_source
 from pinarm.arm.meshes import drop_meshes_coal_rejects, drop_unloadable_meshes, resolve_meshes
 from pinarm.arm.native import call_parser, check_mass_matrix
 from pinarm.arm.robots import ROBOTS, default_urdf, example_robot_data_share, registry_path
@@ -140,6 +140,7 @@ def _resolve_source(source: PathLike | None) -> tuple[Path, str | None]:
             "source is empty: give a path to a URDF file, a robot name, or None for the paper's arm"
         )
     path = Path(text).expanduser()
+    check_source(path)
     if path.is_file():
         return path.resolve(), None
     if path.is_dir():
