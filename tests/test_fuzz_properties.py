@@ -81,7 +81,7 @@ def _check_load(text: str) -> None:
         try:
             arm = arm_from_document(parse_urdf(text))
         except pinarm.PinarmError as err:
-            assert "\n" not in str(err) or "XML" in str(err)
+            assert "\n" not in str(err)
             return
     # loaded: the model is the URDF's (mass kept) and its dynamics are finite and symmetric
     assert arm.total_mass == pytest.approx(sum(arm.link_masses.values()), rel=1e-9)

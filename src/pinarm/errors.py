@@ -20,9 +20,15 @@ _LONG_WORD = re.compile(r"""[^\s'"<>=,;:/()\[\]]{80,}""")
 (paths and sentences have separators); linear to find."""
 
 
+_CONTROL = re.compile(r"[\x00-\x1f\x7f\x85\u2028\u2029]")
+
+
 def short(message: str) -> str:
-    """``message`` with each word over 80 characters cut in its middle, at most
+    """``message`` on one line (control characters, such as a newline in a link's name, shown as
+    escapes like ``\\n``), each word over 80 characters cut in its middle, at most
     :data:`MAX_MESSAGE` characters (its middle cut when longer)."""
+    if _CONTROL.search(message):
+        message = _CONTROL.sub(lambda m: repr(m[0])[1:-1], message)
     if len(message) <= 200:
         return message
     message = _LONG_WORD.sub(lambda m: f"{m[0][:40]}…{m[0][-8:]}", message)
