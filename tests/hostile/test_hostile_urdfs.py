@@ -24,7 +24,7 @@ def _files(folder: Path) -> dict[str, tuple[str, str, str]]:
         # deep chains: 5,000 links (one joint moving) killed every command in 0.4 s (exit 139)
         "chain_5000_fixed": (chain(5000, movable=1), "error", "max_links"),
         "chain_999_moving": (chain(1000), "error", "max_nv"),
-        "chain_101_moving": (chain(102), "error", "max_nv"),
+        "chain_over_max_nv": (chain(guard.limits.max_nv + 2), "error", "max_nv"),
         "chain_1000_fixed": (chain(1000, movable=1), "ok", "nv=1"),
         "chain_100_moving": (chain(101), "ok", "nv=100"),
         # huge and overflowing numbers
