@@ -58,6 +58,17 @@ class MeshLoadWarning(PinarmWarning):
     loads, that visual or collision geometry is skipped."""
 
 
+class URDFWarning(PinarmWarning):
+    """Something in a URDF was ignored or reinterpreted the way urdfdom (ROS's parser) reads it;
+    the model loads. The message names the file, the element and what was done."""
+
+
+class PhysicsWarning(PinarmWarning):
+    """A non-physical inertia (triangle inequality, negative principal moment) accepted because
+    the arm was loaded with ``strict=False``; the message names the link and the size of the
+    violation."""
+
+
 class URDFError(PinarmError, ValueError):
     """A URDF file is unreadable, malformed, unsafe or physically implausible.
 
@@ -72,7 +83,15 @@ class URDFError(PinarmError, ValueError):
         self.element = element
         self.problem = problem
         where = f"{self.path}: {element}: " if element else f"{self.path}: "
-        super().__init__(where + problem)
+        super().__init__(one_line(where + problem))
+
+
+def one_line(text: str) -> str:
+    """``text`` with its line breaks and other control characters escaped (``\\n``), so that a
+    name read from a file cannot split a message over lines."""
+    if text.isprintable():
+        return text
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
 
 
 class UnknownRobotError(PinarmError, KeyError):
@@ -150,3 +169,17 @@ class NonFiniteError(PinarmError, ValueError):
 
 class ConfigurationError(PinarmError, ValueError):
     """An invalid parameter: a negative gain, a non-positive time step, an unknown option."""
+
+
+class MissingDependencyError(PinarmError, ImportError):
+    """An optional feature needs a package or program that is not installed.
+
+    Attributes:
+        feature: what needs it (e.g. ``"video export"``).
+        install: the command that installs it (e.g. ``pip install 'pinarm[video]'``).
+    """
+
+    def __init__(self, feature: str, missing: str, install: str) -> None:
+        self.feature = feature
+        self.install = install
+        super().__init__(f"{feature} needs {missing}, which is not installed: {install}")

@@ -116,8 +116,19 @@ def load_config(path: str | Path, *, arm: Arm | None = None) -> StudyConfig:
         ConfigurationError: the file is missing, not TOML, or holds an unknown key or bad value.
     """
     path = Path(path)
-    data = _checked(_parse(path), path)
-    return config_from_dict(data, source=str(path), arm=arm)
+    return config_from_dict(read_toml(path), source=str(path), arm=arm)
+
+
+def read_toml(path: str | Path) -> dict[str, Any]:
+    """A TOML file's tables, read as :func:`read_text` reads and checked as :func:`_checked`
+    checks (``pinarm compare`` and ``pinarm sweep`` read their configs so).
+
+    Raises:
+        ConfigurationError: the file is missing, not a regular file, too large, not UTF-8, not
+            TOML, or nested or numbered beyond the bounds.
+    """
+    path = Path(path)
+    return _checked(_parse(path), path)
 
 
 MAX_CONFIG_BYTES = 1 * 2**20
