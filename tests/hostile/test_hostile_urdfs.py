@@ -24,7 +24,7 @@ def _files(folder: Path) -> dict[str, tuple[str, str, str]]:
         # deep chains: 5,000 links (one joint moving) killed every command in 0.4 s (exit 139)
         "chain_5000_fixed": (chain(5000, movable=1), "error", "max_links"),
         "chain_999_moving": (chain(1000), "error", "max_nv"),
-        "chain_101_moving": (chain(102), "error", "max_nv"),
+        "chain_over_max_nv": (chain(guard.limits.max_nv + 2), "error", "max_nv"),
         "chain_1000_fixed": (chain(1000, movable=1), "ok", "nv=1"),
         "chain_100_moving": (chain(101), "ok", "nv=100"),
         # huge and overflowing numbers
@@ -37,6 +37,11 @@ def _files(folder: Path) -> dict[str, tuple[str, str, str]]:
         "name_unicode": (tool_arm(tool="outil-é-工具-🦾"), "ok", ""),
         "name_newline": (tool_arm(tool="a&#10;b"), "ok", ""),
         "name_long": (tool_arm(tool="t" * 100_000), "ok", ""),
+        "name_1e6_missing": (  # the refusal's message was 2 MB: names are cut
+            tool_arm(tool="t" * 10**6).replace('child link="t', 'child link="u'),
+            "error",
+            "…",
+        ),
         "root_joint_name": (tool_arm(tool_joint="root_joint"), "ok", ""),
         "mesh_name_300_bytes": (
             tool_arm().replace(
@@ -65,8 +70,10 @@ def _files(folder: Path) -> dict[str, tuple[str, str, str]]:
     with big.open("wb") as fh:  # sparse: no disk used
         fh.truncate(guard.limits.max_file_bytes + 1)
     special = {
-        "fifo": (f"pinarm.load_arm({str(folder / 'fifo.urdf')!r})", "error", ""),
-        "device": ("pinarm.load_arm('/dev/zero')", "error", ""),
+        "fifo": (f"pinarm.load_arm({str(folder / 'fifo.urdf')!r})", "error", "not a regular"),
+        "device": ("pinarm.load_arm('/dev/zero')", "error", "not a regular"),
+        "name_too_long": (f"pinarm.load_arm({'x' * 5000 + '.urdf'!r})", "error", "too long"),
+        "name_nul": ("pinarm.load_arm('a\\x00b.urdf')", "error", "null"),
         "huge_file": (f"pinarm.load_arm({str(big)!r})", "error", "max_file_bytes"),
         "deep_raised_links": (
             "from pinarm.arm import guard\nguard.limits.max_links = 10**6\n"
@@ -104,7 +111,7 @@ def test_case_ends_in_a_result_or_a_named_error(outcomes: dict[str, Any], case: 
     assert needle in text, result
     if outcome == "error":
         assert result["seconds"] < FAST, result
-        assert "\n" not in result["message"]
+        assert "\n" not in result["message"] and len(result["message"]) <= 2000
 
 
 def test_reserved_name_check_off_the_audit_still_refuses(monkeypatch: pytest.MonkeyPatch) -> None:

@@ -2,10 +2,10 @@
 
 Pinocchio's URDF parser recurses once per link (its C stack overflows past about 3,600 links,
 killing the process with no message) and its ``Data`` grows like nv³ (measured with
-``benchmarks/fuzz_urdf.py --data-memory``: 6 MiB at nv = 50, 37 MiB at 100, 264 MiB at 200,
-856 MiB at 300). :func:`check_document` therefore counts the links, the joints, the moving joints
-and the depth of the tree — with loops, no recursion, in linear time — and refuses a file beyond
-:data:`limits` before any C++ code runs. The limits are stated here and adjustable::
+``benchmarks/fuzz_urdf.py --data-memory``: 6 MiB at nv = 50, 37 MiB at 100, 115 MiB at 150,
+264 MiB at 200; 856 MiB at 300). :func:`check_document` therefore counts the links, the joints,
+the moving joints and the depth of the tree — with loops, no recursion, in linear time — and
+refuses a file beyond :data:`limits` before any C++ code runs. The limits are stated here and adjustable::
 
     import pinarm.arm
     pinarm.arm.limits.max_nv = 200   # accept bigger arms (each Data then takes ~260 MiB)
@@ -65,6 +65,20 @@ RESERVED_NAMES = ("universe",)
 """Names Pinocchio gives its world joint and frame. A fixed joint of that name loses its child's
 inertia; a moving joint or a link of that name is confused with the world by name lookups.
 (``root_joint`` is reserved only when a root joint is added, which pinarm never does.)"""
+
+
+def check_source(path: Path) -> None:
+    """Refuse a path the file system cannot look up (a name over 255 bytes, a NUL byte) or that
+    names a pipe, a socket or a device; a missing path passes (it may be a robot's name)."""
+    try:
+        info = os.stat(path)
+    except (FileNotFoundError, NotADirectoryError):
+        return
+    except (OSError, ValueError) as err:
+        reason = err.strerror if isinstance(err, OSError) and err.strerror else str(err)
+        raise URDFError(path, f"cannot look the file up: {reason}") from None
+    if not (stat.S_ISREG(info.st_mode) or stat.S_ISDIR(info.st_mode)):
+        raise URDFError(path, "is not a regular file (a pipe, socket or device); give a URDF file")
 
 
 def check_file(path: Path) -> None:

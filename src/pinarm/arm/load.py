@@ -12,7 +12,7 @@ import pinocchio as pin
 from lxml import etree
 
 from pinarm.arm.arm import Arm
-from pinarm.arm.guard import MAX_GRAVITY, audit_model, check_file
+from pinarm.arm.guard import MAX_GRAVITY, audit_model, check_file, check_source
 from pinarm.arm.lock import Locked, locked_positions, reduce
 from pinarm.arm.meshes import drop_meshes_coal_rejects, drop_unloadable_meshes, resolve_meshes
 from pinarm.arm.native import call_parser, check_mass_matrix
@@ -241,6 +241,7 @@ def _resolve_source(source: PathLike | None) -> tuple[Path, str | None, tuple[st
             "source is empty: give a path to a URDF file, a robot name, or None for the paper's arm"
         )
     path = Path(text).expanduser()
+    check_source(path)
     if path.is_file():
         return path.resolve(), None, ()
     if path.is_dir():
