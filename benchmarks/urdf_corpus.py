@@ -2,7 +2,7 @@
 
 Walks every ``.urdf`` shipped by the installed ``pybullet_data`` and example-robot-data packages
 (nothing of theirs is copied into the repository). For each file, raw Pinocchio
-(``buildModelFromUrdf``, fixed base) decides what pinarm should do: a file should load when
+(``buildModelFromUrdf``, fixed base, ``mimic=True`` for a file with mimic joints) decides what pinarm should do: a file should load when
 Pinocchio loads it, it has a moving joint and no floating or planar joint, and its mass matrix is
 regular (some mass moves with every joint, not only point masses on the axes). pinarm then loads
 it with ``strict=False``; where both load, M, g and τ = RNEA(q, v, a) are compared with raw
@@ -81,11 +81,15 @@ class Row:
 
 
 def _raw_model(path: Path) -> pin.Model | None:
+    """Pinocchio's model of the file: with its mimic joints honoured (``mimic=True``) where it
+    has some and Pinocchio can build them, as pinarm does."""
     with captured_stderr():
-        try:
-            return pin.buildModelFromUrdf(str(path))
-        except (RuntimeError, ValueError):
-            return None
+        for mimic in (b"<mimic" in path.read_bytes(), False):
+            try:
+                return pin.buildModelFromUrdf(str(path), mimic=mimic)
+            except (RuntimeError, ValueError):
+                continue
+    return None
 
 
 def _states(model: pin.Model, rng: np.random.Generator) -> list[tuple[np.ndarray, ...]]:

@@ -61,9 +61,9 @@ def ur5() -> pinarm.Arm:
 def panda() -> pinarm.Arm:
     """Franka Panda from example-robot-data, ``load_arm("panda")`` (gravity 9.81 m/s²); do not mutate.
 
-    nq = nv = 9: seven arm joints and two finger joints (Pinocchio ignores the URDF's ``<mimic>``,
-    so the second finger is independent), end effector ``panda_hand``, total mass 17.45 kg. At
-    q = 0: M11 = 0.1211 kg·m², g(0) = [0, −4.04, 0, −3.267, 0, 2.3, 0, 0, 0] N·m, ``panda_hand``
+    nq = nv = 8: seven arm joints and the first finger joint (the second finger mimics it: it
+    follows with no coordinate of its own), end effector ``panda_hand``, total mass 17.45 kg. At
+    q = 0: M11 = 0.1211 kg·m², g(0) = [0, −4.04, 0, −3.267, 0, 2.3, 0, 0] N·m, ``panda_hand``
     at (0.088, 0, 0.926) m.
     """
     return pinarm.load_arm("panda")

@@ -111,29 +111,31 @@ def test_gravity_is_gradient_of_potential_energy(arm: pinarm.Arm) -> None:
 def rk4_free_motion(
     arm: pinarm.Arm, q: np.ndarray, v: np.ndarray, dt: float, steps: int, every: int
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Integrate the unactuated arm (τ = 0) with classic RK4; positions advance by ``pin.integrate``.
+    """Integrate the unactuated arm (τ = 0) with classic RK4 on the arm's own forward dynamics;
+    positions advance by ``pin.integrate``.
 
     Returns:
         The kinetic and the potential energy [J] every ``every`` steps, the initial state first.
     """
-    model, data = arm.model, arm.data
+    model = arm.model
     zero = np.zeros(arm.nv)
     half = 0.5 * dt
-    kinetic = [pin.computeKineticEnergy(model, data, q, v)]
-    potential = [pin.computePotentialEnergy(model, data, q)]
+    aba = arm.forward_dynamics  # Pinocchio's ABA, projected for Panda's mimic finger
+    kinetic = [arm.kinetic_energy(q, v)]
+    potential = [arm.potential_energy(q)]
     for k in range(1, steps + 1):
-        a1 = pin.aba(model, data, q, v, zero)
+        a1 = aba(q, v, zero)
         v2 = v + half * a1
-        a2 = pin.aba(model, data, pin.integrate(model, q, half * v), v2, zero)
+        a2 = aba(pin.integrate(model, q, half * v), v2, zero)
         v3 = v + half * a2
-        a3 = pin.aba(model, data, pin.integrate(model, q, half * v2), v3, zero)
+        a3 = aba(pin.integrate(model, q, half * v2), v3, zero)
         v4 = v + dt * a3
-        a4 = pin.aba(model, data, pin.integrate(model, q, dt * v3), v4, zero)
+        a4 = aba(pin.integrate(model, q, dt * v3), v4, zero)
         q = pin.integrate(model, q, (dt / 6) * (v + 2 * v2 + 2 * v3 + v4))
         v = v + (dt / 6) * (a1 + 2 * a2 + 2 * a3 + a4)
         if k % every == 0:
-            kinetic.append(pin.computeKineticEnergy(model, data, q, v))
-            potential.append(pin.computePotentialEnergy(model, data, q))
+            kinetic.append(arm.kinetic_energy(q, v))
+            potential.append(arm.potential_energy(q))
     return np.array(kinetic), np.array(potential)
 
 

@@ -38,18 +38,21 @@ def test_ur5_numbers(ur5: pinarm.Arm) -> None:
 
 
 def test_panda_numbers(panda: pinarm.Arm) -> None:
-    """Panda's size (two independent fingers), end effector and M11, g(0), tip at q = 0."""
-    q = np.zeros(9)
+    """Panda's size (the second finger mimics the first), end effector and M11, g(0), tip at q = 0;
+    the finger's M entry is both fingers' mass, since both slide with it."""
+    q = np.zeros(8)
     assert (panda.nq, panda.nv, panda.ee_frame, panda.gravity_magnitude) == (
-        9,
-        9,
+        8,
+        8,
         "panda_hand",
         9.81,
     )
     np.testing.assert_allclose(panda.total_mass, 17.45, atol=5e-3)
     np.testing.assert_allclose(panda.mass_matrix(q)[0, 0], 0.1211, atol=5e-5)
-    np.testing.assert_allclose(panda.gravity(q), [0, -4.04, 0, -3.267, 0, 2.3, 0, 0, 0], atol=5e-4)
+    np.testing.assert_allclose(panda.gravity(q), [0, -4.04, 0, -3.267, 0, 2.3, 0, 0], atol=5e-4)
     np.testing.assert_allclose(panda.end_effector_position(q), [0.088, 0, 0.926], atol=5e-4)
+    fingers = panda.link_masses["panda_leftfinger"] + panda.link_masses["panda_rightfinger"]
+    np.testing.assert_allclose(panda.mass_matrix(q)[7, 7], fingers, rtol=1e-12)
 
 
 def test_the_slow_node_ids_name_existing_tests() -> None:

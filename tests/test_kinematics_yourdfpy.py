@@ -1,8 +1,8 @@
 """Pinocchio's forward kinematics agrees with a second, independent URDF library: yourdfpy.
 
-Pinocchio's URDF parser ignores ``<mimic>`` (Panda's second finger becomes an independent joint),
-yourdfpy honours it; the tests set a mimicking joint's q from the joint it mimics, so that both
-libraries describe the same pose.
+Both honour ``<mimic>`` (pinarm builds Pinocchio's model with ``mimic=True``: Panda's second finger
+follows the first and has no coordinate of its own); the tests give yourdfpy a mimicking joint's
+value from the joint it mimics, as pinarm's model does.
 """
 
 from __future__ import annotations
@@ -32,33 +32,25 @@ def arms(request: pytest.FixtureRequest) -> tuple[pinarm.Arm, yourdfpy.URDF]:
     return arm, robot
 
 
-def joint_values(arm: pinarm.Arm, q: np.ndarray) -> dict[str, float]:
-    """Each moving joint's scalar position [rad or m] from Pinocchio's q (continuous: atan2)."""
+def joint_values(arm: pinarm.Arm, robot: yourdfpy.URDF, q: np.ndarray) -> dict[str, float]:
+    """Each moving joint's scalar position [rad or m] from Pinocchio's q (continuous: atan2; a
+    mimic joint, which has no coordinate: multiplier · its leader's + offset)."""
     values = {}
-    for name, joint in zip(arm.joint_names, arm.model.joints[1:], strict=True):
+    for name, joint in zip(arm.model.names[1:], arm.model.joints[1:], strict=True):
         if joint.nq == 1:
             values[name] = float(q[joint.idx_q])
-        else:  # a continuous joint stored as (cos, sin)
+        elif joint.nq == 2:  # a continuous joint stored as (cos, sin)
             values[name] = float(np.arctan2(q[joint.idx_q + 1], q[joint.idx_q]))
+    for name, joint in robot.joint_map.items():
+        if joint.mimic is not None and name not in values:
+            values[name] = joint.mimic.multiplier * values[joint.mimic.joint] + joint.mimic.offset
     return values
 
 
-def with_mimic(arm: pinarm.Arm, robot: yourdfpy.URDF, q: np.ndarray) -> np.ndarray:
-    """q with every mimicking joint set to ``multiplier · q[mimicked] + offset``."""
-    q = q.copy()
-    for name, joint in robot.joint_map.items():
-        if joint.mimic is not None:
-            source = arm.model.joints[arm.model.getJointId(joint.mimic.joint)]
-            target = arm.model.joints[arm.model.getJointId(name)]
-            q[target.idx_q] = joint.mimic.multiplier * q[source.idx_q] + joint.mimic.offset
-    return q
-
-
 def test_same_moving_joints(arms: tuple[pinarm.Arm, yourdfpy.URDF]) -> None:
-    """Both libraries see the same links, and the same moving joints once mimic joints are counted."""
+    """Both libraries see the same links and the same independent joints (mimic joints follow)."""
     arm, robot = arms
-    mimics = {name for name, joint in robot.joint_map.items() if joint.mimic is not None}
-    assert set(robot.actuated_joint_names) | mimics == set(arm.joint_names)
+    assert set(robot.actuated_joint_names) == set(arm.joint_names)
     body_frames = {f.name for f in arm.model.frames if f.type == pin.FrameType.BODY}
     assert set(robot.link_map) <= body_frames | {"universe"}
 
@@ -72,8 +64,8 @@ def test_every_link_pose_matches(arms: tuple[pinarm.Arm, yourdfpy.URDF]) -> None
     root_id = ids[root]
     rng = np.random.default_rng(11)
     for _ in range(20):
-        q = with_mimic(arm, robot, arm.random_configuration(rng))
-        values = joint_values(arm, q)
+        q = arm.random_configuration(rng)
+        values = joint_values(arm, robot, q)
         robot.update_cfg({name: values[name] for name in robot.actuated_joint_names})
         pin.framesForwardKinematics(model, data, q)
         world_to_root = data.oMf[root_id].inverse()

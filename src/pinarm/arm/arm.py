@@ -23,6 +23,7 @@ import pinocchio as pin
 
 from pinarm._validate import vector
 from pinarm.arm import chart, units, variants
+from pinarm.arm.mimic import Mimic, forward_dynamics
 from pinarm.errors import ConfigurationError, FrameNotFound, ShapeError
 
 GeometryLoader = Callable[[pin.Model, pin.GeometryType], pin.GeometryModel]
@@ -43,7 +44,8 @@ class Arm:
         urdf_path: the URDF file the arm was loaded from, or ``None``.
         nq: size of a configuration vector.
         nv: size of a velocity, acceleration or torque vector (the degrees of freedom).
-        joint_names: the names of the moving joints, in model order.
+        joint_names: the names of the moving joints, in model order (one per velocity entry for
+            1-dof joints; a mimic joint, which follows its leader, is not one of them).
         ee_frame: the name of the end-effector frame.
         joint_axes: every moving joint's URDF type and axis, by name.
         damping: each joint's viscous damping from the URDF's ``<dynamics damping>``, shape (nv,)
@@ -76,6 +78,7 @@ class Arm:
         link_masses: dict[str, float] | None = None,
         joint_axes: dict[str, tuple[str, tuple[float, float, float]]] | None = None,
         armature: dict[str, float] | None = None,
+        mimic: Mimic | None = None,
     ) -> None:
         self.model = model
         self.data = model.createData()
@@ -83,7 +86,11 @@ class Arm:
         self.urdf_path = Path(urdf_path) if urdf_path is not None else None
         self.nq: int = int(model.nq)
         self.nv: int = int(model.nv)
-        self.joint_names: tuple[str, ...] = tuple(model.names[1:])
+        self.joint_names: tuple[str, ...] = tuple(
+            name for name, joint in zip(model.names[1:], model.joints[1:], strict=True) if joint.nv
+        )
+        self._mimic = mimic
+        self._aba = forward_dynamics(model)
         self._frame_ids = chart.frame_index(model)
         self._geometry_loader = geometry_loader
         self._geometry: dict[str, pin.GeometryModel] = {}
@@ -305,6 +312,8 @@ class Arm:
         """
         q = self.as_configuration(q)
         v = vector(v, self.nv, "v")
+        if self._mimic is not None:
+            return self._mimic.coriolis_matrix(q, v)
         return pin.computeCoriolisMatrix(self.model, self.data, q, v)
 
     def inverse_dynamics(self, q: npt.ArrayLike, v: npt.ArrayLike, a: npt.ArrayLike) -> np.ndarray:
@@ -333,17 +342,21 @@ class Arm:
         q = self.as_configuration(q)
         v = vector(v, self.nv, "v")
         tau = vector(tau, self.nv, "tau")
-        return pin.aba(self.model, self.data, q, v, tau)
+        return np.asarray(self._aba(self.model, self.data, q, v, tau))
 
     def kinetic_energy(self, q: npt.ArrayLike, v: npt.ArrayLike) -> float:
         """The kinetic energy ½ vᵀ M(q) v [J]."""
         q = self.as_configuration(q)
         v = vector(v, self.nv, "v")
+        if self._mimic is not None:
+            return 0.5 * float(v @ self.mass_matrix(q) @ v)
         return float(pin.computeKineticEnergy(self.model, self.data, q, v))
 
     def potential_energy(self, q: npt.ArrayLike) -> float:
         """The gravitational potential energy Σ mᵢ g zᵢ [J], zero at height z = 0."""
         q = self.as_configuration(q)
+        if self._mimic is not None:
+            return self._mimic.potential_energy(q)
         return float(pin.computePotentialEnergy(self.model, self.data, q))
 
     # -- kinematics -----------------------------------------------------------------------------
@@ -427,6 +440,7 @@ class Arm:
             link_masses=link_masses,
             joint_axes=self.joint_axes,
             armature=self._armature_by_joint(),
+            mimic=None if self._mimic is None else self._mimic.with_inertias(model),
         )
         arm._geometry = self._geometry
         return arm
@@ -434,6 +448,6 @@ class Arm:
     def _armature_by_joint(self) -> dict[str, float]:
         return {
             name: float(self.armature[joint.idx_v])
-            for name, joint in zip(self.joint_names, self.model.joints[1:], strict=True)
+            for name, joint in zip(self.model.names[1:], self.model.joints[1:], strict=True)
             if joint.nv == 1
         }

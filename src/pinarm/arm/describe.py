@@ -22,7 +22,9 @@ def arm_summary(arm: Arm) -> dict[str, Any]:
     q0 = arm.neutral()
     kinds = iter(arm.joint_kinds)
     joints = []
-    for name, joint in zip(arm.joint_names, arm.model.joints[1:], strict=True):
+    for name, joint in zip(arm.model.names[1:], arm.model.joints[1:], strict=True):
+        if joint.nv == 0:  # a mimic joint: it follows its leader
+            continue
         jtype, axis = arm.joint_axes.get(name, (str(joint.shortname()), (float("nan"),) * 3))
         sq = slice(joint.idx_q, joint.idx_q + joint.nq)
         sv = slice(joint.idx_v, joint.idx_v + joint.nv)

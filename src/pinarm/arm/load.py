@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import os
+import warnings
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -15,12 +16,13 @@ from lxml import etree
 from pinarm.arm.arm import Arm
 from pinarm.arm.lock import Locked, locked_positions, reduce
 from pinarm.arm.meshes import drop_meshes_coal_rejects, drop_unloadable_meshes, resolve_meshes
+from pinarm.arm.mimic import Mimic, lock_followers, mimic_joints
 from pinarm.arm.native import call_parser, check_mass_matrix
 from pinarm.arm.packages import PackageMap, ancestors, ros_package_path
 from pinarm.arm.robots import ROBOTS, default_urdf, example_robot_data_share, registry_path
 from pinarm.arm.urdf import URDFDocument, parse_urdf
 from pinarm.arm.xacro_expand import expand_xacro, is_xacro
-from pinarm.errors import ConfigurationError, URDFError
+from pinarm.errors import ConfigurationError, URDFError, URDFWarning
 
 PathLike = str | os.PathLike[str]
 
@@ -105,19 +107,40 @@ def arm_from_document(
     """Build an :class:`Arm` from a parsed, checked URDF (see :func:`pinarm.arm.parse_urdf`);
     ``locked`` as :func:`load_arm`'s."""
     xml = doc.to_string()
-    model = call_parser(
-        doc.path, "build the model", lambda: pin.buildModelFromXML(xml), strict=doc.strict
-    )
-    model.name = doc.name
-    _remove_limits(model, doc.unlimited)
-    model.gravity.linear = np.array([0.0, 0.0, -gravity])
-    check_mass_matrix(model, doc.path)
+
+    def build_model(mimic: bool) -> pin.Model:
+        model = call_parser(
+            doc.path,
+            "build the model",
+            lambda: pin.buildModelFromXML(xml, mimic=mimic),
+            strict=doc.strict,
+        )
+        model.name = doc.name
+        _remove_limits(model, doc.unlimited)
+        model.gravity.linear = np.array([0.0, 0.0, -gravity])
+        check_mass_matrix(model, doc.path)
+        return model
+
+    model = build_model(False)
     dirs = [str(d) for d in package_dirs]
-    full, lock = model, locked_positions(locked)
+    full, lock, mimics = model, locked_positions(locked), mimic_joints(doc.root)
+    mimic = None
     if lock:
-        model, lock_ids, lock_q = reduce(full, lock)
+        model, lock_ids, lock_q = reduce(full, lock_followers(lock, mimics, doc.path))
         model.name = doc.name
         check_mass_matrix(model, doc.path)
+    elif mimics:
+        try:
+            model = build_model(True)
+        except URDFError as err:  # e.g. a mimic joint before its leader in the tree
+            warnings.warn(
+                f"{doc.path}: its mimic joints are not honoured (they move as independent "
+                f"joints): {err.problem}",
+                URDFWarning,
+                stacklevel=3,
+            )
+        else:
+            mimic = Mimic.build(model, full, mimics)
 
     def load_geometry(m: pin.Model, geom_type: pin.GeometryType) -> pin.GeometryModel:
         if lock:  # the geometry of the full model, reduced as the model was
@@ -154,6 +177,7 @@ def arm_from_document(
         link_masses=doc.link_masses,
         joint_axes=doc.joint_axes(),
         armature=doc.joint_armature(),
+        mimic=mimic,
     )
 
 

@@ -13,6 +13,7 @@ from typing import Any, NamedTuple
 import numpy as np
 import pinocchio as pin
 
+from pinarm.arm.mimic import forward_dynamics
 from pinarm.controllers.base import Controller
 from pinarm.references.base import RefSample
 
@@ -78,7 +79,7 @@ def run_fixed(p: Plan, r: Record) -> Outcome:
     """
     model, controller, reference = p.model, p.controller, p.reference
     data = model.createData()
-    aba, integrate = pin.aba, pin.integrate
+    aba, integrate = forward_dynamics(p.model), pin.integrate
     compute = controller.compute
     euclid = model.nq == model.nv
     rk4 = p.integrator == "rk4"
@@ -158,6 +159,7 @@ def run_adaptive(p: Plan, r: Record) -> Outcome:
 
     model, controller, reference = p.model, p.controller, p.reference
     data = model.createData()
+    aba = forward_dynamics(model)
     nv, dt = int(model.nv), p.dt
     euclid = model.nq == model.nv
     q, v = p.q0.copy(), p.v0.copy()
@@ -184,14 +186,14 @@ def run_adaptive(p: Plan, r: Record) -> Outcome:
             r.tau_ext[i] = ext  # type: ignore[index]
             tau_p = tau + ext
         r.t[i], r.q[i], r.v[i], r.tau[i] = t, q, v, tau
-        r.a[i] = pin.aba(model, data, q, v, tau_p)
+        r.a[i] = aba(model, data, q, v, tau_p)
         if i == p.n_steps:
             break
         qi = q
 
         def rhs(_t: float, y: np.ndarray, qi: np.ndarray = qi, tau_p: np.ndarray = tau_p) -> Any:
             qs = qi + y[:nv] if euclid else pin.integrate(model, qi, y[:nv])
-            return np.concatenate((y[nv:], pin.aba(model, data, qs, y[nv:], tau_p)))
+            return np.concatenate((y[nv:], aba(model, data, qs, y[nv:], tau_p)))
 
         sol = solve_ivp(
             rhs, (t, t + dt), np.concatenate((np.zeros(nv), v)), rtol=p.rtol, atol=p.atol
