@@ -142,3 +142,12 @@ def test_joint_dynamics_are_read_from_the_urdf(arm: pinarm.Arm, tmp_path: Path) 
     summary = pinarm.arm.arm_summary(geared)
     assert [j["damping"] for j in summary["joints"]] == [0.1, 0.0, 2.0]
     assert "armature" in pinarm.arm.format_summary(summary)
+
+
+def test_joint_error_takes_joint_positions_too(arm: pinarm.Arm) -> None:
+    """e = q ⊖ q_d is the same for q given as joint positions (nv,) or rows (N, nv)."""
+    q, q_d = np.array([0.3, 3.0, 0.1]), np.array([0.1, -3.0, 0.05])
+    e = arm.joint_error(arm.configuration(q), q_d)
+    np.testing.assert_allclose(arm.joint_error(q, q_d), e, atol=1e-15)
+    np.testing.assert_allclose(e, [0.2, 6.0 - 2 * np.pi, 0.05], atol=1e-12)  # wrapped elbow
+    np.testing.assert_allclose(arm.joint_error(np.stack([q, q]), np.stack([q_d, q_d])), [e, e])

@@ -84,3 +84,14 @@ def test_panda_has_eight_degrees_of_freedom(panda: pinarm.Arm) -> None:
     assert panda.nv == 8
     assert "panda_finger_joint2" not in panda.joint_names
     assert panda.position_units[-1] == "m"
+
+
+def test_pinarm_info_says_which_joint_follows_which(panda: pinarm.Arm) -> None:
+    """Arm.mimic_joints and ``pinarm info`` name the follower, its leader, multiplier, offset."""
+    assert panda.mimic_joints == {"panda_finger_joint2": ("panda_finger_joint1", 1.0, 0.0)}
+    summary = pinarm.arm.arm_summary(panda)
+    assert summary["mimic"] == [
+        {"name": "panda_finger_joint2", "leader": "panda_finger_joint1", "multiplier": 1.0,
+         "offset": 0.0}
+    ]  # fmt: skip
+    assert "panda_finger_joint2 follows panda_finger_joint1" in pinarm.arm.format_summary(summary)

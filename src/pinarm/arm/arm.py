@@ -52,6 +52,8 @@ class Arm:
             [N·m·s/rad, or N·s/m for a prismatic joint]; 0 where the file gives none.
         friction: each joint's dry (Coulomb) friction from ``<dynamics friction>``, shape (nv,)
             [N·m or N].
+        mimic_joints: each mimic joint that follows its leader, name → (leader, multiplier,
+            offset): q_m = multiplier · q_leader + offset; it has no entry in q, v or τ.
         armature: each joint's reflected rotor inertia from ``<dynamics armature>`` (an
             extension some tools write), shape (nv,) [kg·m² or kg].
 
@@ -79,6 +81,7 @@ class Arm:
         joint_axes: dict[str, tuple[str, tuple[float, float, float]]] | None = None,
         armature: dict[str, float] | None = None,
         mimic: Mimic | None = None,
+        mimic_joints: dict[str, tuple[str, float, float]] | None = None,
     ) -> None:
         self.model = model
         self.data = model.createData()
@@ -90,6 +93,7 @@ class Arm:
             name for name, joint in zip(model.names[1:], model.joints[1:], strict=True) if joint.nv
         )
         self._mimic = mimic
+        self.mimic_joints = dict(mimic_joints or {}) if mimic is not None else {}
         self._aba = forward_dynamics(model)
         self._frame_ids = chart.frame_index(model)
         self._geometry_loader = geometry_loader
@@ -204,11 +208,15 @@ class Arm:
         """The position error e = q ⊖ q_d, shape (nv,) [rad or m].
 
         ``q − q_d`` for an arm with nq = nv; for continuous joints Pinocchio's ``difference``
-        (the angle wrapped to (−π, π]). ``q`` is a configuration (nq,); ``q_d`` is a
-        configuration (nq,) or joint coordinates (nv,). Stacked rows (N, nq) of ``q`` and
-        ``q_d`` give one error per row, shape (N, nv).
+        (the angle wrapped to (−π, π]). ``q`` and ``q_d`` are each a configuration (nq,) or
+        joint positions (nv,). Stacked rows (N, nq) or (N, nv) give one error per row, shape
+        (N, nv).
         """
-        return chart.joint_error(self.model, q, q_d)
+        x = np.asarray(q, dtype=np.float64)
+        if self.nq != self.nv and x.shape[-1:] == (self.nv,):
+            rows = x.reshape(-1, self.nv)
+            x = np.array([self.configuration(r) for r in rows]).reshape(*x.shape[:-1], self.nq)
+        return chart.joint_error(self.model, x, q_d)
 
     def random_configuration(self, rng: np.random.Generator) -> np.ndarray:
         """A configuration drawn uniformly within the joint limits, shape (nq,).
@@ -441,6 +449,7 @@ class Arm:
             joint_axes=self.joint_axes,
             armature=self._armature_by_joint(),
             mimic=None if self._mimic is None else self._mimic.with_inertias(model),
+            mimic_joints=self.mimic_joints,
         )
         arm._geometry = self._geometry
         return arm

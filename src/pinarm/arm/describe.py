@@ -62,6 +62,10 @@ def arm_summary(arm: Arm) -> dict[str, Any]:
         "base": {"root_link": root, "fixed": True},
         "joints": joints,
         "links": [{"name": k, "mass": v} for k, v in arm.link_masses.items()],
+        "mimic": [
+            {"name": k, "leader": leader, "multiplier": r, "offset": o}
+            for k, (leader, r, o) in arm.mimic_joints.items()
+        ],
         "neutral": arm.angles(q0).tolist(),
         "configuration": q0.tolist(),
         "mass_matrix": arm.mass_matrix(q0).tolist(),
@@ -132,6 +136,11 @@ def format_summary(s: dict[str, Any]) -> str:
         "  (units: of lower/upper, effort and velocity; damping in effort·s per position unit "
         "and friction in the effort unit, from <dynamics>, not applied by the simulator)"
     )
+    for m in s.get("mimic", []):
+        lines.append(
+            f"  {m['name']} follows {m['leader']}: q = {m['multiplier']:g} · q_{m['leader']} "
+            f"+ {m['offset']:g} (mimic; no coordinate of its own)"
+        )
     lines += ["", "links"]
     width = max([len(k["name"]) for k in s["links"]] + [4])
     for link in s["links"]:

@@ -178,6 +178,7 @@ def arm_from_document(
         joint_axes=doc.joint_axes(),
         armature=doc.joint_armature(),
         mimic=mimic,
+        mimic_joints=mimics,
     )
 
 
