@@ -1,4 +1,4 @@
-"""An arm of revolute, continuous, prismatic and fixed joints runs end to end, in its own units:
+"""An arm of revolute, continuous, prismatic, fixed and mimic joints runs end to end, in its units:
 simulate → step_info → viz.record → ``pinarm simulate`` → ``pinarm animate``."""
 
 from __future__ import annotations
@@ -151,3 +151,11 @@ def test_joint_error_takes_joint_positions_too(arm: pinarm.Arm) -> None:
     np.testing.assert_allclose(arm.joint_error(q, q_d), e, atol=1e-15)
     np.testing.assert_allclose(e, [0.2, 6.0 - 2 * np.pi, 0.05], atol=1e-12)  # wrapped elbow
     np.testing.assert_allclose(arm.joint_error(np.stack([q, q]), np.stack([q_d, q_d])), [e, e])
+
+
+def test_the_mimic_joint_follows_its_leader(arm: pinarm.Arm) -> None:
+    """twin_slide has no coordinate; its link moves by half of slide's displacement along z."""
+    assert arm.mimic_joints == {"twin_slide": ("slide", 0.5, 0.0)}
+    a = arm.frame_position([0.0, 0.0, 0.0], "twin")
+    b = arm.frame_position([0.0, 0.0, 0.2], "twin")
+    np.testing.assert_allclose(b - a, [0.0, 0.0, 0.1], atol=1e-12)

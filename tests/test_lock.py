@@ -67,3 +67,13 @@ def test_cli_lock_flag(capsys: pytest.CaptureFixture[str]) -> None:
     assert "nq = 7, nv = 7" in capsys.readouterr().out
     assert main(["info", "--lock", "elbow"]) == 2
     assert "pinarm info: error: --lock: 'elbow' is not a moving joint" in capsys.readouterr().err
+
+
+def test_locking_keeps_the_mimic_pairs_it_does_not_touch(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    """Locking the elbow of the mixed arm keeps twin_slide following slide: nv = 2 and slide's
+    M entry is tool's mass + (1/2)² twin's mass (0.3 + 0.25 · 0.2 kg)."""
+    from mixed_arm import write_mixed_arm
+
+    arm = pinarm.load_arm(write_mixed_arm(tmp_path), locked=["elbow"])
+    assert arm.joint_names == ("shoulder", "slide") and arm.mimic_joints
+    assert arm.mass_matrix([0.0, 0.1])[1, 1] == pytest.approx(0.3 + 0.25 * 0.2, rel=1e-12)

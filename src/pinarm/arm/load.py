@@ -125,8 +125,18 @@ def arm_from_document(
     dirs = [str(d) for d in package_dirs]
     full, lock, mimics = model, locked_positions(locked), mimic_joints(doc.root)
     mimic = None
-    if lock:
+    base = full  # the model that locking reduces, and its geometry with it
+    if (
+        lock
+        and mimics
+        and not any(n in lock or leader in lock for n, (leader, *_) in mimics.items())
+    ):
+        base = build_model(True)  # the mimic pairs stay free: reduce the mimic model
+        model, lock_ids, lock_q = reduce(base, lock)
+        mimic = Mimic.build(model, reduce(full, lock)[0], mimics)
+    elif lock:  # a mimic pair touched by the lock: reduce the full model, lock followers too
         model, lock_ids, lock_q = reduce(full, lock_followers(lock, mimics, doc.path))
+    if lock:
         model.name = doc.name
         check_mass_matrix(model, doc.path)
     elif mimics:
@@ -143,9 +153,9 @@ def arm_from_document(
             mimic = Mimic.build(model, full, mimics)
 
     def load_geometry(m: pin.Model, geom_type: pin.GeometryType) -> pin.GeometryModel:
-        if lock:  # the geometry of the full model, reduced as the model was
-            geometry = _load_geometry(full, geom_type)
-            return pin.buildReducedModel(full, geometry, lock_ids, lock_q)[1]
+        if lock:  # the geometry of the model before locking, reduced as the model was
+            geometry = _load_geometry(base, geom_type)
+            return pin.buildReducedModel(base, geometry, lock_ids, lock_q)[1]
         return _load_geometry(m, geom_type)
 
     def _load_geometry(m: pin.Model, geom_type: pin.GeometryType) -> pin.GeometryModel:

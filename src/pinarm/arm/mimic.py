@@ -50,8 +50,9 @@ def lock_followers(
     locked: dict[str, float | None], mimics: dict[str, tuple[str, float, float]], path: str
 ) -> dict[str, float | None]:
     """``locked`` with every mimic joint whose leader is locked locked too, at r·q_leader +
-    offset. A locked arm is built without mimic joints, so a mimic pair left free moves as two
-    independent joints (a :class:`~pinarm.errors.URDFWarning` says so)."""
+    offset, for an arm built without mimic joints (some mimic pair is locked), where a mimic
+    pair left free moves as two independent joints (a :class:`~pinarm.errors.URDFWarning`
+    says so). When no mimic pair is locked, the mimic model itself is reduced instead."""
     out = dict(locked)
     for name, (leader, r, offset) in mimics.items():
         if leader in locked and name not in locked:
