@@ -23,6 +23,7 @@ import pinocchio as pin
 
 from pinarm._validate import finite_result, vector
 from pinarm.arm import chart, units, variants
+from pinarm.arm.mimic import Mimic, forward_dynamics
 from pinarm.errors import ConfigurationError, FrameNotFound, ShapeError
 
 GeometryLoader = Callable[[pin.Model, pin.GeometryType], pin.GeometryModel]
@@ -43,13 +44,16 @@ class Arm:
         urdf_path: the URDF file the arm was loaded from, or ``None``.
         nq: size of a configuration vector.
         nv: size of a velocity, acceleration or torque vector (the degrees of freedom).
-        joint_names: the names of the moving joints, in model order.
+        joint_names: the names of the moving joints, in model order (one per velocity entry for
+            1-dof joints; a mimic joint, which follows its leader, is not one of them).
         ee_frame: the name of the end-effector frame.
         joint_axes: every moving joint's URDF type and axis, by name.
         damping: each joint's viscous damping from the URDF's ``<dynamics damping>``, shape (nv,)
             [N·m·s/rad, or N·s/m for a prismatic joint]; 0 where the file gives none.
         friction: each joint's dry (Coulomb) friction from ``<dynamics friction>``, shape (nv,)
             [N·m or N].
+        mimic_joints: each mimic joint that follows its leader, name → (leader, multiplier,
+            offset): q_m = multiplier · q_leader + offset; it has no entry in q, v or τ.
         armature: each joint's reflected rotor inertia from ``<dynamics armature>`` (an
             extension some tools write), shape (nv,) [kg·m² or kg].
 
@@ -76,6 +80,8 @@ class Arm:
         link_masses: dict[str, float] | None = None,
         joint_axes: dict[str, tuple[str, tuple[float, float, float]]] | None = None,
         armature: dict[str, float] | None = None,
+        mimic: Mimic | None = None,
+        mimic_joints: dict[str, tuple[str, float, float]] | None = None,
     ) -> None:
         self.model = model
         self.data = model.createData()
@@ -83,7 +89,12 @@ class Arm:
         self.urdf_path = Path(urdf_path) if urdf_path is not None else None
         self.nq: int = int(model.nq)
         self.nv: int = int(model.nv)
-        self.joint_names: tuple[str, ...] = tuple(model.names[1:])
+        self.joint_names: tuple[str, ...] = tuple(
+            name for name, joint in zip(model.names[1:], model.joints[1:], strict=True) if joint.nv
+        )
+        self._mimic = mimic
+        self.mimic_joints = dict(mimic_joints or {}) if mimic is not None else {}
+        self._aba = forward_dynamics(model)
         self._frame_ids = chart.frame_index(model)
         self._geometry_loader = geometry_loader
         self._geometry: dict[str, pin.GeometryModel] = {}
@@ -209,11 +220,15 @@ class Arm:
         """The position error e = q ⊖ q_d, shape (nv,) [rad or m].
 
         ``q − q_d`` for an arm with nq = nv; for continuous joints Pinocchio's ``difference``
-        (the angle wrapped to (−π, π]). ``q`` is a configuration (nq,); ``q_d`` is a
-        configuration (nq,) or joint coordinates (nv,). Stacked rows (N, nq) of ``q`` and
-        ``q_d`` give one error per row, shape (N, nv).
+        (the angle wrapped to (−π, π]). ``q`` and ``q_d`` are each a configuration (nq,) or
+        joint positions (nv,). Stacked rows (N, nq) or (N, nv) give one error per row, shape
+        (N, nv).
         """
-        return chart.joint_error(self.model, q, q_d)
+        x = np.asarray(q, dtype=np.float64)
+        if self.nq != self.nv and x.shape[-1:] == (self.nv,):
+            rows = x.reshape(-1, self.nv)
+            x = np.array([self.configuration(r) for r in rows]).reshape(*x.shape[:-1], self.nq)
+        return chart.joint_error(self.model, x, q_d)
 
     def random_configuration(self, rng: np.random.Generator) -> np.ndarray:
         """A configuration drawn uniformly within the joint limits, shape (nq,).
@@ -317,6 +332,8 @@ class Arm:
         """
         q = self.as_configuration(q)
         v = vector(v, self.nv, "v")
+        if self._mimic is not None:
+            return finite_result(self._mimic.coriolis_matrix(q, v), "C(q, v)")
         return finite_result(pin.computeCoriolisMatrix(self.model, self.data, q, v), "C(q, v)")
 
     def inverse_dynamics(self, q: npt.ArrayLike, v: npt.ArrayLike, a: npt.ArrayLike) -> np.ndarray:
@@ -345,18 +362,23 @@ class Arm:
         q = self.as_configuration(q)
         v = vector(v, self.nv, "v")
         tau = vector(tau, self.nv, "tau")
-        return finite_result(pin.aba(self.model, self.data, q, v, tau), "a")
+        return finite_result(np.asarray(self._aba(self.model, self.data, q, v, tau)), "a")
 
     def kinetic_energy(self, q: npt.ArrayLike, v: npt.ArrayLike) -> float:
         """The kinetic energy ½ vᵀ M(q) v [J]."""
         q = self.as_configuration(q)
         v = vector(v, self.nv, "v")
-        energy = np.array([pin.computeKineticEnergy(self.model, self.data, q, v)])
+        if self._mimic is not None:
+            energy = np.array([0.5 * float(v @ self.mass_matrix(q) @ v)])
+        else:
+            energy = np.array([pin.computeKineticEnergy(self.model, self.data, q, v)])
         return float(finite_result(energy, "kinetic energy")[0])
 
     def potential_energy(self, q: npt.ArrayLike) -> float:
         """The gravitational potential energy Σ mᵢ g zᵢ [J], zero at height z = 0."""
         q = self.as_configuration(q)
+        if self._mimic is not None:
+            return self._mimic.potential_energy(q)
         return float(pin.computePotentialEnergy(self.model, self.data, q))
 
     # -- kinematics -----------------------------------------------------------------------------
@@ -440,6 +462,8 @@ class Arm:
             link_masses=link_masses,
             joint_axes=self.joint_axes,
             armature=self._armature_by_joint(),
+            mimic=None if self._mimic is None else self._mimic.with_inertias(model),
+            mimic_joints=self.mimic_joints,
         )
         arm._geometry = self._geometry
         return arm
@@ -447,6 +471,6 @@ class Arm:
     def _armature_by_joint(self) -> dict[str, float]:
         return {
             name: float(self.armature[joint.idx_v])
-            for name, joint in zip(self.joint_names, self.model.joints[1:], strict=True)
+            for name, joint in zip(self.model.names[1:], self.model.joints[1:], strict=True)
             if joint.nv == 1
         }

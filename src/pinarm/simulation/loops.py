@@ -8,12 +8,12 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from functools import partial
 from typing import Any, NamedTuple
 
 import numpy as np
 import pinocchio as pin
 
+from pinarm.arm.mimic import forward_dynamics
 from pinarm.controllers.base import Controller
 from pinarm.references.base import RefSample
 from pinarm.simulation.plant import FrictionLaw, Stops
@@ -97,7 +97,7 @@ def run_fixed(p: Plan, r: Record) -> Outcome:
     """
     model, controller, reference = p.model, p.controller, p.reference
     data = model.createData()
-    aba, integrate = partial(pin.aba, convention=ABA_CONVENTION), pin.integrate
+    aba, integrate = forward_dynamics(p.model, convention=ABA_CONVENTION), pin.integrate
     compute = controller.compute
     euclid = model.nq == model.nv
     rk4 = p.integrator == "rk4"
@@ -191,6 +191,7 @@ def run_adaptive(p: Plan, r: Record) -> Outcome:
 
     model, controller, reference = p.model, p.controller, p.reference
     data = model.createData()
+    aba = forward_dynamics(model)
     nv, dt = int(model.nv), p.dt
     euclid = model.nq == model.nv
     q, v = p.q0.copy(), p.v0.copy()
@@ -224,7 +225,7 @@ def run_adaptive(p: Plan, r: Record) -> Outcome:
         r.t[i], r.q[i], r.v[i], r.tau[i] = t, q, v, tau
         if fric is not None:
             r.tau_f[i] = fric(v)  # type: ignore[index]
-        r.a[i] = pin.aba(model, data, q, v, tau_p if fric is None else tau_p + r.tau_f[i])  # type: ignore[index]
+        r.a[i] = aba(model, data, q, v, tau_p if fric is None else tau_p + r.tau_f[i])  # type: ignore[index]
         if i == p.n_steps:
             break
         if not (np.isfinite(tau_p).all() and np.isfinite(r.a[i]).all()):  # solve_ivp would hang
@@ -239,7 +240,7 @@ def run_adaptive(p: Plan, r: Record) -> Outcome:
             qs = qi + y[:nv] if euclid else pin.integrate(model, qi, y[:nv])
             vs = y[nv:]
             tp = tau_p if fric is None else tau_p + fric(vs)
-            return np.concatenate((vs, pin.aba(model, data, qs, vs, tp)))
+            return np.concatenate((vs, aba(model, data, qs, vs, tp)))
 
         try:
             sol = solve_ivp(
