@@ -37,6 +37,12 @@ def add_compare(sub: Any) -> None:
         action="store_true",
         help="write no animation pages (overrides [output] animations of the config)",
     )
+    p.add_argument(
+        "--table2-inversion",
+        action="store_true",
+        help="add a report section: the PID and SMC gains that come closest to the paper's "
+        "Table 2, found by a CMA-ES gain search (adds about a minute)",
+    )
     p.set_defaults(run=run_compare)
 
 
@@ -52,7 +58,12 @@ def run_compare(args: argparse.Namespace) -> int:
     output_folder(Path(args.out))
     progress = TerminalProgress(study.RUNS)
     results = study.run_study(config, progress=progress)
-    paths = study.write_outputs(results, args.out)
+    extra = []
+    if args.table2_inversion:
+        from pinarm.study.inversion import inversion_blocks, invert_table2
+
+        extra = inversion_blocks(invert_table2(results), results)
+    paths = study.write_outputs(results, args.out, extra=extra)
     t2 = study.table2(results)
     pages = [name for name in study.ANIMATIONS if name in paths]
     animations = f", animations: {', '.join(pages)}" if pages else ""

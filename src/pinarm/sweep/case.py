@@ -39,6 +39,7 @@ class Case:
         nominal_gains: the controller's gains, per joint, by name.
         plants: explicit plants, picked by a ``plant`` column (index), or ``None``.
         metrics: the metric names to compute.
+        num_threads: OpenMP threads of each batch, or ``None`` for Pinocchio's default.
     """
 
     arm: Arm
@@ -54,6 +55,7 @@ class Case:
     nominal_gains: Mapping[str, np.ndarray]
     plants: tuple[Arm, ...] | None
     metrics: tuple[str, ...]
+    num_threads: int | None = None
 
     def check_columns(self, names: list[str]) -> None:
         """Refuse a parameter name the case cannot vary, with the valid names."""
@@ -159,7 +161,7 @@ def run_chunk(
         arm, case.controller, case.reference, case.duration, dt=case.dt, q0=q0, v0=v0,
         integrator=case.integrator, control_dt=case.control_dt,
         torque_limit=case.torque_limit, plants=case.plants_of(columns),
-        gains=gains or None, keep="all",
+        gains=gains or None, keep="all", num_threads=case.num_threads,
     )  # fmt: skip
     step = case.reference if isinstance(case.reference, Step) else None
     metrics = batch_metrics(

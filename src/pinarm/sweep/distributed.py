@@ -45,7 +45,8 @@ def connect(client: Any, scheduler: str | None, workers: int | None) -> Iterator
 
     Args:
         client: a ``dask.distributed.Client``, or ``None``.
-        scheduler: ``"local"`` (a LocalCluster bound to 127.0.0.1, torn down afterwards) or a
+        scheduler: ``"local"`` (a LocalCluster bound to 127.0.0.1, one OpenMP thread per worker
+            process, torn down afterwards) or a
             scheduler address such as ``"tcp://10.0.0.5:8786"``.
         workers: the LocalCluster's worker processes (default 2).
     """
@@ -63,7 +64,7 @@ def connect(client: Any, scheduler: str | None, workers: int | None) -> Iterator
         with (
             distributed.LocalCluster(
                 n_workers=n, threads_per_worker=1, host="127.0.0.1", dashboard_address=None,
-                processes=True, silence_logs=logging.ERROR,
+                processes=True, silence_logs=logging.ERROR, env={"OMP_NUM_THREADS": "1"},
             ) as cluster,
             distributed.Client(cluster) as local,
         ):  # fmt: skip

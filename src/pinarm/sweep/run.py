@@ -64,6 +64,7 @@ def sweep(
     torque_limit: float | npt.ArrayLike | str | None = None,
     keep: Sequence[int] = (),
     workers: int | None = None,
+    num_threads: int | None = None,
     progress: Progress | None = None,
 ) -> SweepResult:
     """Run many rollouts of ``controller`` on ``arm`` and measure each (one table row per rollout).
@@ -96,6 +97,8 @@ def sweep(
         dt, integrator, control_dt, torque_limit: as for :func:`pinarm.simulate`.
         keep: rollout indices whose trajectories the result keeps.
         workers: the LocalCluster's worker processes (``scheduler="local"``), default 2.
+        num_threads: OpenMP threads of each batch (:func:`pinarm.simulate_batch`); default
+            Pinocchio's. On a busy machine 1 can be many times faster (idle OpenMP threads spin).
         progress: called with (rollouts done, total) after every chunk.
 
     Returns:
@@ -111,7 +114,7 @@ def sweep(
     case, columns = _case(
         arm, controller, reference, duration, q0=q0, v0=v0, plants=plants, gains=gains,
         space=space, metrics=metrics, seed=seed, dt=dt, integrator=integrator,
-        control_dt=control_dt, torque_limit=torque_limit,
+        control_dt=control_dt, torque_limit=torque_limit, num_threads=num_threads,
     )  # fmt: skip
     total = len(columns["index"])
     size = chunk_size(chunk, arm, duration, dt)
@@ -187,6 +190,7 @@ def _case(
     integrator: str,
     control_dt: float | None,
     torque_limit: Any,
+    num_threads: int | None,
 ) -> tuple[Case, dict[str, np.ndarray]]:
     """The shared setting and the parameter columns (``index`` first) of a sweep."""
     if not isinstance(arm, Arm):
@@ -225,7 +229,7 @@ def _case(
         integrator=integrator, control_dt=control_dt, torque_limit=torque_limit,
         q0=q, v0=v, nominal_gains=nominal_gains(nominal, arm.nv),
         plants=None if plants is None else tuple(plants),
-        metrics=check_metrics(metrics, isinstance(reference, Step)),
+        metrics=check_metrics(metrics, isinstance(reference, Step)), num_threads=num_threads,
     )  # fmt: skip
     case.check_columns([k for k in columns if k != "plant"])
     b = len(next(iter(columns.values()))) if columns else 1

@@ -44,8 +44,10 @@ def report_blocks(
     tables: dict[str, Table],
     figures: dict[str, FigureFile],
     animations: Mapping[str, AnimationFile] | None = None,
+    extra: Sequence[Block] = (),
 ) -> list[Block]:
-    """Every block of the report, in order; a link to each animation page written, by file name."""
+    """Every block of the report, in order; a link to each animation page written, by file name;
+    ``extra`` blocks (e.g. the Table 2 inversion) after the gains table."""
     c = r.config
     fig = {name: FigureBlock(f) for name, f in figures.items()}
     pages = animations or {}
@@ -73,6 +75,7 @@ def report_blocks(
         ),
         Bullets(_rules(r)),
         TableBlock(tables["gains"]),
+        *extra,
         Heading(2, "3. Results"),
         Heading(3, "A. The uncompensated arm (paper's Fig. 2)"),
         Paragraph(_a_text(r)),

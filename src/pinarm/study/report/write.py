@@ -4,10 +4,12 @@ one PNG per figure and (with ``[output] animations``) the experiments' animation
 from __future__ import annotations
 
 import json
+from collections.abc import Sequence
 from pathlib import Path
 
 from pinarm.study.config.toml import save_config
 from pinarm.study.report.animations import ANIMATIONS, write_animations
+from pinarm.study.report.blocks import Block
 from pinarm.study.report.figures import write_figures
 from pinarm.study.report.render import to_html, to_markdown
 from pinarm.study.report.tables import build_tables, metrics_document
@@ -19,8 +21,11 @@ OUTPUTS = ("report.md", "report.html", "metrics.json", "config.toml")
 (the default), the pages of :data:`~pinarm.study.report.animations.ANIMATIONS`."""
 
 
-def write_outputs(results: StudyResults, out: str | Path) -> dict[str, Path]:
-    """Write every output of a study into the folder ``out`` (created if needed).
+def write_outputs(
+    results: StudyResults, out: str | Path, *, extra: Sequence[Block] = ()
+) -> dict[str, Path]:
+    """Write every output of a study into the folder ``out`` (created if needed); ``extra``
+    report blocks go after the gains table (``pinarm compare --table2-inversion``).
 
     Returns:
         The path of each file written, by name (the names of :data:`OUTPUTS`, the PNGs and the
@@ -34,7 +39,7 @@ def write_outputs(results: StudyResults, out: str | Path) -> dict[str, Path]:
     animations = write_animations(results, folder) if results.config.output.animations else []
     tables = build_tables(results)
     blocks = report_blocks(
-        results, tables, {f.name: f for f in figures}, {a.name: a for a in animations}
+        results, tables, {f.name: f for f in figures}, {a.name: a for a in animations}, extra
     )
     paths = {f.name: f.path for f in figures} | {a.name: a.path for a in animations}
     paths["report.md"] = folder / "report.md"
