@@ -55,12 +55,19 @@ class Job:
         else:
             self.size = space.size if space is not None else 1
 
-    def run(self, *, progress: Any, scheduler: str | None, workers: int | None) -> Any:
+    def run(
+        self,
+        *,
+        progress: Any,
+        scheduler: str | None,
+        workers: int | None,
+        num_threads: int | None = None,
+    ) -> Any:
         """Run it; returns the :class:`~pinarm.sweep.SweepResult` (a search's history)."""
         from pinarm.sweep import sweep
 
         common = {"q0": self.task.start, "progress": progress, "scheduler": scheduler,
-                  "workers": workers, **self.options}  # fmt: skip
+                  "workers": workers, "num_threads": num_threads, **self.options}  # fmt: skip
         if self.search is None:
             return sweep(
                 self.arm, self.controller, self.task.reference, self.task.duration,

@@ -51,6 +51,13 @@ def add(sub: Any) -> None:
         default=None,
         help="worker processes of --scheduler local (default 2)",
     )
+    p.add_argument(
+        "--threads",
+        metavar="N",
+        type=int,
+        default=None,
+        help="OpenMP threads per batch (default Pinocchio's; 1 is steadier on a busy machine)",
+    )
     p.add_argument("--no-animations", action="store_true", help="no animations in sweep.html")
     p.set_defaults(run=run)
 
@@ -101,7 +108,7 @@ def run(args: argparse.Namespace) -> int:
     output_folder(out)
     jobs = build_jobs(config, path.parent)
     bar = ProgressBar(sum(job.size for job in jobs))
-    options = {"scheduler": args.scheduler, "workers": args.workers}
+    options = {"scheduler": args.scheduler, "workers": args.workers, "num_threads": args.threads}
     results: list[tuple[Any, Any]] = []
     interrupted = False
     try:
