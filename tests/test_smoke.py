@@ -18,6 +18,7 @@ PACKAGES = (
     "pinarm.simulation",
     "pinarm.viz",
     "pinarm.study",
+    "pinarm.sweep",
 )
 """The packages users import from: each declares ``__all__``."""
 

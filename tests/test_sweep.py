@@ -223,3 +223,44 @@ def test_sweep_errors_are_pinarm_errors(arm: pinarm.Arm) -> None:
             arm, _smc(arm), pinarm.Step(PICK), 0.1, q0=np.tile(REST, (2, 1)),
             space=Space({"k": Grid([1.0])}),
         )  # fmt: skip
+
+
+def test_a_long_sweep_holds_one_chunk_of_trajectories_at_a_time(
+    arm: pinarm.Arm, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """100,000 rollouts of 10 s: every batch is at most one chunk, whose trajectories fit the
+    chunk budget (the engine is stubbed: only the chunking is measured)."""
+    from pinarm.sweep import case, run
+
+    size = run.chunk_size(None, arm, 10.0, 1e-3)
+    per_rollout = 8 * 10001 * (arm.nq + 6 * arm.nv)
+    assert 1 <= size <= run.MAX_CHUNK and size * per_rollout <= run.CHUNK_BYTES
+    seen: list[int] = []
+
+    def engine(*args: object, q0: np.ndarray, **kw: object) -> object:
+        seen.append(len(q0))
+        raise KeyboardInterrupt  # stop after the first chunk: nothing else is needed
+
+    monkeypatch.setattr(case, "simulate_batch", engine)
+    space = Space({"payload": Uniform(0.0, 1.0, step=0.1)}, n=100_000, seed=0)
+    with pytest.raises(KeyboardInterrupt):
+        sweep(arm, _smc(arm), pinarm.Step(PICK, initial=REST), 10.0, q0=REST, space=space)
+    assert seen == [size]
+
+
+def test_ctrl_c_keeps_the_finished_chunks(arm: pinarm.Arm) -> None:
+    """An interrupt after the first chunk raises SweepInterrupted holding that chunk's rows."""
+    from pinarm.sweep import SweepInterrupted
+
+    def stop_after_first(done: int, total: int) -> None:
+        raise KeyboardInterrupt
+
+    space = Space({"k": Grid([10.0, 20.0, 30.0, 40.0])})
+    with pytest.raises(SweepInterrupted) as err:
+        sweep(
+            arm, _smc(arm), pinarm.Step(PICK, initial=REST), 0.2, q0=REST, space=space, chunk=2,
+            progress=stop_after_first,
+        )  # fmt: skip
+    partial = err.value.partial
+    assert not partial.complete and partial.table.index.tolist() == [0, 1]
+    assert partial.table["k"].tolist() == [10.0, 20.0]

@@ -34,8 +34,9 @@ from pinarm.references import (
 )
 from pinarm.simulation import BatchResult, SimulationResult, simulate, simulate_batch
 
-_LAZY = ("analytic", "study", "viz")
-"""Subpackages imported on first use (``pinarm.viz`` loads meshcat, ``pinarm.study`` matplotlib)."""
+_LAZY = ("analytic", "study", "sweep", "viz")
+"""Subpackages imported on first use (``pinarm.viz`` loads meshcat, ``pinarm.study`` matplotlib;
+``pinarm.sweep`` is also callable: ``pinarm.sweep(...)`` is :func:`pinarm.sweep.sweep`)."""
 
 
 def __getattr__(name: str) -> object:
@@ -78,4 +79,5 @@ __all__ = [  # noqa: RUF022 (plain sorted(), as tests/test_smoke.py checks)
     "robot_names",
     "simulate",
     "simulate_batch",
+    "sweep",
 ]

@@ -1,5 +1,8 @@
 """Sweeps: thousands of closed-loop rollouts as batches, their metrics as a table, gain search.
 
+The package is callable: ``pinarm.sweep(arm, controller, reference, duration, ...)`` is
+:func:`sweep` (``pinarm.sweep.sweep``), and ``pinarm.sweep.Space`` etc. are its pieces.
+
 >>> import pinarm
 >>> from pinarm.sweep import Grid, Space, Uniform, sweep
 >>> arm = pinarm.load_arm()
@@ -10,6 +13,10 @@
 >>> result.table[["k", "payload", "peak_torque"]].shape
 (4, 3)
 """
+
+import sys
+import types
+from typing import Any
 
 from pinarm.sweep.metrics import METRICS, batch_metrics, step_response
 from pinarm.sweep.pareto import pareto_mask
@@ -31,3 +38,13 @@ __all__ = [
     "step_response",
     "sweep",
 ]
+
+
+class _CallableModule(types.ModuleType):
+    """``pinarm.sweep`` itself: calling the package runs :func:`sweep`."""
+
+    def __call__(self, *args: Any, **kwargs: Any) -> SweepResult:
+        return sweep(*args, **kwargs)
+
+
+sys.modules[__name__].__class__ = _CallableModule
