@@ -42,8 +42,11 @@ BOUNDS: dict[str, dict[str, tuple[float, float]]] = {
 POPULATION = 16
 """Rollouts per CMA-ES generation (one batch)."""
 
-GENERATIONS = {"pid": 30, "smc": 20}
+GENERATIONS = {"pid": 40, "smc": 15}
 """CMA-ES generations per controller."""
+
+SIGMA = 0.35
+"""CMA-ES's initial step in the unit cube of the log-scaled gains."""
 
 
 @dataclass(frozen=True)
@@ -98,6 +101,7 @@ def invert_table2(
         found = search_gains(
             arm, controller, Step(pick, initial=rest), duration, q0=rest, bounds=bounds,
             objective=target, population=POPULATION, generations=GENERATIONS[kind], seed=seed,
+            sigma=SIGMA,
             num_threads=num_threads, **options,
         )  # fmt: skip
         best = {k: [float(x) for x in v] for k, v in found.gains.items()}
@@ -159,9 +163,13 @@ def _verdict(inv: Inversion) -> str:
     gap = np.abs(os_ - t2["overshoot"])
     close = bool(np.all(rel <= paper.TABLE2_TOLERANCE) and np.all(gap <= 10.0))
     got = " / ".join(f"{x:.3g}" for x in ts) + " s, " + " / ".join(f"{x:.3g}" for x in os_) + " %"
+    ratios = ", ".join(
+        f"{k} ×" + " / ×".join(f"{f / r:.2g}" for f, r in zip(v, inv.rule[k], strict=True))
+        for k, v in inv.found.items()
+    )
     head = (
         f"{label(inv.kind)}: {got} against the paper's {paper.table2_numbers(inv.kind)} "
-        f"({inv.evaluations} rollouts, {inv.elapsed:.1f} s)"
+        f"({inv.evaluations} rollouts, {inv.elapsed:.1f} s), with gains of {ratios} the rule's"
     )
     if close:
         return head + (
