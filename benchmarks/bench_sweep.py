@@ -2,7 +2,7 @@
 Python loop of pinarm.simulate + pinarm.metrics on the same rollouts; shared vs distinct plants;
 Dask's LocalCluster against in-process (same numbers?); the memory a long sweep holds.
 
-    python benchmarks/bench_sweep.py [--rollouts 512] [--threads 1] [--dask] [--memory]
+    python benchmarks/bench_sweep.py [--rollouts 512] [--threads 1] [--dask] [--memory 1024]
 
 SMC on the paper's arm, RK4 at 1 kHz, a step rest → pick, 1 s per rollout (10 s for --memory).
 """
@@ -17,7 +17,7 @@ import numpy as np
 
 import pinarm
 from pinarm import metrics
-from pinarm.sweep import Space, Uniform, sweep
+from pinarm.sweep import Space, Uniform, run, sweep
 
 REST = np.array([-np.pi / 2, 0.0])
 PICK = np.array([-0.6, 1.2])
@@ -43,16 +43,20 @@ def main() -> None:
     p.add_argument("--rollouts", type=int, default=512)
     p.add_argument("--threads", type=int, default=None)
     p.add_argument("--dask", action="store_true", help="also a 2-worker LocalCluster")
-    p.add_argument("--memory", action="store_true", help="also the memory of a 10 s sweep")
+    p.add_argument(
+        "--memory", type=int, default=0, metavar="N", help="also the memory of N 10 s rollouts"
+    )
     args = p.parse_args()
     arm = pinarm.load_arm(gravity=9.8)
     smc = pinarm.SlidingMode(arm, lam=5.0, k=20.0, phi=0.2)
     step = pinarm.Step(PICK, initial=REST)
     b = args.rollouts
-    quantised = Space({"payload": Uniform(0.0, 1.0, step=0.25)}, n=b, seed=0)
-    distinct = Space({"payload": Uniform(0.0, 1.0)}, n=b, seed=0)
+    quantised = Space({"payload": Uniform(0.0, 1.0, step=0.25)}, n=max(b, 1), seed=0)
+    distinct = Space({"payload": Uniform(0.0, 1.0)}, n=max(b, 1), seed=0)
     opts = {"num_threads": args.threads}
-    for name, space in (("5 plants (quantised)", quantised), (f"{b} plants (distinct)", distinct)):
+    for name, space in (("5 plants (quantised)", quantised), (f"{b} plants (distinct)", distinct))[
+        : 2 if b else 0
+    ]:
         start = time.perf_counter()
         result = sweep(arm, smc, step, 1.0, q0=REST, space=space, **opts)
         elapsed = time.perf_counter() - start
@@ -87,14 +91,15 @@ def main() -> None:
             f"{t_here:.1f} s; tables identical: {same}"
         )
     if args.memory:
-        space = Space({"payload": Uniform(0.0, 1.0, step=0.25)}, n=2048, seed=0)
+        m = args.memory
+        space = Space({"payload": Uniform(0.0, 1.0, step=0.25)}, n=m, seed=0)
         tracemalloc.start()
         result = sweep(arm, smc, step, 10.0, q0=REST, space=space, metrics=["peak_torque"], **opts)
         _, peak = tracemalloc.get_traced_memory()
         tracemalloc.stop()
-        whole = 2048 * 10001 * (arm.nq + 6 * arm.nv) * 8
+        whole = m * 10001 * (arm.nq + 6 * arm.nv) * 8
         print(
-            f"2048 rollouts x 10 s: peak traced memory {peak / 2**20:.0f} MiB; all trajectories "
+            f"{m} rollouts x 10 s (chunks of {run.chunk_size(None, arm, 10.0, 1e-3)}): peak traced memory {peak / 2**20:.0f} MiB; all trajectories "
             f"would be {whole / 2**20:.0f} MiB ({len(result)} rows kept)"
         )
 
