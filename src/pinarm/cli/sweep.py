@@ -212,11 +212,11 @@ def _animations(results: list[tuple[Any, Any]], metric: str, fps: float) -> list
         chosen = finite[0]
         values = np.asarray(result.columns[chosen], dtype=float)
         best = result.best(chosen)
-        worst = int(
-            result.columns["index"][
-                int(np.nanargmax(np.where(np.isfinite(values), values, np.nan)))
-            ]
-        )
+        index = np.asarray(result.columns["index"])
+        failed = ~np.asarray(result.columns["success"], dtype=bool)
+        # the worst: a rollout that blew up, else one that never met the metric, else the largest
+        bad = failed if failed.any() else ~np.isfinite(values)
+        worst = int(index[np.flatnonzero(bad)[0]] if bad.any() else index[np.nanargmax(values)])
         runs = []
         for name, i in (("best", best), ("worst", worst)):
             run = result.rerun(i)
