@@ -48,8 +48,9 @@ from pinarm.simulation import (
     simulate_batch,
 )
 
-_LAZY = ("analytic", "study", "viz")
-"""Subpackages imported on first use (``pinarm.viz`` loads meshcat, ``pinarm.study`` matplotlib)."""
+_LAZY = ("analytic", "study", "sweep", "viz")
+"""Subpackages imported on first use (``pinarm.viz`` loads meshcat, ``pinarm.study`` matplotlib;
+``pinarm.sweep`` is also callable: ``pinarm.sweep(...)`` is :func:`pinarm.sweep.sweep`)."""
 
 
 def __getattr__(name: str) -> object:
@@ -102,4 +103,5 @@ __all__ = [  # noqa: RUF022 (plain sorted(), as tests/test_smoke.py checks)
     "robot_names",
     "simulate",
     "simulate_batch",
+    "sweep",
 ]
