@@ -23,7 +23,7 @@ import pinocchio as pin
 
 from pinarm._validate import finite_result, vector
 from pinarm.arm import chart, units, variants
-from pinarm.arm.mimic import Mimic, forward_dynamics
+from pinarm.arm.mimic import Mimic, forward_dynamics, model_state, rebuild_model
 from pinarm.errors import ConfigurationError, FrameNotFound, ShapeError
 
 GeometryLoader = Callable[[pin.Model, pin.GeometryType], pin.GeometryModel]
@@ -119,13 +119,18 @@ class Arm:
         """Pickle the model (payload and mass-scale variants included), not ``data`` or the
         geometry, which are rebuilt (the geometry on first use, from the URDF text)."""
         state = dict(self.__dict__)
-        del state["data"]
+        del state["data"], state["_aba"]
         state["_geometry"] = {}
+        if self._mimic is not None:  # see pinarm.arm.mimic.model_state
+            state["model"] = model_state(self.model)
         return state
 
     def __setstate__(self, state: dict[str, object]) -> None:
         self.__dict__.update(state)
+        if self._mimic is not None:
+            self.model = rebuild_model(self._mimic.full, self.mimic_joints, state["model"])  # type: ignore[arg-type]
         self.data = self.model.createData()
+        self._aba = forward_dynamics(self.model)
 
     def __repr__(self) -> str:
         return (

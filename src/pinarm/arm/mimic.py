@@ -149,3 +149,46 @@ class Mimic:
             if i > 0:
                 full.inertias[full.getJointId(name)] = model.inertias[i]
         return Mimic(full, self.G, self.followers, self.copies)
+
+
+MODEL_VECTORS = (
+    "gravity",
+    "lowerPositionLimit",
+    "upperPositionLimit",
+    "effortLimit",
+    "velocityLimit",
+    "armature",
+    "friction",
+    "damping",
+    "rotorInertia",
+    "rotorGearRatio",
+)
+"""The model attributes that :func:`model_state` keeps besides the inertias."""
+
+
+def model_state(model: pin.Model) -> dict[str, Any]:
+    """What a mimic model needs to be rebuilt by :func:`rebuild_model`: Pinocchio 4.1 pickles a
+    model with mimic joints, but the unpickled model crashes the process in CRBA (its mimic
+    joints lose their leaders), so the model is sent as these parts instead."""
+    parts: dict[str, Any] = {n: getattr(model, n).copy() for n in MODEL_VECTORS}
+    parts["inertias"] = [pin.Inertia(i) for i in model.inertias]
+    parts["name"] = str(model.name)
+    return parts
+
+
+def rebuild_model(
+    full: pin.Model, mimics: dict[str, tuple[str, float, float]], parts: dict[str, Any]
+) -> pin.Model:
+    """The mimic model of ``full`` (every joint independent) with the ``mimics`` pairs joined by
+    ``pin.transformJointIntoMimic``, and the inertias and vectors of :func:`model_state`."""
+    model = full.copy()
+    for name, (leader, r, offset) in mimics.items():
+        model = pin.transformJointIntoMimic(
+            model, model.getJointId(leader), model.getJointId(name), r, offset
+        )
+    for i, inertia in enumerate(parts["inertias"]):
+        model.inertias[i] = inertia
+    for n in MODEL_VECTORS:
+        setattr(model, n, parts[n])
+    model.name = parts["name"]
+    return model

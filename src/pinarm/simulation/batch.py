@@ -11,6 +11,7 @@ import pinocchio as pin
 
 from pinarm._validate import positive_time
 from pinarm.arm import Arm
+from pinarm.arm.mimic import has_mimic
 from pinarm.controllers.base import Controller
 from pinarm.errors import ConfigurationError, ShapeError
 from pinarm.references.base import Reference
@@ -131,7 +132,8 @@ def simulate_batch(
     threads = _threads(num_threads, rows)
     if threads < 1:
         raise ConfigurationError(f"num_threads: expected a count >= 1, got {num_threads}")
-    vectorised = type(controller) in GAIN_NAMES and arm.nq == arm.nv
+    # Pinocchio 4.1's *InParallel crash on mimic joints: such arms run one simulate per rollout
+    vectorised = type(controller) in GAIN_NAMES and arm.nq == arm.nv and not has_mimic(arm.model)
     if not vectorised or (rows == 1 and len(indices) == 1):  # one kept rollout: simulate is faster
         if gains and type(controller) not in GAIN_NAMES:
             raise ConfigurationError(
