@@ -114,3 +114,11 @@ def test_one_rollout(ur5):
     )
     np.testing.assert_array_equal(final.final_q, batch.final_q)
     assert final.message == batch.message
+
+
+def test_two_threads_on_a_larger_batch(paper_arm):
+    """40 rollouts on two OpenMP threads (both the ABA and the RNEA calls split) equal simulate."""
+    q0, v0, step, rng = random_case(paper_arm, 40, seed=21)
+    smc = pinarm.SlidingMode(paper_arm, lam=5.0, k=20.0, phi=0.2)
+    gains = {"lam": rng.uniform(2.0, 8.0, 40)}
+    check_batch(paper_arm, smc, step, 0.05, q0, v0, gains=gains, num_threads=2)

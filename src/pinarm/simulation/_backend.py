@@ -80,6 +80,11 @@ class BatchOutput:
     final_v: np.ndarray
 
 
+ROWS_PER_THREAD = 16
+"""A plant block of fewer rows than this per thread runs on fewer threads (an OpenMP team's
+fork and join costs about as much as a few ABA calls)."""
+
+
 class _Plant:
     """ABA for the active rows: one ``abaInParallel`` call per plant block of several rows,
     one ``pin.aba`` per single-row block (a Monte-Carlo whose plants all differ)."""
@@ -104,7 +109,8 @@ class _Plant:
             elif b > a:
                 if g not in self.pools:
                     self.pools[g] = pin.ModelPool(self.models[g], self.threads)
-                self.blocks.append((a, b, self.pools[g], min(self.threads, b - a)))
+                nt = max(1, min(self.threads, (b - a) // ROWS_PER_THREAD))
+                self.blocks.append((a, b, self.pools[g], nt))
         self.whole = len(self.blocks) == 1 and not self.singles
 
     def __call__(self, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
