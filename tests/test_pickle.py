@@ -82,3 +82,32 @@ def test_model_based_controller_keeps_its_model_arm(paper_arm):
     assert copy.model == paper_arm.model and copy.model != plant.model
     assert copy.model is copy.model_arm.model and copy.data is not smc.data
     np.testing.assert_array_equal(run(plant, copy).q, run(plant, smc).q)
+
+
+def test_a_mimic_arm_pickles_and_runs_in_a_batch(panda) -> None:
+    """Panda's second finger mimics the first: Pinocchio 4.1 unpickles such a model into one that
+    crashes CRBA, and its *InParallel algorithms crash on it, so pinarm rebuilds the model on
+    unpickling and runs such an arm's batch one simulate per rollout. Checked in a child process,
+    so that a regression fails this test instead of killing the suite."""
+    import subprocess
+    import sys
+    import textwrap
+
+    code = textwrap.dedent(
+        """
+        import pickle, numpy as np, pinarm
+        arm = pinarm.load_arm("panda")
+        twin = pickle.loads(pickle.dumps(arm))
+        smc = pickle.loads(pickle.dumps(pinarm.SlidingMode(arm, lam=5.0, k=5.0, phi=0.2)))
+        q = twin.angles(twin.neutral()) + 0.1
+        assert np.array_equal(twin.mass_matrix(q), arm.mass_matrix(q))
+        step = pinarm.Step(q)
+        one = pinarm.simulate(arm, smc, step, 0.05)
+        batch = pinarm.simulate_batch(arm, smc, step, 0.05, q0=np.tile(q - 0.1, (2, 1)))
+        assert one.success and batch.success.all()
+        assert np.abs(batch.q[1] - one.q).max() < 1e-10
+        print("ok")
+        """
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr[-2000:]

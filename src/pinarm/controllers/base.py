@@ -209,10 +209,14 @@ class ModelBasedController(Controller):
         """Pickle without the scratch ``data`` (rebuilt on unpickling; the model arm pickles)."""
         state = dict(self.__dict__)
         del state["data"]
+        if self.model is self.model_arm.model:  # the arm pickles it (also with mimic joints)
+            del state["model"]
         return state
 
     def __setstate__(self, state: dict[str, object]) -> None:
         self.__dict__.update(state)
+        if "model" not in state:
+            self.model = self.model_arm.model
         self.data = self.model.createData()
 
     def inverse_dynamics(self, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:

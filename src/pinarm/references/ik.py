@@ -79,13 +79,15 @@ class PositionIK:
         self.lo, self.hi = joint_bounds(arm)
 
     def __getstate__(self) -> dict[str, object]:
-        """Pickle without the scratch ``data`` (rebuilt on unpickling)."""
+        """Pickle without the scratch ``data`` (rebuilt on unpickling) or the model, which the arm
+        pickles (also with mimic joints, see :func:`pinarm.arm.mimic.model_state`)."""
         state = dict(self.__dict__)
-        del state["data"]
+        del state["data"], state["model"]
         return state
 
     def __setstate__(self, state: dict[str, object]) -> None:
         self.__dict__.update(state)
+        self.model = self.arm.model
         self.data = self.model.createData()
 
     def position(self, angles: np.ndarray) -> np.ndarray:
