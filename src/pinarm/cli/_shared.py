@@ -64,7 +64,8 @@ class CommandParser(argparse.ArgumentParser):
         parsed, extras = super().parse_known_args(args, namespace)
         if extras:
             self.error(f"unrecognized arguments: {' '.join(extras)}")
-        parsed.argv_of_command = list(args) if args is not None else None  # for --config
+        if getattr(parsed, "argv_of_command", None) is None:  # the innermost parser's: --config
+            parsed.argv_of_command = list(args) if args is not None else None
         for name, value in vars(parsed).items():
             if isinstance(value, Deferred):
                 setattr(parsed, name, value.read())
@@ -262,7 +263,8 @@ def task_gains(
             check_per_joint(arm, value, flag)
         if min(value if isinstance(value, list) else [value]) < 0:
             raise ConfigurationError(f"{flag}: must be >= 0, got {value}")
-    positive_time(args.dt, "--dt")  # a bad --dt is named as such, not as the control period
+    if hasattr(args, "dt"):  # a bad --dt is named as such, not as the control period
+        positive_time(args.dt, "--dt")
     if control_period > task.duration:  # the design rules would overflow (simulate checks > 0)
         raise ConfigurationError(
             f"--control-dt: must be at most the run's duration {task.duration:g} s, "

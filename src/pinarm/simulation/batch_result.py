@@ -17,7 +17,8 @@ class BatchResult:
 
     Attributes:
         t: sample times, (N,) [s].
-        q: configurations, (B_kept, N, nq) [rad or m].
+        q: joint positions, (B_kept, N, nv) [rad or m], as :attr:`pinarm.SimulationResult.q`
+            (Pinocchio's nq configurations in ``configuration``).
         v: joint velocities, (B_kept, N, nv) [rad/s].
         tau: applied (clipped, held) joint torques, (B_kept, N, nv) [N·m].
         q_ref: desired positions, (B_kept, N, nv).
@@ -28,7 +29,7 @@ class BatchResult:
         message: one line per rollout, as :attr:`pinarm.SimulationResult.message`.
         failure_time: when each rollout blew up, (B,) [s], NaN for those that did not.
         indices: the rollouts whose trajectories are kept, (B_kept,) int.
-        final_q: every rollout's last valid configuration, (B, nq).
+        final_q: every rollout's last valid joint positions, (B, nv).
         final_v: every rollout's last valid velocity, (B, nv).
         n_valid: every rollout's number of valid samples, (B,) int (N for a success).
         controller: the controller's name.
@@ -36,6 +37,8 @@ class BatchResult:
         dt: integration step [s].
         control_dt: control period [s].
         joint_names: the arm's moving joints.
+        configuration: Pinocchio's configurations, (B_kept, N, nq); ``q`` itself when
+            nq = nv.
     """
 
     t: np.ndarray
@@ -58,8 +61,11 @@ class BatchResult:
     dt: float = 1e-3
     control_dt: float = 1e-3
     joint_names: tuple[str, ...] = ()
+    configuration: np.ndarray | None = None
 
     def __post_init__(self) -> None:
+        if self.configuration is None:
+            object.__setattr__(self, "configuration", self.q)
         for f in fields(self):
             value = getattr(self, f.name)
             if isinstance(value, np.ndarray):
