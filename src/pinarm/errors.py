@@ -120,10 +120,26 @@ class ShapeError(PinarmError, ValueError):
 class NonFiniteError(PinarmError, ValueError):
     """An input holds NaN or infinity where finite numbers are required."""
 
-    def __init__(self, name: str) -> None:
+    def __init__(self, name: str, problem: str | None = None) -> None:
         self.name = name
-        super().__init__(f"{name}: holds NaN or infinity; every entry must be a finite number")
+        super().__init__(
+            f"{name}: {problem or 'holds NaN or infinity; every entry must be a finite number'}"
+        )
 
 
 class ConfigurationError(PinarmError, ValueError):
     """An invalid parameter: a negative gain, a non-positive time step, an unknown option."""
+
+
+class MissingDependencyError(PinarmError, ImportError):
+    """An optional feature needs a package or program that is not installed.
+
+    Attributes:
+        feature: what needs it (e.g. ``"video export"``).
+        install: the command that installs it (e.g. ``pip install 'pinarm[video]'``).
+    """
+
+    def __init__(self, feature: str, missing: str, install: str) -> None:
+        self.feature = feature
+        self.install = install
+        super().__init__(f"{feature} needs {missing}, which is not installed: {install}")

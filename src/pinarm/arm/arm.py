@@ -21,7 +21,7 @@ import numpy as np
 import numpy.typing as npt
 import pinocchio as pin
 
-from pinarm._validate import vector
+from pinarm._validate import finite_result, vector
 from pinarm.arm import chart, units, variants
 from pinarm.arm.mimic import Mimic, forward_dynamics
 from pinarm.errors import ConfigurationError, FrameNotFound, ShapeError
@@ -114,6 +114,23 @@ class Arm:
         self.effort_units = units.units(self.joint_kinds, "effort")
         self.ee_frame: str = ee_frame if ee_frame is not None else chart.default_ee_frame(model)
         self._ee_id = self.frame_id(self.ee_frame)
+
+    def __getstate__(self) -> dict[str, object]:
+        """Pickle the model (payload and mass-scale variants included), not ``data`` or the
+        geometry, which are rebuilt (the geometry on first use, from the URDF text)."""
+        state = dict(self.__dict__)
+        del state["data"], state["_aba"]
+        state["_geometry"] = {}
+        if self._mimic is not None:  # rebuilt from the full model (see Mimic.mimic_model)
+            state["model"] = None
+        return state
+
+    def __setstate__(self, state: dict[str, object]) -> None:
+        self.__dict__.update(state)
+        if self._mimic is not None:
+            self.model = self._mimic.mimic_model(self.mimic_joints)
+        self.data = self.model.createData()
+        self._aba = forward_dynamics(self.model)
 
     def __repr__(self) -> str:
         return (
@@ -280,7 +297,7 @@ class Arm:
             [[2.12, 0.72], [0.72, 0.32]]
         """
         # Pinocchio's binding fills the lower triangle, which the C++ CRBA leaves untouched
-        return pin.crba(self.model, self.data, self.as_configuration(q))
+        return finite_result(pin.crba(self.model, self.data, self.as_configuration(q)), "M(q)")
 
     def bias(self, q: npt.ArrayLike, v: npt.ArrayLike) -> np.ndarray:
         """The bias torque h(q, v) = C(q, v) v + g(q), by RNEA at zero acceleration, shape (nv,).
@@ -294,7 +311,7 @@ class Arm:
         """
         q = self.as_configuration(q)
         v = vector(v, self.nv, "v")
-        return pin.nonLinearEffects(self.model, self.data, q, v)
+        return finite_result(pin.nonLinearEffects(self.model, self.data, q, v), "h(q, v)")
 
     def gravity(self, q: npt.ArrayLike) -> np.ndarray:
         """The generalized gravity torque g(q) = ∂P/∂q, shape (nv,) [N·m].
@@ -311,7 +328,7 @@ class Arm:
             [6.86, 1.96]
         """
         q = self.as_configuration(q)
-        return pin.computeGeneralizedGravity(self.model, self.data, q)
+        return finite_result(pin.computeGeneralizedGravity(self.model, self.data, q), "g(q)")
 
     def coriolis_matrix(self, q: npt.ArrayLike, v: npt.ArrayLike) -> np.ndarray:
         """The Coriolis matrix C(q, v), shape (nv, nv), with Ṁ − 2C skew-symmetric.
@@ -321,8 +338,8 @@ class Arm:
         q = self.as_configuration(q)
         v = vector(v, self.nv, "v")
         if self._mimic is not None:
-            return self._mimic.coriolis_matrix(q, v)
-        return pin.computeCoriolisMatrix(self.model, self.data, q, v)
+            return finite_result(self._mimic.coriolis_matrix(q, v), "C(q, v)")
+        return finite_result(pin.computeCoriolisMatrix(self.model, self.data, q, v), "C(q, v)")
 
     def inverse_dynamics(self, q: npt.ArrayLike, v: npt.ArrayLike, a: npt.ArrayLike) -> np.ndarray:
         """The torque τ = M(q) a + C(q, v) v + g(q) by RNEA, shape (nv,) [N·m].
@@ -335,7 +352,7 @@ class Arm:
         q = self.as_configuration(q)
         v = vector(v, self.nv, "v")
         a = vector(a, self.nv, "a")
-        return pin.rnea(self.model, self.data, q, v, a)
+        return finite_result(pin.rnea(self.model, self.data, q, v, a), "tau")
 
     def forward_dynamics(
         self, q: npt.ArrayLike, v: npt.ArrayLike, tau: npt.ArrayLike
@@ -350,15 +367,17 @@ class Arm:
         q = self.as_configuration(q)
         v = vector(v, self.nv, "v")
         tau = vector(tau, self.nv, "tau")
-        return np.asarray(self._aba(self.model, self.data, q, v, tau))
+        return finite_result(np.asarray(self._aba(self.model, self.data, q, v, tau)), "a")
 
     def kinetic_energy(self, q: npt.ArrayLike, v: npt.ArrayLike) -> float:
         """The kinetic energy ½ vᵀ M(q) v [J]."""
         q = self.as_configuration(q)
         v = vector(v, self.nv, "v")
         if self._mimic is not None:
-            return 0.5 * float(v @ self.mass_matrix(q) @ v)
-        return float(pin.computeKineticEnergy(self.model, self.data, q, v))
+            energy = np.array([0.5 * float(v @ self.mass_matrix(q) @ v)])
+        else:
+            energy = np.array([pin.computeKineticEnergy(self.model, self.data, q, v)])
+        return float(finite_result(energy, "kinetic energy")[0])
 
     def potential_energy(self, q: npt.ArrayLike) -> float:
         """The gravitational potential energy Σ mᵢ g zᵢ [J], zero at height z = 0."""

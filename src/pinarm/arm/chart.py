@@ -79,9 +79,12 @@ def joint_limits(model: pin.Model) -> tuple[np.ndarray, np.ndarray]:
 
 def tangent_limits(model: pin.Model) -> tuple[np.ndarray, np.ndarray]:
     """The joint limits clipped to [−π, π] in joint coordinates, (nv,) each; [−π, π] where a
-    joint has no limits (continuous joints)."""
-    lo, hi = joint_limits(model)
-    return np.maximum(lo, -np.pi), np.minimum(hi, np.pi)
+    joint has no limits (continuous joints); the limits themselves where they lie wholly outside
+    [−π, π] (a revolute joint limited to [4, 5] rad)."""
+    jl, ju = joint_limits(model)
+    lo, hi = np.maximum(jl, -np.pi), np.minimum(ju, np.pi)
+    outside = lo > hi  # limits wholly outside [−π, π]: keep them as they are
+    return np.where(outside, jl, lo), np.where(outside, ju, hi)
 
 
 def frame_index(model: pin.Model) -> dict[str, int]:

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 import os
 import warnings
 from collections.abc import Mapping, Sequence
@@ -14,6 +13,7 @@ import pinocchio as pin
 from lxml import etree
 
 from pinarm.arm.arm import Arm
+from pinarm.arm.guard import MAX_GRAVITY, audit_model, check_file
 from pinarm.arm.lock import Locked, locked_positions, reduce
 from pinarm.arm.meshes import drop_meshes_coal_rejects, drop_unloadable_meshes, resolve_meshes
 from pinarm.arm.mimic import Mimic, lock_followers, mimic_joints
@@ -81,6 +81,7 @@ def load_arm(
     """
     g = _gravity(gravity)
     path, ee_frame, preset = _resolve_source(source)
+    check_file(path)
     dirs, packages = _search_dirs(path, package_dirs)
     if is_xacro(path):
         data = expand_xacro(path, xacro_args, packages)
@@ -115,6 +116,7 @@ def arm_from_document(
             lambda: pin.buildModelFromXML(xml, mimic=mimic),
             strict=doc.strict,
         )
+        audit_model(model, doc)
         model.name = doc.name
         _remove_limits(model, doc.unlimited)
         model.gravity.linear = np.array([0.0, 0.0, -gravity])
@@ -122,9 +124,10 @@ def arm_from_document(
         return model
 
     model = build_model(False)
-    dirs = [str(d) for d in package_dirs]
     full, lock, mimics = model, locked_positions(locked), mimic_joints(doc.root)
     mimic = None
+    lock_ids: list[int] = []
+    lock_q = None
     base = full  # the model that locking reduces, and its geometry with it
     if (
         lock
@@ -151,31 +154,6 @@ def arm_from_document(
             )
         else:
             mimic = Mimic.build(model, full, mimics)
-
-    def load_geometry(m: pin.Model, geom_type: pin.GeometryType) -> pin.GeometryModel:
-        if lock:  # the geometry of the model before locking, reduced as the model was
-            geometry = _load_geometry(base, geom_type)
-            return pin.buildReducedModel(base, geometry, lock_ids, lock_q)[1]
-        return _load_geometry(m, geom_type)
-
-    def _load_geometry(m: pin.Model, geom_type: pin.GeometryType) -> pin.GeometryModel:
-        def build(text: str) -> pin.GeometryModel:
-            return call_parser(
-                doc.path,
-                "load the geometry",
-                lambda: pin.buildGeomFromUrdfString(m, text, geom_type, package_dirs=dirs),
-                strict=doc.strict,
-            )
-
-        try:
-            return build(xml)
-        except URDFError:  # a mesh coal cannot read? drop it (warning) and load the rest
-            root = etree.fromstring(xml.encode())
-            element = "visual" if geom_type == pin.GeometryType.VISUAL else "collision"
-            if not drop_meshes_coal_rejects(root, doc.path, element):
-                raise
-            return build(etree.tostring(root, encoding="unicode"))
-
     if ee_frame is not None and not any(f.name == ee_frame for f in model.frames):
         ee_frame = None
     return Arm(
@@ -183,13 +161,80 @@ def arm_from_document(
         name=doc.name,
         urdf_path=doc.path if doc.path != "<string>" else None,
         ee_frame=ee_frame,
-        geometry_loader=load_geometry,
+        geometry_loader=GeometryBuilder(
+            xml,
+            doc.path,
+            [str(d) for d in package_dirs],
+            strict=doc.strict,
+            full=base if lock else None,
+            lock_ids=lock_ids,
+            lock_q=lock_q,
+        ),
         link_masses=doc.link_masses,
         joint_axes=doc.joint_axes(),
         armature=doc.joint_armature(),
         mimic=mimic,
         mimic_joints=mimics,
     )
+
+
+class GeometryBuilder:
+    """Builds an arm's visual or collision geometry from its URDF text: a picklable
+    :data:`~pinarm.arm.arm.GeometryLoader`, so that a pickled arm still has its meshes.
+
+    Args:
+        xml: the checked URDF text.
+        path: the URDF's path (for messages), or ``"<string>"``.
+        package_dirs: the folders meshes are resolved in.
+        strict: :func:`load_arm`'s ``strict`` (how the parser's complaints are taken).
+        full: for a locked arm, the model before locking; its geometry is built and reduced as
+            the model was (``lock_ids``, ``lock_q``: :func:`pinarm.arm.lock.reduce`'s).
+    """
+
+    def __init__(
+        self,
+        xml: str,
+        path: str,
+        package_dirs: Sequence[str],
+        *,
+        strict: bool = True,
+        full: pin.Model | None = None,
+        lock_ids: Sequence[int] = (),
+        lock_q: np.ndarray | None = None,
+    ) -> None:
+        self.xml = xml
+        self.path = path
+        self.package_dirs = list(package_dirs)
+        self.strict = strict
+        self.full = full
+        self.lock_ids = list(lock_ids)
+        self.lock_q = lock_q
+
+    def __call__(self, m: pin.Model, geom_type: pin.GeometryType) -> pin.GeometryModel:
+        if self.full is not None:  # the geometry of the full model, reduced as the model was
+            geometry = self._build(self.full, geom_type)
+            return pin.buildReducedModel(self.full, geometry, self.lock_ids, self.lock_q)[1]
+        return self._build(m, geom_type)
+
+    def _build(self, m: pin.Model, geom_type: pin.GeometryType) -> pin.GeometryModel:
+        def build(text: str) -> pin.GeometryModel:
+            return call_parser(
+                self.path,
+                "load the geometry",
+                lambda: pin.buildGeomFromUrdfString(
+                    m, text, geom_type, package_dirs=self.package_dirs
+                ),
+                strict=self.strict,
+            )
+
+        try:
+            return build(self.xml)
+        except URDFError:  # a mesh coal cannot read? drop it (warning) and load the rest
+            root = etree.fromstring(self.xml.encode())
+            element = "visual" if geom_type == pin.GeometryType.VISUAL else "collision"
+            if not drop_meshes_coal_rejects(root, self.path, element):
+                raise
+            return build(etree.tostring(root, encoding="unicode"))
 
 
 def _remove_limits(model: pin.Model, joints: Sequence[str]) -> None:
@@ -208,9 +253,10 @@ def _gravity(gravity: float) -> float:
         g = float(gravity)
     except (TypeError, ValueError) as err:
         raise ConfigurationError(f"gravity must be a number [m/s²], got {gravity!r}") from err
-    if not math.isfinite(g) or g < 0:
+    if not (0 <= g <= MAX_GRAVITY):
         raise ConfigurationError(
-            f"gravity must be a finite magnitude >= 0 m/s² (along -z), got {g}"
+            f"gravity must be a finite magnitude >= 0 m/s² (along -z) and <= {MAX_GRAVITY:g}, "
+            f"got {g}"
         )
     return g
 

@@ -13,12 +13,14 @@ from __future__ import annotations
 
 import warnings
 from collections.abc import Sequence
+from functools import partial
 from pathlib import Path
 from urllib.parse import unquote, urlparse
 
 import numpy as np
 from lxml import etree
 
+from pinarm.arm.guard import quietly
 from pinarm.arm.packages import PackageMap
 from pinarm.arm.urdf import URDFDocument
 from pinarm.errors import MeshLoadWarning, MeshNotFoundWarning
@@ -55,7 +57,7 @@ def resolve_meshes(
     packages = packages if packages is not None else PackageMap(None, roots=dirs)
     for mesh in list(doc.root.iter("mesh")):
         filename = mesh.get("filename") or ""
-        found = _find_mesh(filename, dirs, packages)
+        found = quietly(partial(_find_mesh, packages=packages), filename, dirs)
         if found is not None:
             mesh.set("filename", str(found))
             continue

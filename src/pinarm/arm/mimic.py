@@ -11,6 +11,7 @@ the full model (``mimic=False``) at the matching full state.
 
 from __future__ import annotations
 
+import functools
 import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -67,11 +68,11 @@ def lock_followers(
     return out
 
 
-def forward_dynamics(model: pin.Model) -> Callable[..., Any]:
-    """``aba(model, data, q, v, tau)`` for ``model``: Pinocchio's ABA, or for a model with mimic
-    joints M(q)⁻¹ (τ − h(q, v)) from CRBA and RNEA."""
+def forward_dynamics(model: pin.Model, convention: Any = None) -> Callable[..., Any]:
+    """``aba(model, data, q, v, tau)`` for ``model``: Pinocchio's ABA (in ``convention`` when
+    given), or for a model with mimic joints M(q)⁻¹ (τ − h(q, v)) from CRBA and RNEA."""
     if not has_mimic(model):
-        return pin.aba
+        return pin.aba if convention is None else functools.partial(pin.aba, convention=convention)
 
     def aba(m: pin.Model, data: pin.Data, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> Any:
         M = pin.crba(m, data, q)
@@ -138,6 +139,17 @@ class Mimic:
         """The full model's potential energy at the matching configuration [J]."""
         data = self.full.createData()
         return float(pin.computePotentialEnergy(self.full, data, self.full_configuration(q)))
+
+    def mimic_model(self, mimics: dict[str, tuple[str, float, float]]) -> pin.Model:
+        """The model with mimic joints, rebuilt from :attr:`full` (Pinocchio 4.1 cannot unpickle
+        a model with mimic joints: its crba then crashes)."""
+        model = self.full
+        for name, (leader, r, offset) in mimics.items():
+            if model.existJointName(name) and model.existJointName(leader):
+                model = pin.transformJointIntoMimic(
+                    model, model.getJointId(leader), model.getJointId(name), r, offset
+                )
+        return model
 
     def with_inertias(self, model: pin.Model) -> Mimic:
         """This map for a variant of the model (payload, scaled masses): its inertias copied."""

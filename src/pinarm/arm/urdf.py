@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 from lxml import etree
 
+from pinarm.arm.guard import check_document
 from pinarm.arm.urdf_attributes import check_values, floats, number, unique_name
 from pinarm.arm.urdf_lenient import Report, attach_world, stray_materials, xml_declarations
 from pinarm.arm.urdf_tree import MOVABLE, check_tree
@@ -132,6 +133,7 @@ def parse_urdf(
     name = root.get("name")
     if not name:
         raise URDFError(path, 'the <robot> element has no name attribute; add name="..."')
+    check_document(root, path)
     stray_materials(root, report)
     attach_world(root, report)
     masses, principal = _check_links(root, path)

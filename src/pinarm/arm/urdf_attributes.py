@@ -62,6 +62,10 @@ def unique_name(el: etree._Element, seen: Container[str], path: str) -> tuple[st
         raise URDFError(
             path, f"a <{el.tag}> has no name attribute; give every {el.tag} a unique name"
         )
+    if not name.isprintable():  # a newline or a control character would break messages
+        raise URDFError(
+            path, f"the {el.tag} name {name!r} holds control characters; give it a printable name"
+        )
     where = f"{el.tag} '{name}'"
     if name in seen:
         raise URDFError(

@@ -18,7 +18,9 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
+from pinarm._validate import positive_time
 from pinarm.arm.load import load_arm
+from pinarm.controllers import PID, SlidingMode
 from pinarm.controllers import gains as rules
 from pinarm.controllers.factory import KINDS, default_gains
 from pinarm.errors import ConfigurationError
@@ -170,13 +172,30 @@ def parse_lock(text: str) -> tuple[str, float | None]:
         ) from None
 
 
+class Given(argparse.Action):
+    """Store a flag's value and remember that it was given: its ``dest`` joins ``args.given``
+    (so a command can tell an explicit ``--controller smc`` from the default)."""
+
+    def __call__(
+        self,
+        parser: argparse.ArgumentParser,
+        namespace: argparse.Namespace,
+        values: Any,
+        option_string: str | None = None,
+    ) -> None:
+        setattr(namespace, self.dest, values)
+        namespace.given = {*getattr(namespace, "given", ()), self.dest}
+
+
 def add_controller_flag(p: argparse.ArgumentParser) -> None:
     """``--controller``, one of the factory's kinds (default the sliding mode, the paper's)."""
     p.add_argument(
         "--controller",
+        action=Given,
         choices=KINDS,
         default="smc",
-        help="pid, smc (sliding mode), ctc (computed torque PD) or none (default %(default)s)",
+        help="pid, smc (sliding mode), ctc (computed torque PD), none, super-twisting (second-"
+        "order SMC) or integral-smc (default %(default)s)",
     )
 
 
@@ -238,6 +257,13 @@ def task_gains(
             check_per_joint(arm, value, flag)
         if min(value if isinstance(value, list) else [value]) < 0:
             raise ConfigurationError(f"{flag}: must be >= 0, got {value}")
+    if getattr(args, "control_dt", None) is None:  # the period is --dt: say so if it is bad
+        positive_time(control_period, "--dt")
+    if not 0 < control_period <= task.duration:  # the design rules would overflow
+        raise ConfigurationError(
+            f"--control-dt: must be > 0 s and at most the run's duration {task.duration:g} s, "
+            f"got {control_period:g} s"
+        )
     bound = args.disturbance_bound
     spec = rules.DesignSpec(
         payload_bound=args.payload_bound,
@@ -252,6 +278,47 @@ def task_gains(
         control_period=control_period,
         spec=spec,
     )
+
+
+GAIN_FLAGS = ("kp", "ki", "kd", "lam", "k", "phi", "k1", "k2")
+"""The explicit gain flags (``--kp`` …); each belongs to the kinds whose default gains name it."""
+
+OPTION_FLAGS = {"switching": ("smc", "integral-smc"), "derivative": ("pid",)}
+"""The non-numeric controller flags and the kinds that take them."""
+
+
+def explicit_gains(
+    arm: Any, kind: str, gains: dict[str, Any], args: argparse.Namespace
+) -> tuple[list[str], dict[str, Any]]:
+    """Put the gains given by flags into ``gains``; return their names and the kind's options.
+
+    A gain flag the controller ``kind`` does not take (``--k1`` for the PID, ``--switching`` for
+    the CTC, …) is a :class:`ConfigurationError`, not silently ignored.
+    """
+    unused = [f for f in (*GAIN_FLAGS, *OPTION_FLAGS) if getattr(args, f, None) is not None]
+    unused = [f for f in unused if f not in gains and kind not in OPTION_FLAGS.get(f, ())]
+    if unused:
+        takes = [*gains, *(f for f, kinds in OPTION_FLAGS.items() if kind in kinds)]
+        flags = ", ".join(f"--{f}" for f in unused)
+        raise ConfigurationError(
+            f"{flags}: not used by --controller {kind}, whose options are "
+            f"{', '.join(f'--{f}' for f in takes) or 'none'}; drop {flags} or choose the "
+            f"controller that takes {'them' if len(unused) > 1 else 'it'}"
+        )
+    given = []
+    for name in gains:
+        value = getattr(args, name, None)
+        if value is not None:
+            check_per_joint(arm, value, f"--{name}")
+            gains[name] = value
+            given.append(name)
+    options = {f: getattr(args, f, None) for f, kinds in OPTION_FLAGS.items() if kind in kinds}
+    return given, {f: option_default(f) if v is None else v for f, v in options.items()}
+
+
+def option_default(flag: str) -> str:
+    """The library's default of ``--switching`` (the SMC's) or ``--derivative`` (the PID's)."""
+    return str(default_of(PID if flag == "derivative" else SlidingMode, flag))
 
 
 def parse_numbers(text: str) -> float | list[float]:
@@ -274,9 +341,20 @@ def check_per_joint(arm: Any, value: float | list[float], flag: str) -> None:
         )
 
 
+def out_path(text: str) -> Path:
+    """``--out``'s type: a path, not empty (``Path("")`` would be the current folder)."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError("expected a path, got an empty string")
+    return Path(text)
+
+
 def output_folder(out: Path) -> None:
-    """Create a command's output folder up front; a file in the way or no permission is a user
-    error (:class:`ConfigurationError`), raised before any work is done."""
+    """Create a command's output folder up front; a file in the way, a symbolic link or no
+    permission is a user error (:class:`ConfigurationError`), raised before any work is done."""
+    if out.is_symlink():
+        raise ConfigurationError(
+            f"--out: {out} is a symbolic link; give the folder it points to, {out.resolve()}"
+        )
     if out.exists() and not out.is_dir():
         raise ConfigurationError(f"--out: {out} is a file, not a folder; give a folder to write to")
     try:
@@ -387,7 +465,17 @@ def _pose(arm: Any, value: Any, default: np.ndarray, name: str) -> np.ndarray:
         raise ConfigurationError(
             f"--{name}: expected 1 or {arm.nv} numbers (one per joint), got {arr.size}"
         )
+    if not (np.abs(arr) <= MAX_POSE).all():
+        raise ConfigurationError(
+            f"--{name}: every entry must be a finite number within ±{MAX_POSE:g} [rad or m], "
+            f"got {arr.tolist()}"
+        )
     return np.array(arr)
+
+
+MAX_POSE = 1e6
+"""The largest magnitude of a pose, amplitude or step given on the command line [rad or m]: the
+gain rules, the metrics and the plots stay finite well beyond any real joint's range."""
 
 
 def _inside_limits(arm: Any, pose: np.ndarray) -> np.ndarray:
