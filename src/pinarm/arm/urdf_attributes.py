@@ -62,11 +62,8 @@ def unique_name(el: etree._Element, seen: Container[str], path: str) -> tuple[st
         raise URDFError(
             path, f"a <{el.tag}> has no name attribute; give every {el.tag} a unique name"
         )
-    if not name.isprintable():  # a newline or a control character would break messages
-        raise URDFError(
-            path, f"the {el.tag} name {name!r} holds control characters; give it a printable name"
-        )
-    where = f"{el.tag} '{name}'"
+    # a newline or a control character in a name is shown escaped, so messages stay one line
+    where = f"{el.tag} '{name}'" if name.isprintable() else f"{el.tag} {name!r}"
     if name in seen:
         raise URDFError(
             path, f"the {el.tag} name is used twice; {el.tag} names must be unique", where
