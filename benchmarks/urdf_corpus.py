@@ -4,7 +4,8 @@ Walks every ``.urdf`` shipped by the installed ``pybullet_data`` and example-rob
 (nothing of theirs is copied into the repository). For each file, raw Pinocchio
 (``buildModelFromUrdf``, fixed base, ``mimic=True`` for a file with mimic joints) decides what pinarm should do: a file should load when
 Pinocchio loads it, it has a moving joint and no floating or planar joint, and its mass matrix is
-regular (some mass moves with every joint, not only point masses on the axes). pinarm then loads
+regular (some mass moves with every joint, not only point masses on the axes), and it stays
+within pinarm's stated size limits (``pinarm.arm.limits``). pinarm then loads
 it with ``strict=False``; where both load, M, g and τ = RNEA(q, v, a) are compared with raw
 Pinocchio's at random states (seed 0).
 
@@ -26,6 +27,7 @@ import numpy as np
 import pinocchio as pin
 
 import pinarm
+from pinarm.arm.guard import limits
 from pinarm.arm.native import captured_stderr
 from pinarm.arm.robots import example_robot_data_share
 
@@ -116,6 +118,8 @@ def _kind(model: pin.Model | None) -> str:
         return "floating or planar joint"
     if model.nv == 0:
         return "no moving joint"
+    if model.njoints - 1 > limits.max_nv:  # a stated limit (pinarm.arm.limits), not a defect
+        return f"more than pinarm.arm.limits.max_nv = {limits.max_nv} moving joints"
     subtree = np.array([inertia.mass for inertia in model.inertias])
     for i in range(model.njoints - 1, 0, -1):
         subtree[model.parents[i]] += subtree[i]
@@ -180,7 +184,7 @@ def table(rows: list[Row], roots: dict[str, Path]) -> str:
     lines = [
         f"corpus: {', '.join(roots)} ({len(rows)} .urdf files)",
         f"  Pinocchio loads                          {sum(r.pinocchio for r in rows):5d}",
-        f"  ... fixed base, a moving joint, M regular {len(should):5d}   (pinarm should load)",
+        f"  ... fixed base, a moving joint, M regular {len(should):5d}   (pinarm should load; within pinarm.arm.limits)",
         f"  pinarm loads (strict=False)              {sum(r.pinarm for r in rows):5d}",
         f"  false refusals                           {len(false_refusals):5d}",
         f"  false acceptances                        {len(false_accepts):5d}",

@@ -31,6 +31,19 @@ from lxml import etree
 
 from pinarm.errors import URDFError
 
+
+class URDFDocument(Protocol):
+    """What :func:`audit_model` reads of a :class:`pinarm.arm.urdf.URDFDocument` (a protocol,
+    so that this module, which :mod:`pinarm.arm.urdf` imports, does not import it back)."""
+
+    @property
+    def root(self) -> etree._Element: ...
+    @property
+    def path(self) -> str: ...
+    @property
+    def link_masses(self) -> dict[str, float]: ...
+
+
 MOVABLE = ("revolute", "continuous", "prismatic")
 
 
@@ -169,19 +182,7 @@ def tree_depth(parent_of: dict[str | None, str | None]) -> int:
 MASS_RTOL = 1e-9
 
 
-class Parsed(Protocol):
-    """What :func:`audit_model` reads of a parsed URDF (a :class:`pinarm.arm.urdf.URDFDocument`,
-    which imports this module, so it is named by its shape)."""
-
-    @property
-    def root(self) -> etree._Element: ...
-    @property
-    def path(self) -> str: ...
-    @property
-    def link_masses(self) -> dict[str, float]: ...
-
-
-def audit_model(model: pin.Model, doc: Parsed) -> None:
+def audit_model(model: pin.Model, doc: URDFDocument) -> None:
     """Refuse a model that differs from its URDF: a link or joint missing, or a mass moved or lost.
 
     Every URDF link must be a body frame, every fixed joint a frame and every moving joint a

@@ -263,8 +263,8 @@ def task_gains(
             check_per_joint(arm, value, flag)
         if min(value if isinstance(value, list) else [value]) < 0:
             raise ConfigurationError(f"{flag}: must be >= 0, got {value}")
-    if hasattr(args, "dt"):  # a bad --dt is named as such, not as the control period
-        positive_time(args.dt, "--dt")
+    if getattr(args, "control_dt", None) is None:  # the period is --dt: say so if it is bad
+        positive_time(control_period, "--dt")
     if control_period > task.duration:  # the design rules would overflow (simulate checks > 0)
         raise ConfigurationError(
             f"--control-dt: must be at most the run's duration {task.duration:g} s, "

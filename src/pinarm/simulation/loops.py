@@ -97,7 +97,7 @@ def run_fixed(p: Plan, r: Record) -> Outcome:
     """
     model, controller, reference = p.model, p.controller, p.reference
     data = model.createData()
-    aba, integrate = forward_dynamics(p.model, convention=ABA_CONVENTION), pin.integrate
+    aba, integrate = forward_dynamics(model, ABA_CONVENTION), pin.integrate
     compute = controller.compute
     euclid = model.nq == model.nv
     rk4 = p.integrator == "rk4"
