@@ -13,7 +13,8 @@ class BatchResult:
 
     Rollout b's trajectory, ``result.q[k]`` with ``result.indices[k] == b``, is what
     :func:`pinarm.simulate` returns for the same case, sample for sample; a failed rollout's rows
-    are NaN after its last valid sample. Every array is read-only.
+    are NaN after its last valid sample (its ``q_ref`` and ``v_ref`` too, unless the reference
+    is shared: that one is stored once for all rollouts). Every array is read-only.
 
     Attributes:
         t: sample times, (N,) [s].
