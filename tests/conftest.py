@@ -18,6 +18,7 @@ SHORT = {
     "chattering": {"duration": 1.5, "window_start": 1.0},
     "robustness": {"duration": 4.0, "disturbance_time": 2.5},
     "fairness": {"duration": 3.0},
+    "real_plant": {"duration": 1.5, "window_start": 1.0},
 }
 """A study with short durations: every experiment, a few seconds of simulated time each."""
 
@@ -61,9 +62,9 @@ def ur5() -> pinarm.Arm:
 def panda() -> pinarm.Arm:
     """Franka Panda from example-robot-data, ``load_arm("panda")`` (gravity 9.81 m/s²); do not mutate.
 
-    nq = nv = 9: seven arm joints and two finger joints (Pinocchio ignores the URDF's ``<mimic>``,
-    so the second finger is independent), end effector ``panda_hand``, total mass 17.45 kg. At
-    q = 0: M11 = 0.1211 kg·m², g(0) = [0, −4.04, 0, −3.267, 0, 2.3, 0, 0, 0] N·m, ``panda_hand``
+    nq = nv = 8: seven arm joints and the first finger joint (the second finger mimics it: it
+    follows with no coordinate of its own), end effector ``panda_hand``, total mass 17.45 kg. At
+    q = 0: M11 = 0.1211 kg·m², g(0) = [0, −4.04, 0, −3.267, 0, 2.3, 0, 0] N·m, ``panda_hand``
     at (0.088, 0, 0.926) m.
     """
     return pinarm.load_arm("panda")
@@ -78,7 +79,11 @@ need not change (the notebooks' test carries its own ``@pytest.mark.slow``)."""
 
 
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
-    """Mark the ``SLOW`` tests ``slow`` (``pytest -m "not slow"`` is the quick loop)."""
+    """Mark the ``SLOW`` tests ``slow`` (``pytest -m "not slow"`` is the quick loop); skip the
+    long ``fuzz`` runs unless ``-m`` names them (``pytest -m fuzz``)."""
+    long_fuzz = "fuzz" in (config.option.markexpr or "")
     for item in items:
         if item.nodeid.startswith(SLOW):
             item.add_marker(pytest.mark.slow)
+        if "fuzz" in item.keywords and not long_fuzz:
+            item.add_marker(pytest.mark.skip(reason="a long fuzz run: select it with -m fuzz"))

@@ -7,12 +7,42 @@ what is wrong and what would fix it.
 
 from __future__ import annotations
 
+import re
 from collections.abc import Sequence
 from pathlib import Path
+
+MAX_MESSAGE = 2000
+"""The longest message [characters] an error carries; a name or value from a file that would
+make it longer (a 100,000-character link name) is cut with "…"."""
+
+_LONG_WORD = re.compile(r"""[^\s'"<>=,;:/()\[\]]{80,}""")
+"""A run of 80 or more characters without a space or a delimiter: a name or a value from a file
+(paths and sentences have separators); linear to find."""
+
+
+_CONTROL = re.compile(r"[\x00-\x1f\x7f\x85\u2028\u2029]")
+
+
+def short(message: str) -> str:
+    """``message`` on one line (control characters, such as a newline in a link's name, shown as
+    escapes like ``\\n``), each word over 80 characters cut in its middle, at most
+    :data:`MAX_MESSAGE` characters (its middle cut when longer)."""
+    if _CONTROL.search(message):
+        message = _CONTROL.sub(lambda m: repr(m[0])[1:-1], message)
+    if len(message) <= 200:
+        return message
+    message = _LONG_WORD.sub(lambda m: f"{m[0][:40]}…{m[0][-8:]}", message)
+    if len(message) > MAX_MESSAGE:
+        half = MAX_MESSAGE // 2
+        message = message[:half] + " … " + message[-half:]
+    return message
 
 
 class PinarmError(Exception):
     """Base class of every error raised by pinarm."""
+
+    def __str__(self) -> str:
+        return short(super().__str__())
 
 
 class PinarmWarning(UserWarning):
@@ -26,6 +56,17 @@ class MeshNotFoundWarning(PinarmWarning):
 class MeshLoadWarning(PinarmWarning):
     """A mesh file named by a URDF exists but cannot be loaded (corrupt, not a mesh); the model
     loads, that visual or collision geometry is skipped."""
+
+
+class URDFWarning(PinarmWarning):
+    """Something in a URDF was ignored or reinterpreted the way urdfdom (ROS's parser) reads it;
+    the model loads. The message names the file, the element and what was done."""
+
+
+class PhysicsWarning(PinarmWarning):
+    """A non-physical inertia (triangle inequality, negative principal moment) accepted because
+    the arm was loaded with ``strict=False``; the message names the link and the size of the
+    violation."""
 
 
 class URDFError(PinarmError, ValueError):
@@ -42,7 +83,15 @@ class URDFError(PinarmError, ValueError):
         self.element = element
         self.problem = problem
         where = f"{self.path}: {element}: " if element else f"{self.path}: "
-        super().__init__(where + problem)
+        super().__init__(one_line(where + problem))
+
+
+def one_line(text: str) -> str:
+    """``text`` with its line breaks and other control characters escaped (``\\n``), so that a
+    name read from a file cannot split a message over lines."""
+    if text.isprintable():
+        return text
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
 
 
 class UnknownRobotError(PinarmError, KeyError):
@@ -59,7 +108,7 @@ class UnknownRobotError(PinarmError, KeyError):
         super().__init__(name)
 
     def __str__(self) -> str:
-        return (
+        return short(
             f"unknown robot {self.name!r}: not a URDF file and not one of the robots shipped by "
             f"example-robot-data that pinarm knows: {', '.join(self.valid)}. "
             "Give a path to a .urdf file or one of these names."
@@ -80,7 +129,9 @@ class FrameNotFound(PinarmError, KeyError):
         super().__init__(name)
 
     def __str__(self) -> str:
-        return f"frame {self.name!r} does not exist; the arm's frames are: {', '.join(self.frames)}"
+        return short(
+            f"frame {self.name!r} does not exist; the arm's frames are: {', '.join(self.frames)}"
+        )
 
 
 class ShapeError(PinarmError, ValueError):
@@ -109,10 +160,26 @@ class ShapeError(PinarmError, ValueError):
 class NonFiniteError(PinarmError, ValueError):
     """An input holds NaN or infinity where finite numbers are required."""
 
-    def __init__(self, name: str) -> None:
+    def __init__(self, name: str, problem: str | None = None) -> None:
         self.name = name
-        super().__init__(f"{name}: holds NaN or infinity; every entry must be a finite number")
+        super().__init__(
+            f"{name}: {problem or 'holds NaN or infinity; every entry must be a finite number'}"
+        )
 
 
 class ConfigurationError(PinarmError, ValueError):
     """An invalid parameter: a negative gain, a non-positive time step, an unknown option."""
+
+
+class MissingDependencyError(PinarmError, ImportError):
+    """An optional feature needs a package or program that is not installed.
+
+    Attributes:
+        feature: what needs it (e.g. ``"video export"``).
+        install: the command that installs it (e.g. ``pip install 'pinarm[video]'``).
+    """
+
+    def __init__(self, feature: str, missing: str, install: str) -> None:
+        self.feature = feature
+        self.install = install
+        super().__init__(f"{feature} needs {missing}, which is not installed: {install}")

@@ -14,11 +14,13 @@ import inspect
 import os
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import Any, NamedTuple
+from typing import Any, NamedTuple, NoReturn
 
 import numpy as np
 
+from pinarm._validate import positive_time
 from pinarm.arm.load import load_arm
+from pinarm.controllers import PID, SlidingMode
 from pinarm.controllers import gains as rules
 from pinarm.controllers.factory import KINDS, default_gains
 from pinarm.errors import ConfigurationError
@@ -62,10 +64,15 @@ class CommandParser(argparse.ArgumentParser):
         parsed, extras = super().parse_known_args(args, namespace)
         if extras:
             self.error(f"unrecognized arguments: {' '.join(extras)}")
+        parsed.argv_of_command = list(args) if args is not None else None  # for --config
         for name, value in vars(parsed).items():
             if isinstance(value, Deferred):
                 setattr(parsed, name, value.read())
         return parsed, extras
+
+    def error(self, message: str) -> NoReturn:
+        """One line on stderr and exit 2 (argparse would print the whole usage first)."""
+        self.exit(2, f"{self.prog}: error: {message}\n")
 
     def format_help(self) -> str:
         for action in self._actions:
@@ -79,6 +86,9 @@ class CommandParser(argparse.ArgumentParser):
 CLI_WORDS = (
     ("package_dirs=[...]", "--package-dir DIR"),
     ("package_dirs: ", "--package-dir: "),
+    ("load it with strict=False", "load it with --no-strict"),
+    ("(strict=False)", "(--no-strict)"),
+    ("locked: ", "--lock: "),
 )
 """(Python argument, CLI flag) pairs: the loader's messages name its arguments, the CLI its flags."""
 
@@ -106,7 +116,8 @@ def add_arm_flags(p: argparse.ArgumentParser, *, study: bool = False) -> None:
 
 
 def add_load_flags(p: argparse.ArgumentParser, *, study: bool = False) -> None:
-    """``--package-dir`` and ``--gravity``, for a command that names its arm otherwise."""
+    """``--package-dir``, ``--gravity``, ``--no-strict`` and ``--lock``, for a command that names
+    its arm otherwise."""
     p.add_argument(
         "--package-dir",
         action="append",
@@ -120,21 +131,76 @@ def add_load_flags(p: argparse.ArgumentParser, *, study: bool = False) -> None:
         default=STUDY_GRAVITY if study else default_of(load_arm, "gravity"),
         help=f"gravity [m/s²] (default %(default)s, {'the study' if study else 'load_arm'}'s)",
     )
+    p.add_argument(
+        "--no-strict",
+        dest="strict",
+        action="store_false",
+        default=default_of(load_arm, "strict"),
+        help="load a URDF whose inertias are non-physical (triangle inequality, slightly "
+        "negative moments) with a warning instead of refusing it; malformed visuals are skipped",
+    )
+    p.add_argument(
+        "--lock",
+        action="append",
+        type=parse_lock,
+        default=None,
+        metavar="NAME[=VALUE]",
+        help="weld a joint at VALUE [rad or m] (default: its neutral position), repeatable; "
+        "e.g. --lock panda_finger_joint1=0.02",
+    )
 
 
 def load(args: argparse.Namespace) -> Any:
     """The arm the flags name (``--arm`` or ``pinarm info``'s SOURCE, ``--package-dir``,
-    ``--gravity``)."""
-    return load_arm(args.arm, package_dirs=args.package_dir, gravity=args.gravity)
+    ``--gravity``, ``--no-strict``, ``--lock``)."""
+    return load_arm(
+        args.arm,
+        package_dirs=args.package_dir,
+        gravity=args.gravity,
+        strict=args.strict,
+        locked=dict(args.lock or []),
+    )
+
+
+def parse_lock(text: str) -> tuple[str, float | None]:
+    """Parse ``--lock NAME`` or ``--lock NAME=VALUE``."""
+    name, sep, value = text.partition("=")
+    if not name.strip():
+        raise argparse.ArgumentTypeError(f"expected NAME or NAME=VALUE, got {text!r}")
+    if not sep:
+        return name.strip(), None
+    try:
+        return name.strip(), float(value)
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected NAME=VALUE with VALUE a number [rad or m], got {text!r}"
+        ) from None
+
+
+class Given(argparse.Action):
+    """Store a flag's value and remember that it was given: its ``dest`` joins ``args.given``
+    (so a command can tell an explicit ``--controller smc`` from the default)."""
+
+    def __call__(
+        self,
+        parser: argparse.ArgumentParser,
+        namespace: argparse.Namespace,
+        values: Any,
+        option_string: str | None = None,
+    ) -> None:
+        setattr(namespace, self.dest, values)
+        namespace.given = {*getattr(namespace, "given", ()), self.dest}
 
 
 def add_controller_flag(p: argparse.ArgumentParser) -> None:
     """``--controller``, one of the factory's kinds (default the sliding mode, the paper's)."""
     p.add_argument(
         "--controller",
+        action=Given,
         choices=KINDS,
         default="smc",
-        help="pid, smc (sliding mode), ctc (computed torque PD) or none (default %(default)s)",
+        help="pid, smc (sliding mode), ctc (computed torque PD), none, super-twisting (second-"
+        "order SMC) or integral-smc (default %(default)s)",
     )
 
 
@@ -196,6 +262,12 @@ def task_gains(
             check_per_joint(arm, value, flag)
         if min(value if isinstance(value, list) else [value]) < 0:
             raise ConfigurationError(f"{flag}: must be >= 0, got {value}")
+    positive_time(args.dt, "--dt")  # a bad --dt is named as such, not as the control period
+    if control_period > task.duration:  # the design rules would overflow (simulate checks > 0)
+        raise ConfigurationError(
+            f"--control-dt: must be at most the run's duration {task.duration:g} s, "
+            f"got {control_period:g} s"
+        )
     bound = args.disturbance_bound
     spec = rules.DesignSpec(
         payload_bound=args.payload_bound,
@@ -210,6 +282,47 @@ def task_gains(
         control_period=control_period,
         spec=spec,
     )
+
+
+GAIN_FLAGS = ("kp", "ki", "kd", "lam", "k", "phi", "k1", "k2")
+"""The explicit gain flags (``--kp`` …); each belongs to the kinds whose default gains name it."""
+
+OPTION_FLAGS = {"switching": ("smc", "integral-smc"), "derivative": ("pid",)}
+"""The non-numeric controller flags and the kinds that take them."""
+
+
+def explicit_gains(
+    arm: Any, kind: str, gains: dict[str, Any], args: argparse.Namespace
+) -> tuple[list[str], dict[str, Any]]:
+    """Put the gains given by flags into ``gains``; return their names and the kind's options.
+
+    A gain flag the controller ``kind`` does not take (``--k1`` for the PID, ``--switching`` for
+    the CTC, …) is a :class:`ConfigurationError`, not silently ignored.
+    """
+    unused = [f for f in (*GAIN_FLAGS, *OPTION_FLAGS) if getattr(args, f, None) is not None]
+    unused = [f for f in unused if f not in gains and kind not in OPTION_FLAGS.get(f, ())]
+    if unused:
+        takes = [*gains, *(f for f, kinds in OPTION_FLAGS.items() if kind in kinds)]
+        flags = ", ".join(f"--{f}" for f in unused)
+        raise ConfigurationError(
+            f"{flags}: not used by --controller {kind}, whose options are "
+            f"{', '.join(f'--{f}' for f in takes) or 'none'}; drop {flags} or choose the "
+            f"controller that takes {'them' if len(unused) > 1 else 'it'}"
+        )
+    given = []
+    for name in gains:
+        value = getattr(args, name, None)
+        if value is not None:
+            check_per_joint(arm, value, f"--{name}")
+            gains[name] = value
+            given.append(name)
+    options = {f: getattr(args, f, None) for f, kinds in OPTION_FLAGS.items() if kind in kinds}
+    return given, {f: option_default(f) if v is None else v for f, v in options.items()}
+
+
+def option_default(flag: str) -> str:
+    """The library's default of ``--switching`` (the SMC's) or ``--derivative`` (the PID's)."""
+    return str(default_of(PID if flag == "derivative" else SlidingMode, flag))
 
 
 def parse_numbers(text: str) -> float | list[float]:
@@ -232,9 +345,20 @@ def check_per_joint(arm: Any, value: float | list[float], flag: str) -> None:
         )
 
 
+def out_path(text: str) -> Path:
+    """``--out``'s type: a path, not empty (``Path("")`` would be the current folder)."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError("expected a path, got an empty string")
+    return Path(text)
+
+
 def output_folder(out: Path) -> None:
-    """Create a command's output folder up front; a file in the way or no permission is a user
-    error (:class:`ConfigurationError`), raised before any work is done."""
+    """Create a command's output folder up front; a file in the way, a symbolic link or no
+    permission is a user error (:class:`ConfigurationError`), raised before any work is done."""
+    if out.is_symlink():
+        raise ConfigurationError(
+            f"--out: {out} is a symbolic link; give the folder it points to, {out.resolve()}"
+        )
     if out.exists() and not out.is_dir():
         raise ConfigurationError(f"--out: {out} is a file, not a folder; give a folder to write to")
     try:
@@ -259,7 +383,8 @@ SETTLE_TIME = 1.0
 """Pick-and-place runs this long [s] after the task ends when no duration is given."""
 
 SWING = 0.5
-"""The default step [rad]: + on even joints, − on odd ones."""
+"""The default step [rad, or m for a prismatic joint]: + on even joints, − on odd ones (then
+kept inside the limits)."""
 
 
 class Task(NamedTuple):
@@ -294,9 +419,12 @@ def build_task(
 ) -> Task:
     """The task of ``pinarm simulate`` and ``pinarm animate`` (the defaults of their flags).
 
-    The arm starts at rest at ``start`` (default neutral); the step target (and the pick pose) is
-    ``start`` + :data:`SWING` on even joints and − :data:`SWING` on odd ones, kept 10 % of the
-    range inside the limits (:meth:`~pinarm.Arm.tangent_limits`); the place pose mirrors it.
+    The arm starts at rest at ``start`` (default neutral, a joint whose neutral position is
+    outside its limits moved 10 % of its range inside them; a ``start`` outside the limits is
+    refused, naming the joint); the step target (and the pick pose) is ``start`` + :data:`SWING`
+    on even joints and − :data:`SWING` on odd ones, kept 10 % of the range inside the limits
+    (:meth:`~pinarm.Arm.joint_limits`); the place pose mirrors it. Poses are joint positions
+    [rad or m per joint].
 
     Args:
         arm: the arm.
@@ -311,7 +439,7 @@ def build_task(
         raise ConfigurationError(
             f"--reference: expected one of {', '.join(REFERENCES)}, got {reference_kind!r}"
         )
-    home = _pose(arm, start, np.zeros(arm.nv), "start")
+    home = _check_inside_limits(arm, _pose(arm, start, _default_start(arm), "start"), "start")
     swing = SWING * np.where(np.arange(arm.nv) % 2 == 0, 1.0, -1.0)
     pick = _pose(arm, target, _inside_limits(arm, home + swing), "target")
     reference: Step | Sinusoid | PickAndPlace
@@ -341,10 +469,44 @@ def _pose(arm: Any, value: Any, default: np.ndarray, name: str) -> np.ndarray:
         raise ConfigurationError(
             f"--{name}: expected 1 or {arm.nv} numbers (one per joint), got {arr.size}"
         )
+    if not (np.abs(arr) <= MAX_POSE).all():
+        raise ConfigurationError(
+            f"--{name}: every entry must be a finite number within ±{MAX_POSE:g} [rad or m], "
+            f"got {arr.tolist()}"
+        )
     return np.array(arr)
 
 
+MAX_POSE = 1e6
+"""The largest magnitude of a pose, amplitude or step given on the command line [rad or m]: the
+gain rules, the metrics and the plots stay finite well beyond any real joint's range."""
+
+
 def _inside_limits(arm: Any, pose: np.ndarray) -> np.ndarray:
-    lo, hi = arm.tangent_limits()
-    margin = 0.1 * (hi - lo)
+    """``pose`` clipped to 10 % of each joint's range inside its limits (joints without limits
+    are left as they are)."""
+    lo, hi = arm.joint_limits()
+    span = hi - lo
+    margin = np.where(np.isfinite(span), 0.1 * span, 0.0)
     return np.clip(pose, lo + margin, hi - margin)
+
+
+def _default_start(arm: Any) -> np.ndarray:
+    """The neutral pose, with each joint whose neutral position lies outside its limits moved
+    10 % of its range inside them (Kinova's neutral pose is outside the limits of 3 joints)."""
+    lo, hi = arm.joint_limits()
+    neutral = np.zeros(arm.nv)
+    outside = (neutral < lo) | (neutral > hi)
+    return np.where(outside, _inside_limits(arm, neutral), neutral)
+
+
+def _check_inside_limits(arm: Any, pose: np.ndarray, name: str) -> np.ndarray:
+    """Refuse a pose the user gave that lies outside a joint's limits, naming the joint."""
+    lo, hi = arm.joint_limits()
+    for j in np.flatnonzero((pose < lo) | (pose > hi)):
+        unit = arm.position_units[j]
+        raise ConfigurationError(
+            f"--{name}: joint {arm.joint_names[j]!r} at {pose[j]:g} {unit} is outside its limits "
+            f"[{lo[j]:g}, {hi[j]:g}] {unit}; give a position inside them"
+        )
+    return pose

@@ -15,6 +15,7 @@ from typing import Any
 
 from pinarm.cli._shared import (
     Deferred,
+    Given,
     add_arm_flags,
     add_controller_flag,
     add_gain_flags,
@@ -22,6 +23,7 @@ from pinarm.cli._shared import (
     build_task,
     default_of,
     load,
+    out_path,
     task_gains,
 )
 from pinarm.errors import ConfigurationError, PinarmError
@@ -53,12 +55,23 @@ def add(sub: Any) -> None:
     p.add_argument("--live", action="store_true", help="also play in a live viewer on 127.0.0.1")
     p.add_argument(
         "--out",
-        type=Path,
+        type=out_path,
         default=Path("out/animate.html"),
-        help="the page to write, a .html file (default out/animate.html)",
+        help="the page to write, a .html file (default out/animate.html); or a video, .mp4, "
+        ".webm or .gif, filmed from the page by headless Chromium at --fps (needs chromium and "
+        "pip install 'pinarm[video]')",
     )
     p.add_argument(
-        "--force", action="store_true", help="overwrite --out even if it is not a pinarm page"
+        "--size",
+        action=Given,
+        default="1280x720",
+        metavar="WxH",
+        help="a video's width and height in pixels (default %(default)s)",
+    )
+    p.add_argument(
+        "--force",
+        action="store_true",
+        help="overwrite --out even if it is not a pinarm page (or, for a video, not a video)",
     )
     add_gain_flags(p)
     p.set_defaults(run=run)
@@ -76,15 +89,42 @@ def _record_default(name: str) -> Deferred:
     return Deferred(read, "viz.record's")
 
 
+VIDEOS = (".mp4", ".webm", ".gif")
+"""The ``--out`` suffixes that write a video instead of a page."""
+
+
+def is_video(path: Path) -> bool:
+    """Whether ``--out`` names a video (by its suffix, :data:`VIDEOS`)."""
+    return path.suffix.lower() in VIDEOS
+
+
 def check_out(path: Path, *, force: bool = False) -> None:
-    """Refuse an ``--out`` that is not a ``.html``/``.htm`` name, is a folder, or is an existing
-    file that is not a page pinarm wrote (unless ``force``)."""
+    """Refuse an ``--out`` that is not a ``.html``/``.htm`` (or video) name, is a folder, or is
+    an existing file that is not a page pinarm wrote, or not a video of its type (unless
+    ``force``)."""
     from pinarm.viz.html import is_pinarm_page
 
-    if path.suffix.lower() not in (".html", ".htm"):
-        raise ConfigurationError(f"--out: expected a .html file name, got {str(path)!r}")
+    if path.suffix.lower() not in (".html", ".htm", *VIDEOS):
+        raise ConfigurationError(
+            f"--out: expected a .html file name (or {', '.join(VIDEOS)} for a video), "
+            f"got {str(path)!r}"
+        )
     if path.is_dir():
         raise ConfigurationError(f"--out: {path} is a folder; give a .html file name")
+    if path.is_symlink() and not force:
+        raise ConfigurationError(
+            f"--out: {path} is a symbolic link (to {path.resolve()}); refusing to write through "
+            "it (give the real path, or pass --force)"
+        )
+    if is_video(path):
+        from pinarm.viz.video import is_video_file
+
+        if path.exists() and not force and not is_video_file(path):
+            raise ConfigurationError(
+                f"--out: {path} exists and is not a {path.suffix.lower()} video; refusing to "
+                "overwrite it (choose another name, or pass --force)"
+            )
+        return
     if path.exists() and not force and not is_pinarm_page(path):
         raise ConfigurationError(
             f"--out: {path} exists and is not a page pinarm wrote; refusing to overwrite it "
@@ -97,6 +137,11 @@ def _kinds(args: argparse.Namespace) -> list[str]:
 
     if args.compare is None:
         return [args.controller]
+    if "controller" in getattr(args, "given", ()):
+        raise ConfigurationError(
+            f"--compare and --controller conflict: --compare {args.compare} names the controllers "
+            "to show; drop --controller (or drop --compare to show one)"
+        )
     kinds = [k.strip().lower() for k in args.compare.split(",") if k.strip()]
     bad = [k for k in kinds if k not in KINDS]
     if bad or not kinds:
@@ -105,6 +150,18 @@ def _kinds(args: argparse.Namespace) -> list[str]:
             f"got {args.compare!r}"
         )
     return kinds
+
+
+def _progress() -> Any:
+    """A frame counter on stderr when it is a terminal (``None`` otherwise)."""
+    if not sys.stderr.isatty():
+        return None
+
+    def show(done: int, total: int) -> None:
+        end = "\n" if done == total else ""
+        print(f"\r  frame {done}/{total}", end=end, file=sys.stderr, flush=True)
+
+    return show
 
 
 def simulate_runs(args: argparse.Namespace) -> tuple[Any, list[tuple[str, Any]]]:
@@ -127,9 +184,18 @@ def run(args: argparse.Namespace) -> int:
     """Simulate, record, write the page (and play it live with ``--live``)."""
     from pinarm import viz
     from pinarm.controllers.factory import label
-    from pinarm.style import CONTROLLER_COLORS
 
     check_out(args.out, force=args.force)
+    video = is_video(args.out)
+    if "size" in getattr(args, "given", ()) and not video:
+        raise ConfigurationError(
+            f"--size: applies to a video --out ({', '.join(VIDEOS)}), not {args.out.name!r}"
+        )
+    if video:
+        from pinarm.viz.video import parse_size, require
+
+        size = parse_size(args.size)
+        require()  # before the runs: say what to install at once
     arm, runs = simulate_runs(args)
     if len(runs) == 1:
         kind, result = runs[0]
@@ -138,18 +204,21 @@ def run(args: argparse.Namespace) -> int:
     else:
         labelled = [(arm, result, result.controller) for _, result in runs]
         title = f"{arm.name}, {args.reference}: " + " vs ".join(label(k) for k, _ in runs)
-        colors = [
-            CONTROLLER_COLORS[kind] for kind, _ in runs
-        ]  # the study's figures' colors (pinarm.style)
-        rec = viz.record_comparison(
-            labelled, fps=args.fps, speed=args.speed, title=title, colors=colors
-        )
+        # each run in its controller's color in the study's figures (pinarm.style)
+        rec = viz.record_comparison(labelled, fps=args.fps, speed=args.speed, title=title)
     try:
-        path = rec.save(args.out)
+        if video:
+            print(f"filming {args.out.name}: {rec.duration:.1f} s at {rec.fps:g} fps …", flush=True)
+            from pinarm.viz.video import save_video
+
+            path = save_video(rec, args.out, fps=rec.fps, size=size, progress=_progress())
+        else:
+            path = rec.save(args.out)
     except OSError as err:
         raise PinarmError(f"--out: cannot write {args.out}: {err.strerror or err}") from err
-    size = path.stat().st_size
-    print(f"wrote {path} ({size / 1e6:.2f} MB, {rec.duration:.1f} s at {rec.fps:g} fps)")
+    mb = path.stat().st_size / 1e6
+    what = f"{size[0]}×{size[1]}, " if video else ""
+    print(f"wrote {path} ({mb:.2f} MB, {what}{rec.duration:.1f} s at {rec.fps:g} fps)")
     for kind, result in runs:
         if not result.success:
             print(f"  {kind}: {result.message}", file=sys.stderr)

@@ -14,6 +14,12 @@ the loop as disturbances. A triple closed-loop pole at −ω gives
 
 .. math:: K_d = 3 J \omega,\qquad K_p = 3 J \omega^2,\qquad K_i = J \omega^3.
 
+**PID with a pole ratio** — :func:`pid_pole_ratio` (used by :func:`pinarm.design.pid_from_spec`
+to trade overshoot for speed): a double pole at −ω and the third at −αω,
+:math:`J (s + \omega)^2 (s + \alpha\omega)`, so
+:math:`K_d = (2 + \alpha) J \omega,\ K_p = (1 + 2\alpha) J \omega^2,\ K_i = \alpha J \omega^3`;
+α = 1 is the triple pole.
+
 **SMC, design rule** — :func:`smc_robust` (used by ``pinarm compare``, and by ``pinarm simulate``
 and ``animate`` by default): Λ = ω; the switching gain :math:`K_i = F_i + \eta_i` covers the
 acceleration error :math:`F_i = \max_q |(\hat M^{-1}(\Delta g + d))_i|` that an unknown payload (its
@@ -28,6 +34,15 @@ five times faster than e on the surface). No model, no task.
 
 **Computed-torque PD** — :func:`ctc_critical` (both rules): a critically damped double pole at −ω,
 :math:`K_p = \omega^2,\ K_d = 2\omega`.
+**Super-twisting SMC** — :func:`super_twisting_levant` (either rule, from that rule's SMC gains):
+the same Λ; the bound on the rate of the acceleration error is :math:`L_i = \omega K_i`, the SMC's
+switching gain (what it would cover) changing at the loop's bandwidth; then Levant's (2003)
+recommended pair :math:`k_1 = 1.5 \sqrt{L},\ k_2 = 1.1 L`.
+
+**Integral SMC** — :func:`integral_smc_critical` (either rule, from that rule's SMC gains): the
+surface's error dynamics :math:`\ddot e + \Lambda \dot e + K_i e = 0` get the computed-torque PD's
+critically damped double pole at −ω, :math:`\Lambda = 2\omega,\ K_i = \omega^2`; K and Φ are the
+SMC's.
 """
 
 from __future__ import annotations
@@ -120,6 +135,22 @@ def pid_triple_pole(
     return {"kp": _list(3 * j * w**2), "ki": _list(j * w**3), "kd": _list(3 * j * w)}
 
 
+def pid_pole_ratio(
+    arm: Arm, bandwidth: float, ratio: float, *, inertia: np.ndarray | None = None
+) -> Gains:
+    """The PID's gains for poles −ω, −ω, −αω on the worst-case inertia (the module docstring);
+    ``ratio`` is α > 0 (1: :func:`pid_triple_pole`)."""
+    w = check_bandwidth(bandwidth)
+    if not (np.isfinite(ratio) and ratio > 0):
+        raise ConfigurationError(f"ratio: the third pole's ratio α must be > 0, got {ratio}")
+    j = largest_inertia(arm) if inertia is None else inertia
+    return {
+        "kp": _list((1 + 2 * ratio) * j * w**2),
+        "ki": _list(ratio * j * w**3),
+        "kd": _list((2 + ratio) * j * w),
+    }
+
+
 def ctc_critical(arm: Arm, bandwidth: float) -> Gains:
     """The computed-torque PD's gains: K_p = ω², K_d = 2ω on every joint."""
     w = check_bandwidth(bandwidth)
@@ -186,6 +217,21 @@ def smc_robust(
     k = uncertainty + reaching_margin(lam, largest_step, spec.reaching_time)
     phi = np.maximum(k * control_period / spec.layer_rate, 1e-9)
     return {"lam": _list(lam), "k": _list(k), "phi": _list(phi)}
+
+
+def super_twisting_levant(smc: Gains, bandwidth: float) -> Gains:
+    """The super-twisting SMC's gains from an SMC's (:func:`smc_robust` or :func:`smc_bandwidth`):
+    Λ kept, L = ω K, k1 = 1.5 √L, k2 = 1.1 L (the module docstring)."""
+    w = check_bandwidth(bandwidth)
+    lip = w * np.asarray(smc["k"], dtype=float)
+    return {"lam": list(smc["lam"]), "k1": _list(1.5 * np.sqrt(lip)), "k2": _list(1.1 * lip)}
+
+
+def integral_smc_critical(smc: Gains, bandwidth: float) -> Gains:
+    """The integral SMC's gains from an SMC's: Λ = 2ω, K_i = ω², K and Φ kept."""
+    w = check_bandwidth(bandwidth)
+    n = len(smc["lam"])
+    return {"lam": [2.0 * w] * n, "ki": [w * w] * n, "k": list(smc["k"]), "phi": list(smc["phi"])}
 
 
 def rounded(x: npt.ArrayLike) -> tuple[float, ...]:

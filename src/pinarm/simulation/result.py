@@ -2,9 +2,22 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
+
+from pinarm.simulation.plant import Event
+
+
+class SwitchingLaw(NamedTuple):
+    """A sliding-mode controller's law: ``switching`` (``"sign"``, ``"sat"``, ``"tanh"``), Λ
+    [1/s], K [rad/s²] and Φ [rad/s], per joint (read by :func:`pinarm.metrics.verdict`)."""
+
+    switching: str
+    lam: np.ndarray
+    k: np.ndarray
+    phi: np.ndarray
 
 
 @dataclass(frozen=True, eq=False)
@@ -16,10 +29,13 @@ class SimulationResult:
 
     Attributes:
         t: sample times, shape (N,) [s], ``t[i] = i · dt``.
-        q: configurations, shape (N, nq) [rad or m] (``nq == nv`` unless the arm has continuous
-            joints, whose configuration is (cos θ, sin θ)).
-        v: joint velocities, shape (N, nv) [rad/s].
-        a: joint accelerations, shape (N, nv) [rad/s²], from ABA at (q, v, τ + τ_ext).
+        q: joint positions, shape (N, nv) [rad or m]: angles and displacements from the
+            neutral pose, a continuous joint's angle unwrapped over time (see ``configuration``
+            for Pinocchio's vectors).
+        v: joint velocities, shape (N, nv) [rad/s or m/s].
+        a: joint accelerations, shape (N, nv) [rad/s²], from ABA at (q, v, τ + τ_ext + τ_f)
+            (τ_f: the plant's friction, if any); at a stop (``joint_limits``) the unconstrained
+            acceleration, which the clamp then cancels.
         tau: the controller's torque after the torque limit, shape (N, nv) [N·m]; held between
             control updates.
         q_ref: desired positions, shape (N, nv) [rad or m] (angles from the neutral pose).
@@ -39,6 +55,22 @@ class SimulationResult:
         dt: the integration (and sampling) step [s].
         control_dt: the control period [s], a multiple of ``dt``.
         joint_names: the names of the moving joints.
+        tau_friction: the plant's friction torque τ_f at each sample, shape (N, nv) [N·m], or
+            ``None`` without ``friction`` (``a`` includes it).
+        q_measured: the positions the controller saw (noisy, quantised, delayed), shape
+            (N, nq), held between control updates, or ``None`` without a ``sensor``.
+        v_measured: the velocities the controller saw, shape (N, nv) [rad/s], or ``None``.
+        events: the joint-limit hits (:class:`~pinarm.simulation.plant.Event`: time, joint,
+            kind, velocity), in time order; empty without ``joint_limits``.
+        switching_law: the sliding-mode controller's law (Λ, K, Φ) for the verdict's sampled
+            stability check, or ``None`` for other controllers.
+        delay: the sensor's delay [control periods].
+        configuration: Pinocchio's configurations, shape (N, nq) (``nq == nv`` unless the arm
+            has continuous joints, whose configuration is (cos θ, sin θ)); what
+            :func:`pinarm.viz.record` and the arm's methods take. Defaults to ``q``.
+        position_units, velocity_units, effort_units: each joint's unit, shape (nv,)
+            (``"rad"``/``"m"``, ``"rad/s"``/``"m/s"``, ``"N·m"``/``"N"``; see
+            :attr:`pinarm.Arm.position_units`); empty when not known.
     """
 
     t: np.ndarray
@@ -60,9 +92,22 @@ class SimulationResult:
     dt: float = 0.0
     control_dt: float = 0.0
     joint_names: tuple[str, ...] = ()
+    tau_friction: np.ndarray | None = None
+    q_measured: np.ndarray | None = None
+    v_measured: np.ndarray | None = None
+    events: tuple[Event, ...] = ()
+    switching_law: SwitchingLaw | None = field(default=None, repr=False)
+    delay: int = 0
+
+    configuration: np.ndarray | None = None
+    position_units: tuple[str, ...] = ()
+    velocity_units: tuple[str, ...] = ()
+    effort_units: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
-        for value in self.__dict__.values():
+        if self.configuration is None:
+            object.__setattr__(self, "configuration", self.q)
+        for value in list(self.__dict__.values()):
             if isinstance(value, np.ndarray):
                 value.flags.writeable = False
 

@@ -9,9 +9,12 @@ import numpy as np
 import numpy.typing as npt
 
 from pinarm.arm import Arm
+from pinarm.controllers.factory import kind_of
 from pinarm.errors import ConfigurationError, ShapeError
+from pinarm.style import CONTROLLER_COLORS
 from pinarm.style import RUN_TINTS as TINTS
 from pinarm.viz.build import Run, build
+from pinarm.viz.panel import signals_of
 from pinarm.viz.recording import Recording
 from pinarm.viz.sampling import check_rate, trajectory
 
@@ -82,8 +85,9 @@ def record_comparison(
         speed: simulated seconds per displayed second.
         reference: show each run's reference marker and path (from its ``q_ref``).
         title: the page title (default: the labels joined by " vs ").
-        colors: one RGB color in [0, 1] per run, for its tint, path and legend swatch (e.g. to
-            match the colors of plots); default a fixed palette.
+        colors: one RGB color in [0, 1] per run, for its tint, path and legend swatch; default
+            the study's color of each result's controller (PID red, SMC blue, as in the
+            report's figures; :mod:`pinarm.style`) and a fixed palette for other runs.
 
     Examples:
         The paper's arm left to gravity next to the same arm held by a PID, on one clock:
@@ -99,7 +103,7 @@ def record_comparison(
     fps, speed = check_rate(fps, speed)
     if not runs:
         raise ConfigurationError("runs: give at least one (arm, result, label)")
-    tints = _colors(colors, len(runs))
+    tints = _colors(colors, len(runs), [getattr(item[1], "controller", "") for item in runs])
     checked = []
     for i, item in enumerate(runs):
         if len(item) != 3:
@@ -113,10 +117,21 @@ def record_comparison(
     return build(checked, fps=fps, speed=speed, title=name)
 
 
-def _colors(colors: Sequence[Sequence[float]] | None, n: int) -> list[tuple[float, float, float]]:
-    """One RGB tint per run: the given colors, checked, or the default palette."""
+def _colors(
+    colors: Sequence[Sequence[float]] | None, n: int, controllers: Sequence[Any] = ()
+) -> list[tuple[float, float, float]]:
+    """One RGB tint per run: the given colors, checked; or by default the study's color of each
+    run's controller kind (:data:`pinarm.style.CONTROLLER_COLORS`, by the result's
+    ``controller`` name), and the tints of :data:`pinarm.style.RUN_TINTS` not taken yet for the
+    others (and for a second run of the same kind)."""
     if colors is None:
-        return [TINTS[i % len(TINTS)] for i in range(n)]
+        chosen: list[tuple[float, float, float] | None] = []
+        for name in [*controllers, *[""] * (n - len(controllers))][:n]:
+            kind = kind_of(name) if isinstance(name, str) else None
+            color = CONTROLLER_COLORS.get(kind) if kind else None
+            chosen.append(color if color not in chosen else None)
+        spare = iter([t for t in TINTS if t not in chosen] * n)
+        return [c if c is not None else next(spare) for c in chosen]
     rgb = np.asarray(colors, dtype=float)
     if rgb.shape != (n, 3):
         raise ShapeError("colors", (n, 3), rgb.shape)
@@ -141,19 +156,34 @@ def _run(
         if q is not None:
             raise ConfigurationError("q: give either a result with .t and .q, or t and q, not both")
         result = trajectory_or_t
-        t, qs = trajectory(result.t, result.q, arm.nq)
+        configurations = getattr(result, "configuration", None)
+        t, qs = trajectory(result.t, _configurations(arm, result.q, configurations), arm.nq)
         if reference is None:
             reference = getattr(result, "q_ref", None)
         controller = getattr(result, "controller", None)
     else:
+        result = None
         if q is None:
             raise ConfigurationError("q: required when the second argument is an array of times")
-        t, qs = trajectory(trajectory_or_t, q, arm.nq)
+        t, qs = trajectory(trajectory_or_t, _configurations(arm, q, None), arm.nq)
         controller = None
     q_ref = None if reference is None or reference is False else _reference(arm, reference, t.size)
     if label is None:
         label = f"{arm.name}: {controller}" if controller else arm.name
-    return Run(arm=arm, t=t, q=qs, q_ref=q_ref, label=label, tint=tint)
+    joints = [arm.model.names[j] for j in range(1, arm.model.njoints) if arm.model.nvs[j] > 0]
+    signals = signals_of(result, t, qs, arm.nv, joints)
+    return Run(arm=arm, t=t, q=qs, q_ref=q_ref, label=label, tint=tint, signals=signals)
+
+
+def _configurations(arm: Arm, q: Any, configurations: Any) -> Any:
+    """Configurations (N, nq): ``configurations`` when given, else ``q``, whose rows of joint
+    positions (N, nv) become configurations when nq ≠ nv."""
+    if configurations is not None:
+        return configurations
+    rows = np.asarray(q, dtype=float)
+    if arm.nq != arm.nv and rows.ndim == 2 and rows.shape[1] == arm.nv:
+        return np.array([arm.configuration(r) for r in rows]).reshape(len(rows), arm.nq)
+    return q
 
 
 def _reference(arm: Arm, reference: npt.ArrayLike, n: int) -> np.ndarray:
