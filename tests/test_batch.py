@@ -36,7 +36,7 @@ def check_batch(arm, controller, reference, duration, q0, v0=None, gains=None, p
         arm, controller, reference, duration, q0=q0, v0=v0, gains=gains, plants=plants, **kw
     )
     rows = len(q0)
-    assert batch.q.shape == (rows, len(batch.t), arm.nq)
+    assert batch.q.shape == (rows, len(batch.t), arm.nv)
     sim_kw = {
         k: x for k, x in kw.items() if k in ("dt", "integrator", "control_dt", "torque_limit")
     }

@@ -43,7 +43,7 @@ def test_continuous_joints_run_per_rollout(tmp_path):
     step = pinarm.Step([0.4, 0.3], initial=[0.0, 0.0])
     smc = pinarm.SlidingMode(arm, lam=5.0, k=20.0, phi=0.2)
     batch = check_batch(arm, smc, step, 0.2, angles, gains={"k": [10.0, 20.0, 30.0]})
-    assert batch.q.shape == (3, 201, 4) and batch.final_q.shape == (3, 4)
+    assert batch.q.shape == (3, 201, 2) and batch.final_q.shape == (3, 2)
 
 
 def test_keep_final_holds_no_trajectory():

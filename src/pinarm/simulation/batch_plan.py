@@ -146,10 +146,10 @@ def stack(
     for b, r in enumerate(runs):
         if not r.success:  # the torque check fails one sample before the state check would
             times[b] = dt * (n_valid[b] + (1 if "torque on joint" in r.message else 0))
-    final_q = np.array([r.q[-1] if len(r.q) else q0[b] for b, r in enumerate(runs)])
+    final_q = np.array([r.q[-1] if len(r.q) else arm.angles(q0[b]) for b, r in enumerate(runs)])
     final_v = np.array([r.v[-1] if len(r.v) else v0[b] for b, r in enumerate(runs)])
     return BatchResult(
-        t=np.multiply(np.arange(n), dt), q=traj("q", arm.nq), v=traj("v", arm.nv),
+        t=np.multiply(np.arange(n), dt), q=traj("q", arm.nv), v=traj("v", arm.nv),
         tau=traj("tau", arm.nv), q_ref=traj("q_ref", arm.nv), v_ref=traj("v_ref", arm.nv),
         e=traj("e", arm.nv), s=traj("s", arm.nv) if first.s is not None else None,
         success=np.array([r.success for r in runs]), message=tuple(r.message for r in runs),

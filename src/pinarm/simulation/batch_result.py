@@ -18,7 +18,7 @@ class BatchResult:
 
     Attributes:
         t: sample times, (N,) [s].
-        q: configurations, (B_kept, N, nq) [rad or m].
+        q: joint positions, (B_kept, N, nv) [rad or m], as :attr:`pinarm.SimulationResult.q`.
         v: joint velocities, (B_kept, N, nv) [rad/s].
         tau: applied (clipped, held) joint torques, (B_kept, N, nv) [N·m].
         q_ref: desired positions, (B_kept, N, nv).
@@ -29,7 +29,7 @@ class BatchResult:
         message: one line per rollout, as :attr:`pinarm.SimulationResult.message`.
         failure_time: when each rollout blew up, (B,) [s], NaN for those that did not.
         indices: the rollouts whose trajectories are kept, (B_kept,) int.
-        final_q: every rollout's last valid configuration, (B, nq).
+        final_q: every rollout's last valid joint positions, (B, nv).
         final_v: every rollout's last valid velocity, (B, nv).
         n_valid: every rollout's number of valid samples, (B,) int (N for a success).
         controller: the controller's name.
