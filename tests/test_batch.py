@@ -38,7 +38,9 @@ def check_batch(arm, controller, reference, duration, q0, v0=None, gains=None, p
     rows = len(q0)
     assert batch.q.shape == (rows, len(batch.t), arm.nv)
     sim_kw = {
-        k: x for k, x in kw.items() if k in ("dt", "integrator", "control_dt", "torque_limit")
+        k: x
+        for k, x in kw.items()
+        if k in ("dt", "integrator", "control_dt", "torque_limit", "friction")
     }
     for b in range(rows):
         row = {

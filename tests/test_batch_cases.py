@@ -122,3 +122,16 @@ def test_two_threads_on_a_larger_batch(paper_arm):
     smc = pinarm.SlidingMode(paper_arm, lam=5.0, k=20.0, phi=0.2)
     gains = {"lam": rng.uniform(2.0, 8.0, 40)}
     check_batch(paper_arm, smc, step, 0.05, q0, v0, gains=gains, num_threads=2)
+
+
+@pytest.mark.parametrize("arm_name", ["paper_arm", "ur5"])
+def test_friction_and_armature(request, arm_name):
+    """The plant's viscous and smooth Coulomb friction and armature, as in simulate."""
+    arm = request.getfixturevalue(arm_name)
+    q0, v0, step, _ = random_case(arm, 4, seed=17)
+    friction = pinarm.Friction(viscous=0.4, coulomb=0.3, v_s=0.05, armature=0.02)
+    pid = pinarm.PID(**default_gains(arm, "pid"))
+    plants = [arm, arm.with_payload(0.3), arm, arm.with_payload(0.3)]
+    check_batch(arm, pid, step, 0.2, q0, v0, plants=plants, friction=friction)
+    law = pinarm.FunctionController(lambda t, q, v, ref: 20.0 * (ref.q - q) - 3.0 * v)
+    check_batch(arm, law, step, 0.1, q0[:2], v0[:2], friction=friction)

@@ -19,6 +19,7 @@ import pinocchio as pin
 from pinarm.references.base import RefSample
 from pinarm.simulation.batch_laws import BatchLaw
 from pinarm.simulation.loops import VELOCITY_BOUND, Failure
+from pinarm.simulation.plant import FrictionLaw
 
 WORLD = pin.Convention.WORLD
 """The convention ``abaInParallel`` uses; a single-rollout group calls ``pin.aba`` with it too."""
@@ -39,6 +40,7 @@ class BatchPlan:
         record: each row's position in the recorded arrays, (B,) int, −1 for not recorded.
         n_record: how many rollouts are recorded.
         threads: the OpenMP threads of a parallel call (the pools' size).
+        friction: τ_f(q̇) of the plant, applied row by row (the models carry the armature).
     """
 
     models: tuple[pin.Model, ...]
@@ -56,6 +58,7 @@ class BatchPlan:
     record: np.ndarray
     n_record: int
     threads: int
+    friction: FrictionLaw | None = None
 
 
 @dataclass
@@ -133,7 +136,7 @@ def run_numpy(p: BatchPlan) -> BatchOutput:
     nv = p.v0.shape[1]
     n, k = p.n_steps + 1, p.n_record
     plant = _Plant(p.models, p.group, p.threads)
-    law, limit = p.law, p.limit
+    law, limit, fric = p.law, p.limit, p.friction
     low = None if limit is None else -limit
     shared_ref = p.ref_index is None
     rk4 = p.integrator == "rk4"
@@ -191,19 +194,19 @@ def run_numpy(p: BatchPlan) -> BatchOutput:
                     s_[i, d] = s_cur[sel]  # type: ignore[index]
                 if not shared_ref:
                     qr_[i, d], vr_[i, d] = qd[sel], vd[sel]  # type: ignore[index]
-        k1 = plant(q, v, tau)
+        k1 = plant(q, v, tau if fric is None else tau + fric(v))
         if i == n - 1:
             break
         if rk4:
             q2 = q + h2 * v
             v2 = v + h2 * k1
-            k2 = plant(q2, v2, tau)
+            k2 = plant(q2, v2, tau if fric is None else tau + fric(v2))
             q3 = q + h2 * v2
             v3 = v + h2 * k2
-            k3 = plant(q3, v3, tau)
+            k3 = plant(q3, v3, tau if fric is None else tau + fric(v3))
             q4 = q + h * v3
             v4 = v + h * k3
-            k4 = plant(q4, v4, tau)
+            k4 = plant(q4, v4, tau if fric is None else tau + fric(v4))
             q_new = q + h6 * (v + 2.0 * (v2 + v3) + v4)
             v_new = v + h6 * (k1 + 2.0 * (k2 + k3) + k4)
         else:

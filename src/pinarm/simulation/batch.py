@@ -29,6 +29,7 @@ from pinarm.simulation.checks import (
     torque_limit_vector,
 )
 from pinarm.simulation.loops import Failure
+from pinarm.simulation.plant import Friction, PlantFriction, plant_model, resolve_friction
 from pinarm.simulation.simulate import INTEGRATOR_ALIASES, _failure_message, simulate
 
 BATCH_INTEGRATORS = ("rk4", "euler")
@@ -53,6 +54,7 @@ def simulate_batch(
     gains: Mapping[str, npt.ArrayLike] | None = None,
     keep: KeepSpec = "all",
     num_threads: int | None = None,
+    friction: Friction | str | None = None,
 ) -> BatchResult:
     """Run B closed loops at once: rollout b is ``simulate(plants[b], controller with gains[b],
     reference[b], duration, dt, q0[b], v0[b], ...)``, to rounding.
@@ -87,6 +89,9 @@ def simulate_batch(
             (ComputedTorquePD).
         keep: which trajectories to return: ``"all"``, ``"final"`` (none: only the final
             states and outcomes, no (B, N, nv) arrays) or a list of rollout indices.
+        friction: the plant's joint friction and armature, as in :func:`simulate` (a
+            :class:`~pinarm.Friction` or ``"urdf"``, read from ``arm``), the same in every
+            rollout.
         num_threads: OpenMP threads of the parallel calls; default one per 128 rollouts, at
             most Pinocchio's ``omp_get_max_threads()`` (``OMP_NUM_THREADS``). On a machine
             whose cores are busy with other work, fewer threads (or ``OMP_WAIT_POLICY=passive``,
@@ -126,6 +131,8 @@ def simulate_batch(
     refs, ref_index = _references(arm, reference, q_start, rows)
     limit = torque_limit_vector(arm, torque_limit)
     models, group = batch_plan.plant_groups(arm, plants, rows)
+    plant = resolve_friction(arm, friction)
+    models = tuple(plant_model(m, plant) for m in models)
     indices = batch_plan.kept(keep, rows)
     batch_plan.check_memory(arm, len(indices), n_steps + 1)
     controller.bind(arm, limit)
@@ -142,7 +149,7 @@ def simulate_batch(
             )
         return _sequential(
             arm, controller, refs, ref_index, duration, dt, q_start, v_start, integrator,
-            control_dt, limit, plants, gains, indices, n_steps,
+            control_dt, limit, plants, gains, indices, n_steps, plant,
         )  # fmt: skip
     table = batch_gains(controller, gains, rows)
     order = np.argsort(group, kind="stable")
@@ -154,6 +161,7 @@ def simulate_batch(
         ref_index=None if ref_index is None else ref_index[order], q0=q_start[order],
         v0=v_start[order], n_steps=n_steps, dt=dt, ratio=ratio, integrator=integrator,
         limit=limit, record=record[order], n_record=len(indices), threads=threads,
+        friction=None if plant is None else plant.law(),
     )  # fmt: skip
     with np.errstate(all="ignore"):
         out = run_numpy(plan)
@@ -267,17 +275,24 @@ def _sequential(
     duration: float, dt: float, q0: np.ndarray, v0: np.ndarray, integrator: str,
     control_dt: float | None, limit: np.ndarray | None, plants: Sequence[Arm] | None,
     gains: Mapping[str, npt.ArrayLike] | None, indices: np.ndarray, n_steps: int,
+    friction: PlantFriction | None,
 ) -> BatchResult:  # fmt: skip
     """One :func:`simulate` per rollout: the path of controllers simulate_batch cannot
     vectorise, of arms with continuous joints, and of a batch of one kept rollout."""
     rows = len(q0)
     table = batch_gains(controller, gains, rows) if gains else {}
+    fr = (
+        None
+        if friction is None  # resolved on ``arm``, as the vectorised path does
+        else Friction(friction.viscous, friction.coulomb, friction.v_s, friction.armature)
+    )
     runs = []
     for b in range(rows):
         ctl = with_gains(controller, {k: g[b] for k, g in table.items()}) if table else controller
         ref = refs[0 if ref_index is None else int(ref_index[b])]
         plant = arm if plants is None else plants[b]
-        runs.append(
-            simulate(plant, ctl, ref, duration, dt, q0[b], v0[b], integrator, control_dt, limit)
+        run = simulate(
+            plant, ctl, ref, duration, dt, q0[b], v0[b], integrator, control_dt, limit, friction=fr
         )
+        runs.append(run)
     return batch_plan.stack(arm, runs, indices, q0, v0, n_steps, dt)
