@@ -27,7 +27,9 @@ import time
 from collections.abc import Callable
 from typing import Any
 
-ARMS = {"paper": None, "ur5": "ur5", "panda": "panda"}
+ARMS = {"paper": None, "ur5": "ur5", "panda": "panda_arm"}
+"""Panda is its 7-DoF arm (fingers locked): the full robot's mimic finger makes Pinocchio 4.1's
+``*InParallel`` crash, so simulate_batch runs it one simulate per rollout."""
 BATCHES = (1, 64, 1024)
 ROLLOUT_STEPS = {"paper": 300_000, "ur5": 150_000, "panda": 100_000}
 """Rollout-steps per timed repeat at B = 1024 (fewer steps per rollout for smaller B)."""

@@ -81,8 +81,15 @@ CONTROLLERS = {
 }
 
 
+@pytest.fixture(scope="module")
+def panda_arm() -> pinarm.Arm:
+    """Panda's 7-DoF arm, fingers locked: no mimic joint, so it is stepped as a batch (the full
+    Panda's mimic finger runs one simulate per rollout)."""
+    return pinarm.load_arm("panda_arm")
+
+
 @pytest.mark.parametrize("kind", CONTROLLERS)
-@pytest.mark.parametrize("arm_name", ["paper_arm", "ur5", "panda"])
+@pytest.mark.parametrize("arm_name", ["paper_arm", "ur5", "panda", "panda_arm"])
 def test_every_rollout_equals_simulate(request, arm_name, kind):
     """Random start states and per-rollout gains: each rollout is simulate's run of its case."""
     arm = request.getfixturevalue(arm_name)

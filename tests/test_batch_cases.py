@@ -12,10 +12,10 @@ import pytest
 import pinarm
 from pinarm.arm.robots import default_urdf
 from pinarm.controllers.factory import default_gains
-from test_batch import check_batch, random_case
+from test_batch import check_batch, panda_arm, random_case  # noqa: F401 (a fixture)
 
 
-@pytest.mark.parametrize("arm_name", ["paper_arm", "ur5", "panda"])
+@pytest.mark.parametrize("arm_name", ["paper_arm", "ur5", "panda_arm"])
 def test_bit_for_bit_with_simulate(request, arm_name):
     """Without transcendental functions in the law (SMC with sat, PID, CTC), each rollout is
     simulate's run to the last bit: the same operations, ABA in the same convention."""
