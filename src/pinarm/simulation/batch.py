@@ -64,8 +64,9 @@ def simulate_batch(
     are stepped in one call, so a grid over a few payloads batches well, while B plants that all
     differ cost B small calls per stage. The PID, sliding-mode, computed-torque and zero-torque
     laws are vectorised in numpy (the model-based ones' M̂ q̈_cmd + ĥ through
-    ``rneaInParallel``); any other controller, arms with continuous joints (nq ≠ nv) and a
-    batch of one rollout run as one :func:`simulate` per rollout. A rollout that blows up is marked failed with its time
+    ``rneaInParallel``); any other controller, arms with continuous joints (nq ≠ nv) or mimic
+    joints (the full Panda: Pinocchio 4.1's ``*InParallel`` do not take them) and a batch of
+    one rollout run as one :func:`simulate` per rollout. A rollout that blows up is marked failed with its time
     and joint; the others go on.
 
     Args:
