@@ -132,3 +132,15 @@ def test_noise_without_a_seed_is_refused_where_reproducibility_is_asked() -> Non
     pinarm.Sensor(quantization=1e-3).require_seed()  # nothing random: nothing to seed
     with pytest.raises(ConfigurationError, match="noise without a seed cannot be reproduced"):
         pinarm.Sensor(noise=1e-3).require_seed()
+
+
+def test_continuous_joints_are_measured_as_joint_positions() -> None:
+    """On the Kinova (a continuous joint, nq = 9, nv = 6) q_measured has the shape of q and is
+    q of two updates ago plus the noise."""
+    arm = pinarm.load_arm("kinova")
+    assert arm.nq != arm.nv
+    q0 = arm.random_configuration(np.random.default_rng(0))
+    sensor = pinarm.Sensor(noise=1e-4, delay=2, seed=1)
+    run = pinarm.simulate(arm, pinarm.ZeroTorque(), None, 0.3, q0=q0, sensor=sensor)
+    assert run.q_measured.shape == run.q.shape == (301, 6)
+    assert np.abs(run.q_measured[2:] - run.q[:-2]).max() < 6e-4

@@ -57,8 +57,9 @@ class SimulationResult:
         joint_names: the names of the moving joints.
         tau_friction: the plant's friction torque τ_f at each sample, shape (N, nv) [N·m], or
             ``None`` without ``friction`` (``a`` includes it).
-        q_measured: the positions the controller saw (noisy, quantised, delayed), shape
-            (N, nq), held between control updates, or ``None`` without a ``sensor``.
+        q_measured: the joint positions the controller saw (noisy, quantised, delayed), shape
+            (N, nv) like ``q``, held between control updates, or ``None`` without a
+            ``sensor``.
         v_measured: the velocities the controller saw, shape (N, nv) [rad/s], or ``None``.
         events: the joint-limit hits (:class:`~pinarm.simulation.plant.Event`: time, joint,
             kind, velocity), in time order; empty without ``joint_limits``.

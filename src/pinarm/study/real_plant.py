@@ -105,7 +105,9 @@ def _friction_accel(arm: Arm, run: Any, after: float) -> np.ndarray:
     if run.tau_friction is None:  # zero friction
         return np.zeros(arm.nv)
     rows = np.flatnonzero(run.t >= after)[::10]
-    acc = [np.linalg.solve(arm.mass_matrix(run.q[i]), run.tau_friction[i]) for i in rows]
+    acc = [
+        np.linalg.solve(arm.mass_matrix(run.configuration[i]), run.tau_friction[i]) for i in rows
+    ]
     return np.max(np.abs(acc), axis=0)
 
 
