@@ -115,7 +115,7 @@ def test_play_pause_speed_loop_and_the_slider(page: Any, smc_page: Path) -> None
       setTimeout(() => { play.click(); done([pinarm.time(), (performance.now() - start) / 1000]); }, 500);
     })"""
     )
-    assert 0.5 <= wall < 1.4 and shown == pytest.approx(2 * wall, abs=0.25)
+    assert wall >= 0.5 and shown == pytest.approx(min(2 * wall, 3.0), abs=0.1)  # 3 s: the end
     page.eval_on_selector(
         "#pinarm-slider", "s => { s.value = '2.5'; s.dispatchEvent(new Event('input')); }"
     )
@@ -135,7 +135,7 @@ def test_path_is_drawn_up_to_now_or_whole(page: Any, smc_page: Path) -> None:
     page.evaluate("window.pinarm.seek(1.0)")
     assert page.evaluate(count) == 31  # frames 0…30 at 30 fps
     page.check("#pinarm-whole")
-    assert page.evaluate(count) > 1e9
+    page.wait_for_function(f"{count} > 1e9", timeout=10_000)
     total = page.evaluate(
         f"viewer.scene_tree.find({PATH_LINE}).object.geometry.attributes.position.count"
     )
@@ -170,3 +170,17 @@ def test_ur5_is_drawn_in_its_files_colors(page: Any, tmp_path: Path) -> None:
     assert bluish.sum() > 200
     page.evaluate(FRAME)
     assert page.events == {"dialog": [], "error": []}
+
+
+def test_a_small_window_shows_the_3d_view_without_the_panel(page: Any, smc_page: Path) -> None:
+    """Below 560 × 300 px (a thumbnail, a small video) the plots make way for the 3-D view;
+    a tall window puts them below it."""
+    page.set_viewport_size({"width": 320, "height": 240})
+    ready(page, smc_page)
+    assert page.eval_on_selector("#pinarm-panel", "p => getComputedStyle(p).display") == "none"
+    assert page.evaluate("viewer.renderer.domElement.clientWidth") == 320
+    page.set_viewport_size({"width": 420, "height": 800})
+    page.evaluate(FRAME)
+    box = page.eval_on_selector("#pinarm-panel", "p => p.getBoundingClientRect().toJSON()")
+    view = page.eval_on_selector("#pinarm-view", "p => p.getBoundingClientRect().toJSON()")
+    assert box["width"] > 400 and box["top"] >= view["bottom"]

@@ -227,7 +227,7 @@ body.no-panel #pinarm-controls { grid-column: 1; }
 #pinarm-clock { font-variant-numeric: tabular-nums; min-width: 6.5em; }
 #pinarm-legend { position: absolute; left: 8px; top: 8px; padding: 6px 10px;
   background: rgba(255,255,255,0.85); border-radius: 4px; pointer-events: none;
-  max-width: min(34em, calc(100% - 260px)); }
+  max-width: min(34em, max(14em, calc(100% - 260px))); }
 #pinarm-legend .pinarm-title { font-weight: bold; }
 #pinarm-legend .swatch { display: inline-block; width: 14px; height: 10px; margin-right: 6px; }
 #pinarm-legend .line { height: 3px; vertical-align: middle; }
@@ -235,6 +235,10 @@ body.no-panel #pinarm-controls { grid-column: 1; }
 @media (max-aspect-ratio: 1/1) {
   body { grid-template-columns: minmax(0, 1fr); grid-template-rows: minmax(0, 3fr) auto minmax(0, 2fr); }
   #pinarm-panel { grid-column: 1; grid-row: 3; border-left: none; border-top: 1px solid #ddd; }
+}
+@media (max-width: 559px) and (min-aspect-ratio: 1/1), (max-height: 299px) {
+  body { grid-template-columns: minmax(0, 1fr); grid-template-rows: minmax(0, 1fr) auto; }
+  #pinarm-panel { display: none; }  /* no room for plots: the 3-D view only */
 }
 </style>
 </head>
