@@ -11,8 +11,10 @@ offline from ``file://``:
 ...     print(rec.save(f"{folder}/run.html").name)
 run.html
 
-In a notebook ``pinarm.viz.show(rec)`` shows it inline; ``pinarm.viz.live(rec)`` plays it in a
-meshcat server on 127.0.0.1.
+The page has its own play/pause, time slider, speed and loop controls, and plots of the joint
+errors, torques and sliding variable s(t) whose cursor follows the animation (click one to seek);
+Collada meshes keep their materials' colors. In a notebook ``pinarm.viz.show(rec)`` (or a bare
+``rec``) shows it inline; ``pinarm.viz.live(rec)`` plays it in a meshcat server on 127.0.0.1.
 """
 
 from pinarm.viz import _quiet  # noqa: F401  (first: imports meshcat quietly)
