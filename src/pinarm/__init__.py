@@ -1,14 +1,18 @@
 """pinarm: a robot arm's rigid-body dynamics to load, check, control, measure and watch."""
 
-from pinarm import metrics
+from pinarm import design, metrics
 from pinarm._version import __version__ as __version__
 from pinarm.arm import Arm, load_arm, robot_names
 from pinarm.controllers import (
     PID,
+    AdaptiveSMC,
     ComputedTorquePD,
     Controller,
     FunctionController,
+    IntegralSMC,
+    OperationalSpaceController,
     SlidingMode,
+    SuperTwistingSMC,
     ZeroTorque,
 )
 from pinarm.errors import (
@@ -17,13 +21,16 @@ from pinarm.errors import (
     MeshLoadWarning,
     MeshNotFoundWarning,
     NonFiniteError,
+    PhysicsWarning,
     PinarmError,
     PinarmWarning,
     ShapeError,
     UnknownRobotError,
     URDFError,
+    URDFWarning,
 )
 from pinarm.references import (
+    CartesianPickAndPlace,
     FunctionReference,
     PickAndPlace,
     Quintic,
@@ -32,10 +39,18 @@ from pinarm.references import (
     Sinusoid,
     Step,
 )
-from pinarm.simulation import SimulationResult, simulate
+from pinarm.simulation import (
+    BatchResult,
+    Friction,
+    Sensor,
+    SimulationResult,
+    simulate,
+    simulate_batch,
+)
 
-_LAZY = ("analytic", "study", "viz")
-"""Subpackages imported on first use (``pinarm.viz`` loads meshcat, ``pinarm.study`` matplotlib)."""
+_LAZY = ("analytic", "study", "sweep", "viz")
+"""Subpackages imported on first use (``pinarm.viz`` loads meshcat, ``pinarm.study`` matplotlib;
+``pinarm.sweep`` is also callable: ``pinarm.sweep(...)`` is :func:`pinarm.sweep.sweep`)."""
 
 
 def __getattr__(name: str) -> object:
@@ -47,33 +62,46 @@ def __getattr__(name: str) -> object:
 
 
 __all__ = [  # noqa: RUF022 (plain sorted(), as tests/test_smoke.py checks)
+    "AdaptiveSMC",
     "Arm",
+    "BatchResult",
+    "CartesianPickAndPlace",
     "ComputedTorquePD",
     "ConfigurationError",
     "Controller",
     "FrameNotFound",
+    "Friction",
     "FunctionController",
     "FunctionReference",
+    "IntegralSMC",
     "MeshLoadWarning",
     "MeshNotFoundWarning",
     "NonFiniteError",
+    "OperationalSpaceController",
     "PID",
+    "PhysicsWarning",
     "PickAndPlace",
     "PinarmError",
     "PinarmWarning",
     "Quintic",
     "RefSample",
     "Reference",
+    "Sensor",
     "ShapeError",
     "SimulationResult",
     "Sinusoid",
     "SlidingMode",
     "Step",
+    "SuperTwistingSMC",
     "URDFError",
+    "URDFWarning",
     "UnknownRobotError",
     "ZeroTorque",
+    "design",
     "load_arm",
     "metrics",
     "robot_names",
     "simulate",
+    "simulate_batch",
+    "sweep",
 ]

@@ -1,5 +1,8 @@
 """Figures of one run: the angles and their reference, the error and the torque, one panel per joint.
 
+The run is drawn in its controller's color in the study's figures (:mod:`pinarm.style`), the
+reference as a black dotted line, as in the report.
+
 ``pinarm simulate`` writes them as ``tracking.png``, ``error.png`` and ``torque.png``. matplotlib is
 imported when a figure is drawn, not with this module.
 """
@@ -7,7 +10,7 @@ imported when a figure is drawn, not with this module.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
     from pinarm.simulation.result import SimulationResult
@@ -19,6 +22,9 @@ FIGURES = ("tracking", "error", "torque")
 def write_plots(result: SimulationResult, out: Path, title: str) -> list[Path]:
     """Write tracking.png (q and q_ref), error.png (e) and torque.png (τ), one panel per joint.
 
+    Each panel's axis is labelled in its joint's units: rad and N·m for a revolute or continuous
+    joint, m and N for a prismatic one (``result.position_units``, ``result.effort_units``).
+
     Args:
         result: the run.
         out: an existing folder to write the figures to.
@@ -29,13 +35,25 @@ def write_plots(result: SimulationResult, out: Path, title: str) -> list[Path]:
     """
     from matplotlib.figure import Figure
 
-    angles = result.q_ref + result.e  # the measured angles, also for continuous joints
-    panels = {
-        "tracking": ("q [rad]", [(angles, "q"), (result.q_ref, "q_ref")]),
-        "error": ("e = q − q_ref [rad]", [(result.e, "e")]),
-        "torque": ("τ [N·m]", [(result.tau, "τ")]),
+    from pinarm.controllers.factory import kind_of
+    from pinarm.style import CONTROLLER_STYLES, PALETTE
+
+    kind = kind_of(result.controller)
+    color = CONTROLLER_STYLES[kind].color if kind else PALETTE["blue"]
+    looks: dict[str, dict[str, Any]] = {
+        "q": {"color": color},
+        "q_ref": {"color": PALETTE["black"], "ls": ":", "lw": 1.6},
+        "e": {"color": color},
+        "τ": {"color": color},
     }
     nv = result.e.shape[1]
+    position = result.position_units or ("rad",) * nv
+    effort = result.effort_units or ("N·m",) * nv
+    panels = {
+        "tracking": (lambda j: f"q [{position[j]}]", [(result.q, "q"), (result.q_ref, "q_ref")]),
+        "error": (lambda j: f"e = q − q_ref [{position[j]}]", [(result.e, "e")]),
+        "torque": (lambda j: f"τ [{effort[j]}]", [(result.tau, "τ")]),
+    }
     paths = []
     for name in FIGURES:
         ylabel, curves = panels[name]
@@ -43,11 +61,9 @@ def write_plots(result: SimulationResult, out: Path, title: str) -> list[Path]:
         axes = fig.subplots(nv, 1, sharex=True, squeeze=False)[:, 0]
         for j, ax in enumerate(axes):
             for data, label in curves:
-                ax.plot(
-                    result.t, data[:, j], label=label, lw=1.2, ls="--" if label == "q_ref" else "-"
-                )
+                ax.plot(result.t, data[:, j], label=label, **{"lw": 1.2, **looks[label]})
             ax.set_ylabel(
-                f"{result.joint_names[j] if j < len(result.joint_names) else j}\n{ylabel}",
+                f"{result.joint_names[j] if j < len(result.joint_names) else j}\n{ylabel(j)}",
                 fontsize=8,
             )
             ax.grid(alpha=0.3)

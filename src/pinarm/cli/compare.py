@@ -8,7 +8,7 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from pinarm.cli._shared import output_folder
+from pinarm.cli._shared import out_path, output_folder
 
 
 def add_compare(sub: Any) -> None:
@@ -30,12 +30,22 @@ def add_compare(sub: Any) -> None:
         "their defaults",
     )
     p.add_argument(
-        "--out", metavar="DIR", default="out/compare", help="output folder (default out/compare)"
+        "--out",
+        metavar="DIR",
+        type=out_path,
+        default="out/compare",
+        help="output folder (default out/compare)",
     )
     p.add_argument(
         "--no-animations",
         action="store_true",
         help="write no animation pages (overrides [output] animations of the config)",
+    )
+    p.add_argument(
+        "--table2-inversion",
+        action="store_true",
+        help="add a report section: the PID and SMC gains that come closest to the paper's "
+        "Table 2, found by a CMA-ES gain search (adds about a minute)",
     )
     p.set_defaults(run=run_compare)
 
@@ -45,14 +55,20 @@ def run_compare(args: argparse.Namespace) -> int:
     from pinarm import study
     from pinarm.study.paper import table2_text
     from pinarm.study.progress import TerminalProgress
+    from pinarm.study.real_plant import runs_of
 
     config = study.load_config(args.config) if args.config else study.default_config()
     if args.no_animations:
         config = replace(config, output=replace(config.output, animations=False))
     output_folder(Path(args.out))
-    progress = TerminalProgress(study.RUNS)
+    progress = TerminalProgress(study.RUNS + runs_of(config))
     results = study.run_study(config, progress=progress)
-    paths = study.write_outputs(results, args.out)
+    extra = []
+    if args.table2_inversion:
+        from pinarm.study.inversion import inversion_blocks, invert_table2
+
+        extra = inversion_blocks(invert_table2(results), results)
+    paths = study.write_outputs(results, args.out, extra=extra)
     t2 = study.table2(results)
     pages = [name for name in study.ANIMATIONS if name in paths]
     animations = f", animations: {', '.join(pages)}" if pages else ""

@@ -21,13 +21,18 @@ from pinarm.cli._shared import (
     add_gain_flags,
     add_task_flags,
     build_task,
-    check_per_joint,
     default_of,
+    explicit_gains,
     load,
+    option_default,
+    out_path,
     output_folder,
     parse_numbers,
     task_gains,
 )
+from pinarm.cli.config_file import add_config_flag, apply_config
+from pinarm.cli.plant import add_plant_flags, plant_options, plant_setup, verdict_lines
+from pinarm.cli.summary import number, print_outcome, print_table
 from pinarm.errors import ConfigurationError
 
 TRANSIENT = 1.0
@@ -42,7 +47,6 @@ def plain(text: str) -> str:
 
 def add(sub: Any) -> None:
     """Register ``pinarm simulate``."""
-    from pinarm.controllers import PID, SlidingMode
     from pinarm.controllers.sliding_mode import SWITCHING
     from pinarm.simulation import simulate
     from pinarm.simulation.simulate import INTEGRATOR_ALIASES, INTEGRATORS
@@ -94,24 +98,26 @@ def add(sub: Any) -> None:
     c = add_gain_flags(p)
     for name, what in (
         ("kp", "PID / CTC proportional"),
-        ("ki", "PID integral"),
+        ("ki", "PID integral; integral-smc K_i [1/s²]"),
         ("kd", "PID / CTC derivative"),
-        ("lam", "SMC Λ [1/s]"),
-        ("k", "SMC K [rad/s²]"),
-        ("phi", "SMC Φ [rad/s]"),
+        ("lam", "SMC / super-twisting / integral-smc Λ [1/s]"),
+        ("k", "SMC / integral-smc K [rad/s²]"),
+        ("phi", "SMC / integral-smc Φ [rad/s]"),
+        ("k1", "super-twisting k1 [(rad/s)^½/s]"),
+        ("k2", "super-twisting k2 [rad/s³]"),
     ):
         c.add_argument(f"--{name}", type=parse_numbers, default=None, help=what)
     c.add_argument(
         "--switching",
         choices=SWITCHING,
-        default=default_of(SlidingMode, "switching"),
-        help="SMC switching (default %(default)s)",
+        default=None,
+        help=f"SMC / integral-smc switching (default {option_default('switching')})",
     )
     c.add_argument(
         "--derivative",
         choices=("measurement", "error"),
-        default=default_of(PID, "derivative"),
-        help="PID damping term (default %(default)s)",
+        default=None,
+        help=f"PID damping term (default {option_default('derivative')})",
     )
     p.add_argument(
         "--torque-limit",
@@ -119,6 +125,8 @@ def add(sub: Any) -> None:
         metavar="N·m|urdf",
         help="clip |τ| per joint: numbers or 'urdf'",
     )
+    add_plant_flags(p)
+    add_config_flag(p)
     p.add_argument(
         "--payload",
         type=float,
@@ -134,22 +142,41 @@ def add(sub: Any) -> None:
     )
     p.add_argument(
         "--out",
-        type=Path,
+        type=out_path,
         default=Path("out/simulate"),
         help="output folder (default out/simulate)",
+    )
+    p.add_argument(
+        "--csv",
+        type=Path,
+        default=None,
+        metavar="PATH",
+        help="also write the time series (t, q, v, τ, references, e, s; units in the header) as CSV",
+    )
+    p.add_argument(
+        "--parquet",
+        type=Path,
+        default=None,
+        metavar="PATH",
+        help="the same as a Parquet file (needs pyarrow: pip install 'pinarm[parquet]')",
     )
     p.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
     """Run the experiment, write the plots and metrics.json, print a summary."""
+    from pinarm.cli.export import check_parquet, write_csv, write_parquet
     from pinarm.controllers.factory import make_controller
+    from pinarm.metrics import verdict
     from pinarm.metrics.of_run import experiment_metrics
     from pinarm.plots import write_plots
     from pinarm.references import Step
     from pinarm.simulation import simulate
 
+    args = apply_config(args)
     output_folder(args.out)
+    if args.parquet is not None:
+        check_parquet()
     model_arm = load(args)
     plant = model_arm.with_payload(args.payload) if args.payload else model_arm
     task = build_task(
@@ -166,15 +193,7 @@ def run(args: argparse.Namespace) -> int:
     )
     control_period = args.dt if args.control_dt is None else args.control_dt
     gains = task_gains(model_arm, args.controller, task, args, control_period)
-    given = []
-    for name in gains:
-        value = getattr(args, name, None)
-        if value is not None:
-            check_per_joint(model_arm, value, f"--{name}")
-            gains[name] = value
-            given.append(name)
-    extra = {"switching": args.switching} if args.controller == "smc" else {}
-    extra = {"derivative": args.derivative} if args.controller == "pid" else extra
+    given, extra = explicit_gains(model_arm, args.controller, gains, args)
     controller = make_controller(args.controller, model_arm, **gains, **extra)
     duration = task.duration
     transient = TRANSIENT if args.transient is None else args.transient
@@ -189,6 +208,7 @@ def run(args: argparse.Namespace) -> int:
             limit = parse_numbers(limit)
         except argparse.ArgumentTypeError as err:
             raise ConfigurationError(f"--torque-limit: {err}; or 'urdf'") from None
+    plant_kw = plant_options(args)
     result = simulate(
         plant,
         controller,
@@ -199,38 +219,47 @@ def run(args: argparse.Namespace) -> int:
         integrator=args.integrator,
         control_dt=args.control_dt,
         torque_limit=limit,
+        **plant_kw,
     )
     target = task.reference.target if isinstance(task.reference, Step) else None
     metrics = experiment_metrics(result, transient, start=task.start, step_target=target)
-    metrics["setup"] = {
-        "arm": model_arm.name,
-        "source": str(model_arm.urdf_path),
-        "gravity": args.gravity,
-        "payload": args.payload,
-        "controller": args.controller,
-        "controller_name": controller.name,
-        "gains": gains | extra,
-        "gain_rule": {"rule": args.gain_rule, "bandwidth": args.bandwidth, "given": given},
-        "reference": repr(task.reference),
-        "start": task.start.tolist(),
-        "duration": duration,
-        "dt": args.dt,
-        "control_dt": result.control_dt,
-        "integrator": result.integrator,
-        "torque_limit": limit,
-    }
+    metrics["setup"] = (
+        {
+            "arm": model_arm.name,
+            "source": str(model_arm.urdf_path),
+            "gravity": args.gravity,
+            "payload": args.payload,
+            "controller": args.controller,
+            "controller_name": controller.name,
+            "gains": gains | extra,
+            "gain_rule": {"rule": args.gain_rule, "bandwidth": args.bandwidth, "given": given},
+            "reference": repr(task.reference),
+            "start": task.start.tolist(),
+            "duration": duration,
+            "dt": args.dt,
+            "control_dt": result.control_dt,
+            "integrator": result.integrator,
+            "torque_limit": limit,
+        }
+        | plant_setup(plant_kw)
+        | {"config": None if args.config is None else str(args.config)}
+    )
+    metrics["verdict"] = verdict(result).as_dict()
     with open(args.out / "metrics.json", "w", encoding="utf-8") as fh:
         json.dump(metrics, fh, indent=2, allow_nan=False)
     write_plots(result, args.out, f"{model_arm.name}: {controller.name}, {args.reference}")
     print_summary(result, metrics, args.out)
+    if args.csv is not None:
+        print(f"  wrote {write_csv(result, plant, args.csv)}")
+    if args.parquet is not None:
+        print(f"  wrote {write_parquet(result, plant, args.parquet)}")
     return 0 if result.success else 1
 
 
 def print_summary(result: Any, metrics: dict[str, Any], out: Path) -> None:
-    """The console summary: the outcome and the gain rule, then per joint the gains used, RMS e,
-    max |e| and peak |τ|."""
-    status = "ok" if result.success else "FAILED"
-    print(f"{result.controller}: {status} — {result.message}")
+    """The console summary: the verdict and the gain rule, the gains used per joint, then what
+    happened per joint (:func:`pinarm.cli.summary.print_outcome`)."""
+    print("\n".join(verdict_lines(result)))
     setup = metrics["setup"]
     rule = setup["gain_rule"]
     given = f"; given: {', '.join(rule['given'])}" if rule["given"] else ""
@@ -238,16 +267,7 @@ def print_summary(result: Any, metrics: dict[str, Any], out: Path) -> None:
     names = metrics["joints"]
     gains = {k: v for k, v in setup["gains"].items() if not isinstance(v, str)}
     columns = {k: v if isinstance(v, list) else [v] * len(names) for k, v in gains.items()}
-    track, torque = metrics["tracking"] or {}, metrics["torque"]
-    columns["RMS e [rad]"] = track.get("rms", [None] * len(names))
-    columns["max |e| [rad]"] = track.get("max", [None] * len(names))
-    columns["peak |τ| [N·m]"] = torque["peak"] or [None] * len(names)
-    w = max(5, *(len(n) for n in names)) if names else 5
-    widths = [max(11, len(head) + 2) for head in columns]
-    rows = [("joint", list(columns))]
-    for j, name in enumerate(names):
-        rows.append((name, ["-" if c[j] is None else f"{c[j]:.4g}" for c in columns.values()]))
-    for first, cells in rows:
-        right = "".join(f"{x:>{c}}" for x, c in zip(cells, widths, strict=True))
-        print(f"  {first:<{w}}{right}")
+    if columns:
+        print_table(names, {k: [number(x) for x in v] for k, v in columns.items()})
+    print_outcome(metrics)
     print(f"  wrote {out}/metrics.json, tracking.png, error.png, torque.png")

@@ -1,6 +1,20 @@
-"""The closed-loop simulator: :func:`simulate` and its :class:`SimulationResult`."""
+"""The closed-loop simulator: :func:`simulate` and its :class:`SimulationResult`, the plant's
+:class:`Friction` and :class:`Sensor`; B rollouts at once with :func:`simulate_batch` and its
+:class:`BatchResult`."""
 
+from pinarm.simulation.batch import simulate_batch
+from pinarm.simulation.batch_result import BatchResult
+from pinarm.simulation.plant import Event, Friction
 from pinarm.simulation.result import SimulationResult
+from pinarm.simulation.sensing import Sensor
 from pinarm.simulation.simulate import simulate
 
-__all__ = ["SimulationResult", "simulate"]
+__all__ = [
+    "BatchResult",
+    "Event",
+    "Friction",
+    "Sensor",
+    "SimulationResult",
+    "simulate",
+    "simulate_batch",
+]
