@@ -109,10 +109,6 @@ class Recording:
 
 
 def inline(recording: Recording, element: str) -> dict[str, str]:
-    """A display bundle: ``element`` (an iframe holding the page) as HTML, one line as text."""
-    names = ", ".join(entry.label for entry in recording.legend)
-    text = (
-        f"<pinarm recording {recording.title!r}: {recording.duration:.2f} s, "
-        f"{recording.frames} frames at {recording.fps:g} fps, {names}>"
-    )
-    return {"text/html": element, "text/plain": text}
+    """A display bundle: ``element`` (an iframe holding the page) as HTML, the recording's
+    one-line ``repr`` as text."""
+    return {"text/html": element, "text/plain": repr(recording)}
