@@ -257,7 +257,8 @@ def task_gains(
             check_per_joint(arm, value, flag)
         if min(value if isinstance(value, list) else [value]) < 0:
             raise ConfigurationError(f"{flag}: must be >= 0, got {value}")
-    positive_time(args.dt, "--dt")  # a bad --dt is named as such, not as the control period
+    if getattr(args, "dt", None) is not None:  # pinarm animate has no --dt
+        positive_time(args.dt, "--dt")  # a bad --dt is named as such, not as the control period
     if not 0 < control_period <= task.duration:  # the design rules would overflow
         raise ConfigurationError(
             f"--control-dt: must be > 0 s and at most the run's duration {task.duration:g} s, "
