@@ -1,14 +1,16 @@
 """pinarm: a robot arm's rigid-body dynamics to load, check, control, measure and watch."""
 
-from pinarm import metrics
+from pinarm import design, metrics
 from pinarm._version import __version__ as __version__
 from pinarm.arm import Arm, load_arm, robot_names
 from pinarm.controllers import (
     PID,
+    AdaptiveSMC,
     ComputedTorquePD,
     Controller,
     FunctionController,
     IntegralSMC,
+    OperationalSpaceController,
     SlidingMode,
     SuperTwistingSMC,
     ZeroTorque,
@@ -28,6 +30,7 @@ from pinarm.errors import (
     URDFWarning,
 )
 from pinarm.references import (
+    CartesianPickAndPlace,
     FunctionReference,
     PickAndPlace,
     Quintic,
@@ -45,8 +48,9 @@ from pinarm.simulation import (
     simulate_batch,
 )
 
-_LAZY = ("analytic", "study", "viz")
-"""Subpackages imported on first use (``pinarm.viz`` loads meshcat, ``pinarm.study`` matplotlib)."""
+_LAZY = ("analytic", "study", "sweep", "viz")
+"""Subpackages imported on first use (``pinarm.viz`` loads meshcat, ``pinarm.study`` matplotlib;
+``pinarm.sweep`` is also callable: ``pinarm.sweep(...)`` is :func:`pinarm.sweep.sweep`)."""
 
 
 def __getattr__(name: str) -> object:
@@ -58,8 +62,10 @@ def __getattr__(name: str) -> object:
 
 
 __all__ = [  # noqa: RUF022 (plain sorted(), as tests/test_smoke.py checks)
+    "AdaptiveSMC",
     "Arm",
     "BatchResult",
+    "CartesianPickAndPlace",
     "ComputedTorquePD",
     "ConfigurationError",
     "Controller",
@@ -71,6 +77,7 @@ __all__ = [  # noqa: RUF022 (plain sorted(), as tests/test_smoke.py checks)
     "MeshLoadWarning",
     "MeshNotFoundWarning",
     "NonFiniteError",
+    "OperationalSpaceController",
     "PID",
     "PhysicsWarning",
     "PickAndPlace",
@@ -90,9 +97,11 @@ __all__ = [  # noqa: RUF022 (plain sorted(), as tests/test_smoke.py checks)
     "URDFWarning",
     "UnknownRobotError",
     "ZeroTorque",
+    "design",
     "load_arm",
     "metrics",
     "robot_names",
     "simulate",
     "simulate_batch",
+    "sweep",
 ]

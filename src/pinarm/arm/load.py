@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import warnings
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -12,15 +13,16 @@ import pinocchio as pin
 from lxml import etree
 
 from pinarm.arm.arm import Arm
-from pinarm.arm.guard import MAX_GRAVITY, audit_model, check_file
+from pinarm.arm.guard import MAX_GRAVITY, audit_model, check_file, check_source
 from pinarm.arm.lock import Locked, locked_positions, reduce
 from pinarm.arm.meshes import drop_meshes_coal_rejects, drop_unloadable_meshes, resolve_meshes
+from pinarm.arm.mimic import Mimic, lock_followers, mimic_joints
 from pinarm.arm.native import call_parser, check_mass_matrix
 from pinarm.arm.packages import PackageMap, ancestors, ros_package_path
 from pinarm.arm.robots import ROBOTS, default_urdf, example_robot_data_share, registry_path
 from pinarm.arm.urdf import URDFDocument, parse_urdf
 from pinarm.arm.xacro_expand import expand_xacro, is_xacro
-from pinarm.errors import ConfigurationError, URDFError
+from pinarm.errors import ConfigurationError, URDFError, URDFWarning
 
 PathLike = str | os.PathLike[str]
 
@@ -106,21 +108,53 @@ def arm_from_document(
     """Build an :class:`Arm` from a parsed, checked URDF (see :func:`pinarm.arm.parse_urdf`);
     ``locked`` as :func:`load_arm`'s."""
     xml = doc.to_string()
-    model = call_parser(
-        doc.path, "build the model", lambda: pin.buildModelFromXML(xml), strict=doc.strict
-    )
+
+    def build_model(mimic: bool) -> pin.Model:
+        model = call_parser(
+            doc.path,
+            "build the model",
+            lambda: pin.buildModelFromXML(xml, mimic=mimic),
+            strict=doc.strict,
+        )
+        model.name = doc.name
+        _remove_limits(model, doc.unlimited)
+        model.gravity.linear = np.array([0.0, 0.0, -gravity])
+        check_mass_matrix(model, doc.path)
+        return model
+
+    model = build_model(False)
     audit_model(model, doc)
-    model.name = doc.name
-    _remove_limits(model, doc.unlimited)
-    model.gravity.linear = np.array([0.0, 0.0, -gravity])
-    check_mass_matrix(model, doc.path)
-    full, lock = model, locked_positions(locked)
+    full, lock, mimics = model, locked_positions(locked), mimic_joints(doc.root)
+    mimic = None
     lock_ids: list[int] = []
     lock_q = None
+    base = full  # the model that locking reduces, and its geometry with it
+    if (
+        lock
+        and mimics
+        and not any(n in lock or leader in lock for n, (leader, *_) in mimics.items())
+    ):
+        base = build_model(True)  # the mimic pairs stay free: reduce the mimic model
+        model, lock_ids, lock_q = reduce(base, lock)
+        mimic = Mimic.build(model, reduce(full, lock)[0], mimics)
+    elif lock:  # a mimic pair touched by the lock: reduce the full model, lock followers too
+        model, lock_ids, lock_q = reduce(full, lock_followers(lock, mimics, doc.path))
     if lock:
-        model, lock_ids, lock_q = reduce(full, lock)
         model.name = doc.name
         check_mass_matrix(model, doc.path)
+    elif mimics:
+        try:
+            model = build_model(True)
+        except URDFError as err:  # e.g. a mimic joint before its leader in the tree
+            warnings.warn(
+                f"{doc.path}: its mimic joints are not honoured (they move as independent "
+                f"joints): {err.problem}",
+                URDFWarning,
+                stacklevel=3,
+            )
+        else:
+            mimic = Mimic.build(model, full, mimics)
+
     if ee_frame is not None and not any(f.name == ee_frame for f in model.frames):
         ee_frame = None
     return Arm(
@@ -133,13 +167,15 @@ def arm_from_document(
             doc.path,
             [str(d) for d in package_dirs],
             strict=doc.strict,
-            full=full if lock else None,
+            full=base if lock else None,
             lock_ids=lock_ids,
             lock_q=lock_q,
         ),
         link_masses=doc.link_masses,
         joint_axes=doc.joint_axes(),
         armature=doc.joint_armature(),
+        mimic=mimic,
+        mimic_joints=mimics,
     )
 
 
@@ -241,6 +277,7 @@ def _resolve_source(source: PathLike | None) -> tuple[Path, str | None, tuple[st
             "source is empty: give a path to a URDF file, a robot name, or None for the paper's arm"
         )
     path = Path(text).expanduser()
+    check_source(path)
     if path.is_file():
         return path.resolve(), None, ()
     if path.is_dir():

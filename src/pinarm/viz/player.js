@@ -45,11 +45,19 @@
       if (kind === "f32") return new Float32Array(unshuffle(off, count, 4));
       if (kind === "q16") {
         var u = new Uint16Array(unshuffle(off, count, 2)), size = ref[3], lo = ref[4], st = ref[5];
-        var out = new Float32Array(count);
-        for (var i = 0; i < count; i++) { var c = i % size; out[i] = lo[c] + st[c] * u[i]; }
+        var out = new Float32Array(count), acc = [0, 0, 0, 0];
+        for (var i = 0; i < count; i++) {
+          var c = i % size;
+          acc[c] = (acc[c] + u[i]) & 0xffff;
+          out[i] = lo[c] + st[c] * acc[c];
+        }
         return out;
       }
-      if (kind === "u16") return new TYPES[ref[3]](new Uint16Array(unshuffle(off, count, 2)));
+      if (kind === "u16") {
+        var d = new Uint16Array(unshuffle(off, count, 2)), ints = new TYPES[ref[3]](count), a = 0;
+        for (var j = 0; j < count; j++) { a = (a + d[j]) & 0xffff; ints[j] = a; }
+        return ints;
+      }
       if (ref[3] === "bytes") return bin.slice(off, off + count);
       var T = TYPES[ref[3]];
       return new T(bin.slice(off, off + count * T.BYTES_PER_ELEMENT).buffer);
@@ -128,14 +136,15 @@
   function makePlayer(viewer, cfg) {
     var c = cfg.clock, fps = c.fps, speed = c.speed, t0 = c.t0;
     var duration = (c.frames - 1) / fps;  // display seconds at the recorded speed
-    var st = { tau: 0, playing: false, rate: 1, loop: false, whole: false, last: null };
+    var st = { tau: 0, playing: false, rate: 1, loop: false, whole: false, last: 0 };
     var $ = function (id) { return document.getElementById(id); };
     var ui = {
       play: $("pinarm-play"), slider: $("pinarm-slider"), clock: $("pinarm-clock"),
       rate: $("pinarm-rate"), loop: $("pinarm-loop"), whole: $("pinarm-whole")
     };
-    viewer.animator.play();
+    viewer.animator.play();  // activates the clips; the page's clock drives them from here
     viewer.animator.pause();
+    viewer.animator.folder.domElement.style.display = "none";  // meshcat's own player: not in sync
     var paths = cfg.paths.map(function (p) {
       var o = viewer.scene_tree.find(p).object;
       return o && o.geometry ? o : null;
@@ -155,38 +164,42 @@
       if (panel) panel.cursor(t);
       viewer.set_dirty();
     }
+    function advance(now) {  // move the clock on to the wall time `now` [ms] while playing
+      var tau = st.tau + (now - st.last) / 1000 * st.rate;
+      st.last = now;
+      if (tau >= duration) {
+        if (st.loop && duration > 0) tau = tau % duration;
+        else { show(duration); setPlaying(false); return; }
+      }
+      show(tau);
+    }
     function setPlaying(on) {
+      if (st.playing && !on) { st.playing = false; advance(performance.now()); }
       if (on && st.tau >= duration - 1e-9) show(0);
       st.playing = on;
-      st.last = null;
+      st.last = performance.now();
       ui.play.textContent = on ? "\u275a\u275a" : "\u25b6";
       ui.play.setAttribute("aria-label", on ? "pause" : "play");
       document.body.setAttribute("data-pinarm-playing", on ? "1" : "0");
+    }
+    function setRate(r) {
+      if (st.playing) advance(performance.now());
+      st.rate = Number(r);
     }
     function play() { setPlaying(true); }
     function pause() { setPlaying(false); }
     function seekSim(t) { pause(); show((t - t0) / speed); }
     function tick(now) {
-      if (st.playing) {
-        if (st.last !== null) {
-          var tau = st.tau + (now - st.last) / 1000 * st.rate;
-          if (tau >= duration) {
-            if (st.loop && duration > 0) tau = tau % duration;
-            else { tau = duration; setPlaying(false); }
-          }
-          show(tau);
-        }
-        st.last = now;
-      }
+      if (st.playing) advance(Math.max(now, st.last));
       requestAnimationFrame(tick);
     }
     ui.play.addEventListener("click", function () { setPlaying(!st.playing); });
     ui.slider.addEventListener("input", function () { pause(); show(Number(ui.slider.value)); });
-    ui.rate.addEventListener("change", function () { st.rate = Number(ui.rate.value); st.last = null; });
+    ui.rate.addEventListener("change", function () { setRate(ui.rate.value); });
     ui.loop.addEventListener("change", function () { st.loop = ui.loop.checked; });
     ui.whole.addEventListener("change", function () { st.whole = ui.whole.checked; show(st.tau); });
     document.addEventListener("keydown", function (e) {
-      if (e.target && e.target.tagName === "INPUT" && e.target.type !== "checkbox") return;
+      if (e.target !== document.body && e.target.tagName !== "CANVAS") return;  // a control has it
       if (e.key === " ") { e.preventDefault(); setPlaying(!st.playing); }
       else if (e.key === "ArrowRight") { pause(); show(st.tau + 1 / fps); }
       else if (e.key === "ArrowLeft") { pause(); show(st.tau - 1 / fps); }
@@ -206,7 +219,7 @@
     api.play = play;
     api.pause = pause;
     api.seek = function (t) { seekSim(Number(t)); return nextFrame(); };
-    api.setRate = function (r) { st.rate = Number(r); ui.rate.value = String(r); st.last = null; };
+    api.setRate = function (r) { setRate(r); ui.rate.value = String(r); };
     api.setLoop = function (on) { st.loop = !!on; ui.loop.checked = st.loop; };
     api.setWholePath = function (on) { st.whole = !!on; ui.whole.checked = st.whole; show(st.tau); };
     api.layout = function (o) {
@@ -215,7 +228,7 @@
         var el = $(shown[k]);
         if (el) el.style.display = o[k] ? "" : "none";
       });
-      document.body.classList.toggle("no-panel", !panel || (o && o.panel === false));
+      if (o && "panel" in o) document.body.classList.toggle("no-panel", !panel || !o.panel);
       viewer.set_3d_pane_size();
       if (panel) panel.draw();
       show(st.tau);
@@ -292,12 +305,12 @@
       g.strokeStyle = "#ddd";
       g.lineWidth = 1;
       g.setLineDash([]);
-      ticks(plot.lo, plot.hi, 3).forEach(function (v) {
+      ticks(plot.lo, plot.hi, Math.max(2, Math.min(6, Math.floor((h - m.t - m.b) / 22)))).forEach(function (v) {
         g.beginPath(); g.moveTo(m.l, Y(v)); g.lineTo(w - m.r, Y(v)); g.stroke();
         g.textAlign = "right"; g.textBaseline = "middle";
         g.fillText(fmt(v), m.l - 4, Y(v));
       });
-      ticks(data.t0, data.t1, 5).forEach(function (t) {
+      ticks(data.t0, data.t1, Math.max(2, Math.min(10, Math.floor((w - m.l - m.r) / 40)))).forEach(function (t) {
         g.textAlign = "center"; g.textBaseline = "top";
         g.fillText(fmt(t), X(t), h - m.b + 3);
       });
@@ -329,7 +342,7 @@
     if (!(span > 0)) return [lo];
     var step = Math.pow(10, Math.floor(Math.log10(span / n)));
     var err = span / n / step;
-    step *= err >= 5 ? 5 : err >= 2 ? 2 : 1;
+    step *= err > 5 ? 10 : err > 2 ? 5 : err > 1 ? 2 : 1;  // the smallest round step ≥ span / n
     var out = [];
     for (var v = Math.ceil(lo / step) * step; v <= hi + 1e-9 * span; v += step) out.push(Math.abs(v) < 1e-12 * span ? 0 : v);
     return out;
