@@ -59,7 +59,7 @@ def test_video_has_the_frame_count_and_duration_and_the_arm_moves(
     and from each frame to the next while the arm swings up."""
     imageio_ffmpeg = pytest.importorskip("imageio_ffmpeg")
     pytest.importorskip("playwright")
-    path = moving.save_video(tmp_path / f"sub/run{suffix}", fps=FPS, size=SIZE)
+    path = moving.save_video(tmp_path / f"sub/run{suffix}", fps=FPS, size=SIZE, panel=False)
     assert path == tmp_path / f"sub/run{suffix}" and path.stat().st_size > 1000
     n = round(moving.duration * FPS) + 1
     count, secs = imageio_ffmpeg.count_frames_and_secs(str(path))
@@ -82,12 +82,27 @@ def test_a_still_arm_films_the_same_scene_in_every_frame(tmp_path: Path) -> None
     arm = pinarm.load_arm()
     t = np.linspace(0.0, 0.5, 6)
     rec = viz.record(arm, t, np.tile([0.3, -0.6], (t.size, 1)))
-    frames = read_frames(rec.save_video(tmp_path / "still.mp4", fps=FPS, size=SIZE))
+    frames = read_frames(rec.save_video(tmp_path / "still.mp4", fps=FPS, size=SIZE, panel=False))
     assert len(frames) == 6
     lower = slice(SIZE[1] // 2, None)
     for frame in frames[1:]:
         changed = np.abs(frame[lower] - frames[0][lower]).max(axis=2) > 60  # H.264 noise is less
         assert changed.sum() == 0
+
+
+@needs_browser
+def test_the_plot_panel_is_filmed_beside_the_arm(moving: viz.Recording, tmp_path: Path) -> None:
+    """With the panel (the default) the right part of a frame is the plots, whose cursor moves
+    from frame to frame; without it the frame is the 3-D view alone, another picture."""
+    pytest.importorskip("imageio_ffmpeg")
+    pytest.importorskip("playwright")
+    size = (640, 360)
+    with_panel = read_frames(moving.save_video(tmp_path / "p.mp4", fps=FPS, size=size))
+    alone = read_frames(moving.save_video(tmp_path / "a.mp4", fps=FPS, size=size, panel=False))
+    right = (slice(None), slice(int(0.75 * size[0]), None))  # the plots (the arm is left of them)
+    assert np.abs(with_panel[0] - alone[0]).max(axis=2).mean() > 5
+    moved = np.abs(with_panel[0][right] - with_panel[5][right]).max(axis=2) > 60
+    assert moved.sum() > 20  # the cursor
 
 
 def test_unknown_suffix_and_bad_size_are_configuration_errors(moving: viz.Recording) -> None:

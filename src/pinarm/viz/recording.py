@@ -83,12 +83,14 @@ class Recording:
         path: str | os.PathLike[str],
         fps: float = 30.0,
         size: tuple[int, int] = (1280, 720),
+        *,
+        panel: bool = True,
     ) -> Path:
         """Film the page in headless Chromium and write ``path`` (.mp4, .webm or .gif); see
         :func:`pinarm.viz.video.save_video` (needs ``pip install 'pinarm[video]'`` and chromium)."""
         from pinarm.viz.video import save_video
 
-        return save_video(self, path, fps=fps, size=size)
+        return save_video(self, path, fps=fps, size=size, panel=panel)
 
     def __repr__(self) -> str:
         arms = ", ".join(entry.label for entry in self.legend)

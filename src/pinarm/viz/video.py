@@ -86,7 +86,7 @@ _SEEK = """(t) => {
 """Show display time t [s] (simulation time t0 + speed · t, through the page's
 ``window.pinarm.seek``) and resolve once that frame has been drawn."""
 
-_CAPTURE = """() => {
+_CAPTURE = """(panel) => {
   const p = window.pinarm;
   if (p && typeof p.pause === "function") p.pause();
   if (viewer.gui) viewer.gui.domElement.style.display = "none";
@@ -98,7 +98,7 @@ _CAPTURE = """() => {
     row.appendChild(clock);
     legend.insertBefore(row, legend.children[1] || null);
   }
-  if (p && typeof p.layout === "function") return p.layout({controls: false});
+  if (p && typeof p.layout === "function") return p.layout({controls: false, panel: panel});
   return null;
 }"""
 """Hide what only a person with a mouse needs (the playback controls, meshcat's menu); the 3-D
@@ -118,6 +118,7 @@ def save_video(
     fps: float = 30.0,
     size: Sequence[int] = (1280, 720),
     progress: Callable[[int, int], None] | None = None,
+    panel: bool = True,
 ) -> Path:
     """Film ``recording``'s page in headless Chromium and encode the frames to ``path``.
 
@@ -128,6 +129,8 @@ def save_video(
         fps: frames per second of the video (independent of the recording's).
         size: (width, height) of the video [pixels], even numbers from 64 to 3840.
         progress: called with (frames done, frames in all) after each frame.
+        panel: show the page's plot panel (its cursor follows the time) beside the 3-D view;
+            ``False`` films the 3-D view alone, across the whole frame.
 
     Returns:
         The path written.
@@ -164,7 +167,7 @@ def save_video(
         )
         writer.send(None)
         try:
-            for k, frame in enumerate(_film(launch, page_path, times, width, height)):
+            for k, frame in enumerate(_film(launch, page_path, times, width, height, panel)):
                 writer.send(frame.tobytes())
                 if progress is not None:
                     progress(k + 1, len(times))
@@ -283,7 +286,12 @@ def _launcher() -> Callable[[int, int], Any]:
 
 
 def _film(
-    launch: Callable[[int, int], Any], page_path: Path, times: np.ndarray, width: int, height: int
+    launch: Callable[[int, int], Any],
+    page_path: Path,
+    times: np.ndarray,
+    width: int,
+    height: int,
+    panel: bool,
 ) -> Iterator[np.ndarray]:
     """Open the page, wait until it is ready, and yield an RGB frame (height, width, 3) per time."""
     from PIL import Image
@@ -291,7 +299,7 @@ def _film(
     with launch(width, height) as page:
         page.goto(page_path.as_uri())
         page.wait_for_function("window.pinarm && window.pinarm.ready", timeout=120_000)
-        page.evaluate(_CAPTURE)
+        page.evaluate(_CAPTURE, bool(panel))
         for t in times:
             page.evaluate(_SEEK, float(t))
             shot = Image.open(io.BytesIO(page.screenshot(type="png"))).convert("RGB")
