@@ -116,6 +116,7 @@ def arm_from_document(
             lambda: pin.buildModelFromXML(xml, mimic=mimic),
             strict=doc.strict,
         )
+        audit_model(model, doc)
         model.name = doc.name
         _remove_limits(model, doc.unlimited)
         model.gravity.linear = np.array([0.0, 0.0, -gravity])
@@ -123,7 +124,6 @@ def arm_from_document(
         return model
 
     model = build_model(False)
-    audit_model(model, doc)
     full, lock, mimics = model, locked_positions(locked), mimic_joints(doc.root)
     mimic = None
     lock_ids: list[int] = []
@@ -154,7 +154,6 @@ def arm_from_document(
             )
         else:
             mimic = Mimic.build(model, full, mimics)
-
     if ee_frame is not None and not any(f.name == ee_frame for f in model.frames):
         ee_frame = None
     return Arm(

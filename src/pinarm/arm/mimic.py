@@ -11,10 +11,10 @@ the full model (``mimic=False``) at the matching full state.
 
 from __future__ import annotations
 
+import functools
 import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
-from functools import partial
 from typing import Any
 
 import numpy as np
@@ -68,13 +68,11 @@ def lock_followers(
     return out
 
 
-def forward_dynamics(
-    model: pin.Model, convention: pin.Convention | None = None
-) -> Callable[..., Any]:
+def forward_dynamics(model: pin.Model, convention: Any = None) -> Callable[..., Any]:
     """``aba(model, data, q, v, tau)`` for ``model``: Pinocchio's ABA (in ``convention`` when
     given), or for a model with mimic joints M(q)⁻¹ (τ − h(q, v)) from CRBA and RNEA."""
     if not has_mimic(model):
-        return pin.aba if convention is None else partial(pin.aba, convention=convention)
+        return pin.aba if convention is None else functools.partial(pin.aba, convention=convention)
 
     def aba(m: pin.Model, data: pin.Data, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> Any:
         M = pin.crba(m, data, q)
@@ -142,6 +140,17 @@ class Mimic:
         data = self.full.createData()
         return float(pin.computePotentialEnergy(self.full, data, self.full_configuration(q)))
 
+    def mimic_model(self, mimics: dict[str, tuple[str, float, float]]) -> pin.Model:
+        """The model with mimic joints, rebuilt from :attr:`full` (Pinocchio 4.1 cannot unpickle
+        a model with mimic joints: its crba then crashes)."""
+        model = self.full
+        for name, (leader, r, offset) in mimics.items():
+            if model.existJointName(name) and model.existJointName(leader):
+                model = pin.transformJointIntoMimic(
+                    model, model.getJointId(leader), model.getJointId(name), r, offset
+                )
+        return model
+
     def with_inertias(self, model: pin.Model) -> Mimic:
         """This map for a variant of the model (payload, scaled masses): its inertias copied."""
         full = pin.Model(self.full)
@@ -149,46 +158,3 @@ class Mimic:
             if i > 0:
                 full.inertias[full.getJointId(name)] = model.inertias[i]
         return Mimic(full, self.G, self.followers, self.copies)
-
-
-MODEL_VECTORS = (
-    "gravity",
-    "lowerPositionLimit",
-    "upperPositionLimit",
-    "effortLimit",
-    "velocityLimit",
-    "armature",
-    "friction",
-    "damping",
-    "rotorInertia",
-    "rotorGearRatio",
-)
-"""The model attributes that :func:`model_state` keeps besides the inertias."""
-
-
-def model_state(model: pin.Model) -> dict[str, Any]:
-    """What a mimic model needs to be rebuilt by :func:`rebuild_model`: Pinocchio 4.1 pickles a
-    model with mimic joints, but the unpickled model crashes the process in CRBA (its mimic
-    joints lose their leaders), so the model is sent as these parts instead."""
-    parts: dict[str, Any] = {n: getattr(model, n).copy() for n in MODEL_VECTORS}
-    parts["inertias"] = [pin.Inertia(i) for i in model.inertias]
-    parts["name"] = str(model.name)
-    return parts
-
-
-def rebuild_model(
-    full: pin.Model, mimics: dict[str, tuple[str, float, float]], parts: dict[str, Any]
-) -> pin.Model:
-    """The mimic model of ``full`` (every joint independent) with the ``mimics`` pairs joined by
-    ``pin.transformJointIntoMimic``, and the inertias and vectors of :func:`model_state`."""
-    model = full.copy()
-    for name, (leader, r, offset) in mimics.items():
-        model = pin.transformJointIntoMimic(
-            model, model.getJointId(leader), model.getJointId(name), r, offset
-        )
-    for i, inertia in enumerate(parts["inertias"]):
-        model.inertias[i] = inertia
-    for n in MODEL_VECTORS:
-        setattr(model, n, parts[n])
-    model.name = parts["name"]
-    return model
