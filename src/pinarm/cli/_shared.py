@@ -261,7 +261,8 @@ def task_gains(
             check_per_joint(arm, value, flag)
         if min(value if isinstance(value, list) else [value]) < 0:
             raise ConfigurationError(f"{flag}: must be >= 0, got {value}")
-    positive_time(args.dt, "--dt")  # a bad --dt is named as such, not as the control period
+    if hasattr(args, "dt"):  # animate has no --dt
+        positive_time(args.dt, "--dt")  # a bad --dt is named as such, not as the control period
     if control_period > task.duration:  # the design rules would overflow (simulate checks > 0)
         raise ConfigurationError(
             f"--control-dt: must be at most the run's duration {task.duration:g} s, "
