@@ -5,10 +5,11 @@ killing the process with no message) and its ``Data`` grows like nv³ (measured 
 ``benchmarks/fuzz_urdf.py --data-memory``: 6 MiB at nv = 50, 37 MiB at 100, 115 MiB at 150,
 264 MiB at 200; 856 MiB at 300). :func:`check_document` therefore counts the links, the joints,
 the moving joints and the depth of the tree — with loops, no recursion, in linear time — and
-refuses a file beyond :data:`limits` before any C++ code runs. The limits are stated here and adjustable::
+refuses a file beyond :data:`limits` before any C++ code runs. The limits are stated here and
+adjustable::
 
     import pinarm.arm
-    pinarm.arm.limits.max_nv = 200   # accept bigger arms (each Data then takes ~260 MiB)
+    pinarm.arm.limits.max_nv = 300   # accept bigger arms (each Data then takes ~860 MiB)
 
 :func:`check_document` also refuses names Pinocchio reserves (:data:`RESERVED_NAMES`): a fixed joint
 named ``universe`` makes Pinocchio drop its child link's inertia without a word. After the model is
