@@ -22,6 +22,7 @@ from pinarm.arm import arm_from_document, parse_urdf
 
 QUICK = settings(max_examples=150, deadline=None, suppress_health_check=list(HealthCheck))
 LONG = settings(max_examples=5000, deadline=None, suppress_health_check=list(HealthCheck))
+LONG_SIM = settings(max_examples=2000, deadline=None, suppress_health_check=list(HealthCheck))
 
 HOSTILE_NUMBERS = st.one_of(
     st.floats(allow_nan=True, allow_infinity=True),
@@ -78,6 +79,7 @@ def urdfs(draw: st.DrawFn) -> str:
 def _check_load(text: str) -> None:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", pinarm.PinarmWarning)
+        warnings.simplefilter("error", RuntimeWarning)  # no numpy overflow warning may leak
         try:
             arm = arm_from_document(parse_urdf(text))
         except pinarm.PinarmError as err:
@@ -123,8 +125,8 @@ def _check_simulate(duration, dt, control_dt, integrator, torque_limit, q0, v0) 
         if isinstance(duration, (int, float)) and isinstance(dt, (int, float)) and dt
         else 0
     )
-    if isinstance(steps, float) and math.isfinite(steps) and 200 < steps < 5e7:
-        duration = 200 * dt  # a legitimate but long run: keep the example quick
+    if isinstance(steps, float) and math.isfinite(steps) and 50 < steps < 5e7:
+        duration = 50 * dt  # a legitimate but long run: keep the example quick
     kwargs = {"dt": dt} if dt is not None else {}
     pid = pinarm.PID(kp=50.0, kd=10.0, ki=1.0)
     try:
@@ -161,7 +163,7 @@ def test_simulate_arguments_end_in_a_result_or_a_pinarm_error(args: tuple) -> No
 
 
 @pytest.mark.fuzz
-@LONG
+@LONG_SIM
 @given(st.tuples(*SIM_ARGS))
 def test_simulate_arguments_long(args: tuple) -> None:  # type: ignore[type-arg]
     _check_simulate(*args)

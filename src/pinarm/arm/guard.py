@@ -27,6 +27,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Protocol
 
+import numpy as np
+import numpy.typing as npt
 import pinocchio as pin
 from lxml import etree
 
@@ -66,6 +68,12 @@ RESERVED_NAMES = ("universe",)
 """Names Pinocchio gives its world joint and frame. A fixed joint of that name loses its child's
 inertia; a moving joint or a link of that name is confused with the world by name lookups.
 (``root_joint`` is reserved only when a root joint is added, which pinarm never does.)"""
+
+
+def norm(x: npt.ArrayLike) -> float:
+    """The Euclidean norm of numbers read from a file, ``inf`` (no numpy warning) if it overflows."""
+    with np.errstate(over="ignore"):
+        return float(np.linalg.norm(x))
 
 
 def check_source(path: Path) -> None:

@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 from lxml import etree
 
-from pinarm.arm.guard import check_document
+from pinarm.arm.guard import check_document, norm
 from pinarm.arm.urdf_attributes import check_values, floats, number, unique_name
 from pinarm.arm.urdf_lenient import Report, attach_world, stray_materials, xml_declarations
 from pinarm.arm.urdf_tree import MOVABLE, check_tree
@@ -184,7 +184,7 @@ def _child_joint_reach(root: etree._Element) -> dict[str, float]:
             continue  # reported by check_tree
         if parent is not None and len(xyz) == 3 and np.isfinite(xyz).all():
             name = parent.get("link") or ""
-            reach[name] = max(reach.get(name, 0.0), float(np.linalg.norm(xyz)))
+            reach[name] = max(reach.get(name, 0.0), norm(xyz))
     return reach
 
 
@@ -213,7 +213,7 @@ def _check_inertial(
     inertia = np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
     origin = inertial.find("origin")
     raw = origin.get("xyz") if origin is not None else None
-    com = float(np.linalg.norm(floats(raw, 3, path, where, "origin xyz"))) if raw else 0.0
+    com = norm(floats(raw, 3, path, where, "origin xyz")) if raw else 0.0
     return mass, np.linalg.eigvalsh(inertia), com
 
 

@@ -8,9 +8,9 @@ with it (otherwise the mass matrix is singular).
 
 from __future__ import annotations
 
-import numpy as np
 from lxml import etree
 
+from pinarm.arm.guard import norm
 from pinarm.arm.urdf_attributes import floats, number, unique_name
 from pinarm.arm.urdf_lenient import Report
 from pinarm.errors import URDFError
@@ -144,7 +144,7 @@ def _check_movable(
     axis_el = joint.find("axis")
     if axis_el is not None:
         axis = floats(axis_el.get("xyz"), 3, path, where, "axis xyz")
-        if np.linalg.norm(axis) < 1e-12:
+        if norm(axis) < 1e-12:
             raise URDFError(path, "the joint axis is the zero vector; give a unit axis", where)
     limit = joint.find("limit")
     if limit is None:
