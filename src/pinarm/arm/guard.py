@@ -5,10 +5,11 @@ killing the process with no message) and its ``Data`` grows like nv³ (measured 
 ``benchmarks/fuzz_urdf.py --data-memory``: 6 MiB at nv = 50, 37 MiB at 100, 115 MiB at 150,
 264 MiB at 200; 856 MiB at 300). :func:`check_document` therefore counts the links, the joints,
 the moving joints and the depth of the tree — with loops, no recursion, in linear time — and
-refuses a file beyond :data:`limits` before any C++ code runs. The limits are stated here and adjustable::
+refuses a file beyond :data:`limits` before any C++ code runs. The limits are stated here and
+adjustable::
 
     import pinarm.arm
-    pinarm.arm.limits.max_nv = 200   # accept bigger arms (each Data then takes ~260 MiB)
+    pinarm.arm.limits.max_nv = 300   # accept bigger arms (each Data then takes ~860 MiB)
 
 :func:`check_document` also refuses names Pinocchio reserves (:data:`RESERVED_NAMES`): a fixed joint
 named ``universe`` makes Pinocchio drop its child link's inertia without a word. After the model is
@@ -26,6 +27,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Protocol
 
+import numpy as np
+import numpy.typing as npt
 import pinocchio as pin
 from lxml import etree
 
@@ -78,6 +81,12 @@ RESERVED_NAMES = ("universe",)
 """Names Pinocchio gives its world joint and frame. A fixed joint of that name loses its child's
 inertia; a moving joint or a link of that name is confused with the world by name lookups.
 (``root_joint`` is reserved only when a root joint is added, which pinarm never does.)"""
+
+
+def norm(x: npt.ArrayLike) -> float:
+    """The Euclidean norm of numbers read from a file, ``inf`` (no numpy warning) if it overflows."""
+    with np.errstate(over="ignore"):
+        return float(np.linalg.norm(x))
 
 
 def check_source(path: Path) -> None:
