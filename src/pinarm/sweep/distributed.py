@@ -1,8 +1,8 @@
 """Chunks as Dask tasks: a given ``Client``, a ``LocalCluster`` on 127.0.0.1, or a scheduler address.
 
 Dask is imported only here, and only when asked for. Each chunk is one task (one batch on the
-worker's own model pool); the :class:`~pinarm.sweep.case.Case` is sent to every worker once. A
-task whose worker dies is retried (:data:`RETRIES`); a chunk that still cannot be run is reported
+worker's own model pool), carrying the :class:`~pinarm.sweep.case.Case` with it. A task whose
+worker dies is retried (:data:`RETRIES`); a chunk that still cannot be run is reported
 as lost, and the finished chunks are kept.
 """
 
@@ -101,10 +101,11 @@ def run_on_dask(
     """
     distributed = _dask()
     tag = uuid.uuid4().hex[:8]
-    [shared] = client.scatter([case], broadcast=True, hash=False)
+    # the case goes into every task (not scattered): a dying worker loses scattered data for
+    # good, while a task's arguments stay with the scheduler and its result can be recomputed
     futures = {
         client.submit(
-            run_chunk, shared, idx, cols, keep, key=f"pinarm-sweep-{tag}-{k}", retries=RETRIES
+            run_chunk, case, idx, cols, keep, key=f"pinarm-sweep-{tag}-{k}", retries=RETRIES
         ): (k, idx)
         for k, (idx, cols, keep) in enumerate(tasks)
     }

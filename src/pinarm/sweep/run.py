@@ -288,8 +288,14 @@ def _assemble(
         names = list(outputs[0].metrics)
         metric = {k: np.concatenate([o.metrics[k] for o in outputs])[order] for k in names}
         messages = np.concatenate([np.asarray(o.messages, dtype=object) for o in outputs])[order]
-    else:
-        idx, names, metric, messages = np.arange(0), [], {}, np.array([], dtype=object)
+    else:  # nothing finished: the columns still exist, empty
+        idx, messages = np.arange(0), np.array([], dtype=object)
+        names = [
+            k
+            for m in case.metrics
+            for k in ([m] if m == "success" else [m, *(f"{m}[{j}]" for j in range(case.arm.nv))])
+        ]
+        metric = {k: np.zeros(0, dtype=bool if k == "success" else float) for k in names}
     params = tuple(k for k in columns if k != "index")
     table = {"index": idx, **{k: np.asarray(columns[k])[idx] for k in params}, **metric}
     table["message"] = messages
