@@ -62,7 +62,10 @@ def truth(path):
         root = ET.parse(path).getroot()
         masses = [link.find("inertial/mass") for link in root.findall("link")]
         mass = sum(float(m.get("value")) for m in masses if m is not None)
+        names = {j.get("name") for j in root.findall("joint")}
+        # a mimic joint whose leader exists follows it: no coordinate of its own
         moving = sum(j.get("type") in ("revolute", "continuous", "prismatic")
+                     and not (j.find("mimic") is not None and j.find("mimic").get("joint") in names)
                      for j in root.findall("joint"))
         return mass, moving
     except Exception:
