@@ -15,6 +15,7 @@ import pinarm
 import pinarm.viz as viz
 from pinarm.viz.html import iframe
 from pinarm.viz.scene import node_name
+from pinarm.viz.video import wait_until
 from viz_support import HOSTILE, SPHERE, chain_urdf, write_stl
 
 CHROMIUM = Path("/usr/bin/chromium")
@@ -70,7 +71,7 @@ def page(browser: Any) -> Iterator[Any]:
 
 def open_page(page: Any, path: Path) -> None:
     page.goto(path.as_uri())
-    page.wait_for_function("window.pinarm && window.pinarm.ready", timeout=60_000)
+    wait_until(page, "window.pinarm && window.pinarm.ready", 60)
     page.evaluate(
         "() => { viewer.gui.close(); document.getElementById('pinarm-legend').style.display = 'none'; }"
     )
@@ -200,9 +201,9 @@ def test_jupyter_srcdoc_iframe_plays(page: Any, tmp_path: Path) -> None:
     host = tmp_path / "notebook.html"
     host.write_text(f"<!DOCTYPE html><html><body>{iframe(rec.html())}</body></html>")
     page.goto(host.as_uri())
-    page.wait_for_function("() => window.frames.length === 1")
+    wait_until(page, "window.frames.length === 1", 30)
     frame = page.frames[1]
-    frame.wait_for_function("window.pinarm && window.pinarm.ready", timeout=60_000)
+    wait_until(frame, "window.pinarm && window.pinarm.ready", 60)
     assert frame.evaluate("() => viewer.animator.actions.length") > 0
     assert page.events == {"dialog": [], "error": []}
 
@@ -214,7 +215,7 @@ def test_live_viewer_page_receives_the_scene(page: Any) -> None:
     rec = viz.record(arm, t, np.stack([t, t], axis=1))
     with viz.live(rec) as viewer:
         page.goto(viewer.url)
-        page.wait_for_function("() => viewer.animator.actions.length > 0", timeout=30_000)
+        wait_until(page, "viewer.animator.actions.length > 0", 30)
         path = split("/meshcat/run0/arm/visuals/" + node_name("link2_1") + "/geometry/<object>")
         assert page.evaluate("(p) => viewer.scene_tree.find(p).object.type", path) == "Mesh"
 

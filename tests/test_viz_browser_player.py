@@ -11,6 +11,7 @@ import pytest
 import pinarm
 import pinarm.viz as viz
 import test_viz_browser as base
+from pinarm.viz.video import wait_until
 from test_viz_browser import FRAME, seek
 
 browser = base.browser  # the fixtures: Debian's Chromium, one page per test
@@ -29,7 +30,7 @@ def smc_page(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 def ready(page: Any, path: Path) -> None:
     page.goto(path.as_uri())
-    page.wait_for_function("window.pinarm && (window.pinarm.ready || window.pinarm.error)")
+    wait_until(page, "window.pinarm && (window.pinarm.ready || window.pinarm.error)", 30)
     assert page.evaluate("window.pinarm.error") is None
 
 
@@ -135,7 +136,7 @@ def test_path_is_drawn_up_to_now_or_whole(page: Any, smc_page: Path) -> None:
     page.evaluate("window.pinarm.seek(1.0)")
     assert page.evaluate(count) == 31  # frames 0…30 at 30 fps
     page.check("#pinarm-whole")
-    page.wait_for_function(f"{count} > 1e9", timeout=10_000)
+    wait_until(page, f"{count} > 1e9", 10)
     total = page.evaluate(
         f"viewer.scene_tree.find({PATH_LINE}).object.geometry.attributes.position.count"
     )

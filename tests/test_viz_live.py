@@ -28,6 +28,9 @@ def test_live_viewer_binds_localhost_serves_the_scene_and_stops_cleanly() -> Non
     afterwards no listening socket, thread or child process remains."""
     me = psutil.Process()
     before = listening(me)
+    # children started earlier in the session (multiprocessing's resource tracker, which lives
+    # as long as this process once a Dask or process-pool test started it) are not ours
+    children = {p.pid for p in me.children(recursive=True)}
     threads = set(threading.enumerate())
     arm = pinarm.load_arm()
     t = np.linspace(0, 1, 11)
@@ -51,5 +54,5 @@ def test_live_viewer_binds_localhost_serves_the_scene_and_stops_cleanly() -> Non
         ]
         assert anim["options"]["play"] is True
     assert listening(me) == before
-    assert me.children(recursive=True) == []
+    assert {p.pid for p in me.children(recursive=True)} <= children
     assert set(threading.enumerate()) <= threads

@@ -285,6 +285,28 @@ def _launcher() -> Callable[[int, int], Any]:
     return open_page
 
 
+def wait_until(page: Any, expression: str, timeout: float) -> Any:
+    """Poll the JavaScript ``expression`` on ``page`` until it is truthy; its value.
+
+    Playwright's ``wait_for_function`` evaluates its predicate string with ``eval`` inside the
+    page, which the recording's Content Security Policy (no ``'unsafe-eval'``) refuses whenever
+    the predicate is not already true on the first try; ``page.evaluate`` is not subject to it.
+
+    Raises:
+        TimeoutError: ``expression`` still falsy after ``timeout`` [s].
+    """
+    import time
+
+    end = time.monotonic() + timeout
+    while True:
+        value = page.evaluate(expression)
+        if value:
+            return value
+        if time.monotonic() > end:
+            raise TimeoutError(f"{expression!r} still false after {timeout:g} s")
+        time.sleep(0.05)
+
+
 def _film(
     launch: Callable[[int, int], Any],
     page_path: Path,
@@ -298,7 +320,10 @@ def _film(
 
     with launch(width, height) as page:
         page.goto(page_path.as_uri())
-        page.wait_for_function("window.pinarm && window.pinarm.ready", timeout=120_000)
+        wait_until(page, "window.pinarm && (window.pinarm.ready || window.pinarm.error)", 120.0)
+        error = page.evaluate("window.pinarm.error")
+        if error:
+            raise ConfigurationError(f"the page could not start in Chromium: {error}")
         page.evaluate(_CAPTURE, bool(panel))
         for t in times:
             page.evaluate(_SEEK, float(t))
