@@ -152,13 +152,19 @@ def format_summary(s: dict[str, Any]) -> str:
     with np.printoptions(precision=5, suppress=True, linewidth=100):
         lines += [
             "",
-            f"at the neutral pose q0 = {q0} [{position}]:",
+            f"at the neutral pose q0 = {_shown(q0)} [{position}]:",
             f"  M(q0) [{inertia}] =",
-            *("    " + line for line in str(np.array(s["mass_matrix"])).splitlines()),
-            f"  g(q0) [{effort}]   = {np.array(s['gravity_torque'])}",
-            f"  end effector  = {np.array(s['end_effector'])} m",
+            *("    " + line for line in str(_shown(s["mass_matrix"])).splitlines()),
+            f"  g(q0) [{effort}]   = {_shown(s['gravity_torque'])}",
+            f"  end effector  = {_shown(s['end_effector'])} m",
         ]
     return "\n".join(lines)
+
+
+def _shown(values: object, digits: int = 5) -> np.ndarray:
+    """``values`` as printed at ``digits`` decimals, with what rounds to zero shown as 0, not -0."""
+    a = np.asarray(values, dtype=float)
+    return np.where(np.abs(a) < 0.5 * 10.0**-digits, 0.0, a)
 
 
 def _units(units: dict[str, str] | None) -> str:
