@@ -15,21 +15,11 @@ import pinarm
 import pinarm.viz as viz
 from pinarm.viz.html import iframe
 from pinarm.viz.scene import node_name
-from pinarm.viz.video import wait_until
+from pinarm.viz.video import CHROMIUM_ARGS, wait_until
 from viz_support import HOSTILE, SPHERE, chain_urdf, write_stl
 
 CHROMIUM = Path("/usr/bin/chromium")
-ARGS = [
-    "--no-sandbox",
-    "--disable-gpu",
-    "--use-angle=swiftshader",
-    "--enable-unsafe-swiftshader",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-    "--no-first-run",
-    "--disable-quic",
-]
+ARGS = [*CHROMIUM_ARGS, "--disable-quic"]
 SIZE = {"width": 960, "height": 600}
 
 sync_api = pytest.importorskip("playwright.sync_api", reason="playwright is not installed")

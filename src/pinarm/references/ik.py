@@ -21,16 +21,9 @@ MAX_ITERATIONS = 200
 
 
 def joint_bounds(arm: Arm) -> tuple[np.ndarray, np.ndarray]:
-    """The joint limits in joint coordinates, shape (nv,) each; ±inf where a joint has none."""
-    model = arm.model
-    lo, hi = np.full(arm.nv, -np.inf), np.full(arm.nv, np.inf)
-    for joint in model.joints[1:]:
-        if joint.nq == joint.nv:
-            q = slice(joint.idx_q, joint.idx_q + joint.nq)
-            v = slice(joint.idx_v, joint.idx_v + joint.nv)
-            lo[v] = model.lowerPositionLimit[q]
-            hi[v] = model.upperPositionLimit[q]
-    return lo, hi
+    """The joint limits in joint coordinates, shape (nv,) each; ±inf where a joint has none
+    (:meth:`pinarm.Arm.joint_limits`)."""
+    return arm.joint_limits()
 
 
 @dataclass
