@@ -143,6 +143,7 @@ class LiveViewer:
 
         loop.add_callback(shutdown)
         self._thread.join(10)
+        _wait_until_free(self.url, self.zmq_url)
         atexit.unregister(self.close)
 
     def __enter__(self) -> LiveViewer:
@@ -155,6 +156,34 @@ class LiveViewer:
         tb: TracebackType | None,
     ) -> None:
         self.close()
+
+
+def _wait_until_free(*urls: str, timeout: float = 5.0) -> None:
+    """Return once nothing listens on the ports of ``urls`` any more (at most ``timeout`` s).
+
+    ZeroMQ closes a listening socket in its I/O thread some time after ``close()`` returns; on a
+    busy machine that can be later than the caller's next step, so :meth:`LiveViewer.close`
+    waits for it: a closed viewer holds no port.
+    """
+    import socket
+    import time
+    from urllib.parse import urlparse
+
+    ports = [p for p in (urlparse(u).port for u in urls) if p is not None]
+    end = time.monotonic() + timeout
+    while ports and time.monotonic() < end:
+        busy = []
+        for port in ports:
+            with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as probe:
+                # a port in TIME_WAIT (a closed HTTP connection) binds; a listening one does not
+                probe.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+                try:
+                    probe.bind((HOST, port))
+                except OSError:
+                    busy.append(port)
+        ports = busy
+        if ports:
+            time.sleep(0.02)
 
 
 def live(
