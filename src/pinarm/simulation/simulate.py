@@ -224,7 +224,8 @@ def _result(arm: Arm, plan: Plan, r: Record, n: int, failure: Failure | None) ->
 
     configuration, q_ref = r.q[:n].copy(), r.q_ref[:n].copy()
     e = arm.joint_error(configuration, q_ref)
-    q = arm.trajectory_angles(configuration)
+    # nq = nv: the positions are the configurations (one array, not a copy of it)
+    q = configuration if arm.nq == arm.nv else arm.trajectory_angles(configuration)
     t_end = plan.n_steps * plan.dt
     message = (
         f"reached t = {t_end:g} s"
