@@ -18,7 +18,7 @@ def test_the_gain_adapts_to_the_disturbance_it_meets(mass) -> None:  # noqa: F81
     r = pinarm.simulate(
         mass, asmc, pinarm.Step([0.5], initial=[0.0]), 10.0, disturbance=lambda t: np.array([force])
     )
-    assert asmc.k[0] == pytest.approx(delta * phi / eps, rel=1e-3)
+    assert asmc.k[0, 0] == pytest.approx(delta * phi / eps, rel=1e-3)
     assert r.s[-1, 0] == pytest.approx(eps, rel=1e-3)
     assert r.e[-1, 0] == pytest.approx(eps / lam, rel=1e-3)
 
@@ -30,11 +30,11 @@ def test_k_advances_with_the_held_s_and_reset_restores_k0(paper_arm) -> None:
     )
     ref = pinarm.RefSample(np.array([0.5, -0.2]), np.zeros(2), np.zeros(2))
     asmc(0.0, np.zeros(2), np.zeros(2), ref)  # s = Λ e = (−2.5, 1.0)
-    assert asmc.k.tolist() == [1.0, 1.0]
+    assert asmc.k.tolist() == [[1.0, 1.0]]  # one row: (rows, nv)
     asmc(0.5, np.zeros(2), np.zeros(2), ref)
-    assert asmc.k == pytest.approx([1.0 + 2.0 * 2.5 * 0.5, 0.5])  # joint 2: floored at K_min
+    assert asmc.k[0] == pytest.approx([1.0 + 2.0 * 2.5 * 0.5, 0.5])  # joint 2: floored at K_min
     asmc.reset()
-    assert asmc.k.tolist() == [1.0, 1.0] and asmc.s is None
+    assert asmc.k.tolist() == [[1.0, 1.0]] and asmc.s is None
 
 
 @pytest.mark.parametrize("bad", [{"gamma": 0.0}, {"eps": -1.0}, {"k_min": -1.0}])

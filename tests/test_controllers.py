@@ -49,12 +49,13 @@ def test_pid_anti_windup_holds_the_integral_only_while_clamped() -> None:
     q = np.zeros(2)
     ref = RefSample(np.array([1.0, 0.1]), np.zeros(2), np.zeros(2))
     for t in np.arange(0.0, 1.0, 0.01):
-        pid.compute(float(t), q, np.zeros(2), ref)
-    assert pid.integral is not None
+        pid.compute(float(t), q[None], np.zeros((1, 2)), ref)
+    assert pid.integral is not None and pid.integral.shape == (1, 2)
+    integral = pid.integral[0]
     # joint 1: Kp e = 100 N·m saturates from the start, so its integral never grows;
     # joint 2: 1·0.1 + 10·I stays below 5 N·m until I = 0.49, and I reaches 0.099 by t = 0.99 s.
-    assert pid.integral[0] == 0.0
-    np.testing.assert_allclose(pid.integral[1], 0.1 * 0.99, rtol=1e-12)
+    assert integral[0] == 0.0
+    np.testing.assert_allclose(integral[1], 0.1 * 0.99, rtol=1e-12)
 
 
 def _smc_by_hand(lam: float, k: float, phi: float, switching: str) -> np.ndarray:
@@ -79,7 +80,7 @@ def test_sliding_mode_is_computed_torque_with_switching(switching: str, phi: flo
     tau = smc(0.0, Q, V, REF)
     np.testing.assert_allclose(tau, _smc_by_hand(2.5, 4.0, phi, switching), rtol=1e-12)
     assert smc.s is not None
-    np.testing.assert_allclose(smc.s, (V - REF[1]) + 2.5 * (Q - REF[0]), rtol=1e-14)
+    np.testing.assert_allclose(smc.s[0], (V - REF[1]) + 2.5 * (Q - REF[0]), rtol=1e-14)
 
 
 def test_computed_torque_pd() -> None:
@@ -193,5 +194,5 @@ def test_errors_on_continuous_joints_wrap_the_angle(tmp_path: Path) -> None:
     smc = SlidingMode(cont, lam=3.0, k=0.0, phi=1.0)
     smc(0.0, q, np.zeros(2), ref)
     assert smc.s is not None
-    np.testing.assert_allclose(smc.s, 3.0 * cont.joint_error(q, ref.q), atol=1e-12)
-    np.testing.assert_allclose(smc.s, [-0.6, 0.0], atol=1e-12)
+    np.testing.assert_allclose(smc.s[0], 3.0 * cont.joint_error(q, ref.q), atol=1e-12)
+    np.testing.assert_allclose(smc.s[0], [-0.6, 0.0], atol=1e-12)

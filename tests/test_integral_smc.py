@@ -36,7 +36,7 @@ def test_the_integral_removes_the_offset_the_boundary_layer_leaves(mass) -> None
     r = pinarm.simulate(mass, ismc, step, 8.0, disturbance=constant_force)
     assert abs(r.e[-1, 0]) < 1e-4 * smc.e[-1, 0]
     assert r.s[-1, 0] == pytest.approx(phi * delta / k, rel=1e-6)
-    assert ismc.integral[0] == pytest.approx(phi * delta / (k * ki), rel=1e-4)
+    assert ismc.integral[0, 0] == pytest.approx(phi * delta / (k * ki), rel=1e-4)
 
 
 def test_starting_on_the_surface_leaves_the_linear_error_dynamics(mass) -> None:  # noqa: F811
@@ -59,12 +59,12 @@ def test_without_the_start_on_the_surface_s_starts_at_the_plain_sliding_variable
     ismc = pinarm.IntegralSMC(mass, lam=4.0, ki=4.0, k=3.0, phi=0.3, start_on_surface=False)
     ref = pinarm.RefSample(np.array([0.5]), np.zeros(1), np.zeros(1))
     ismc(0.0, np.zeros(1), np.array([0.1]), ref)
-    assert ismc.s.tolist() == pytest.approx([0.1 - 4.0 * 0.5])
+    assert ismc.s[0].tolist() == pytest.approx([0.1 - 4.0 * 0.5])
     ismc(0.5, np.zeros(1), np.array([0.1]), ref)  # trapezoid: σ += (e_{k−1} + e_k) Δt / 2
     ismc(1.0, np.full(1, 0.5), np.array([0.1]), ref)
-    assert ismc.integral.tolist() == pytest.approx([-0.5 * 0.5 - 0.25 * 0.5])
+    assert ismc.integral[0].tolist() == pytest.approx([-0.5 * 0.5 - 0.25 * 0.5])
     ismc.reset()
-    assert ismc.s is None and ismc.integral.tolist() == [0.0]
+    assert ismc.s is None and ismc.integral.tolist() == [[0.0]]
 
 
 @pytest.mark.parametrize("bad", [{"ki": 0.0}, {"lam": -1.0}, {"phi": 0.0}, {"switching": "x"}])

@@ -125,18 +125,18 @@ def test_w_integrates_the_held_sign_over_the_time_between_calls(paper_arm) -> No
     sta = pinarm.SuperTwistingSMC(paper_arm, lam=[5.0, 4.0], k1=2.0, k2=[10.0, 30.0])
     ref = pinarm.RefSample(np.array([0.5, -0.2]), np.zeros(2), np.zeros(2))
     sta(1.0, np.zeros(2), np.zeros(2), ref)
-    assert sta.w.tolist() == [0.0, 0.0]
+    assert sta.w.tolist() == [[0.0, 0.0]]  # one row: (rows, nv)
     sta(
         1.25, ref.q + np.array([0.1, -0.1]), np.zeros(2), ref
     )  # s changes sign; w uses the old sign
-    assert sta.w == pytest.approx([0.25 * 10.0, -0.25 * 30.0])
+    assert sta.w[0] == pytest.approx([0.25 * 10.0, -0.25 * 30.0])
     sta(1.5, ref.q + np.array([0.1, -0.1]), np.zeros(2), ref)
-    assert sta.w == pytest.approx([0.0, 0.0])
+    assert sta.w[0] == pytest.approx([0.0, 0.0])
     tau = sta(1.5, np.zeros(2), np.zeros(2), ref)  # a repeated time: no step
-    a = -np.array([2.0, 2.0]) * np.sqrt(np.abs(sta.s)) * np.sign(sta.s)
+    a = -np.array([2.0, 2.0]) * np.sqrt(np.abs(sta.s[0])) * np.sign(sta.s[0])
     assert tau == pytest.approx(paper_arm.inverse_dynamics(np.zeros(2), np.zeros(2), a))
     sta.reset()
-    assert sta.w.tolist() == [0.0, 0.0] and sta.s is None
+    assert sta.w.tolist() == [[0.0, 0.0]] and sta.s is None
 
 
 def test_a_rerun_is_identical_and_results_carry_s(paper_arm) -> None:

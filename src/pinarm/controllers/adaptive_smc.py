@@ -6,9 +6,9 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
-from pinarm._validate import broadcast, gain
 from pinarm.arm import Arm
-from pinarm.controllers.sliding_mode import SlidingMode
+from pinarm.controllers.base import GainSpec
+from pinarm.controllers.sliding_mode import LAM, PHI, SlidingMode
 from pinarm.references.base import RefSample
 
 
@@ -40,7 +40,7 @@ class AdaptiveSMC(SlidingMode):
     restores K to ``k0``.
 
     After every call, :attr:`s` holds the sliding variable [rad/s] and :attr:`k` the gain
-    [rad/s²].
+    [rad/s²], one row per rollout.
 
     Args:
         model_arm: the arm model the controller believes.
@@ -52,6 +52,17 @@ class AdaptiveSMC(SlidingMode):
         switching: ``"sign"``, ``"sat"`` or ``"tanh"``.
         k_min: the floor of K [rad/s²], ≥ 0.
     """
+
+    GAINS = (
+        LAM,
+        GainSpec("gamma", True, positive=True, unit="rad/s³ per rad/s", label="adaptation rate γ"),
+        GainSpec("eps", True, positive=True, unit="rad/s", label="adaptation band ε"),
+        PHI,
+        GainSpec("k0", True, unit="rad/s²", label="initial switching gain K_0"),
+        GainSpec("k_min", True, unit="rad/s²", label="switching gain floor K_min"),
+    )
+    ROWS = True
+    STATE = ("k", "_s_last")
 
     def __init__(
         self,
@@ -65,33 +76,41 @@ class AdaptiveSMC(SlidingMode):
         *,
         k_min: npt.ArrayLike = 0.0,
     ) -> None:
-        super().__init__(model_arm, lam, k0, phi, switching)
+        specs = dict(zip((s.name for s in self.GAINS), self.GAINS, strict=True))
+        super().__init__(model_arm, lam, specs["k0"].nominal(k0, model_arm.nv), phi, switching)
         n = model_arm.nv
-        self.gamma = broadcast(gain(gamma, "gamma", positive=True), n, "gamma")
-        self.eps = broadcast(gain(eps, "eps", positive=True), n, "eps")
-        self.k_min = broadcast(gain(k_min, "k_min"), n, "k_min")
+        self.gamma = specs["gamma"].nominal(gamma, n)
+        self.eps = specs["eps"].nominal(eps, n)
+        self.k_min = specs["k_min"].nominal(k_min, n)
         self.k0 = np.maximum(self.k, self.k_min)
-        self.k = self.k0.copy()
+        self.k = self.k0[None].copy()
         self.name = f"adaptive SMC ({switching})"
         self._s_last: np.ndarray | None = None
         self._t_last: float | None = None
 
+    def derive(self) -> None:
+        """SlidingMode's, and K_0 floored at K_min on every row."""
+        super().derive()
+        g = self.row_gains
+        self._k0 = np.maximum(g["k0"], g["k_min"])
+
     def reset(self) -> None:
-        """K back to ``k0``; forget the last call."""
+        """K back to ``k0`` on every row; forget the last call."""
         super().reset()
-        self.k = self.k0.copy()
+        self.k = self._k0.copy()
         self._s_last = None
         self._t_last = None
 
     def compute(self, t: float, q: np.ndarray, v: np.ndarray, ref: RefSample) -> np.ndarray:
-        """Adapt K over the time since the last call, then the SMC's τ."""
+        """Adapt K over the time since the last call, then the SMC's τ, on rows."""
         s_last = self._s_last
         if s_last is not None and self._t_last is not None:
+            g = self.row_gains
             size = np.abs(s_last)
-            k = self.k + self.gamma * size * np.sign(size - self.eps) * (t - self._t_last)
-            self.k = np.maximum(k, self.k_min)
+            k = self.k + g["gamma"] * size * np.sign(size - g["eps"]) * (t - self._t_last)
+            self.k = np.maximum(k, g["k_min"])
         self._t_last = t
-        tau = super().compute(t, q, v, ref)
+        tau = self._law(q, v, ref, self.k)
         self._s_last = self.s
         return tau
 

@@ -5,9 +5,8 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
-from pinarm._validate import broadcast, gain
 from pinarm.arm import Arm
-from pinarm.controllers.base import ModelBasedController
+from pinarm.controllers.base import GainSpec, ModelBasedController
 from pinarm.references.base import RefSample
 
 
@@ -29,15 +28,21 @@ class ComputedTorquePD(ModelBasedController):
     """
 
     name = "CTC-PD"
+    GAINS = (
+        GainSpec("kp", True, unit="1/s²", label="proportional gain K_p"),
+        GainSpec("kd", True, unit="1/s", label="derivative gain K_d"),
+    )
+    ROWS = True
 
     def __init__(self, model_arm: Arm, kp: npt.ArrayLike, kd: npt.ArrayLike) -> None:
         super().__init__(model_arm)
-        self.kp = broadcast(gain(kp, "kp"), model_arm.nv, "kp")
-        self.kd = broadcast(gain(kd, "kd"), model_arm.nv, "kd")
+        self.kp = self.GAINS[0].nominal(kp, model_arm.nv)
+        self.kd = self.GAINS[1].nominal(kd, model_arm.nv)
 
     def compute(self, t: float, q: np.ndarray, v: np.ndarray, ref: RefSample) -> np.ndarray:
-        """τ = M̂ (q̈_d − K_d ė − K_p e) + ĥ."""
-        a = ref.a - self.kd * (v - ref.v) - self.kp * self.error(q, ref.q)
+        """τ = M̂ (q̈_d − K_d ė − K_p e) + ĥ on rows."""
+        g = self.row_gains
+        a = ref.a - g["kd"] * (v - ref.v) - g["kp"] * self.error(q, ref.q)
         return self.inverse_dynamics(q, v, a)
 
     def __repr__(self) -> str:

@@ -6,9 +6,9 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
-from pinarm._validate import broadcast, gain
 from pinarm.arm import Arm
-from pinarm.controllers.sliding_mode import SlidingMode
+from pinarm.controllers.base import GainSpec
+from pinarm.controllers.sliding_mode import LAM, PHI, K, SlidingMode
 from pinarm.references.base import RefSample
 
 
@@ -78,12 +78,21 @@ class IntegralSMC(SlidingMode):
         >>> ismc = pinarm.IntegralSMC(arm, lam=10.0, ki=25.0, k=10.0, phi=0.05)
         >>> ref = pinarm.RefSample(q=np.array([0.5, -0.2]), v=np.zeros(2), a=np.zeros(2))
         >>> tau = ismc(0.0, np.zeros(2), np.zeros(2), ref)
-        >>> ismc.s.tolist(), ismc.integral.tolist()
+        >>> ismc.s[0].tolist(), ismc.integral[0].tolist()
         ([0.0, 0.0], [0.2, -0.08])
         >>> ctc = pinarm.ComputedTorquePD(arm, kp=25.0, kd=10.0)
         >>> np.allclose(tau, ctc(0.0, np.zeros(2), np.zeros(2), ref))
         True
     """
+
+    GAINS = (
+        LAM,
+        GainSpec("ki", True, positive=True, unit="1/s²", label="integral weight K_i"),
+        K,
+        PHI,
+    )
+    ROWS = True
+    STATE = ("integral", "_e_last")
 
     def __init__(
         self,
@@ -98,25 +107,27 @@ class IntegralSMC(SlidingMode):
         anti_windup: bool = True,
     ) -> None:
         super().__init__(model_arm, lam, k, phi, switching)
-        self.ki = broadcast(gain(ki, "ki", positive=True), model_arm.nv, "ki")
+        self.ki = self.GAINS[1].nominal(ki, model_arm.nv)
         self.start_on_surface = bool(start_on_surface)
         self.anti_windup = bool(anti_windup)
         self.name = f"integral SMC ({switching})"
-        self.integral = np.zeros(model_arm.nv)
-        self._e_last = np.zeros(model_arm.nv)
+        self.integral = np.zeros((1, model_arm.nv))
+        self._e_last = np.zeros((1, model_arm.nv))
         self._t_last: float | None = None
 
     def reset(self) -> None:
-        """Forget the integral and the last call; the next call starts σ at σ_0."""
+        """Forget the integral of every row and the last call; the next call starts σ at σ_0."""
         super().reset()
-        self.integral = np.zeros(self.model_arm.nv)
+        self.integral = np.zeros((self.rows, self.model_arm.nv))
+        self._e_last = np.zeros((self.rows, self.model_arm.nv))
         self._t_last = None
 
     def compute(self, t: float, q: np.ndarray, v: np.ndarray, ref: RefSample) -> np.ndarray:
-        """τ = M̂ (q̈_d − Λ ė − K_i e − K φ(s)) + ĥ; :attr:`s`, :attr:`integral` are kept."""
+        """τ = M̂ (q̈_d − Λ ė − K_i e − K φ(s)) + ĥ on rows; :attr:`s`, :attr:`integral` kept."""
         e = self.error(q, ref.q)
         ed = v - ref.v
-        lam, ki = self.lam, self.ki
+        g = self.row_gains
+        lam, ki = g["lam"], g["ki"]
         held = self.integral
         if self._t_last is None:
             held = -(ed + lam * e) / ki if self.start_on_surface else np.zeros_like(e)
@@ -142,10 +153,11 @@ class IntegralSMC(SlidingMode):
         integral: np.ndarray,
     ) -> np.ndarray:  # fmt: skip
         """τ for the integral ``integral``; :attr:`s` is set."""
-        lam, ki = self.lam, self.ki
+        g = self.row_gains
+        lam, ki = g["lam"], g["ki"]
         s = ed + lam * e + ki * integral
         self.s = s
-        a = ref.a - lam * ed - ki * e - self.k * self._phi_fn(s)
+        a = ref.a - lam * ed - ki * e - g["k"] * self._phi_fn(s)
         return self.inverse_dynamics(q, v, a)
 
     def __repr__(self) -> str:

@@ -6,9 +6,8 @@ import numpy as np
 import numpy.typing as npt
 import pinocchio as pin
 
-from pinarm._validate import broadcast, gain
 from pinarm.arm import Arm
-from pinarm.controllers.base import ModelBasedController
+from pinarm.controllers.base import GainSpec, ModelBasedController
 from pinarm.errors import ConfigurationError
 from pinarm.references.base import RefSample
 from pinarm.references.cartesian import CartesianPickAndPlace
@@ -49,6 +48,13 @@ class OperationalSpaceController(ModelBasedController):
     """
 
     name = "operational-space CTC"
+    GAINS = (
+        GainSpec("kp", True, unit="1/s²", label="task-space proportional gain K_p", width=3),
+        GainSpec("kd", True, unit="1/s", label="task-space derivative gain K_d", width=3),
+        GainSpec("null_kp", True, unit="1/s²", label="null-space proportional gain K_p,n"),
+        GainSpec("null_kd", True, unit="1/s", label="null-space derivative gain K_d,n"),
+    )
+    ROWS = True
 
     def __init__(
         self,
@@ -72,31 +78,41 @@ class OperationalSpaceController(ModelBasedController):
             )
         self.task = task
         self.frame_id = model_arm.frame_id(task.frame)
-        self.kp = broadcast(gain(kp, "kp"), 3, "kp")
-        self.kd = broadcast(gain(kd, "kd"), 3, "kd")
         n = model_arm.nv
-        self.null_kp = broadcast(gain(null_kp, "null_kp"), n, "null_kp")
+        kp_spec, kd_spec, null_kp_spec, null_kd_spec = self.GAINS
+        self.kp = kp_spec.nominal(kp, n)
+        self.kd = kd_spec.nominal(kd, n)
+        self.null_kp = null_kp_spec.nominal(null_kp, n)
         self.null_kd = (
-            2.0 * np.sqrt(self.null_kp)
-            if null_kd is None
-            else broadcast(gain(null_kd, "null_kd"), n, "null_kd")
+            2.0 * np.sqrt(self.null_kp) if null_kd is None else null_kd_spec.nominal(null_kd, n)
         )
 
     def compute(self, t: float, q: np.ndarray, v: np.ndarray, ref: RefSample) -> np.ndarray:
-        """τ = M̂ q̈_c + ĥ with the resolved acceleration q̈_c (above)."""
+        """τ = M̂ q̈_c + ĥ with the resolved acceleration q̈_c (above), on rows (the kinematics
+        row by row, then one batch of RNEA)."""
+        g = self.row_gains
+        x_d, xd_d, xdd_d = self.task.task_sample(t)
+        a_null = ref.a - g["null_kd"] * (v - ref.v) - g["null_kp"] * self.error(q, ref.q)
+        a = np.empty_like(a_null)
+        for b in range(q.shape[0]):
+            a[b] = self._resolved(q[b], v[b], x_d, xd_d, xdd_d, g["kp"][b], g["kd"][b], a_null[b])
+        return self.inverse_dynamics(q, v, a)
+
+    def _resolved(
+        self, q: np.ndarray, v: np.ndarray, x_d: np.ndarray, xd_d: np.ndarray, xdd_d: np.ndarray,
+        kp: np.ndarray, kd: np.ndarray, a_null: np.ndarray,
+    ) -> np.ndarray:  # fmt: skip
+        """q̈_c of one row."""
         model, data, fid = self.model, self.data, self.frame_id
         jac = pin.computeFrameJacobian(model, data, q, fid, pin.LOCAL_WORLD_ALIGNED)[:3]
         pin.forwardKinematics(model, data, q, v, np.zeros(model.nv))
         p = pin.updateFramePlacement(model, data, fid).translation
         bias = pin.getFrameClassicalAcceleration(model, data, fid, pin.LOCAL_WORLD_ALIGNED).linear
-        x_d, xd_d, xdd_d = self.task.task_sample(t)
         e_x = p - x_d
         ed_x = jac @ v - xd_d
-        a_task = xdd_d - self.kd * ed_x - self.kp * e_x - bias
+        a_task = xdd_d - kd * ed_x - kp * e_x - bias
         j_pinv = np.linalg.pinv(jac, rcond=1e-6)
-        a_null = ref.a - self.null_kd * (v - ref.v) - self.null_kp * self.error(q, ref.q)
-        a = j_pinv @ a_task + a_null - j_pinv @ (jac @ a_null)
-        return self.inverse_dynamics(q, v, a)
+        return j_pinv @ a_task + a_null - j_pinv @ (jac @ a_null)
 
     def __repr__(self) -> str:
         return (

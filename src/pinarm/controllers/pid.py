@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
-from pinarm._validate import broadcast, gain, shared_size
-from pinarm.controllers.base import Controller
+from pinarm._validate import broadcast, shared_size
+from pinarm.controllers.base import Controller, GainSpec
 from pinarm.errors import ConfigurationError
 from pinarm.references.base import RefSample
 
@@ -48,9 +48,24 @@ class PID(Controller):
         >>> ref = pinarm.RefSample(q=np.array([0.5, -0.2]), v=np.zeros(2), a=np.zeros(2))
         >>> pid(0.0, np.zeros(2), np.array([0.1, 0.0]), ref)
         array([24., -6.])
+
+        Three rollouts at once, each with its own K_p (one value per rollout):
+
+        >>> pid.bind(pinarm.load_arm(), rows=3, gains={"kp": [0.0, 50.0, 100.0]})
+        >>> pid.compute(0.0, np.zeros((3, 2)), np.tile([0.1, 0.0], (3, 1)), ref)
+        array([[ -1.,   0.],
+               [ 24., -10.],
+               [ 49., -20.]])
     """
 
     name = "PID"
+    GAINS = (
+        GainSpec("kp", True, unit="N·m/rad", label="proportional gain"),
+        GainSpec("ki", True, unit="N·m/(rad·s)", label="integral gain"),
+        GainSpec("kd", True, unit="N·m·s/rad", label="derivative gain"),
+    )
+    ROWS = True
+    STATE = ("integral",)
 
     def __init__(
         self,
@@ -65,7 +80,9 @@ class PID(Controller):
             raise ConfigurationError(
                 f"derivative: expected 'measurement' or 'error', got {derivative!r}"
             )
-        self._raw = {"kp": gain(kp, "kp"), "ki": gain(ki, "ki"), "kd": gain(kd, "kd")}
+        self._raw = {
+            spec.name: spec.parse(x) for spec, x in zip(self.GAINS, (kp, ki, kd), strict=True)
+        }
         n = shared_size(self._raw, agree="per-joint gains must agree")
         super().__init__(None, n)
         self.derivative = derivative
@@ -77,20 +94,25 @@ class PID(Controller):
             self.setup(n)
 
     def setup(self, nv: int) -> None:
-        """Broadcast the gains to ``nv`` joints and :meth:`reset`."""
+        """Broadcast the nominal gains to ``nv`` joints."""
         self.kp = broadcast(self._raw["kp"], nv, "kp")
         self.ki = broadcast(self._raw["ki"], nv, "ki")
         self.kd = broadcast(self._raw["kd"], nv, "kd")
-        self.reset()
+
+    def _set_nominal(self, name: str, value: np.ndarray, size: int | None) -> None:
+        self._raw = {**self._raw, name: value}
+        if size is not None:
+            setattr(self, name, value)
 
     def reset(self) -> None:
-        """Zero the integral and forget the last call's time."""
+        """Zero the integral of every row and forget the last call's time."""
         super().reset()
-        self.integral = None if self.nv is None else np.zeros(self.nv)
+        self.integral = None if self.nv is None else np.zeros((self.rows, self.nv))
         self._t_last = None
 
     def compute(self, t: float, q: np.ndarray, v: np.ndarray, ref: RefSample) -> np.ndarray:
-        """τ = Kp e − Kd q̇ + Ki ∫e dt with e = q_d − q."""
+        """τ = Kp e − Kd q̇ + Ki ∫e dt with e = q_d − q, on rows (rows, nv)."""
+        g = self.row_gains
         e = ref.q - q if self._chart is None else -self.error(q, ref.q)
         dt = 0.0 if self._t_last is None else t - self._t_last
         self._t_last = t
@@ -98,14 +120,15 @@ class PID(Controller):
         assert integral is not None
         new = integral + e * dt
         rate = ref.v - v if self._on_error else -v
-        tau_pd = self.kp * e + self.kd * rate
-        tau = tau_pd + self.ki * new
+        ki = g["ki"]
+        tau_pd = g["kp"] * e + g["kd"] * rate
+        tau = tau_pd + ki * new
         limit = self.torque_limit
         if limit is not None and self.anti_windup:
             wind = (np.abs(tau) > limit) & (e * tau > 0.0)
             if wind.any():
                 new = np.where(wind, integral, new)
-                tau = tau_pd + self.ki * new
+                tau = tau_pd + ki * new
         self.integral = new
         return tau
 

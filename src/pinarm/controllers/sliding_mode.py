@@ -3,17 +3,22 @@
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import ClassVar
 
 import numpy as np
 import numpy.typing as npt
 
-from pinarm._validate import broadcast, gain
 from pinarm.arm import Arm
-from pinarm.controllers.base import ModelBasedController
+from pinarm.controllers.base import GainSpec, ModelBasedController
 from pinarm.errors import ConfigurationError
 from pinarm.references.base import RefSample
 
 SWITCHING = ("sign", "sat", "tanh")
+
+LAM = GainSpec("lam", True, positive=True, unit="1/s", label="sliding surface slope Λ")
+K = GainSpec("k", True, unit="rad/s²", label="switching gain K")
+PHI = GainSpec("phi", True, positive=True, unit="rad/s", label="boundary layer width Φ")
+"""The sliding-mode gains the SMC family shares."""
 
 
 class SlidingMode(ModelBasedController):
@@ -55,11 +60,14 @@ class SlidingMode(ModelBasedController):
         >>> arm = pinarm.load_arm()
         >>> smc = pinarm.SlidingMode(arm, lam=5.0, k=10.0, phi=0.05)
         >>> ref = pinarm.RefSample(q=np.array([0.5, -0.2]), v=np.zeros(2), a=np.zeros(2))
-        >>> smc(0.0, np.zeros(2), np.zeros(2), ref).round(2), smc.s.round(3)
+        >>> smc(0.0, np.zeros(2), np.zeros(2), ref).round(2), smc.s[0].round(3)
         (array([27.73,  7.92]), array([-2.5,  1. ]))
         >>> np.allclose(smc(0.0, ref.q, np.zeros(2), ref), arm.gravity(ref.q))
         True
     """
+
+    GAINS: ClassVar[tuple[GainSpec, ...]] = (LAM, K, PHI)
+    ROWS = True
 
     def __init__(
         self,
@@ -75,13 +83,18 @@ class SlidingMode(ModelBasedController):
             )
         super().__init__(model_arm)
         n = model_arm.nv
-        self.lam = broadcast(gain(lam, "lam", positive=True), n, "lam")
-        self.k = broadcast(gain(k, "k"), n, "k")
-        self.phi = broadcast(gain(phi, "phi", positive=True), n, "phi")
+        self.lam = LAM.nominal(lam, n)
+        self.k = K.nominal(k, n)
+        self.phi = PHI.nominal(phi, n)
         self.switching = switching
         self.name = f"SMC ({switching})"
         self._inv_phi = 1.0 / self.phi
         self._phi_fn: Callable[[np.ndarray], np.ndarray] = getattr(self, f"_{switching}")
+
+    def derive(self) -> None:
+        """1/Φ of every row (and φ bound to this object: a copy's own)."""
+        self._inv_phi = 1.0 / self.row_gains["phi"]
+        self._phi_fn = getattr(self, f"_{self.switching}")
 
     def _sign(self, s: np.ndarray) -> np.ndarray:
         return np.sign(s)
@@ -96,13 +109,17 @@ class SlidingMode(ModelBasedController):
         return np.tanh(x, out=x)
 
     def compute(self, t: float, q: np.ndarray, v: np.ndarray, ref: RefSample) -> np.ndarray:
-        """τ = M̂ (q̈_d − Λ ė − K φ(s)) + ĥ; :attr:`s` keeps the sliding variable."""
+        """τ = M̂ (q̈_d − Λ ė − K φ(s)) + ĥ on rows; :attr:`s` keeps the sliding variable."""
+        return self._law(q, v, ref, self.row_gains["k"])
+
+    def _law(self, q: np.ndarray, v: np.ndarray, ref: RefSample, k: np.ndarray) -> np.ndarray:
+        """τ = M̂ (q̈_d − Λ ė − K φ(s)) + ĥ for the switching gain ``k`` (rows, nv)."""
         e = self.error(q, ref.q)
         ed = v - ref.v
-        lam = self.lam
+        lam = self.row_gains["lam"]
         s = ed + lam * e
         self.s = s
-        a = ref.a - lam * ed - self.k * self._phi_fn(s)
+        a = ref.a - lam * ed - k * self._phi_fn(s)
         return self.inverse_dynamics(q, v, a)
 
     def __repr__(self) -> str:

@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
-from pinarm._validate import broadcast, gain
 from pinarm.arm import Arm
-from pinarm.controllers.base import ModelBasedController
+from pinarm.controllers.base import GainSpec, ModelBasedController
+from pinarm.controllers.sliding_mode import LAM
 from pinarm.references.base import RefSample
 
 
@@ -75,45 +75,55 @@ class SuperTwistingSMC(ModelBasedController):
         >>> sta = pinarm.SuperTwistingSMC(arm, lam=5.0, k1=6.0, k2=20.0)
         >>> ref = pinarm.RefSample(q=np.array([0.5, -0.2]), v=np.zeros(2), a=np.zeros(2))
         >>> _ = sta(0.0, np.zeros(2), np.zeros(2), ref)
-        >>> sta.s.round(3).tolist(), sta.w.tolist()
+        >>> sta.s[0].round(3).tolist(), sta.w[0].tolist()
         ([-2.5, 1.0], [0.0, 0.0])
         >>> _ = sta(0.01, np.zeros(2), np.zeros(2), ref)  # w moved by -k2 sign(s) 0.01 s
-        >>> sta.w.round(3).tolist()
+        >>> sta.w[0].round(3).tolist()
         [0.2, -0.2]
     """
+
+    GAINS = (
+        LAM,
+        GainSpec("k1", True, positive=True, unit="(rad/s)^½/s", label="square-root gain k1"),
+        GainSpec("k2", True, positive=True, unit="rad/s³", label="twisting gain k2"),
+    )
+    ROWS = True
+    STATE = ("w", "_sign")
 
     def __init__(
         self, model_arm: Arm, lam: npt.ArrayLike, k1: npt.ArrayLike, k2: npt.ArrayLike
     ) -> None:
         super().__init__(model_arm)
         n = model_arm.nv
-        self.lam = broadcast(gain(lam, "lam", positive=True), n, "lam")
-        self.k1 = broadcast(gain(k1, "k1", positive=True), n, "k1")
-        self.k2 = broadcast(gain(k2, "k2", positive=True), n, "k2")
+        self.lam, self.k1, self.k2 = (
+            spec.nominal(x, n) for spec, x in zip(self.GAINS, (lam, k1, k2), strict=True)
+        )
         self.name = "super-twisting SMC"
-        self.w = np.zeros(n)
-        self._sign = np.zeros(n)
+        self.w = np.zeros((1, n))
+        self._sign = np.zeros((1, n))
         self._t_last: float | None = None
 
     def reset(self) -> None:
-        """w = 0, and forget the last call (its time and sign(s))."""
+        """w = 0 on every row, and forget the last call (its time and sign(s))."""
         super().reset()
-        self.w = np.zeros(self.model_arm.nv)
-        self._sign = np.zeros(self.model_arm.nv)
+        self.w = np.zeros((self.rows, self.model_arm.nv))
+        self._sign = np.zeros((self.rows, self.model_arm.nv))
         self._t_last = None
 
     def compute(self, t: float, q: np.ndarray, v: np.ndarray, ref: RefSample) -> np.ndarray:
-        """τ = M̂ (q̈_d − Λ ė − k1 |s|^½ sign(s) + w) + ĥ; :attr:`s` and :attr:`w` are kept."""
+        """τ = M̂ (q̈_d − Λ ė − k1 |s|^½ sign(s) + w) + ĥ on rows; :attr:`s`, :attr:`w` kept."""
+        g = self.row_gains
+        lam = g["lam"]
         if self._t_last is not None:
-            self.w = self.w - self.k2 * self._sign * (t - self._t_last)
+            self.w = self.w - g["k2"] * self._sign * (t - self._t_last)
         self._t_last = t
         e = self.error(q, ref.q)
         ed = v - ref.v
-        s = ed + self.lam * e
+        s = ed + lam * e
         self.s = s
         sign = np.sign(s)
         self._sign = sign
-        a = ref.a - self.lam * ed - self.k1 * np.sqrt(np.abs(s)) * sign + self.w
+        a = ref.a - lam * ed - g["k1"] * np.sqrt(np.abs(s)) * sign + self.w
         return self.inverse_dynamics(q, v, a)
 
     def __repr__(self) -> str:

@@ -12,17 +12,18 @@ class ZeroTorque(Controller):
     """τ = 0: the arm falls under gravity (the paper's uncompensated system, Fig. 2)."""
 
     name = "zero torque"
+    ROWS = True
 
     def __init__(self) -> None:
         super().__init__()
-        self._zero = np.zeros(0)
+        self._zero = np.zeros((1, 0))
 
-    def setup(self, nv: int) -> None:
-        """Allocate the zeros."""
-        self._zero = np.zeros(nv)
+    def derive(self) -> None:
+        """Allocate the zeros, (rows, nv)."""
+        self._zero = np.zeros((self.rows, self.nv or 0))
 
     def compute(self, t: float, q: np.ndarray, v: np.ndarray, ref: RefSample) -> np.ndarray:
-        """Zeros of shape (nv,)."""
+        """Zeros of shape (rows, nv)."""
         return self._zero
 
     def __repr__(self) -> str:

@@ -143,11 +143,6 @@ def simulate_batch(
     # Pinocchio 4.1's *InParallel crash on mimic joints: such arms run one simulate per rollout
     vectorised = type(controller) in GAIN_NAMES and arm.nq == arm.nv and not has_mimic(arm.model)
     if not vectorised or (rows == 1 and len(indices) == 1):  # one kept rollout: simulate is faster
-        if gains and type(controller) not in GAIN_NAMES:
-            raise ConfigurationError(
-                f"gains: only {', '.join(c.__name__ for c in GAIN_NAMES)} take per-rollout "
-                f"gains, not {type(controller).__name__}"
-            )
         return _sequential(
             arm, controller, refs, ref_index, duration, dt, q_start, v_start, integrator,
             control_dt, limit, plants, gains, indices, n_steps, plant,

@@ -18,19 +18,14 @@ from pinarm.controllers.base import Controller
 from pinarm.controllers.computed_torque import ComputedTorquePD
 from pinarm.controllers.pid import PID
 from pinarm.controllers.sliding_mode import SlidingMode
+from pinarm.controllers.spec import row_gains
 from pinarm.controllers.zero import ZeroTorque
-from pinarm.errors import ConfigurationError, ShapeError
 
 GAIN_NAMES: dict[type[Controller], tuple[str, ...]] = {
-    PID: ("kp", "ki", "kd"),
-    SlidingMode: ("lam", "k", "phi"),
-    ComputedTorquePD: ("kp", "kd"),
-    ZeroTorque: (),
+    cls: tuple(spec.name for spec in cls.GAINS)
+    for cls in (PID, SlidingMode, ComputedTorquePD, ZeroTorque)
 }
-"""The controllers simulate_batch vectorises, and the gains ``gains=`` may set per rollout."""
-
-POSITIVE = {(SlidingMode, "lam"), (SlidingMode, "phi")}
-"""Gains that must be > 0 (the others ≥ 0), as the controllers' constructors require."""
+"""The controllers this module vectorises (their gains are their ``GAINS``)."""
 
 
 class BatchLaw:
@@ -162,44 +157,12 @@ class ComputedTorqueLaw(ModelLaw):
 def batch_gains(
     controller: Controller, gains: Mapping[str, object] | None, rows: int
 ) -> dict[str, np.ndarray]:
-    """The template's gains as (B, nv) arrays, with ``gains`` overriding them per rollout.
-
-    Raises:
-        ConfigurationError: an unknown gain name, a negative (or, for Λ and Φ, zero) gain.
-        ShapeError: an override that is neither (B,) nor (B, nv).
-    """
+    """The template's gains as (B, nv) arrays, with ``gains`` overriding them per rollout (the
+    controller's ``GAINS`` and :func:`pinarm.controllers.spec.row_gains`)."""
     nv = int(controller.nv)  # type: ignore[arg-type]
-    kind = type(controller)
-    names = GAIN_NAMES[kind]
-    given = dict(gains or {})
-    unknown = sorted(set(given) - set(names))
-    if unknown:
-        known = ", ".join(names) if names else "none"
-        raise ConfigurationError(
-            f"gains: {kind.__name__} has no gain {', '.join(map(repr, unknown))}; "
-            f"its gains are: {known}"
-        )
-    out = {}
-    for name in names:
-        if name not in given:
-            out[name] = np.broadcast_to(np.asarray(getattr(controller, name), float), (rows, nv))
-            continue
-        arr = np.array(given[name], dtype=np.float64)
-        if arr.shape == (rows,):
-            arr = arr[:, None]
-        elif arr.shape != (rows, nv):
-            raise ShapeError(f"gains[{name!r}]", (rows, nv), arr.shape)
-        positive = (kind, name) in POSITIVE
-        bad = ~(arr > 0) if positive else ~(arr >= 0)
-        if bad.any() or not np.isfinite(arr).all():
-            bound = "> 0" if positive else ">= 0"
-            row = int(np.argwhere(bad | ~np.isfinite(arr))[0, 0])
-            raise ConfigurationError(
-                f"gains[{name!r}]: every entry must be finite and {bound}; rollout {row} has "
-                f"{np.atleast_1d(arr[row]).tolist()}"
-            )
-        out[name] = np.broadcast_to(arr, (rows, nv))
-    return out
+    specs = type(controller).GAINS
+    nominal = {s.name: np.broadcast_to(getattr(controller, s.name), (s.size(nv),)) for s in specs}
+    return row_gains(type(controller).__name__, specs, nominal, gains, rows, nv)  # type: ignore[arg-type]
 
 
 def make_law(
@@ -221,13 +184,4 @@ def make_law(
 
 def with_gains(controller: Controller, row: Mapping[str, np.ndarray]) -> Controller:
     """A new controller like ``controller`` with the gains ``row`` (each of shape (nv,))."""
-    if isinstance(controller, PID):
-        g = {"kp": controller.kp, "ki": controller.ki, "kd": controller.kd, **row}
-        return PID(**g, derivative=controller.derivative, anti_windup=controller.anti_windup)
-    if isinstance(controller, SlidingMode):
-        g = {"lam": controller.lam, "k": controller.k, "phi": controller.phi, **row}
-        return SlidingMode(controller.model_arm, **g, switching=controller.switching)
-    if isinstance(controller, ComputedTorquePD):
-        g = {"kp": controller.kp, "kd": controller.kd, **row}
-        return ComputedTorquePD(controller.model_arm, **g)
-    return controller
+    return controller.with_gains(row) if row else controller

@@ -11,6 +11,7 @@ import numpy.typing as npt
 from pinarm._validate import positive_time
 from pinarm.arm import Arm
 from pinarm.controllers.base import Controller
+from pinarm.controllers.row_loop import OneRow
 from pinarm.controllers.sliding_mode import SlidingMode
 from pinarm.errors import ConfigurationError
 from pinarm.references.base import Reference
@@ -160,11 +161,12 @@ def simulate(
     if disturbance is not None:
         check_disturbance(disturbance, arm.nv)
     controller.bind(arm, limit)
+    law = OneRow(controller) if controller.ROWS else controller  # today's loop passes 1-D rows
     sample = sampler(reference)
-    check_controller_output(controller, sample, q_start, v_start)
-    controller.reset()
+    check_controller_output(law, sample, q_start, v_start)
+    law.reset()
     plan = Plan(
-        plant_model(arm.model, plant), controller, sample, n_steps, dt, ratio, q_start, v_start,
+        plant_model(arm.model, plant), law, sample, n_steps, dt, ratio, q_start, v_start,
         limit, disturbance, integrator, rtol, atol, None if plant is None else plant.law(), stops,
         measure,
     )  # fmt: skip
@@ -242,7 +244,7 @@ def _result(arm: Arm, plan: Plan, r: Record, n: int, failure: Failure | None) ->
         tau_friction=cut(r.tau_f), v_measured=cut(r.v_meas),
         q_measured=None if r.q_meas is None else arm.trajectory_angles(r.q_meas[:n]),
         events=() if plan.stops is None else tuple(plan.stops.events),
-        switching_law=_switching_law(plan.controller),
+        switching_law=_switching_law(getattr(plan.controller, "inner", plan.controller)),
         delay=0 if plan.sensor is None else plan.sensor.delay,
         configuration=configuration, position_units=arm.position_units,
         velocity_units=arm.velocity_units, effort_units=arm.effort_units,
