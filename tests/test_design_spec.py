@@ -1,4 +1,4 @@
-"""Gains from a spec (pinarm.design): the spec is met in an independent simulation, the CTC's
+"""Gains from a spec (pinarm.tuning.design, earlier pinarm.design): the spec is met in an independent simulation, the CTC's
 bandwidth matches the closed form, and infeasible specs are one clear error."""
 
 from __future__ import annotations
@@ -10,8 +10,8 @@ import pytest
 from scipy.optimize import brentq
 
 import pinarm
-import pinarm.design as design
 from pinarm import metrics
+from pinarm.tuning import design
 
 CRITICAL_SETTLING = brentq(lambda x: (1 + x) * math.exp(-x) - 0.02, 1.0, 20.0)
 """ω t_s of a critically damped double pole for the 2 % band: (1 + x) e^(−x) = 0.02, x ≈ 5.834."""
@@ -84,3 +84,12 @@ def test_bad_specs_are_one_clear_error(paper_arm, kwargs, words) -> None:
     args = {"kind": "ctc", "overshoot": 5.0, **kwargs}
     with pytest.raises(pinarm.ConfigurationError, match=words):
         design.gains_from_spec(paper_arm, **args)
+
+
+def test_pinarm_design_is_the_tuning_module_under_its_earlier_name() -> None:
+    """``pinarm.design`` (the README's name) and ``import pinarm.design`` reach the tuning module."""
+    import importlib
+
+    assert pinarm.design is design
+    assert importlib.import_module("pinarm.design") is design
+    assert pinarm.design.pid_from_spec is pinarm.tuning.pid_from_spec

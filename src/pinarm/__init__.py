@@ -1,6 +1,8 @@
 """pinarm: a robot arm's rigid-body dynamics to load, check, control, measure and watch."""
 
-from pinarm import design, metrics
+import sys
+
+from pinarm import metrics, tuning
 from pinarm._version import __version__ as __version__
 from pinarm.arm import Arm, load_arm, robot_names
 from pinarm.controllers import (
@@ -47,6 +49,10 @@ from pinarm.simulation import (
     simulate,
     simulate_batch,
 )
+
+design = tuning.design
+"""``pinarm.design`` is :mod:`pinarm.tuning.design` under its earlier name (gains from a spec)."""
+sys.modules[f"{__name__}.design"] = design  # ``import pinarm.design`` finds it too
 
 _LAZY = ("analytic", "study", "sweep", "viz")
 """Subpackages imported on first use (``pinarm.viz`` loads meshcat, ``pinarm.study`` matplotlib;
@@ -104,4 +110,5 @@ __all__ = [  # noqa: RUF022 (plain sorted(), as tests/test_smoke.py checks)
     "simulate",
     "simulate_batch",
     "sweep",
+    "tuning",
 ]

@@ -15,8 +15,8 @@ from pinarm.controllers import gains as rules
 from pinarm.controllers.factory import check_kind, default_gains, label, make_controller
 from pinarm.errors import ConfigurationError
 from pinarm.sweep.config import space_from_config
-from pinarm.sweep.search import SearchResult, search_gains
 from pinarm.sweep.space import Space
+from pinarm.tuning.search import SearchResult, search_gains
 
 PAPER_GRAVITY = 9.8
 """The paper's g [m/s²], the default gravity of its arm in a sweep (as in ``pinarm compare``)."""

@@ -14,7 +14,7 @@ the loop as disturbances. A triple closed-loop pole at −ω gives
 
 .. math:: K_d = 3 J \omega,\qquad K_p = 3 J \omega^2,\qquad K_i = J \omega^3.
 
-**PID with a pole ratio** — :func:`pid_pole_ratio` (used by :func:`pinarm.design.pid_from_spec`
+**PID with a pole ratio** — :func:`pid_pole_ratio` (used by :func:`pinarm.tuning.design.pid_from_spec`
 to trade overshoot for speed): a double pole at −ω and the third at −αω,
 :math:`J (s + \omega)^2 (s + \alpha\omega)`, so
 :math:`K_d = (2 + \alpha) J \omega,\ K_p = (1 + 2\alpha) J \omega^2,\ K_i = \alpha J \omega^3`;

@@ -1,7 +1,7 @@
 """Table 2 inverted: which PID and SMC gains give the paper's step figures on its arm.
 
 The paper prints settling times and overshoots (Table 2) but no gains. This module searches the
-per-joint gains of each controller (CMA-ES, :func:`pinarm.sweep.search.search_gains`, every
+per-joint gains of each controller (CMA-ES, :func:`pinarm.tuning.search.search_gains`, every
 generation one batch of rollouts) that bring the first move of experiment B (rest → pick, the
 study's 2 % band, measured until the second step) closest to Table 2, with the cost
 
@@ -31,7 +31,7 @@ from pinarm.study.report.blocks import Block, Heading, Paragraph, TableBlock
 from pinarm.study.report.table import Column, Table
 from pinarm.study.runner import StudyResults
 from pinarm.study.scenarios import controller_gains, sim_options
-from pinarm.sweep.search import search_gains
+from pinarm.tuning.search import search_gains
 
 BOUNDS: dict[str, dict[str, tuple[float, float]]] = {
     "pid": {"kp": (1.0, 2000.0), "ki": (0.1, 5000.0), "kd": (0.1, 500.0)},
