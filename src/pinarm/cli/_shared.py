@@ -22,7 +22,7 @@ from pinarm._validate import positive_time
 from pinarm.arm.load import load_arm
 from pinarm.controllers import PID, SlidingMode
 from pinarm.controllers import gains as rules
-from pinarm.controllers.factory import KINDS, default_gains
+from pinarm.controllers.factory import KINDS, default_gains, gain_flags, gain_specs, options
 from pinarm.errors import ConfigurationError
 from pinarm.references import PickAndPlace, Sinusoid, Step
 
@@ -286,11 +286,15 @@ def task_gains(
     )
 
 
-GAIN_FLAGS = ("kp", "ki", "kd", "lam", "k", "phi", "k1", "k2")
-"""The explicit gain flags (``--kp`` …); each belongs to the kinds whose default gains name it."""
+GAIN_FLAGS = gain_flags()
+"""The explicit gain flags (``--kp`` …): every kind's declared gains (:func:`gain_flags`); each
+belongs to the kinds that declare it."""
 
-OPTION_FLAGS = {"switching": ("smc", "integral-smc"), "derivative": ("pid",)}
-"""The non-numeric controller flags and the kinds that take them."""
+OPTION_FLAGS = {
+    flag: tuple(kind for kind in KINDS if flag in options(kind))
+    for flag in ("switching", "derivative")
+}
+"""The non-numeric controller flags and the kinds whose constructors take them."""
 
 
 def explicit_gains(
@@ -301,10 +305,11 @@ def explicit_gains(
     A gain flag the controller ``kind`` does not take (``--k1`` for the PID, ``--switching`` for
     the CTC, …) is a :class:`ConfigurationError`, not silently ignored.
     """
+    declared = [spec.name for spec in gain_specs(kind)]
     unused = [f for f in (*GAIN_FLAGS, *OPTION_FLAGS) if getattr(args, f, None) is not None]
-    unused = [f for f in unused if f not in gains and kind not in OPTION_FLAGS.get(f, ())]
+    unused = [f for f in unused if f not in declared and kind not in OPTION_FLAGS.get(f, ())]
     if unused:
-        takes = [*gains, *(f for f, kinds in OPTION_FLAGS.items() if kind in kinds)]
+        takes = [*declared, *(f for f, kinds in OPTION_FLAGS.items() if kind in kinds)]
         flags = ", ".join(f"--{f}" for f in unused)
         raise ConfigurationError(
             f"{flags}: not used by --controller {kind}, whose options are "
@@ -312,7 +317,7 @@ def explicit_gains(
             f"controller that takes {'them' if len(unused) > 1 else 'it'}"
         )
     given = []
-    for name in gains:
+    for name in declared:
         value = getattr(args, name, None)
         if value is not None:
             check_per_joint(arm, value, f"--{name}")

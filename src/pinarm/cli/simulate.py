@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from pinarm.cli._shared import (
+    GAIN_FLAGS,
     add_arm_flags,
     add_controller_flag,
     add_gain_flags,
@@ -33,6 +34,7 @@ from pinarm.cli._shared import (
 from pinarm.cli.config_file import add_config_flag, apply_config
 from pinarm.cli.plant import add_plant_flags, plant_options, plant_setup, verdict_lines
 from pinarm.cli.summary import number, print_outcome, print_table
+from pinarm.controllers.factory import gain_help
 from pinarm.errors import ConfigurationError
 
 TRANSIENT = 1.0
@@ -96,17 +98,8 @@ def add(sub: Any) -> None:
             f"--{flag}", type=kind, default=default, help=f"{what} (default %(default)g)"
         )
     c = add_gain_flags(p)
-    for name, what in (
-        ("kp", "PID / CTC proportional"),
-        ("ki", "PID integral; integral-smc K_i [1/s²]"),
-        ("kd", "PID / CTC derivative"),
-        ("lam", "SMC / super-twisting / integral-smc Λ [1/s]"),
-        ("k", "SMC / integral-smc K [rad/s²]"),
-        ("phi", "SMC / integral-smc Φ [rad/s]"),
-        ("k1", "super-twisting k1 [(rad/s)^½/s]"),
-        ("k2", "super-twisting k2 [rad/s³]"),
-    ):
-        c.add_argument(f"--{name}", type=parse_numbers, default=None, help=what)
+    for name in GAIN_FLAGS:
+        c.add_argument(f"--{name}", type=parse_numbers, default=None, help=gain_help(name))
     c.add_argument(
         "--switching",
         choices=SWITCHING,

@@ -40,6 +40,7 @@ are mapped to a configuration and the angle differences wrapped to (−π, π].
 from __future__ import annotations
 
 import copy
+import inspect
 from abc import ABCMeta, abstractmethod
 from collections.abc import Mapping
 from typing import Any, ClassVar
@@ -67,6 +68,13 @@ class _Constructed(ABCMeta):
         obj = super().__call__(*args, **kwargs)
         obj._constructed()
         return obj
+
+    @property
+    def __signature__(cls) -> inspect.Signature:
+        """The constructor's signature (without this, ``inspect.signature(PID)`` would show
+        ``__call__``'s ``(*args, **kwargs)``)."""
+        sig = inspect.signature(cls.__init__)  # type: ignore[misc]
+        return sig.replace(parameters=list(sig.parameters.values())[1:])
 
 
 class Controller(metaclass=_Constructed):

@@ -1,14 +1,19 @@
-"""The one controller factory: the kinds ``pinarm`` names, their labels, and their default gains."""
+"""The one controller factory: the kinds ``pinarm`` names, their classes, labels and default gains.
+
+A kind's gains are its class's ``GAINS`` (:func:`gain_specs`); the CLI's gain flags
+(:func:`gain_flags`) and the sweep read them from here.
+"""
 
 from __future__ import annotations
 
+import inspect
 from typing import Any
 
 import numpy.typing as npt
 
 from pinarm.arm import Arm
 from pinarm.controllers import gains as rules
-from pinarm.controllers.base import Controller
+from pinarm.controllers.base import Controller, GainSpec, ModelBasedController
 from pinarm.controllers.computed_torque import ComputedTorquePD
 from pinarm.controllers.integral_smc import IntegralSMC
 from pinarm.controllers.pid import PID
@@ -17,7 +22,17 @@ from pinarm.controllers.super_twisting import SuperTwistingSMC
 from pinarm.controllers.zero import ZeroTorque
 from pinarm.errors import ConfigurationError
 
-KINDS = ("pid", "smc", "ctc", "none", "super-twisting", "integral-smc")
+CLASSES: dict[str, type[Controller]] = {
+    "pid": PID,
+    "smc": SlidingMode,
+    "ctc": ComputedTorquePD,
+    "none": ZeroTorque,
+    "super-twisting": SuperTwistingSMC,
+    "integral-smc": IntegralSMC,
+}
+"""The class of every controller kind."""
+
+KINDS = tuple(CLASSES)
 """The controller kinds, as ``pinarm simulate --controller`` and the study name them."""
 
 LABELS = {
@@ -51,29 +66,61 @@ def kind_of(name: str) -> str | None:
     return next((kind for kind, text in LABELS.items() if text == base), None)
 
 
+def gain_specs(kind: str) -> tuple[GainSpec, ...]:
+    """The gains of a controller kind: its class's ``GAINS``."""
+    return CLASSES[check_kind(kind)].GAINS
+
+
+def options(kind: str) -> tuple[str, ...]:
+    """The keyword arguments of a kind's constructor that are not gains (``switching``, …)."""
+    cls = CLASSES[check_kind(kind)]
+    names = {spec.name for spec in cls.GAINS} | {"self", "model_arm"}
+    return tuple(p for p in inspect.signature(cls.__init__).parameters if p not in names)
+
+
+def gain_flags() -> tuple[str, ...]:
+    """Every gain name of every kind, once, in the kinds' order (the CLI's ``--kp`` …)."""
+    names = [spec.name for kind in KINDS for spec in gain_specs(kind)]
+    return tuple(dict.fromkeys(names))
+
+
+def gain_help(name: str) -> str:
+    """What the gain ``name`` is for the kinds that have it, kinds that share a meaning together:
+    ``"PID: proportional gain [N·m/rad]; CTC-PD: proportional gain K_p [1/s²]"``."""
+    meanings: dict[tuple[str, str], list[str]] = {}
+    for kind in KINDS:
+        for spec in gain_specs(kind):
+            if spec.name == name:
+                meanings.setdefault((spec.label, spec.unit), []).append(LABELS[kind])
+    return "; ".join(
+        f"{' / '.join(kinds)}: {label} [{unit}]" for (label, unit), kinds in meanings.items()
+    )
+
+
 def make_controller(kind: str, model_arm: Arm, **gains: Any) -> Controller:
-    """A controller of ``kind`` with the given gains (``model_arm`` is the model of SMC and CTC).
+    """A controller of ``kind`` with the given gains (``model_arm`` is the model of the
+    model-based kinds).
 
     Args:
         kind: one of :data:`KINDS`.
         model_arm: the arm the model-based controllers believe in.
-        gains: the controller's keyword arguments (``kp``, ``ki``, ``kd`` for the PID; ``lam``,
-            ``k``, ``phi``, ``switching`` for the SMC; ``kp``, ``kd`` for CTC; none for ``"none"``;
-            ``lam``, ``k1``, ``k2`` for the super-twisting SMC; ``lam``, ``ki``, ``k``, ``phi``,
-            ``switching`` for the integral SMC).
+        gains: the kind's gains (:func:`gain_specs`) and options (:func:`options`, e.g.
+            ``switching``) by name.
+
+    Raises:
+        ConfigurationError: a name that is neither a gain nor an option of the kind.
     """
-    check_kind(kind)
-    if kind == "pid":
-        return PID(**gains)
-    if kind == "smc":
-        return SlidingMode(model_arm, **gains)
-    if kind == "ctc":
-        return ComputedTorquePD(model_arm, **gains)
-    if kind == "super-twisting":
-        return SuperTwistingSMC(model_arm, **gains)
-    if kind == "integral-smc":
-        return IntegralSMC(model_arm, **gains)
-    return ZeroTorque(**gains)
+    cls = CLASSES[check_kind(kind)]
+    known = (*(spec.name for spec in cls.GAINS), *options(kind))
+    unknown = sorted(set(gains) - set(known))
+    if unknown:
+        raise ConfigurationError(
+            f"controller {kind}: no gain or option {', '.join(map(repr, unknown))}; it takes "
+            f"{', '.join(known) or 'none'}"
+        )
+    if issubclass(cls, ModelBasedController):
+        return cls(model_arm, **gains)
+    return cls(**gains)
 
 
 def default_gains(

@@ -67,10 +67,13 @@ class Case:
                     f"space: unknown parameter {name!r} for {self.controller.name} on "
                     f"{self.arm.name}; valid names: {', '.join(valid[:-1])} (with [j] per joint)"
                 )
-            if joint is not None and joint >= self.arm.nv:
+            size = len(self.nominal_gains[base]) if base in self.nominal_gains else self.arm.nv
+            if joint is not None and joint >= size:
                 raise ConfigurationError(
-                    f"space: {name!r} names joint {joint}, but the arm has joints 0 to "
-                    f"{self.arm.nv - 1}"
+                    f"space: {name!r} names joint {joint}, but the arm has joints 0 to {size - 1}"
+                    if size == self.arm.nv
+                    else f"space: {name!r} names entry {joint}, but {base} has {size} (0 to "
+                    f"{size - 1})"
                 )
 
     def per_joint(self, columns: Mapping[str, np.ndarray], base: str, nominal: np.ndarray) -> Any:

@@ -12,8 +12,9 @@ Parameter names (``[j]`` is a joint index from 0; without it the value is used f
 - ``payload`` [kg]: a point mass at the end-effector frame of the plant;
 - ``mass_scale`` or ``mass_scale[j]`` [-]: the plant's link masses and inertias times this factor;
 - ``q0[j]`` [rad], ``v0[j]`` [rad/s]: the initial state (other joints keep the nominal one);
-- a gain of the controller (``kp``, ``ki``, ``kd`` of the PID; ``lam``, ``k``, ``phi`` of the
-  SMC; ``kp``, ``kd`` of the computed-torque PD), or that gain of joint j, ``kp[j]``.
+- a gain the controller's class declares in its ``GAINS`` (e.g. ``kp`` of the
+  :class:`~pinarm.PID`, ``k2`` of the :class:`~pinarm.SuperTwistingSMC`), or that gain of joint
+  j, ``kp[j]``.
 
 >>> from pinarm.sweep import Grid, Space, Uniform
 >>> space = Space({"kp": Grid([10.0, 20.0]), "payload": Uniform(0.0, 3.0)}, n=3, seed=0)

@@ -211,7 +211,10 @@ def search_gains(
     cost = np.asarray(merged.columns["cost"])
     best = int(np.argmin(cost))
     row = {k: v[best] for k, v in merged.columns.items()}
-    best_gains = {name: np.array([row[f"{name}[{j}]"] for j in range(arm.nv)]) for name in known}
+    best_gains = {
+        name: np.array([row[f"{name}[{j}]"] for j in range(len(value))])
+        for name, value in known.items()
+    }
     return SearchResult(
         gains=best_gains, metrics=row, cost=float(cost[best]), feasible=bool(row["feasible"]),
         history=merged, evaluations=len(cost),

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from pinarm.controllers.factory import gain_specs
 from pinarm.study.config.experiments import (
     ChatteringSettings,
     FairnessSettings,
@@ -68,9 +69,7 @@ class StudyConfig:
 
 
 DERIVED = {
-    "pid": ("kp", "ki", "kd"),
-    "smc": ("lam", "k", "phi"),
-    "ctc": ("kp", "kd"),
+    **{kind: tuple(spec.name for spec in gain_specs(kind)) for kind in ("pid", "smc", "ctc")},
     "fairness": ("torque_limit",),
 }
 """The keys that are ``None`` unless set: the runner derives them by the design rules."""
