@@ -90,6 +90,8 @@ class PID(Controller):
         self._on_error = derivative == "error"
         self.integral: np.ndarray | None = None
         self._t_last: float | None = None
+        # the nominal gains: as given until the size is known (scalars), then per joint
+        self.kp, self.ki, self.kd = self._raw["kp"], self._raw["ki"], self._raw["kd"]
         if n is not None:
             self.setup(n)
 
@@ -101,8 +103,7 @@ class PID(Controller):
 
     def _set_nominal(self, name: str, value: np.ndarray, size: int | None) -> None:
         self._raw = {**self._raw, name: value}
-        if size is not None:
-            setattr(self, name, value)
+        setattr(self, name, value)
 
     def reset(self) -> None:
         """Zero the integral of every row and forget the last call's time."""

@@ -6,6 +6,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from pinarm.controllers.factory import gain_specs
 from pinarm.errors import ConfigurationError
 from pinarm.study.config.fields import Checked, Vec
 
@@ -116,6 +117,14 @@ class PoseSettings(Checked):
                     )
 
 
+def _gains(settings: Checked, kind: str) -> None:
+    """Check the gains of a controller section by the kind's declaration (its ``GAINS``)."""
+    for spec in gain_specs(kind):
+        settings._vector(
+            spec.name, minimum=spec.low, positive=spec.positive, broadcast=True, optional=True
+        )
+
+
 @dataclass(frozen=True)
 class PIDSettings(Checked):
     """Independent-joint PID gains (the paper's eqs. 15–16).
@@ -133,8 +142,7 @@ class PIDSettings(Checked):
     derivative: str = "measurement"
 
     def __post_init__(self) -> None:
-        for name in ("kp", "ki", "kd"):
-            self._vector(name, minimum=0.0, broadcast=True, optional=True)
+        _gains(self, "pid")
         self._choice("derivative", ("measurement", "error"))
 
 
@@ -156,9 +164,7 @@ class SMCSettings(Checked):
     switching: str = "sat"
 
     def __post_init__(self) -> None:
-        self._vector("lam", minimum=0.0, broadcast=True, optional=True)
-        self._vector("k", minimum=0.0, broadcast=True, optional=True)
-        self._vector("phi", positive=True, broadcast=True, optional=True)
+        _gains(self, "smc")
         self._choice("switching", ("sat", "sign", "tanh"))
 
 
@@ -175,8 +181,7 @@ class CTCSettings(Checked):
     kd: Vec | None = None
 
     def __post_init__(self) -> None:
-        self._vector("kp", minimum=0.0, broadcast=True, optional=True)
-        self._vector("kd", minimum=0.0, broadcast=True, optional=True)
+        _gains(self, "ctc")
 
 
 @dataclass(frozen=True)
