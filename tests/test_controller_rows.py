@@ -344,7 +344,7 @@ BAD: list[tuple[str, Callable[[pinarm.Arm], object], type[Exception], str]] = [
             0.01,
             q0=np.zeros((3, 2)),
             gains={"ki": [1.0, 2.0]},
-        ),  # fmt: skip
+        ),
         ShapeError,
         r"gains\['ki'\]: expected one value per rollout, shape \(3,\)",
     ),
