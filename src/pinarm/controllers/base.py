@@ -361,10 +361,11 @@ class Controller(metaclass=_Constructed):
         return f"{type(self).__name__}(nv={self.nv})"
 
 
-PARALLEL_ROWS = 16
+PARALLEL_ROWS = 4
 """From this many rows on, :meth:`ModelBasedController.inverse_dynamics` calls
-``pinocchio.rneaInParallel`` (measured in benchmarks/bench_controllers.py); below, a loop of
-``rnea``."""
+``pinocchio.rneaInParallel``; below, a loop of ``rnea``. Measured by
+benchmarks/bench_controllers.py (one thread, 2026-12-18): the parallel call is 0.7–0.8 × the
+loop at one row and 1.4–1.6 × from four rows on (paper's arm, UR5), 3–8 × at 1024."""
 
 
 def _limit(torque_limit: npt.ArrayLike | None, nv: int, rows: int) -> np.ndarray | None:

@@ -69,7 +69,7 @@ class RowLoop(Controller):
         if gains:
             nominal = {spec.name: _nominal(inner, spec, arm.nv) for spec in inner.GAINS}
             table = row_gains(type(inner).__name__, inner.GAINS, nominal, gains, rows, arm.nv)
-        shared = {id(x): x for x in vars(inner).values() if isinstance(x, (Arm, pin.Model))}
+        shared = _shared(inner)
         copies = []
         for b in range(rows):
             if table:
@@ -143,3 +143,15 @@ class OneRow(Controller):
 
     def __repr__(self) -> str:
         return f"OneRow({self.inner!r})"
+
+
+def _shared(controller: Controller, depth: int = 2) -> dict[int, object]:
+    """A deepcopy memo that shares the arms and Pinocchio models of ``controller`` (and of the
+    controllers it holds, ``depth`` levels down): the copies read them, never write them."""
+    memo: dict[int, object] = {}
+    for value in vars(controller).values():
+        if isinstance(value, (Arm, pin.Model, pin.GeometryModel)):
+            memo[id(value)] = value
+        elif isinstance(value, Controller) and depth > 0:
+            memo.update(_shared(value, depth - 1))
+    return memo
