@@ -9,6 +9,10 @@ gravity compensation from a model arm:
 
     τ = Kp (q_d − q) + Kd (q̇_d − q̇) + ĝ(q)
 
+It computes one rollout (1-D arrays); :func:`pinarm.simulate_batch` runs such a controller on a
+batch one row at a time (:class:`pinarm.controllers.RowLoop`). A class that sets ``ROWS = True``
+computes on rows instead, q of shape (B, nq) and τ (B, nv), as the built-in controllers do.
+
 Run: ``python examples/custom_controller.py``
 """
 

@@ -85,9 +85,8 @@ def simulate_batch(
         control_dt: control period [s], a whole multiple of ``dt``; default ``dt``.
         torque_limit: as in :func:`simulate` (``"urdf"`` reads ``arm``'s effort limits).
         plants: ``None``, or B arms with ``arm``'s joints (payloads, scaled masses, ...).
-        gains: per-rollout gains overriding the template's, name → (B,) or (B, nv): ``kp``,
-            ``ki``, ``kd`` (PID); ``lam``, ``k``, ``phi`` (SlidingMode); ``kp``, ``kd``
-            (ComputedTorquePD).
+        gains: per-rollout gains overriding the template's, name → (B,) or (B, nv): any gain
+            the controller's class declares in its ``GAINS`` (e.g. ``ki`` of an IntegralSMC).
         keep: which trajectories to return: ``"all"``, ``"final"`` (none: only the final
             states and outcomes, no (B, N, nv) arrays) or a list of rollout indices.
         friction: the plant's joint friction and armature, as in :func:`simulate` (a
