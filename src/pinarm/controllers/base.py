@@ -451,12 +451,17 @@ class ModelBasedController(Controller):
             v: joint velocities, shape (rows, nv) [rad/s].
             a: joint accelerations, shape (rows, nv) [rad/s²].
         """
-        model, data = self.model, self.data
         if q.ndim == 1:  # one rollout as 1-D arrays (a ROWS = False subclass)
-            return pin.rnea(model, data, q, v, a)
+            return pin.rnea(self.model, self.data, q, v, a)
+        return self._rnea(q, v, a)
+
+    def _rnea(self, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
+        """:meth:`inverse_dynamics` of :attr:`rows` rows (the built-ins' fast path: one row is
+        one ``rnea`` of the (nq, 1) column views, no indexing)."""
+        model, data = self.model, self.data
+        if self.rows == 1:
+            return pin.rnea(model, data, q.T, v.T, a.T)[None]
         n = q.shape[0]
-        if n == 1:
-            return pin.rnea(model, data, q[0], v[0], a[0])[None, :]
         if n >= PARALLEL_ROWS and self._parallel_ok:
             if self._pool is None:
                 self._pool = pin.ModelPool(model, self.threads)

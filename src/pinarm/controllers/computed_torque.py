@@ -43,7 +43,7 @@ class ComputedTorquePD(ModelBasedController):
         """τ = M̂ (q̈_d − K_d ė − K_p e) + ĥ on rows."""
         g = self.row_gains
         a = ref.a - g["kd"] * (v - ref.v) - g["kp"] * self.error(q, ref.q)
-        return self.inverse_dynamics(q, v, a)
+        return self._rnea(q, v, a)
 
     def __repr__(self) -> str:
         return (

@@ -158,7 +158,7 @@ class IntegralSMC(SlidingMode):
         s = ed + lam * e + ki * integral
         self.s = s
         a = ref.a - lam * ed - ki * e - g["k"] * self._phi_fn(s)
-        return self.inverse_dynamics(q, v, a)
+        return self._rnea(q, v, a)
 
     def __repr__(self) -> str:
         return (

@@ -96,7 +96,7 @@ class OperationalSpaceController(ModelBasedController):
         a = np.empty_like(a_null)
         for b in range(q.shape[0]):
             a[b] = self._resolved(q[b], v[b], x_d, xd_d, xdd_d, g["kp"][b], g["kd"][b], a_null[b])
-        return self.inverse_dynamics(q, v, a)
+        return self._rnea(q, v, a)
 
     def _resolved(
         self, q: np.ndarray, v: np.ndarray, x_d: np.ndarray, xd_d: np.ndarray, xdd_d: np.ndarray,

@@ -110,7 +110,14 @@ class SlidingMode(ModelBasedController):
 
     def compute(self, t: float, q: np.ndarray, v: np.ndarray, ref: RefSample) -> np.ndarray:
         """τ = M̂ (q̈_d − Λ ė − K φ(s)) + ĥ on rows; :attr:`s` keeps the sliding variable."""
-        return self._law(q, v, ref, self.row_gains["k"])
+        g = self.row_gains
+        e = self.error(q, ref.q)
+        ed = v - ref.v
+        lam = g["lam"]
+        s = ed + lam * e
+        self.s = s
+        a = ref.a - lam * ed - g["k"] * self._phi_fn(s)
+        return self._rnea(q, v, a)
 
     def _law(self, q: np.ndarray, v: np.ndarray, ref: RefSample, k: np.ndarray) -> np.ndarray:
         """τ = M̂ (q̈_d − Λ ė − K φ(s)) + ĥ for the switching gain ``k`` (rows, nv)."""
@@ -120,7 +127,7 @@ class SlidingMode(ModelBasedController):
         s = ed + lam * e
         self.s = s
         a = ref.a - lam * ed - k * self._phi_fn(s)
-        return self.inverse_dynamics(q, v, a)
+        return self._rnea(q, v, a)
 
     def __repr__(self) -> str:
         return (

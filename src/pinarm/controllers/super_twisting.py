@@ -124,7 +124,7 @@ class SuperTwistingSMC(ModelBasedController):
         sign = np.sign(s)
         self._sign = sign
         a = ref.a - lam * ed - g["k1"] * np.sqrt(np.abs(s)) * sign + self.w
-        return self.inverse_dynamics(q, v, a)
+        return self._rnea(q, v, a)
 
     def __repr__(self) -> str:
         return (
