@@ -375,3 +375,25 @@ def test_model_based_one_row_subclasses_keep_1d_inverse_dynamics(paper_arm) -> N
     q = np.array([0.3, -0.4])
     np.testing.assert_allclose(Grav(paper_arm)(0.0, q, np.zeros(2), (q, q * 0, q * 0)),
                                paper_arm.gravity(q), rtol=1e-12)  # fmt: skip
+
+
+def test_a_controller_that_cannot_be_copied_is_one_error_line(paper_arm) -> None:
+    """RowLoop needs one copy per rollout: an object that refuses deepcopy gives one line."""
+    import threading
+
+    class Locked:
+        def __init__(self) -> None:
+            self.lock = threading.Lock()
+
+        def __call__(self, t, q, v, ref):  # type: ignore[no-untyped-def]
+            return -v
+
+        def reset(self) -> None:
+            pass
+
+    loop = RowLoop(pinarm.FunctionController(Locked(), name="locked"))
+    with pytest.raises(
+        ConfigurationError, match="controller 'locked': a batch of it needs one"
+    ) as e:
+        loop.bind(paper_arm, rows=2)
+    assert "\n" not in str(e.value)

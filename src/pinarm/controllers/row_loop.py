@@ -19,6 +19,7 @@ import pinocchio as pin
 from pinarm.arm import Arm
 from pinarm.controllers.base import Controller, _nominal
 from pinarm.controllers.spec import row_gains
+from pinarm.errors import ConfigurationError
 from pinarm.references.base import RefSample
 
 __all__ = ["OneRow", "RowLoop", "as_rows"]
@@ -35,7 +36,10 @@ class RowLoop(Controller):
     Row 0 is the wrapped controller itself (so one rollout leaves its state where
     :func:`pinarm.simulate` always left it); the other rows are deep copies that share the
     wrapped controller's arms and Pinocchio models. Per-rollout ``gains`` (for a class that
-    declares ``GAINS``) make each row a :meth:`~Controller.with_gains` copy.
+    declares ``GAINS``) make each row a :meth:`~Controller.with_gains` copy. A plain function
+    inside a :class:`~pinarm.controllers.FunctionController` is shared by the rows (Python does
+    not copy functions): keep its state in an object with ``__call__`` and ``reset()``, which is
+    copied.
 
     Args:
         controller: the controller, ``ROWS = False``.
@@ -75,7 +79,7 @@ class RowLoop(Controller):
             if table:
                 ctl = inner.with_gains({name: g[b] for name, g in table.items()})
             else:
-                ctl = inner if b == 0 else copy.deepcopy(inner, dict(shared))
+                ctl = inner if b == 0 else _copy(inner, shared)
             limit = self.torque_limit
             ctl.bind(arm, None if limit is None else (limit if limit.ndim == 1 else limit[b]))
             copies.append(ctl)
@@ -155,3 +159,15 @@ def _shared(controller: Controller, depth: int = 2) -> dict[int, object]:
         elif isinstance(value, Controller) and depth > 0:
             memo.update(_shared(value, depth - 1))
     return memo
+
+
+def _copy(controller: Controller, shared: dict[int, object]) -> Controller:
+    """A deep copy of ``controller`` sharing ``shared``, or one error line saying why not."""
+    try:
+        return copy.deepcopy(controller, dict(shared))
+    except Exception as err:  # any failure of a user's object to copy
+        raise ConfigurationError(
+            f"controller {controller.name!r}: a batch of it needs one copy per rollout, but "
+            f"copy.deepcopy failed ({type(err).__name__}: {err}); make it copyable, or let it "
+            "compute on rows (ROWS = True)"
+        ) from err
