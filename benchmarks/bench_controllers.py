@@ -9,8 +9,16 @@ Printed, per arm: for B = 1, 4, 16, 64, 1024, rows/s of the rnea loop and of rne
 vectorised compute in row-steps/s and its ratio to the row loop measured in the same run (best
 of 3 each). The threads used are printed.
 
-Run: ``.venv/bin/python benchmarks/bench_controllers.py [--quick]`` (about a minute; ``--quick``
-a few seconds). Wall times on a shared machine measure the neighbours too: compare ratios.
+With ``--against SRC`` (another source tree, e.g. ``git worktree add --detach /tmp/base
+f9b2c64`` and ``/tmp/base/src``) it prints instead the CPU time of one ``compute`` call at B = 1
+for PID, SlidingMode, ComputedTorquePD and ZeroTorque on the paper's arm, under that tree and
+this one, each in child processes that alternate (5 each, the minimum of 7 × 5000 calls), and
+the ratio (that tree's time / this tree's: ≥ 1 is no slower). This tree's calls get rows
+(q of shape (1, nq), reference fields (1, nv)); a tree without ``Controller.ROWS`` gets 1-D.
+
+Run: ``.venv/bin/python benchmarks/bench_controllers.py [--quick] [--against SRC]`` (about a
+minute; ``--quick`` a few seconds). Wall times on a shared machine measure the neighbours too:
+compare ratios.
 """
 
 from __future__ import annotations
@@ -142,10 +150,65 @@ class _OneRowView(pinarm.Controller):
         return self.inner.compute(t, q[None], v[None], ref)[0]
 
 
+PER_CALL = r"""
+import json, time, numpy as np, pinarm
+from pinarm.references.base import RefSample
+arm = pinarm.load_arm(gravity=9.8)
+rows = hasattr(pinarm.Controller, "ROWS")
+shape = (1, 2) if rows else (2,)
+def best(ctl):
+    ctl.bind(arm, None)
+    ctl.reset()
+    q = np.full(shape, 0.1)
+    v = q * 0.5
+    ref = RefSample(np.full(shape, 0.3), np.zeros(shape), np.zeros(shape))
+    b = 1e9
+    for _ in range(7):
+        t0 = time.process_time()
+        for i in range(5000):
+            ctl.compute(i * 1e-3, q, v, ref)
+        b = min(b, time.process_time() - t0)
+    return b / 5000 * 1e9
+print(json.dumps({
+    "PID": best(pinarm.PID(100.0, 1.0, 20.0)),
+    "SlidingMode": best(pinarm.SlidingMode(arm, 5.0, 10.0, 0.05)),
+    "ComputedTorquePD": best(pinarm.ComputedTorquePD(arm, 100.0, 20.0)),
+    "ZeroTorque": best(pinarm.ZeroTorque()),
+}))
+"""
+
+
+def against(src: str, rounds: int) -> None:
+    import json
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    here = str(Path(__file__).resolve().parents[1] / "src")
+    best: dict[tuple[str, str], float] = {}
+    for _ in range(rounds):
+        for tag, path in (("that", src), ("this", here)):
+            out = subprocess.run(
+                [sys.executable, "-c", PER_CALL], env={"PYTHONPATH": path, "PATH": "/usr/bin"},
+                check=True, capture_output=True, text=True,
+            ).stdout  # fmt: skip
+            for kind, ns in json.loads(out).items():
+                best[tag, kind] = min(best.get((tag, kind), float("inf")), ns)
+    print(f"one compute call at B = 1, paper's arm, CPU ns (min of {rounds} processes each):")
+    print(f"  {'kind':<18} {'that tree':>10} {'this tree':>10} {'that/this':>10}")
+    for kind in ("PID", "SlidingMode", "ComputedTorquePD", "ZeroTorque"):
+        a, b = best["that", kind], best["this", kind]
+        print(f"  {kind:<18} {a:>10.0f} {b:>10.0f} {a / b:>10.2f}")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--quick", action="store_true", help="fewer calls (a smoke run)")
+    parser.add_argument("--against", metavar="SRC", help="per-call time against another tree")
     args = parser.parse_args()
+    if args.against:
+        against(args.against, 2 if args.quick else 5)
+        return
     calls, steps = (5, 5) if args.quick else (50, 40)
     print(f"pinocchio {pin.__version__}, OpenMP max threads {pin.omp_get_max_threads()}; "
           f"threads used: rneaInParallel 1 and 2, controllers' bind(threads=1)")  # fmt: skip
