@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 
 from pinarm.errors import ConfigurationError, MissingDependencyError
+from pinarm.simulation.columns import TIME, column
 
 PARQUET_INSTALL = "pip install 'pinarm[parquet]'"
 
@@ -46,10 +47,10 @@ def time_series(result: Any, arm: Any) -> dict[str, np.ndarray]:
     ]
     if result.s is not None:
         signals.append(("s", result.s, ("rad/s", "m/s")))
-    columns: dict[str, np.ndarray] = {"t [s]": np.asarray(result.t, dtype=float)}
+    columns: dict[str, np.ndarray] = {TIME: np.asarray(result.t, dtype=float)}
     for signal, values, units in signals:
         for j, name in enumerate(names):
-            columns[f"{signal}_{name} [{units[linear[j]]}]"] = np.asarray(values[:, j], dtype=float)
+            columns[column(signal, name, units[linear[j]])] = np.asarray(values[:, j], dtype=float)
     return columns
 
 

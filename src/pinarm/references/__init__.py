@@ -2,6 +2,7 @@
 
 from pinarm.references.base import Reference, RefSample
 from pinarm.references.cartesian import CartesianPickAndPlace
+from pinarm.references.fourier import FourierSeries
 from pinarm.references.function import FunctionReference
 from pinarm.references.pick_and_place import PickAndPlace
 from pinarm.references.quintic import Quintic
@@ -10,6 +11,7 @@ from pinarm.references.step import Step
 
 __all__ = [
     "CartesianPickAndPlace",
+    "FourierSeries",
     "FunctionReference",
     "PickAndPlace",
     "Quintic",
