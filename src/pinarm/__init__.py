@@ -48,9 +48,10 @@ from pinarm.simulation import (
     simulate_batch,
 )
 
-_LAZY = ("analytic", "study", "sweep", "viz")
+_LAZY = ("analytic", "identify", "study", "sweep", "viz")
 """Subpackages imported on first use (``pinarm.viz`` loads meshcat, ``pinarm.study`` matplotlib;
-``pinarm.sweep`` is also callable: ``pinarm.sweep(...)`` is :func:`pinarm.sweep.sweep`)."""
+``pinarm.sweep`` is also callable: ``pinarm.sweep(...)`` is :func:`pinarm.sweep.sweep`, and so
+is ``pinarm.identify(...)``, :func:`pinarm.identify.identify`)."""
 
 
 def __getattr__(name: str) -> object:
@@ -58,6 +59,10 @@ def __getattr__(name: str) -> object:
         import importlib
 
         return importlib.import_module(f"pinarm.{name}")
+    if name == "Excitation":  # lives in pinarm.identify, imported on first use
+        from pinarm.identify.excitation import Excitation
+
+        return Excitation
     raise AttributeError(f"module 'pinarm' has no attribute {name!r}")
 
 
@@ -69,6 +74,7 @@ __all__ = [  # noqa: RUF022 (plain sorted(), as tests/test_smoke.py checks)
     "ComputedTorquePD",
     "ConfigurationError",
     "Controller",
+    "Excitation",
     "FrameNotFound",
     "Friction",
     "FunctionController",
@@ -98,6 +104,7 @@ __all__ = [  # noqa: RUF022 (plain sorted(), as tests/test_smoke.py checks)
     "UnknownRobotError",
     "ZeroTorque",
     "design",
+    "identify",
     "load_arm",
     "metrics",
     "robot_names",

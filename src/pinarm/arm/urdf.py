@@ -80,6 +80,20 @@ class URDFDocument:
         return etree.tostring(self.root, encoding="unicode")
 
 
+def safe_parser(*, keep_comments: bool = False) -> etree.XMLParser:
+    """The XML parser of every URDF read: no DTD, no entity expansion, no network, no huge trees
+    (comments dropped unless ``keep_comments``, for a file that is written back)."""
+    return etree.XMLParser(
+        resolve_entities=False,
+        no_network=True,
+        load_dtd=False,
+        dtd_validation=False,
+        huge_tree=False,
+        remove_comments=not keep_comments,
+        remove_pis=True,
+    )
+
+
 def parse_urdf(
     text: bytes | str, path: str | Path = "<string>", *, strict: bool = True
 ) -> URDFDocument:
@@ -108,15 +122,7 @@ def parse_urdf(
         # refused before parsing: an entity bomb or an external entity never reaches libxml2
         raise URDFError(path, NO_DTD)
     data = xml_declarations(data, report)
-    parser = etree.XMLParser(
-        resolve_entities=False,
-        no_network=True,
-        load_dtd=False,
-        dtd_validation=False,
-        huge_tree=False,
-        remove_comments=True,
-        remove_pis=True,
-    )
+    parser = safe_parser()
     try:
         tree = etree.fromstring(data, parser=parser).getroottree()
     except etree.XMLSyntaxError as err:

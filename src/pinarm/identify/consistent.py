@@ -33,6 +33,10 @@ determine (a bias of about PRIOR_WEIGHT² relative), large enough to fix what th
 MAX_ITERATIONS = 10000
 """The most ADMM iterations."""
 
+EIG_FLOOR = 1e-12
+"""The result's pseudo-inertia eigenvalues are at least this fraction of tr J (rounding would
+otherwise leave −1e-17 where the optimum is on the boundary, e.g. a point mass)."""
+
 TOLERANCE = 1e-9
 """ADMM stops when its primal and dual residuals are below this, relative."""
 
@@ -147,7 +151,9 @@ def solve(
     # the feasible point: the bodies from the projected J, the rest from x (bounded ones from z)
     theta = x.copy()
     Jz = z[: 16 * bodies].reshape(bodies, 4, 4)
-    for b in range(bodies):
-        theta[10 * b : 10 * b + 10] = parameters(Jz[b])
+    for b in range(bodies):  # eigenvalues floored at EIG_FLOOR · tr J: PSD after rounding too
+        w, V = np.linalg.eigh(0.5 * (Jz[b] + Jz[b].T))
+        floor = EIG_FLOOR * max(float(np.trace(Jz[b])), 0.0)
+        theta[10 * b : 10 * b + 10] = parameters((V * np.maximum(w, floor)) @ V.T)
     theta[nb:][nonnegative] = z[16 * bodies :]
     return theta

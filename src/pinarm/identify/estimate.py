@@ -10,6 +10,7 @@ import numpy.typing as npt
 from pinarm.arm import Arm
 from pinarm.errors import ConfigurationError, MissingDependencyError
 from pinarm.identify import consistent as lmi
+from pinarm.identify._threads import one_blas_thread
 from pinarm.identify.base import BaseMap, base_map
 from pinarm.identify.data import prepare, read, still_joints
 from pinarm.identify.regressor import V_S, Regressor, friction_terms
@@ -83,6 +84,20 @@ def identify(
     except ImportError:
         raise MissingDependencyError("identify", "pandas", "pip install 'pinarm[identify]'") from None
     regressor = Regressor(arm, friction_terms(friction), armature)
+    with one_blas_thread():
+        return _identify(regressor, data, consistent, weights, cutoff, trim, decimate)
+
+
+def _identify(
+    regressor: Regressor,
+    data: Any,
+    consistent: bool,
+    weights: str | npt.ArrayLike | None,
+    cutoff: float | None,
+    trim: float | None,
+    decimate: int | None,
+) -> Identification:
+    arm = regressor.arm
     record = read(data, arm)
     still = still_joints(record, arm)
     samples = prepare(record, cutoff, trim, decimate, V_S)
