@@ -20,6 +20,8 @@ import numpy as np
 from pinarm.cli._shared import CommandParser, speak_cli
 from pinarm.cli.animate import add as _add_animate
 from pinarm.cli.compare import add_compare
+from pinarm.cli.excite import add as _add_excite
+from pinarm.cli.identify import add as _add_identify
 from pinarm.cli.info import add as _add_info
 from pinarm.cli.simulate import add as _add_simulate
 from pinarm.cli.sweep import add as _add_sweep
@@ -40,6 +42,8 @@ COMMANDS: list[Callable[[Any], None]] = [
     _add_simulate,
     _add_animate,
     _add_sweep,
+    _add_excite,
+    _add_identify,
 ]
 
 

@@ -131,11 +131,16 @@ def _from_table(table: Any, arm: Arm, where: str) -> Record:
                     if f"{signal}_{j}" not in by_key]  # fmt: skip
     if missing:
         others = sorted(k[2:] for k in by_key if k.startswith("q_") and not k.startswith("q_ref"))
-        count = (f"; it has position columns for {len(others)} joints ({', '.join(others)}), the "
-                 f"arm {arm.name!r} has {arm.nv} ({', '.join(joints)})") if others else ""  # fmt: skip
+        if others and len(others) != arm.nv:
+            raise ConfigurationError(
+                f"data: {where} has positions of {len(others)} joints ({', '.join(others[:4])}"
+                f"{', …' if len(others) > 4 else ''}), the arm {arm.name!r} has {arm.nv}; give a "
+                f"run of this arm"
+            )
+        named = f" (it has q_{', q_'.join(others[:3])}: the names differ)" if others else ""
         raise ConfigurationError(
-            f"data: {where} lacks the column{'s' * (len(missing) > 1)} {', '.join(missing[:4])}"
-            f"{' …' if len(missing) > 4 else ''}{count}; name them as `pinarm simulate --csv` does"
+            f"data: {where} lacks the column{'s' * (len(missing) > 1)} {', '.join(missing[:3])}"
+            f"{' …' if len(missing) > 3 else ''}{named}; name them as `pinarm simulate --csv` does"
         )
 
     def signal(name: str, required: bool) -> np.ndarray | None:

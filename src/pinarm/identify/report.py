@@ -8,14 +8,29 @@ import base64
 import html
 import io
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any, Protocol
 
 import numpy as np
 
+from pinarm.arm import Arm
 from pinarm.errors import ConfigurationError
 
-if TYPE_CHECKING:
-    from pinarm.identify.result import Identification
+
+class Identification(Protocol):
+    """What the report reads of :class:`pinarm.identify.Identification`."""
+
+    arm: Arm
+    base_parameters: Any
+    parameters: Any
+    friction: Any
+    method: str
+    samples: int
+    condition_number: float
+    preprocessing: tuple[str, ...]
+    residual_rms: np.ndarray
+    relative_rms: np.ndarray
+
+    def fitted(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]: ...
 
 
 def _png(fig: Any) -> str:
@@ -30,19 +45,18 @@ def _figures(ident: Identification) -> list[tuple[str, str]]:
     matplotlib.use("Agg", force=False)
     import matplotlib.pyplot as plt
 
-    est = ident._estimate
-    s, arm = est.samples, ident.arm
-    pred = (est.regressor.matrix(s.q, s.v, s.a, s.coulomb) @ est.theta).reshape(s.tau.shape)
+    t, tau, pred = ident.fitted()
+    arm = ident.arm
     nv = arm.nv
     out = []
     fig, axes = plt.subplots(nv, 2, figsize=(11, 2.0 * nv), squeeze=False, sharex=True)
     for j in range(nv):
         unit = arm.effort_units[j]
         ax = axes[j, 0]
-        ax.plot(s.t, s.tau[:, j], color="#1f77b4", lw=1.0, label="measured")
-        ax.plot(s.t, pred[:, j], color="#ff7f0e", lw=1.0, ls="--", label="predicted")
+        ax.plot(t, tau[:, j], color="#1f77b4", lw=1.0, label="measured")
+        ax.plot(t, pred[:, j], color="#ff7f0e", lw=1.0, ls="--", label="predicted")
         ax.set_ylabel(f"{arm.joint_names[j]}\n[{unit}]", fontsize=8)
-        axes[j, 1].plot(s.t, s.tau[:, j] - pred[:, j], color="#7f7f7f", lw=0.8)
+        axes[j, 1].plot(t, tau[:, j] - pred[:, j], color="#7f7f7f", lw=0.8)
         axes[j, 1].set_ylabel(f"residual [{unit}]", fontsize=8)
     axes[0, 0].legend(fontsize=8, loc="upper right")
     axes[-1, 0].set_xlabel("t [s]")

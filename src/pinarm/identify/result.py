@@ -137,7 +137,7 @@ class Identification:
                              "min_eig_J": eig[b]})  # fmt: skip
             params = pd.DataFrame(rows)
         s = est.samples
-        pred = (reg.matrix(s.q, s.v, s.a, s.coulomb) @ theta).reshape(s.tau.shape)
+        pred = (reg.matrix(s.q, s.v, s.a, s.coulomb) @ theta).reshape(s.tau.shape)  # as fitted()
         res = np.sqrt(np.mean((s.tau - pred) ** 2, axis=0))
         scale = np.sqrt(np.mean(s.tau**2, axis=0))
         with np.errstate(divide="ignore", invalid="ignore"):
@@ -165,6 +165,12 @@ class Identification:
     def names(self) -> tuple[str, ...]:
         """The model's parameter names, in :attr:`theta`'s order."""
         return self._estimate.regressor.names
+
+    def fitted(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The samples the fit used: times (N,) [s], measured and predicted torque (N, nv)."""
+        s = self._estimate.samples
+        pred = self._estimate.regressor.matrix(s.q, s.v, s.a, s.coulomb) @ self._estimate.theta
+        return s.t.copy(), s.tau.copy(), pred.reshape(s.tau.shape)
 
     def predict(self, q: npt.ArrayLike, v: npt.ArrayLike, a: npt.ArrayLike) -> np.ndarray:
         """The identified model's torque, shape (N, nv) (or (nv,) for one state) [N·m]:

@@ -20,7 +20,6 @@ written to a temporary file first and renamed: a failure leaves nothing half-wri
 from __future__ import annotations
 
 import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -117,12 +116,11 @@ def _set_dynamics(joint: etree._Element, arm: Arm, i: int) -> None:
 
 def _write_atomically(path: Path, text: bytes) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+    tmp = path.with_name(f".{path.name}.part")
     try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(text)
+        tmp.write_bytes(text)
         os.replace(tmp, path)
     except BaseException:
-        Path(tmp).unlink(missing_ok=True)
+        tmp.unlink(missing_ok=True)
         raise
     return path
