@@ -21,6 +21,11 @@ EXCITED_TOL = 1e-6
 (the pivot of the column-normalised regressor) is not excited."""
 
 
+ZERO_COLUMN = 1e-9
+"""A base column whose norm is below this fraction of the largest is zero in the data (e.g.
+the friction of a joint that never moves)."""
+
+
 def identify(
     arm: Arm,
     data: Any,
@@ -212,8 +217,8 @@ def _excited(H: np.ndarray) -> np.ndarray:
     """Which base columns the data excite: the pivots of the unpivoted Cholesky (= QR) of the
     column-normalised normal matrix, a pivot below :data:`EXCITED_TOL` marking a column the
     data cannot tell from the columns before it."""
-    d = np.sqrt(np.diag(H))
-    ok = d > 0
+    d = np.sqrt(np.maximum(np.diag(H), 0.0))
+    ok = d > ZERO_COLUMN * (float(d.max()) if d.size else 0.0)  # a column of rounding noise
     Hs = H / np.where(ok, d, 1.0)[:, None] / np.where(ok, d, 1.0)[None, :]
     p = H.shape[0]
     L = np.zeros((p, p))
