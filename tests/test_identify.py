@@ -30,7 +30,9 @@ def excitation_run(arm: pinarm.Arm, truth: pinarm.Arm, duration: float, noise: f
     true plant with friction, the controller reading noisy positions."""
     rng = np.random.default_rng(seed)
     nv = arm.nv
-    ref = FourierSeries(np.zeros(nv), rng.normal(0, 0.3, (nv, 4)), rng.normal(0, 0.3, (nv, 4)), 10.0)
+    ref = FourierSeries(
+        np.zeros(nv), rng.normal(0, 0.3, (nv, 4)), rng.normal(0, 0.3, (nv, 4)), 10.0
+    )
     ctc = pinarm.ComputedTorquePD(arm, kp=100.0, kd=20.0)
     sensor = pinarm.Sensor(noise=noise, seed=seed) if noise else None
     friction = pinarm.Friction(viscous=VISCOUS, coulomb=COULOMB)
@@ -126,7 +128,9 @@ def test_noisy_paper_arm_meets_the_targets(paper_arm, paper_truth, noisy_paper):
     assert ident.relative_rms.max() < 0.02
 
 
-def test_consistent_mode_is_physical_and_reloads_from_its_urdf(paper_arm, paper_truth, noisy_paper, tmp_path):
+def test_consistent_mode_is_physical_and_reloads_from_its_urdf(
+    paper_arm, paper_truth, noisy_paper, tmp_path
+):
     """Consistent mode: every body's pseudo-inertia is PSD, the torques still within 2 %, and
     the written URDF reloads with the same M, g and τ as ``.arm`` (1e-9) and its friction."""
     ident = pinarm.identify(paper_arm, noisy_paper, consistent=True)

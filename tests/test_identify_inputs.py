@@ -116,7 +116,7 @@ def test_a_missing_file_and_a_bad_suffix(paper_arm, tmp_path):
         pinarm.identify(paper_arm, tmp_path / "none.csv")
     bad = tmp_path / "run.json"
     bad.write_text("{}")
-    with pytest.raises(ConfigurationError, match="neither .csv nor .parquet"):
+    with pytest.raises(ConfigurationError, match=r"neither \.csv nor \.parquet"):
         pinarm.identify(paper_arm, bad)
 
 
@@ -126,7 +126,7 @@ def test_fourier_series_derivatives_are_its_finite_differences():
     ref = FourierSeries(rng.normal(size=3), rng.normal(size=(3, 4)), rng.normal(size=(3, 4)), 3.0)
     h = 1e-5
     for t in (0.0, 0.7, 2.9):
-        q0, v0, a0 = ref(t)
+        _, v0, a0 = ref(t)
         qp, vp, _ = ref(t + h)
         qm, vm, _ = ref(t - h)
         np.testing.assert_allclose((qp - qm) / (2 * h), v0, atol=1e-7)

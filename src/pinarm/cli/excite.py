@@ -28,7 +28,9 @@ def add(sub: Any) -> None:
         default=default_of(load_arm, "source"),
         help="a URDF file or a robot name (default: the paper's two-link arm)",
     )
-    p.add_argument("--duration", type=float, default=60.0, help="length of the file [s] (default 60)")
+    p.add_argument(
+        "--duration", type=float, default=60.0, help="length of the file [s] (default 60)"
+    )
     p.add_argument("--out", type=out_path, required=True, metavar="FILE", help="the CSV to write")
     p.add_argument("--dt", type=float, default=1e-3, help="sample period [s] (default 0.001)")
     p.add_argument("--period", type=float, default=default_of(Excitation, "period"),

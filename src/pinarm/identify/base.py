@@ -79,7 +79,7 @@ def base_map(regressor: Regressor, seed: int = 0) -> BaseMap:
     K = np.zeros((r, p))
     K[np.arange(r), ind] = 1.0
     K[:, dep] = beta
-    labels = tuple(_combination(names, i, dep, row) for i, row in zip(ind, beta, strict=True))
+    labels = tuple(_combination(names, int(i), dep, row) for i, row in zip(ind, beta, strict=True))
     return BaseMap(labels, ind, K)
 
 

@@ -135,15 +135,16 @@ def solve(
         z_old = z
         z = _project(Gx + u, bodies)
         u += Gx - z
-        primal = np.linalg.norm(Gx - z)
-        dual = rho * np.linalg.norm(G.T @ (z - z_old))
-        scale = max(np.linalg.norm(Gx), np.linalg.norm(z), 1e-300)
-        if primal < TOLERANCE * scale and dual < TOLERANCE * max(np.linalg.norm(g0), 1e-300):
+        primal = float(np.linalg.norm(Gx - z))
+        dual = rho * float(np.linalg.norm(G.T @ (z - z_old)))
+        p_rel = primal / max(float(np.linalg.norm(Gx)), float(np.linalg.norm(z)), 1e-300)
+        d_rel = dual / max(float(np.linalg.norm(g0)), 1e-300)
+        if p_rel < TOLERANCE and d_rel < TOLERANCE:
             break
         if it % 50 == 49:  # residual balancing (Boyd et al. 2011, §3.4.1)
-            if primal > 10 * dual * scale / max(np.linalg.norm(g0), 1e-300):
+            if p_rel > 10 * d_rel:
                 rho, u = 2 * rho, u / 2
-            elif dual * scale / max(np.linalg.norm(g0), 1e-300) > 10 * primal:
+            elif d_rel > 10 * p_rel:
                 rho, u = rho / 2, 2 * u
             else:
                 continue

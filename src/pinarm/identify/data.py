@@ -96,7 +96,9 @@ def _read_file(path: Path) -> Any:
     try:
         import pandas as pd
     except ImportError:
-        raise MissingDependencyError("identify", "pandas", "pip install 'pinarm[identify]'") from None
+        raise MissingDependencyError(
+            "identify", "pandas", "pip install 'pinarm[identify]'"
+        ) from None
     if not path.is_file():
         raise ConfigurationError(f"data: {path} is not a file; give a CSV or Parquet file")
     suffix = path.suffix.lower()
@@ -126,9 +128,9 @@ def _from_table(table: Any, arm: Arm, where: str) -> Record:
              "tau": arm.effort_units}  # fmt: skip
     time_key = "t" if "t" in by_key else None
     missing = [] if time_key else ["t [s]"]
-    for signal in ("q", "tau"):
-        missing += [f"{signal}_{j} [{units[signal][i]}]" for i, j in enumerate(joints)
-                    if f"{signal}_{j}" not in by_key]  # fmt: skip
+    for kind in ("q", "tau"):
+        missing += [f"{kind}_{j} [{units[kind][i]}]" for i, j in enumerate(joints)
+                    if f"{kind}_{j}" not in by_key]  # fmt: skip
     if missing:
         others = sorted(k[2:] for k in by_key if k.startswith("q_") and not k.startswith("q_ref"))
         if others and len(others) != arm.nv:
@@ -252,7 +254,7 @@ def prepare(
         steps.append(f"the Coulomb column tanh(q̇ / {v_s:g}) low-passed like τ (parallel filtering)")
     if trim is None:
         trim = 0.0 if cutoff is None else 2.0 / cutoff
-    k = int(round(float(trim) / dt)) if trim else 0
+    k = round(float(trim) / dt) if trim else 0
     if k:
         q, v, a, tau, t = q[k:-k], v[k:-k], a[k:-k], tau[k:-k], rec.t[k:-k]
         coulomb = None if coulomb is None else coulomb[k:-k]

@@ -87,7 +87,9 @@ def identify(
     try:
         import pandas  # noqa: F401
     except ImportError:
-        raise MissingDependencyError("identify", "pandas", "pip install 'pinarm[identify]'") from None
+        raise MissingDependencyError(
+            "identify", "pandas", "pip install 'pinarm[identify]'"
+        ) from None
     regressor = Regressor(arm, friction_terms(friction), armature)
     with one_blas_thread():
         return _identify(regressor, data, consistent, weights, cutoff, trim, decimate)

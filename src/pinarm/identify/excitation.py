@@ -105,11 +105,12 @@ class Excitation(FourierSeries):
         mid, half = 0.5 * (lo + hi), 0.5 * margin * (hi - lo)
         self.velocity_limit, self.acceleration_limit = vel, acc
         self.joint_names = arm.joint_names
-        self._units = tuple(zip(arm.position_units, arm.velocity_units, arm.acceleration_units))
+        self._units = tuple(
+            zip(arm.position_units, arm.velocity_units, arm.acceleration_units, strict=True)
+        )
         self.lower, self.upper = mid - half, mid + half
         regressor = Regressor(arm, friction_terms(friction), armature)
         basis = base_map(regressor)
-        omega = 2 * np.pi / period
         t = np.arange(SAMPLES_PER_PERIOD) * period / SAMPLES_PER_PERIOD
         dense = np.arange(DENSE_SAMPLES) * period / DENSE_SAMPLES  # for the limits
         L = harmonics

@@ -60,7 +60,9 @@ def body_links(arm: Arm) -> tuple[str, ...]:
     model = arm.model
     names: list[str] = []
     for j in range(1, model.njoints):
-        frames = [f.name for f in model.frames if f.type == pin.FrameType.BODY and f.parentJoint == j]
+        frames = [
+            f.name for f in model.frames if f.type == pin.FrameType.BODY and f.parentJoint == j
+        ]
         names.append(frames[0] if frames else model.names[j])
     return tuple(names)
 
@@ -135,7 +137,9 @@ class Regressor:
         """The arm's own parameters in column order (its URDF's inertias and ``<dynamics>``;
         offsets 0): the prior of the consistent estimate and the start of the search."""
         model = self.arm.model
-        body = [np.asarray(model.inertias[j].toDynamicParameters()) for j in range(1, model.njoints)]
+        body = [
+            np.asarray(model.inertias[j].toDynamicParameters()) for j in range(1, model.njoints)
+        ]
         damping, coulomb, armature = urdf_dynamics(self.arm)
         values = {"viscous": damping, "coulomb": coulomb, "offset": np.zeros(self.arm.nv),
                   "armature": armature}  # fmt: skip

@@ -19,17 +19,26 @@ from pinarm.errors import ConfigurationError
 class Identification(Protocol):
     """What the report reads of :class:`pinarm.identify.Identification`."""
 
-    arm: Arm
-    base_parameters: Any
-    parameters: Any
-    friction: Any
-    method: str
-    samples: int
-    condition_number: float
-    preprocessing: tuple[str, ...]
-    residual_rms: np.ndarray
-    relative_rms: np.ndarray
-
+    @property
+    def arm(self) -> Arm: ...
+    @property
+    def base_parameters(self) -> Any: ...
+    @property
+    def parameters(self) -> Any: ...
+    @property
+    def friction(self) -> Any: ...
+    @property
+    def method(self) -> str: ...
+    @property
+    def samples(self) -> int: ...
+    @property
+    def condition_number(self) -> float: ...
+    @property
+    def preprocessing(self) -> tuple[str, ...]: ...
+    @property
+    def residual_rms(self) -> np.ndarray: ...
+    @property
+    def relative_rms(self) -> np.ndarray: ...
     def fitted(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]: ...
 
 
@@ -101,8 +110,9 @@ def write_report(ident: Identification, folder: Path) -> Path:
     arm = ident.arm
     rms = ", ".join(
         f"{n}: {r:.3g} {u} ({100 * p:.2f} %)"
-        for n, r, u, p in zip(arm.joint_names, ident.residual_rms, arm.effort_units,
-                              ident.relative_rms, strict=True)  # fmt: skip
+        for n, r, u, p in zip(
+            arm.joint_names, ident.residual_rms, arm.effort_units, ident.relative_rms, strict=True
+        )
     )
     parts = [
         f"<h1>Identification of {html.escape(arm.name)}</h1>",

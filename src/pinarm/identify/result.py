@@ -112,8 +112,13 @@ class Identification:
         with np.errstate(divide="ignore", invalid="ignore"):
             rel = 100.0 * sigma / np.abs(values)
         base = pd.DataFrame(
-            {"name": list(basis.names), "value": values, "sigma": sigma, "relative_sigma": rel,
-             "excited": est.excited}  # fmt: skip
+            {
+                "name": list(basis.names),
+                "value": values,
+                "sigma": sigma,
+                "relative_sigma": rel,
+                "excited": est.excited,
+            }
         )
         nv, off = arm.nv, reg.n_inertial
         fr: dict[str, Any] = {"joint": list(arm.joint_names)}
@@ -130,10 +135,10 @@ class Identification:
             eig = min_eigenvalues(theta, bodies)
             for b, link in enumerate(body_links(arm)):
                 inertia = pin.Inertia.FromDynamicParameters(theta[10 * b : 10 * b + 10])
-                c, I = np.array(inertia.lever), np.array(inertia.inertia)
+                c, ic = np.array(inertia.lever), np.array(inertia.inertia)
                 rows.append({"link": link, "mass": inertia.mass, "com_x": c[0], "com_y": c[1],
-                             "com_z": c[2], "Ixx": I[0, 0], "Ixy": I[0, 1], "Iyy": I[1, 1],
-                             "Ixz": I[0, 2], "Iyz": I[1, 2], "Izz": I[2, 2],
+                             "com_z": c[2], "Ixx": ic[0, 0], "Ixy": ic[0, 1], "Iyy": ic[1, 1],
+                             "Ixz": ic[0, 2], "Iyz": ic[1, 2], "Izz": ic[2, 2],
                              "min_eig_J": eig[b]})  # fmt: skip
             params = pd.DataFrame(rows)
         s = est.samples

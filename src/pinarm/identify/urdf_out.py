@@ -70,7 +70,9 @@ def write_urdf(original: Arm, identified: Arm, path: Path) -> Path:
     for j in range(1, model.njoints):
         body = [f.name for f in model.frames if f.type == pin.FrameType.BODY and f.parentJoint == j]
         if not body or body[0] not in links:
-            raise ConfigurationError(f"to_urdf: no link of {source} is moved by joint {model.names[j]!r}")
+            raise ConfigurationError(
+                f"to_urdf: no link of {source} is moved by joint {model.names[j]!r}"
+            )
         _set_inertial(links[body[0]], model.inertias[j])
         for name in body[1:]:
             if name in links:
@@ -91,12 +93,12 @@ def write_urdf(original: Arm, identified: Arm, path: Path) -> Path:
 def _set_inertial(link: etree._Element, inertia: pin.Inertia) -> None:
     for el in link.findall("inertial"):
         link.remove(el)
-    c, I = np.array(inertia.lever), np.array(inertia.inertia)
+    c, ic = np.array(inertia.lever), np.array(inertia.inertia)
     el = etree.Element("inertial")
     etree.SubElement(el, "origin", xyz=" ".join(map(_num, c)), rpy="0 0 0")
     etree.SubElement(el, "mass", value=_num(inertia.mass))
-    etree.SubElement(el, "inertia", ixx=_num(I[0, 0]), ixy=_num(I[0, 1]), ixz=_num(I[0, 2]),
-                     iyy=_num(I[1, 1]), iyz=_num(I[1, 2]), izz=_num(I[2, 2]))  # fmt: skip
+    etree.SubElement(el, "inertia", ixx=_num(ic[0, 0]), ixy=_num(ic[0, 1]), ixz=_num(ic[0, 2]),
+                     iyy=_num(ic[1, 1]), iyz=_num(ic[1, 2]), izz=_num(ic[2, 2]))  # fmt: skip
     el.tail = link.text
     link.insert(0, el)
 

@@ -64,4 +64,6 @@ class FourierSeries(Reference):
         return RefSample(q[0], v[0], a[0])
 
     def __repr__(self) -> str:
-        return f"{type(self).__name__}(n={self.n}, harmonics={self.harmonics}, period={self.period:g})"
+        return (
+            f"{type(self).__name__}(n={self.n}, harmonics={self.harmonics}, period={self.period:g})"
+        )
