@@ -19,6 +19,7 @@ SHORT = {
     "robustness": {"duration": 4.0, "disturbance_time": 2.5},
     "fairness": {"duration": 3.0},
     "real_plant": {"duration": 1.5, "window_start": 1.0},
+    "identification": {"excitation_duration": 8.0, "duration": 2.0, "window_start": 1.0},
 }
 """A study with short durations: every experiment, a few seconds of simulated time each."""
 

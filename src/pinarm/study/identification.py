@@ -29,6 +29,7 @@ from pinarm.identify.base import random_states
 from pinarm.references import Sinusoid
 from pinarm.references.base import Reference
 from pinarm.simulation import Friction, Sensor, SimulationResult, simulate
+from pinarm.study.config import IdentificationSettings
 
 CONTROLLERS = ("ctc-wrong", "ctc-identified", "smc-wrong")
 """Experiment G's runs, in the order they are shown."""
@@ -38,42 +39,6 @@ LABELS = {
     "ctc-identified": "CTC, identified model",
     "smc-wrong": "SMC (sat), wrong model",
 }
-
-
-@dataclass(frozen=True)
-class LoopSettings:
-    """Experiment G's settings (defaults: the paper's arm at 1 kHz, a few seconds each).
-
-    Attributes:
-        mass_error: the wrong URDF's relative mass error, applied +, −, +, … per body.
-        payload: the true plant's unknown payload at the end effector [kg].
-        viscous, coulomb: the true plant's friction [N·m·s/rad, N·m].
-        noise: σ of the position noise the controller and the recorder see [rad].
-        excitation_duration: the length of the excitation run [s].
-        period, harmonics: the excitation's Fourier series.
-        duration: the tracking task's length [s]; ``window_start``: its transient [s].
-        omega: the CTC's bandwidth ω [rad/s] (kp = ω², kd = 2ω).
-        lam, k, phi: the SMC's Λ [1/s], K [rad/s²], Φ [rad/s].
-        dt: the step [s].
-        seed: the noise's and the excitation's seed.
-    """
-
-    mass_error: float = 0.3
-    payload: float = 0.3
-    viscous: float = 0.1
-    coulomb: float = 0.2
-    noise: float = 1e-4
-    excitation_duration: float = 20.0
-    period: float = 10.0
-    harmonics: int = 4
-    duration: float = 6.0
-    window_start: float = 2.0
-    omega: float = 10.0
-    lam: float = 5.0
-    k: float = 20.0
-    phi: float = 0.2
-    dt: float = 1e-3
-    seed: int = 0
 
 
 @dataclass(frozen=True)
@@ -114,7 +79,7 @@ def _task(arm: Arm) -> Reference:
     return Sinusoid(amp, 0.5, offset=mid, phase=np.linspace(0, np.pi / 2, arm.nv))
 
 
-def _relative_error(model: Any, truth: Arm, s: LoopSettings) -> float:
+def _relative_error(model: Any, truth: Arm, s: IdentificationSettings) -> float:
     """Relative RMS of ``model``'s torque (a callable (q, v, a) -> τ rows) against the true
     plant's (RNEA + friction) at 300 random states."""
     from pinarm.identify.regressor import Regressor
@@ -128,10 +93,13 @@ def _relative_error(model: Any, truth: Arm, s: LoopSettings) -> float:
 
 
 def run_closed_loop(
-    arm: Arm, settings: LoopSettings | None = None, progress: Callable[[str], None] | None = None
+    arm: Arm,
+    settings: IdentificationSettings | None = None,
+    progress: Callable[[str], None] | None = None,
 ) -> ClosedLoop:
-    """Experiment G on ``arm`` (the true arm's URDF; the wrong one is derived from it)."""
-    s = settings or LoopSettings()
+    """Experiment G on ``arm`` (the true arm's URDF; the wrong one is derived from it), with
+    the study's ``[identification]`` settings (default: :class:`IdentificationSettings`)."""
+    s = settings or IdentificationSettings()
     truth = arm.with_payload(s.payload)
     wrong = wrong_model(arm, s.mass_error)
     friction = Friction(viscous=s.viscous, coulomb=s.coulomb)

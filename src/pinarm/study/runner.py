@@ -26,6 +26,7 @@ from pinarm.study.experiments import (
     run_tracking,
     run_uncompensated,
 )
+from pinarm.study.identification import ClosedLoop, run_closed_loop
 from pinarm.study.real_plant import RealPlant, run_real_plant
 
 RUNS = 1 + 3 + 3 + 3 + 3 + 3
@@ -50,6 +51,8 @@ class StudyResults:
             ``"smc"``), with the gains used.
         uncompensated, regulation, tracking, chattering, robustness, fairness: experiments A–E.
         real_plant: experiment F (friction and measurement delay).
+        identification: experiment G (identification and the loop closed), or ``None`` when
+            ``[identification] enabled = false``.
         elapsed: wall-clock time of the simulations [s].
     """
 
@@ -66,6 +69,7 @@ class StudyResults:
     fairness: Fairness
     real_plant: RealPlant
     elapsed: float
+    identification: ClosedLoop | None = None
 
     def label(self, kind: str) -> str:
         """A controller kind's display name, e.g. ``"PID"`` or ``"SMC (sat)"``."""
@@ -75,7 +79,7 @@ class StudyResults:
 def run_study(
     config: StudyConfig | None = None, *, progress: Progress | None = None
 ) -> StudyResults:
-    """Run experiments A–F, with the gains the config sets and the design rules' for the others.
+    """Run experiments A–G, with the gains the config sets and the design rules' for the others.
 
     Args:
         config: the settings; default :func:`~pinarm.study.default_config`.
@@ -93,6 +97,8 @@ def run_study(
     robustness = run_robustness(config, gains, arm, progress)
     fairness = run_fairness(config, gains, arm, progress)
     real_plant = run_real_plant(config, gains, arm, progress)
+    ident = config.identification
+    closed = run_closed_loop(arm, ident, progress) if ident.enabled else None
     elapsed = time.perf_counter() - start
     move = regulation.moves[0]
     predicted = predicted_steps(
@@ -118,4 +124,5 @@ def run_study(
         fairness=fairness,
         real_plant=real_plant,
         elapsed=elapsed,
+        identification=closed,
     )

@@ -24,6 +24,7 @@ from dataclasses import dataclass, field
 from pinarm.study.config.experiments import (
     ChatteringSettings,
     FairnessSettings,
+    IdentificationSettings,
     MetricsSettings,
     RealPlantSettings,
     RegulationSettings,
@@ -63,6 +64,7 @@ class StudyConfig:
     chattering: ChatteringSettings = field(default_factory=ChatteringSettings)
     robustness: RobustnessSettings = field(default_factory=RobustnessSettings)
     real_plant: RealPlantSettings = field(default_factory=RealPlantSettings)
+    identification: IdentificationSettings = field(default_factory=IdentificationSettings)
     metrics: MetricsSettings = field(default_factory=MetricsSettings)
     output: OutputSettings = field(default_factory=OutputSettings)
 
@@ -91,6 +93,7 @@ SECTIONS: dict[str, type] = {
     "robustness": RobustnessSettings,
     "fairness": FairnessSettings,
     "real_plant": RealPlantSettings,
+    "identification": IdentificationSettings,
     "metrics": MetricsSettings,
     "output": OutputSettings,
 }
@@ -109,6 +112,7 @@ __all__ = [
     "ChatteringSettings",
     "DesignSettings",
     "FairnessSettings",
+    "IdentificationSettings",
     "MetricsSettings",
     "OutputSettings",
     "PIDSettings",

@@ -205,6 +205,72 @@ class RealPlantSettings(Checked):
 
 
 @dataclass(frozen=True)
+class IdentificationSettings(Checked):
+    """Experiment G: the controllers' URDF is wrong (masses ±30 %), the plant carries an unknown
+    payload and friction; an excitation run is identified, then CTC with the wrong and the
+    identified model and the SMC track the same sinusoid (:mod:`pinarm.study.identification`).
+
+    Attributes:
+        enabled: run experiment G.
+        mass_error: the wrong URDF's relative mass error, applied +, −, +, … per body, in [0, 1).
+        payload: the true plant's unknown payload at the end effector [kg], ≥ 0.
+        viscous, coulomb: the true plant's friction, every joint [N·m·s/rad, N·m], ≥ 0.
+        noise: σ of the position noise the controller and the record see [rad], ≥ 0.
+        excitation_duration: the excitation run [s].
+        period, harmonics: the excitation's Fourier series: period [s], harmonics ≥ 2.
+        duration: the tracking task [s]; ``window_start``: its transient, left out [s].
+        omega: the CTC's bandwidth ω [rad/s] (kp = ω², kd = 2ω).
+        lam, k, phi: the SMC's Λ [1/s], K [rad/s²], Φ [rad/s] (switching "sat").
+        dt: the integration step [s].
+        seed: the noise's and the excitation's seed.
+    """
+
+    enabled: bool = True
+    mass_error: float = 0.3
+    payload: float = 0.3
+    viscous: float = 0.1
+    coulomb: float = 0.2
+    noise: float = 1e-4
+    excitation_duration: float = 20.0
+    period: float = 10.0
+    harmonics: int = 4
+    duration: float = 6.0
+    window_start: float = 2.0
+    omega: float = 10.0
+    lam: float = 5.0
+    k: float = 20.0
+    phi: float = 0.2
+    dt: float = 1e-3
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.enabled, bool):
+            raise ConfigurationError(f"enabled: expected true or false, got {self.enabled!r}")
+        for name in ("excitation_duration", "period", "duration", "omega", "lam", "k", "phi", "dt"):
+            self._number(name, positive=True)
+        for name in ("payload", "viscous", "coulomb", "noise", "window_start"):
+            self._number(name, minimum=0.0)
+        self._number("mass_error", minimum=0.0)
+        if not self.mass_error < 1.0:
+            raise ConfigurationError(f"mass_error: must be below 1, got {self.mass_error:g}")
+        for name in ("harmonics", "seed"):
+            value = getattr(self, name)
+            if (
+                isinstance(value, bool)
+                or not isinstance(value, int)
+                or value < (2 if name == "harmonics" else 0)
+            ):
+                raise ConfigurationError(
+                    f"{name}: expected a whole number >= {2 if name == 'harmonics' else 0}, got {value!r}"
+                )
+        if self.window_start >= self.duration:
+            raise ConfigurationError(
+                f"window_start: must be shorter than duration ({self.duration:g} s), "
+                f"got {self.window_start:g}"
+            )
+
+
+@dataclass(frozen=True)
 class MetricsSettings(Checked):
     """How step responses are measured.
 

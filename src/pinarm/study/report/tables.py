@@ -11,6 +11,7 @@ from pinarm.controllers.factory import label
 from pinarm.metrics import to_jsonable
 from pinarm.study import paper
 from pinarm.study.analysis.measure import StepFigures
+from pinarm.study.report.identification import identification_table
 from pinarm.study.report.real_plant import real_plant_table
 from pinarm.study.report.table import UNDERSHOOT_SHOWN, Column, Table, cells, per_joint
 from pinarm.study.runner import StudyResults
@@ -63,8 +64,9 @@ def build_tables(results: StudyResults) -> dict[str, Table]:
         _robustness(results),
         _fairness(results),
         real_plant_table(results),
+        identification_table(results),
     ]
-    return {t.key: t for t in tables}
+    return {t.key: t for t in tables if t is not None}
 
 
 def metrics_document(results: StudyResults) -> dict[str, Any]:

@@ -23,6 +23,7 @@ from pinarm.study.report.blocks import (
     TableBlock,
 )
 from pinarm.study.report.figures import FigureFile
+from pinarm.study.report.identification import identification_blocks
 from pinarm.study.report.real_plant import real_plant_blocks
 from pinarm.study.report.table import UNDERSHOOT_SHOWN, Table, format_value
 from pinarm.study.runner import StudyResults
@@ -120,6 +121,7 @@ def report_blocks(
         TableBlock(tables["fairness"]),
         fig["figE2_fairness.png"],
         *real_plant_blocks(r, tables),
+        *identification_blocks(r, tables),
         Heading(2, "4. The paper's errata"),
         Paragraph(
             "The model and control laws are implemented from their standard derivations, not as "
