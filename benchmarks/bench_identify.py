@@ -31,12 +31,14 @@ from pinarm.identify.regressor import V_S, Regressor, friction_terms
 from pinarm.references import FourierSeries
 
 REPEATS = 3
+"""Timings are the best of this many runs (1 for a record shorter than 30 s, the README's smoke
+run)."""
 
 
-def best(f: Callable[[], object], repeats: int = REPEATS) -> float:
-    """The shortest of ``repeats`` wall-clock times of ``f()`` [s]."""
+def best(f: Callable[[], object]) -> float:
+    """The shortest of :data:`REPEATS` wall-clock times of ``f()`` [s]."""
     times = []
-    for _ in range(repeats):
+    for _ in range(REPEATS):
         t0 = time.perf_counter()
         f()
         times.append(time.perf_counter() - t0)
@@ -45,6 +47,9 @@ def best(f: Callable[[], object], repeats: int = REPEATS) -> float:
 
 def main(duration: float = 60.0) -> None:
     """Simulate the record, then time the baseline and identify's steps."""
+    global REPEATS
+    if duration < 30:
+        REPEATS = 1
     arm = pinarm.load_arm("ur5")
     rng = np.random.default_rng(4)
     truth = arm.with_scaled_masses(rng.uniform(0.7, 1.3, 6)).with_payload(1.0)

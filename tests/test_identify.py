@@ -168,6 +168,16 @@ def test_identified_arm_is_a_plant_with_the_identified_friction(paper_arm, noisy
     np.testing.assert_allclose(ident.predict(run.q[0], run.v[0], run.a[0]), tau, atol=1e-3)
 
 
+def test_validation_run_residual_is_the_model_error(paper_arm, paper_truth, noisy_paper):
+    """On a second, noise-free run of the true plant (another trajectory), the identified
+    model's torque residual is below 1 % of the applied torque: what remains of the noise of
+    the identification run is in the parameters, and it is small."""
+    ident = pinarm.identify(paper_arm, noisy_paper)
+    check = excitation_run(paper_arm, paper_truth, 5.0, 0.0, seed=9)
+    residual = check.tau - ident.predict(check.q, check.v, check.a)
+    assert np.sqrt(np.mean(residual**2)) < 0.01 * np.sqrt(np.mean(check.tau**2))
+
+
 def test_ur5_prediction_within_two_percent(ur5):
     """UR5 with masses off by up to ±30 % and a 1 kg payload, 20 s of noisy excitation:
     torques at random states within 2 % relative RMS of the true plant."""
