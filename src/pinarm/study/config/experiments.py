@@ -231,11 +231,11 @@ class IdentificationSettings(Checked):
     viscous: float = 0.1
     coulomb: float = 0.2
     noise: float = 1e-4
-    excitation_duration: float = 20.0
-    period: float = 10.0
+    excitation_duration: float = 12.0
+    period: float = 6.0
     harmonics: int = 4
-    duration: float = 6.0
-    window_start: float = 2.0
+    duration: float = 4.0
+    window_start: float = 1.5
     omega: float = 10.0
     lam: float = 5.0
     k: float = 20.0
