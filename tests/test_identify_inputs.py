@@ -197,3 +197,16 @@ def test_cli_identify_bad_data_writes_nothing(tmp_path, capsys):
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("pinarm identify: error: data:")
     assert not out.exists()
+
+
+def test_exported_columns_take_each_joints_unit_from_the_arm(tmp_path):
+    """The one column naming: a prismatic joint's columns are in m, m/s, m/s² and N, a
+    revolute's in rad and N·m, as the arm's units say."""
+    from mixed_arm import write_mixed_arm
+    from pinarm.cli.export import time_series
+
+    arm = pinarm.load_arm(write_mixed_arm(tmp_path))
+    res = pinarm.simulate(arm, pinarm.ZeroTorque(), None, 0.01)
+    names = list(time_series(res, arm))
+    assert "q_slide [m]" in names and "tau_slide [N]" in names and "a_ref_slide [m/s²]" in names
+    assert "q_shoulder [rad]" in names and "tau_shoulder [N·m]" in names

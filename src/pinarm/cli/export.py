@@ -10,7 +10,6 @@ beyond numpy; Parquet needs pyarrow (``pip install 'pinarm[parquet]'``).
 
 from __future__ import annotations
 
-import re
 from pathlib import Path
 from typing import Any
 
@@ -22,35 +21,38 @@ from pinarm.simulation.columns import TIME, column
 PARQUET_INSTALL = "pip install 'pinarm[parquet]'"
 
 
-def _prismatic(arm: Any) -> list[bool]:
-    """Per moving joint, whether it is prismatic (its coordinate a length [m])."""
-    kinds = [joint.shortname() for joint in arm.model.joints[1:] if joint.nv > 0]
-    return [bool(re.fullmatch(r"JointModel(P[XYZ]|PrismaticUnaligned)", k)) for k in kinds]
+def _units(arm: Any, nv: int) -> dict[str, tuple[str, ...]]:
+    """Each joint's unit per kind of signal, from the arm (:attr:`pinarm.Arm.position_units`
+    and friends, the one owner); radians when the arm does not match the run."""
+    kinds = {"position": "rad", "velocity": "rad/s", "acceleration": "rad/s²", "effort": "N·m"}
+    out = {}
+    for kind, default in kinds.items():
+        units = tuple(getattr(arm, f"{kind}_units", ()))
+        out[kind] = units if len(units) == nv else (default,) * nv
+    return out
 
 
 def time_series(result: Any, arm: Any) -> dict[str, np.ndarray]:
     """The run's signals as named columns (name with unit → values, shape (N,)), in order."""
     nv = result.e.shape[1]
     names = list(result.joint_names) or [f"joint{j + 1}" for j in range(nv)]
-    linear = _prismatic(arm)
-    if len(linear) != nv:
-        linear = [False] * nv
+    units = _units(arm, nv)
     q = result.q if result.q.shape[1] == nv else result.q_ref + result.e
-    signals: list[tuple[str, np.ndarray, tuple[str, str]]] = [
-        ("q", q, ("rad", "m")),
-        ("v", result.v, ("rad/s", "m/s")),
-        ("tau", result.tau, ("N·m", "N")),
-        ("q_ref", result.q_ref, ("rad", "m")),
-        ("v_ref", result.v_ref, ("rad/s", "m/s")),
-        ("a_ref", result.a_ref, ("rad/s²", "m/s²")),
-        ("e", result.e, ("rad", "m")),
+    signals: list[tuple[str, np.ndarray, str]] = [
+        ("q", q, "position"),
+        ("v", result.v, "velocity"),
+        ("tau", result.tau, "effort"),
+        ("q_ref", result.q_ref, "position"),
+        ("v_ref", result.v_ref, "velocity"),
+        ("a_ref", result.a_ref, "acceleration"),
+        ("e", result.e, "position"),
     ]
     if result.s is not None:
-        signals.append(("s", result.s, ("rad/s", "m/s")))
+        signals.append(("s", result.s, "velocity"))
     columns: dict[str, np.ndarray] = {TIME: np.asarray(result.t, dtype=float)}
-    for signal, values, units in signals:
+    for signal, values, kind in signals:
         for j, name in enumerate(names):
-            columns[column(signal, name, units[linear[j]])] = np.asarray(values[:, j], dtype=float)
+            columns[column(signal, name, units[kind][j])] = np.asarray(values[:, j], dtype=float)
     return columns
 
 
