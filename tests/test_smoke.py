@@ -19,6 +19,7 @@ PACKAGES = (
     "pinarm.viz",
     "pinarm.study",
     "pinarm.sweep",
+    "pinarm.identify",
 )
 """The packages users import from: each declares ``__all__``."""
 
