@@ -30,6 +30,10 @@ base parameters per joint, see :func:`pinarm.identify`)."""
 DEFAULT_CUTOFF = 10.0
 """The low-pass cutoff [Hz] when velocity and acceleration must be derived from positions."""
 
+JITTER = 1e-3
+"""The spread of the sample steps accepted as a fixed rate, relative to the mean step (a log's
+time stamps jitter; the filter and the differences assume a fixed rate)."""
+
 STILL = 1e-6
 """A joint whose position range stays below this [rad or m] never moves."""
 
@@ -203,9 +207,11 @@ def _check(rec: Record, arm: Arm) -> None:
     dt = np.diff(rec.t)
     if (dt <= 0).any():
         raise ConfigurationError("data: t must increase from sample to sample")
-    if np.ptp(dt) > 1e-6 * float(np.mean(dt)) + 1e-12:
+    mean = float(np.mean(dt))
+    if np.ptp(dt) > JITTER * mean:
         raise ConfigurationError(
-            "data: the samples are not evenly spaced in time; resample them to a fixed rate"
+            f"data: the samples are not evenly spaced in time (steps from {dt.min():g} s to "
+            f"{dt.max():g} s); resample them to a fixed rate"
         )
 
 
