@@ -227,3 +227,31 @@ def test_report_has_the_figures_and_tables(paper_arm, noisy_paper, tmp_path):
     page = ident.report(tmp_path / "rep").read_text(encoding="utf-8")
     assert page.count("data:image/png;base64,") == 2
     assert "link1.mx + link2.m" in page and "Friction" in page
+
+
+def test_a_continuous_joint_is_identified_from_its_unwrapped_angle(tmp_path):
+    """With joint 1 continuous (nq = 3, nv = 2) and swinging past ±π, exact data recover the
+    truth's base parameters, and the written URDF keeps the joint continuous."""
+
+    from pathlib import Path
+
+    text = (Path(__file__).resolve().parents[1] / "urdf" / "two_link.urdf").read_text()
+    text = text.replace(
+        '<joint name="joint1" type="revolute">', '<joint name="joint1" type="continuous">'
+    )
+    path = tmp_path / "continuous.urdf"
+    path.write_text(text)
+    arm = pinarm.load_arm(path)
+    truth = arm.with_scaled_masses([1.2, 0.9])
+    ctc = pinarm.ComputedTorquePD(arm, kp=100.0, kd=20.0)
+    run = pinarm.simulate(truth, ctc, pinarm.Sinusoid([3.5, 0.8], [0.3, 0.5]), 6.0, dt=2e-3)
+    assert np.ptp(run.q[:, 0]) > 2 * np.pi  # past ±π
+    ident = pinarm.identify(arm, run, friction="none", consistent=False)
+    reg = Regressor(truth, (), False)
+    expected = ident._estimate.basis.K @ reg.prior()
+    np.testing.assert_allclose(ident.base_parameters["value"], expected, rtol=1e-6, atol=1e-6)
+    # consistent=False may leave a link non-physical (the least change from the URDF's point
+    # masses): the file then loads with strict=False only
+    with pytest.warns(pinarm.PhysicsWarning):
+        back = pinarm.load_arm(ident.to_urdf(tmp_path / "out.urdf"), strict=False)
+    assert back.nq == 3

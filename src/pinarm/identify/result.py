@@ -201,7 +201,9 @@ class Identification:
     def to_urdf(self, path: str | Path) -> Path:
         """Write the arm's URDF with every moving link's ``<inertial>`` and every joint's
         ``<dynamics>`` replaced by the identified values (see :mod:`pinarm.identify.urdf_out`);
-        returns the path."""
+        returns the path. With ``consistent=False`` a link may be non-physical (the URDF moved
+        by the least change that matches the base parameters); such a file loads with
+        ``load_arm(path, strict=False)``."""
         from pinarm.identify.urdf_out import write_urdf
 
         return write_urdf(self._estimate.regressor.arm, self.arm, Path(path))
