@@ -210,3 +210,12 @@ def test_exported_columns_take_each_joints_unit_from_the_arm(tmp_path):
     names = list(time_series(res, arm))
     assert "q_slide [m]" in names and "tau_slide [N]" in names and "a_ref_slide [m/s²]" in names
     assert "q_shoulder [rad]" in names and "tau_shoulder [N·m]" in names
+
+
+def test_without_pandas_the_error_names_the_extra(paper_arm, run, monkeypatch):
+    """pandas missing: one MissingDependencyError naming `pip install 'pinarm[identify]'`."""
+    import sys
+
+    monkeypatch.setitem(sys.modules, "pandas", None)
+    with pytest.raises(pinarm.errors.MissingDependencyError, match=r"pinarm\[identify\]"):
+        pinarm.identify(paper_arm, run)
