@@ -10,6 +10,17 @@ from pinarm.arm.load import load_arm
 from pinarm.cli._shared import add_load_flags, default_of, load, out_path
 
 
+def add_arm_source(p: argparse.ArgumentParser) -> None:
+    """The positional ``ARM`` of ``pinarm excite`` and ``pinarm identify``."""
+    p.add_argument(
+        "arm",
+        metavar="ARM",
+        nargs="?",
+        default=default_of(load_arm, "source"),
+        help="a URDF file or a robot name (default: the paper's two-link arm)",
+    )
+
+
 def add(sub: Any) -> None:
     """Register ``pinarm excite``."""
     from pinarm.identify.excitation import Excitation
@@ -21,13 +32,7 @@ def add(sub: Any) -> None:
         "the arm's base regressor within its position, velocity and acceleration limits, and "
         "write it as CSV: t [s], then q_ref_JOINT, v_ref_JOINT, a_ref_JOINT per joint.",
     )
-    p.add_argument(
-        "arm",
-        metavar="ARM",
-        nargs="?",
-        default=default_of(load_arm, "source"),
-        help="a URDF file or a robot name (default: the paper's two-link arm)",
-    )
+    add_arm_source(p)
     p.add_argument(
         "--duration", type=float, default=60.0, help="length of the file [s] (default 60)"
     )

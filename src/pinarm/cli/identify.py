@@ -8,8 +8,8 @@ import os
 from pathlib import Path
 from typing import Any
 
-from pinarm.arm.load import load_arm
 from pinarm.cli._shared import add_load_flags, default_of, load, out_path, output_folder
+from pinarm.cli.excite import add_arm_source
 
 OUTPUTS = ("identified.urdf", "parameters.csv", "report.html")
 """The files ``pinarm identify`` writes in ``--out``."""
@@ -26,13 +26,7 @@ def add(sub: Any) -> None:
         "columns of `pinarm simulate --csv`: t [s], q_JOINT, tau_JOINT, optionally v_JOINT and "
         "a_JOINT) and write identified.urdf, parameters.csv and report.html in --out.",
     )
-    p.add_argument(
-        "arm",
-        metavar="ARM",
-        nargs="?",
-        default=default_of(load_arm, "source"),
-        help="a URDF file or a robot name (default: the paper's two-link arm)",
-    )
+    add_arm_source(p)
     p.add_argument("--data", type=Path, required=True, metavar="FILE", help="the recorded run")
     p.add_argument("--out", type=out_path, required=True, metavar="DIR", help="the folder to write")
     p.add_argument("--friction", default=default_of(identify, "friction"),
