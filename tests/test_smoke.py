@@ -20,6 +20,7 @@ PACKAGES = (
     "pinarm.study",
     "pinarm.sweep",
     "pinarm.tuning",
+    "pinarm.identify",
 )
 """The packages users import from: each declares ``__all__``."""
 

@@ -25,6 +25,7 @@ from pinarm.controllers.factory import gain_specs
 from pinarm.study.config.experiments import (
     ChatteringSettings,
     FairnessSettings,
+    IdentificationSettings,
     MetricsSettings,
     RealPlantSettings,
     RegulationSettings,
@@ -64,6 +65,7 @@ class StudyConfig:
     chattering: ChatteringSettings = field(default_factory=ChatteringSettings)
     robustness: RobustnessSettings = field(default_factory=RobustnessSettings)
     real_plant: RealPlantSettings = field(default_factory=RealPlantSettings)
+    identification: IdentificationSettings = field(default_factory=IdentificationSettings)
     metrics: MetricsSettings = field(default_factory=MetricsSettings)
     output: OutputSettings = field(default_factory=OutputSettings)
 
@@ -90,6 +92,7 @@ SECTIONS: dict[str, type] = {
     "robustness": RobustnessSettings,
     "fairness": FairnessSettings,
     "real_plant": RealPlantSettings,
+    "identification": IdentificationSettings,
     "metrics": MetricsSettings,
     "output": OutputSettings,
 }
@@ -108,6 +111,7 @@ __all__ = [
     "ChatteringSettings",
     "DesignSettings",
     "FairnessSettings",
+    "IdentificationSettings",
     "MetricsSettings",
     "OutputSettings",
     "PIDSettings",
