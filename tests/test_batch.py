@@ -172,7 +172,8 @@ def test_keep_final_and_indices(paper_arm):
 
 
 def test_bad_input(paper_arm):
-    """Unknown gains, adaptive, wrong shapes and plants with other joints: one clear error."""
+    """Unknown gains, wrong shapes, per-rollout lists of the wrong length and plants with other
+    joints: one clear error naming the argument."""
     smc = pinarm.SlidingMode(paper_arm, lam=5.0, k=20.0, phi=0.2)
     step = pinarm.Step([0.1, 0.1])
     q0 = np.zeros((2, 2))
@@ -181,8 +182,16 @@ def test_bad_input(paper_arm):
         pinarm.ConfigurationError, match="has no gain 'kp'; its gains are: lam, k, phi"
     ):
         run(paper_arm, smc, step, 0.1, q0=q0, gains={"kp": [1.0, 2.0]})
-    with pytest.raises(pinarm.ConfigurationError, match="not supported by simulate_batch"):
-        run(paper_arm, smc, step, 0.1, q0=q0, integrator="adaptive")
+    with pytest.raises(pinarm.ShapeError, match=r"seeds .*expected shape \(2,\), got \(3,\)"):
+        run(paper_arm, smc, step, 0.1, q0=q0, sensor=pinarm.Sensor(noise=1e-3), seeds=[1, 2, 3])
+    with pytest.raises(pinarm.ShapeError, match=r"friction \(one per rollout\)"):
+        run(paper_arm, smc, step, 0.1, q0=q0, friction=[pinarm.Friction(0.1)])
+    with pytest.raises(pinarm.ShapeError, match=r"torque_limit \(one row per rollout\)"):
+        run(paper_arm, smc, step, 0.1, q0=q0, torque_limit=np.ones((3, 2)))
+    with pytest.raises(pinarm.ConfigurationError, match="torque_limit: rollout 1"):
+        run(paper_arm, smc, step, 0.1, q0=q0, torque_limit=[[1.0, 1.0], [1.0, -1.0]])
+    with pytest.raises(pinarm.ConfigurationError, match="disturbance: rollout 0"):
+        run(paper_arm, smc, step, 0.1, q0=q0, disturbance=[lambda t: [0.0], lambda t: [0, 0]])
     with pytest.raises(pinarm.ShapeError, match="q0"):
         run(paper_arm, smc, step, 0.1, q0=np.zeros(2))
     with pytest.raises(pinarm.ShapeError, match="gains"):

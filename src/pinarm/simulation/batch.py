@@ -1,7 +1,9 @@
-""":func:`simulate_batch`: B closed-loop rollouts stepped together, each equal to a :func:`simulate`."""
+""":func:`simulate_batch`: B closed-loop rollouts stepped together by the one loop; each rollout
+is the :func:`~pinarm.simulate` of the same case (which is this function at B = 1)."""
 
 from __future__ import annotations
 
+import os
 from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
@@ -16,24 +18,33 @@ from pinarm.controllers.base import Controller
 from pinarm.errors import ConfigurationError, ShapeError
 from pinarm.references.base import Reference
 from pinarm.references.step import Step
-from pinarm.simulation import batch_plan
-from pinarm.simulation._backend import BatchOutput, BatchPlan, run_numpy
-from pinarm.simulation.batch_laws import GAIN_NAMES, batch_gains, make_law, with_gains
-from pinarm.simulation.batch_result import BatchResult
+from pinarm.simulation import plan as rows_plan
+from pinarm.simulation._rows import bind_rows
+from pinarm.simulation.assemble import assemble
 from pinarm.simulation.checks import (
     as_controller,
     as_reference,
+    bad_output,
+    check_controller_output,
     control_ratio,
+    nonfinite_output,
     sampler,
     step_count,
-    torque_limit_vector,
 )
-from pinarm.simulation.loops import Failure
-from pinarm.simulation.plant import Friction, PlantFriction, plant_model, resolve_friction
-from pinarm.simulation.simulate import INTEGRATOR_ALIASES, _failure_message, simulate
+from pinarm.simulation.loops import run_adaptive
+from pinarm.simulation.plant import VELOCITY_BOUND, Friction, PlantRows, make_stepper
+from pinarm.simulation.result import BatchResult
+from pinarm.simulation.sensing import Measurement, Sensor
+from pinarm.simulation.step import Failure, Outcome, Plan, Record, allocate, blank, run_fixed
 
-BATCH_INTEGRATORS = ("rk4", "euler")
-"""The integrators of :func:`simulate_batch` (``"adaptive"`` is for :func:`simulate` only)."""
+INTEGRATORS = ("rk4", "euler", "adaptive")
+"""The integrators' canonical names (the result's ``integrator`` is one of these)."""
+
+INTEGRATOR_ALIASES = {"semi-implicit": "euler", "semi-implicit-euler": "euler"}
+"""Other accepted names: the issue's "semi-implicit Euler" is ``"euler"``."""
+
+BATCH_INTEGRATORS = INTEGRATORS
+"""The integrators of :func:`simulate_batch` (``"adaptive"``: one rollout after the other)."""
 
 KeepSpec = str | Sequence[int] | npt.ArrayLike
 
@@ -54,56 +65,65 @@ def simulate_batch(
     gains: Mapping[str, npt.ArrayLike] | None = None,
     keep: KeepSpec = "all",
     num_threads: int | None = None,
-    friction: Friction | str | None = None,
+    friction: Friction | str | Sequence[Any] | None = None,
+    disturbance: Callable[[float], Any] | Sequence[Callable[[float], Any]] | None = None,
+    joint_limits: bool = False,
+    sensor: Sensor | Sequence[Sensor] | None = None,
+    seeds: Sequence[int] | npt.ArrayLike | None = None,
+    rtol: float = 1e-9,
+    atol: float = 1e-9,
 ) -> BatchResult:
     """Run B closed loops at once: rollout b is ``simulate(plants[b], controller with gains[b],
-    reference[b], duration, dt, q0[b], v0[b], ...)``, to rounding.
+    reference[b], duration, dt, q0[b], v0[b], ...)``, number for number.
 
-    The plant is Pinocchio's ABA through ``abaInParallel`` (OpenMP over the batch), one call per
-    distinct plant: rollouts that share a plant (the same arm, or arms whose models are equal)
-    are stepped in one call, so a grid over a few payloads batches well, while B plants that all
-    differ cost B small calls per stage. The PID, sliding-mode, computed-torque and zero-torque
-    laws are vectorised in numpy (the model-based ones' M̂ q̈_cmd + ĥ through
-    ``rneaInParallel``); any other controller, arms with continuous joints (nq ≠ nv) or mimic
-    joints (the full Panda: Pinocchio 4.1's ``*InParallel`` do not take them) and a batch of
-    one rollout run as one :func:`simulate` per rollout. A rollout that blows up is marked failed with its time
-    and joint; the others go on.
+    :func:`pinarm.simulate` is this function at B = 1: one loop steps every rollout, the
+    controller on all rows at once (the PID, sliding-mode, computed-torque and zero-torque laws
+    vectorised; any other controller one copy per rollout), the plant through the stepper of
+    :mod:`pinarm.simulation.plant` (rollouts that share a plant model in one
+    ``abaInParallel`` call; arms with mimic joints, whose ``*InParallel`` Pinocchio 4.1 does
+    not support, one rollout after the other in the same loop). A rollout that blows up is
+    marked failed with its time and joint; the others go on.
 
     Args:
         arm: the plant of every rollout (unless ``plants`` is given), and the joints' names.
-        controller: the template: a :class:`~pinarm.PID`, :class:`~pinarm.SlidingMode`,
-            :class:`~pinarm.ComputedTorquePD` or :class:`~pinarm.ZeroTorque` (vectorised), or
-            any controller :func:`simulate` takes. It is bound to ``arm`` as by :func:`simulate`.
+        controller: the template, as :func:`pinarm.simulate` takes it; bound to ``arm``.
         reference: one reference for every rollout, a sequence of B references, or ``None``
             (each rollout holds its start pose).
         duration: simulated time [s], as in :func:`simulate`.
         dt: integration step [s], > 0.
         q0: initial configurations, shape (B, nq), or joint angles (B, nv); B = ``len(q0)``.
         v0: initial velocities, shape (B, nv) [rad/s]; default zeros.
-        integrator: ``"rk4"`` or ``"euler"`` (and its aliases); ``"adaptive"`` is not supported
-            in a batch.
+        integrator: ``"rk4"``, ``"euler"`` (and its aliases) or ``"adaptive"`` (scipy, one
+            rollout after the other).
         control_dt: control period [s], a whole multiple of ``dt``; default ``dt``.
-        torque_limit: as in :func:`simulate` (``"urdf"`` reads ``arm``'s effort limits).
+        torque_limit: as in :func:`simulate` (``"urdf"`` reads ``arm``'s effort limits), or
+            one limit per rollout: shape (B, nv) (or (B, 1)).
         plants: ``None``, or B arms with ``arm``'s joints (payloads, scaled masses, ...).
         gains: per-rollout gains overriding the template's, name → (B,) or (B, nv): ``kp``,
             ``ki``, ``kd`` (PID); ``lam``, ``k``, ``phi`` (SlidingMode); ``kp``, ``kd``
             (ComputedTorquePD).
         keep: which trajectories to return: ``"all"``, ``"final"`` (none: only the final
             states and outcomes, no (B, N, nv) arrays) or a list of rollout indices.
-        friction: the plant's joint friction and armature, as in :func:`simulate` (a
-            :class:`~pinarm.Friction` or ``"urdf"``, read from ``arm``), the same in every
-            rollout.
-        num_threads: OpenMP threads of the parallel calls; default one per 128 rollouts, at
-            most Pinocchio's ``omp_get_max_threads()`` (``OMP_NUM_THREADS``). On a machine
-            whose cores are busy with other work, fewer threads (or ``OMP_WAIT_POLICY=passive``,
-            set before Pinocchio is first imported) can be much faster.
+        num_threads: threads of the plant's parallel calls; default
+            :func:`default_threads` (1 unless ``PINARM_NUM_THREADS`` says otherwise).
+        friction: as in :func:`simulate` (resolved on each rollout's plant), or a list of B
+            of them (per-rollout friction and armature).
+        disturbance: as in :func:`simulate`, or a list of B functions.
+        joint_limits: as in :func:`simulate`; every rollout's events are in ``events``.
+        sensor: as in :func:`simulate`, or a list of B sensors that differ only in noise,
+            quantization and seed.
+        seeds: B sensor seeds (rollout b's noise is ``simulate``'s with ``Sensor(seed=seeds[b])``);
+            default: every rollout uses its sensor's seed.
+        rtol: relative tolerance of ``"adaptive"``.
+        atol: absolute tolerance of ``"adaptive"``.
 
     Returns:
-        The :class:`BatchResult`.
+        The :class:`BatchResult`; ``result[b]`` is rollout b's :class:`SimulationResult`.
 
     Raises:
         ConfigurationError: a bad option, an unknown gain name, a plant with other joints,
-            ``integrator="adaptive"``, or trajectories that would not fit in memory.
+            a per-rollout list of the wrong length, or trajectories that would not fit in
+            memory.
         ShapeError: an array of the wrong shape.
 
     Examples:
@@ -120,75 +140,53 @@ def simulate_batch(
     """
     if not isinstance(arm, Arm):
         raise ConfigurationError(f"arm: expected a pinarm.Arm, got {type(arm).__name__}")
-    controller = as_controller(controller)
-    dt = positive_time(dt, "dt")
-    duration = positive_time(duration, "duration")
-    integrator = _integrator(integrator)
-    ratio = control_ratio(control_dt, dt)
-    n_steps = step_count(arm, duration, dt)
-    q_start = batch_plan.initial_states(arm, q0)
+    q_start = rows_plan.initial_states(arm, q0)
     rows = len(q_start)
-    v_start = batch_plan.velocities(arm, v0, rows)
-    refs, ref_index = _references(arm, reference, q_start, rows)
-    limit = torque_limit_vector(arm, torque_limit)
-    models, group = batch_plan.plant_groups(arm, plants, rows)
-    plant = resolve_friction(arm, friction)
-    models = tuple(plant_model(m, plant) for m in models)
-    indices = batch_plan.kept(keep, rows)
-    batch_plan.check_memory(arm, len(indices), n_steps + 1)
-    controller.bind(arm, limit)
-    threads = _threads(num_threads, rows)
-    if threads < 1:
-        raise ConfigurationError(f"num_threads: expected a count >= 1, got {num_threads}")
-    # Pinocchio 4.1's *InParallel crash on mimic joints: such arms run one simulate per rollout
-    vectorised = type(controller) in GAIN_NAMES and arm.nq == arm.nv and not has_mimic(arm.model)
-    if not vectorised or (rows == 1 and len(indices) == 1):  # one kept rollout: simulate is faster
-        if gains and type(controller) not in GAIN_NAMES:
-            raise ConfigurationError(
-                f"gains: only {', '.join(c.__name__ for c in GAIN_NAMES)} take per-rollout "
-                f"gains, not {type(controller).__name__}"
-            )
-        return _sequential(
-            arm, controller, refs, ref_index, duration, dt, q_start, v_start, integrator,
-            control_dt, limit, plants, gains, indices, n_steps, plant,
-        )  # fmt: skip
-    table = batch_gains(controller, gains, rows)
-    order = np.argsort(group, kind="stable")
-    record = np.full(rows, -1)
-    record[indices] = np.arange(len(indices))
-    law = make_law(controller, {k: g[order] for k, g in table.items()}, limit, threads)
-    plan = BatchPlan(
-        models=models, group=group[order], law=law, references=tuple(sampler(r) for r in refs),
-        ref_index=None if ref_index is None else ref_index[order], q0=q_start[order],
-        v0=v_start[order], n_steps=n_steps, dt=dt, ratio=ratio, integrator=integrator,
-        limit=limit, record=record[order], n_record=len(indices), threads=threads,
-        friction=None if plant is None else plant.law(),
+    v_start = rows_plan.velocities(arm, v0, rows)
+    if (np.abs(v_start) >= VELOCITY_BOUND).any():
+        b = int(np.argwhere(np.abs(v_start) >= VELOCITY_BOUND)[0, 0])
+        raise ConfigurationError(
+            f"v0: rollout {b}: every joint speed must be below {VELOCITY_BOUND:g} rad/s (the "
+            f"simulator stops a run beyond it), got {v_start[b].tolist()}"
+        )
+    return run_batch(
+        arm, controller, reference, duration, dt, q_start, v_start, integrator, control_dt,
+        torque_limit, disturbance, rtol=rtol, atol=atol, friction=friction,
+        joint_limits=joint_limits, sensor=sensor, plants=plants, gains=gains, keep=keep,
+        num_threads=num_threads, seeds=seeds,
     )  # fmt: skip
-    with np.errstate(all="ignore"):
-        out = run_numpy(plan)
-    return _result(arm, controller, plan, out, order, indices)
 
 
-ROLLOUTS_PER_THREAD = 128
-"""The default thread count is one per this many rollouts (at most OpenMP's maximum): a small
-batch costs less on one thread than an OpenMP team's fork and join at every call."""
+THREADS_ENV = "PINARM_NUM_THREADS"
+"""The environment variable that sets :func:`default_threads`."""
 
 
-def _threads(num_threads: int | None, rows: int) -> int:
-    if num_threads is not None:
-        return int(num_threads)
-    return max(1, min(int(pin.omp_get_max_threads()), rows // ROLLOUTS_PER_THREAD))
+def default_threads() -> int:
+    """The plant's default thread count: ``PINARM_NUM_THREADS`` if set, else 1.
+
+    One thread by default: on a machine whose cores are busy (shared, CI), an OpenMP team of
+    two spins at every one of the 4 ABA calls per RK4 step and collapses (8,900 against
+    377,000 rollout-steps/s at B = 1024 with one thread, measured on 2 loaded cores); on a
+    quiet multi-core machine, set ``PINARM_NUM_THREADS`` or ``num_threads`` for more.
+    """
+    value = os.environ.get(THREADS_ENV, "").strip()
+    if not value:
+        return 1
+    try:
+        n = int(value)
+    except ValueError:
+        n = 0
+    if n < 1:
+        raise ConfigurationError(
+            f"{THREADS_ENV}: expected a thread count >= 1, got {value!r}; unset it for 1"
+        )
+    return min(n, int(pin.omp_get_max_threads()))
 
 
 def _integrator(name: str) -> str:
     name = INTEGRATOR_ALIASES.get(name, name)
-    if name == "adaptive":
-        raise ConfigurationError(
-            "integrator: 'adaptive' is not supported by simulate_batch (each rollout would need "
-            "its own step sizes); use 'rk4' or 'euler', or pinarm.simulate for the cross-check"
-        )
-    if name not in BATCH_INTEGRATORS:
-        names = (*BATCH_INTEGRATORS, *INTEGRATOR_ALIASES)
+    if name not in INTEGRATORS:
+        names = (*INTEGRATORS, *INTEGRATOR_ALIASES)
         raise ConfigurationError(
             f"integrator: expected one of {', '.join(map(repr, names))}, got {name!r}"
         )
@@ -200,6 +198,8 @@ def _references(
 ) -> tuple[list[Reference], np.ndarray | None]:
     """The distinct references and each rollout's (``None``: one shared by all)."""
     if reference is None:
+        if rows == 1:
+            return [Step(arm.angles(q_start[0]))], None
         return [Step(arm.angles(q)) for q in q_start], np.arange(rows)
     if isinstance(reference, Reference) or callable(reference):
         return [as_reference(reference, arm.nv)], None
@@ -221,79 +221,114 @@ def _references(
     return refs, (None if len(refs) == 1 else index)
 
 
-def _result(
-    arm: Arm, controller: Controller, plan: BatchPlan, out: BatchOutput, order: np.ndarray,
-    indices: np.ndarray,
+def run_batch(
+    arm: Arm, controller: Any, reference: Any, duration: float, dt: float, q_start: np.ndarray,
+    v_start: np.ndarray, integrator: str, control_dt: float | None, torque_limit: Any,
+    disturbance: Any, *, rtol: float, atol: float, friction: Any, joint_limits: Any,
+    sensor: Any, plants: Any = None, gains: Any = None, keep: Any = "all",
+    num_threads: int | None = None, seeds: Any = None,
 ) -> BatchResult:  # fmt: skip
-    rows = len(order)
-    n_valid = np.empty(rows, dtype=int)
-    n_valid[order] = out.n_valid
-    final_q, final_v = np.empty_like(out.final_q), np.empty_like(out.final_v)
-    final_q[order], final_v[order] = out.final_q, out.final_v
-    failures = {int(order[r]): f for r, f in out.failures.items()}
-    shape = (len(indices), len(out.t), arm.nv)
-
-    def traj(x: np.ndarray | None, width: int = arm.nv) -> np.ndarray:
-        if x is None:
-            return np.empty((0, len(out.t), width))
-        if x.ndim == 2:  # a shared reference: one row for all
-            return np.broadcast_to(x, shape)
-        return x.transpose(1, 0, 2)
-
-    q, q_ref = traj(out.q, arm.nq), traj(out.q_ref)
-    return BatchResult(
-        t=out.t, q=q, v=traj(out.v), tau=traj(out.tau), q_ref=q_ref, v_ref=traj(out.v_ref),
-        e=q - q_ref, s=traj(out.s) if plan.law.has_s else None,
-        success=np.array([b not in failures for b in range(rows)]),
-        message=_messages(arm, plan, failures, n_valid), failure_time=_times(failures, rows),
-        indices=indices, final_q=final_q, final_v=final_v, n_valid=n_valid,
-        controller=controller.name, integrator=plan.integrator, dt=plan.dt,
-        control_dt=plan.dt * plan.ratio, joint_names=arm.joint_names,
-    )  # fmt: skip
-
-
-def _messages(
-    arm: Arm, plan: BatchPlan, failures: Mapping[int, Failure], n_valid: np.ndarray
-) -> tuple[str, ...]:
-    done = f"reached t = {plan.n_steps * plan.dt:g} s"
-    return tuple(
-        done
-        if b not in failures
-        else _failure_message(arm, failures[b], int(n), plan.dt * max(int(n) - 1, 0))
-        for b, n in enumerate(n_valid)
+    """Check the options of B rows whose start states are checked, plan, step, assemble."""
+    controller = as_controller(controller)
+    dt = positive_time(dt, "dt")
+    duration = positive_time(duration, "duration")
+    integrator = _integrator(integrator)
+    ratio = control_ratio(control_dt, dt)
+    n_steps = step_count(arm, duration, dt)
+    rows = len(q_start)
+    refs, ref_index = _references(arm, reference, q_start, rows)
+    limit = rows_plan.torque_limits(arm, torque_limit, rows)
+    models, group, fr_rows = rows_plan.plants(arm, plants, friction, rows)
+    if not isinstance(joint_limits, bool):
+        raise ConfigurationError(f"joint_limits: expected True or False, got {joint_limits!r}")
+    stop_rows, vmax, names = (
+        rows_plan.stops(arm, q_start, dt) if joint_limits else (None, np.full(arm.nv, np.inf), ())
     )
-
-
-def _times(failures: Mapping[int, Failure], rows: int) -> np.ndarray:
-    times = np.full(rows, np.nan)
-    for b, f in failures.items():
-        times[b] = f.t
-    return times
-
-
-def _sequential(
-    arm: Arm, controller: Controller, refs: list[Reference], ref_index: np.ndarray | None,
-    duration: float, dt: float, q0: np.ndarray, v0: np.ndarray, integrator: str,
-    control_dt: float | None, limit: np.ndarray | None, plants: Sequence[Arm] | None,
-    gains: Mapping[str, npt.ArrayLike] | None, indices: np.ndarray, n_steps: int,
-    friction: PlantFriction | None,
-) -> BatchResult:  # fmt: skip
-    """One :func:`simulate` per rollout: the path of controllers simulate_batch cannot
-    vectorise, of arms with continuous joints, and of a batch of one kept rollout."""
-    rows = len(q0)
-    table = batch_gains(controller, gains, rows) if gains else {}
-    fr = (
+    sensing = rows_plan.sensors(sensor, seeds, rows)
+    dist = rows_plan.disturbances(disturbance, rows, arm.nv)
+    indices = rows_plan.kept(keep, rows)
+    rows_plan.check_memory(arm, len(indices), n_steps + 1)
+    threads = default_threads() if num_threads is None else num_threads
+    if isinstance(threads, bool) or not isinstance(threads, (int, np.integer)) or threads < 1:
+        raise ConfigurationError(f"num_threads: expected a count >= 1, got {num_threads!r}")
+    threads = int(threads)
+    template_limit = None if limit is None else (limit if limit.ndim == 1 else limit[0])
+    controller.bind(arm, template_limit)
+    samplers = tuple(sampler(r) for r in refs)
+    check_controller_output(controller, samplers[0], q_start[0], v_start[0])
+    controller.reset()
+    measure = (
         None
-        if friction is None  # resolved on ``arm``, as the vectorised path does
-        else Friction(friction.viscous, friction.coulomb, friction.v_s, friction.armature)
+        if sensing is None
+        else Measurement(sensing[0], arm, dt * ratio, sensing[1])
     )
-    runs = []
-    for b in range(rows):
-        ctl = with_gains(controller, {k: g[b] for k, g in table.items()}) if table else controller
-        ref = refs[0 if ref_index is None else int(ref_index[b])]
-        plant = arm if plants is None else plants[b]
-        run = simulate(
-            plant, ctl, ref, duration, dt, q0[b], v0[b], integrator, control_dt, limit, friction=fr
-        )
-        runs.append(run)
-    return batch_plan.stack(arm, runs, indices, q0, v0, n_steps, dt)
+    # the vectorised laws take nq = nv, and their rneaInParallel crashes on mimic joints
+    model = getattr(controller, "model", arm.model)
+    vectorise = integrator != "adaptive" and arm.nq == arm.nv and not has_mimic(model)
+    row_ctl, table = bind_rows(controller, arm, limit, rows, gains, threads, vectorise=vectorise)
+    plant = PlantRows(models, group, "rk4" if integrator == "adaptive" else integrator, dt,
+                      fr_rows, stop_rows, threads)  # fmt: skip
+    record = np.full(rows, -1, dtype=np.intp)
+    record[indices] = np.arange(len(indices))
+    p = Plan(
+        controller=row_ctl, references=samplers, ref_index=ref_index, n_steps=n_steps, dt=dt,
+        ratio=ratio, q0=q_start, v0=v_start, limit=limit, disturbance=dist,
+        stepper=make_stepper(plant), friction=fr_rows is not None, stops=stop_rows, vmax=vmax,
+        names=names, sensor=measure, record=record,
+    )  # fmt: skip
+    rec = allocate(p, len(indices), arm.nq, arm.nv)
+    out = Outcome(
+        n_valid=np.full(rows, n_steps + 1), final_q=q_start.copy(), final_v=v_start.copy(),
+        events=[[] for _ in range(rows)],
+    )  # fmt: skip
+    with np.errstate(all="ignore"):
+        if integrator == "adaptive":
+            _adaptive(arm, p, rec, out, row_ctl, rtol, atol)
+        else:
+            _fixed(p, rec, out, controller, arm.nv)
+    _cut_nonfinite(p, rec, out)
+    return assemble(arm, controller, p, rec, out, indices, integrator, table, sensing)
+
+
+def _fixed(p: Plan, rec: Record, out: Outcome, controller: Controller, nv: int) -> None:
+    """The one loop, a callable's bad output after t = 0 turned into a failure naming it."""
+    try:
+        run_fixed(p, rec, out)
+    except (TypeError, ValueError) as err:  # a callable's output went bad after t = 0
+        if (bad := bad_output(err, controller, nv)) is None:
+            raise
+        t_bad, i, reason = bad
+        for b in np.flatnonzero(out.n_valid > i).tolist():
+            if b not in out.failures:
+                out.n_valid[b] = i
+                out.failures[b] = Failure(t_bad, p.v0[b], p.v0[b], reason)
+                if p.record[b] >= 0:
+                    blank(rec, int(p.record[b]), i, p.ref_index is None)
+
+
+def _adaptive(
+    arm: Arm, p: Plan, rec: Record, out: Outcome, row_ctl: Any, rtol: float, atol: float
+) -> None:
+    """``"adaptive"``: scipy's solve_ivp per sample interval, one rollout after the other."""
+    for b in range(len(p.q0)):
+        run_adaptive(arm, p, rec, out, b, row_ctl.controllers[b], rtol, atol)
+
+
+def _cut_nonfinite(p: Plan, rec: Record, out: Outcome) -> None:
+    """A kept rollout whose reference or disturbance became NaN stops where it did."""
+    shared = p.ref_index is None
+    for b in np.flatnonzero(p.record >= 0).tolist():
+        k = int(p.record[b])
+        n = int(out.n_valid[b])
+        arrays = {
+            "the reference": rec.q_ref if shared else rec.q_ref[:, k],
+            "its velocity": rec.v_ref if shared else rec.v_ref[:, k],
+            "its acceleration": rec.a_ref if shared else rec.a_ref[:, k],
+            "the disturbance": None if rec.tau_ext is None else rec.tau_ext[:, k],
+        }
+        bad = nonfinite_output(arrays, n)
+        if bad is not None:
+            n_bad, t_bad = bad[0], bad[0] * p.dt
+            out.n_valid[b] = n_bad
+            out.failures[b] = Failure(t_bad, p.v0[b], p.v0[b], f"at t = {t_bad:g} s {bad[1]}")
+            blank(rec, k, n_bad, shared)

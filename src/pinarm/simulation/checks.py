@@ -17,7 +17,7 @@ from pinarm.controllers.function import FunctionController
 from pinarm.errors import ConfigurationError, ShapeError
 from pinarm.references.base import Reference, RefSample
 from pinarm.references.function import FunctionReference
-from pinarm.simulation.loops import VELOCITY_BOUND
+from pinarm.simulation.plant.seam import VELOCITY_BOUND
 
 MAX_SAMPLES = 50_000_000
 """The most samples a run may record (⌊duration / dt⌋ + 1); more is refused before allocating."""

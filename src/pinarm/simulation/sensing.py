@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import math
 from collections import deque
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -106,16 +107,36 @@ class Sensor:
             )
 
 
-class Measurement:
-    """A :class:`Sensor` running on one arm with control period ``period`` [s]: call it with the
-    true (q, v) at every control update to get what the controller sees."""
+NOISE_CHUNK = 256
+"""Control updates of noise drawn at once per row (the same stream as one draw per update)."""
 
-    def __init__(self, sensor: Sensor, arm: Arm, period: float) -> None:
+
+class Measurement:
+    """:class:`Sensor` s running on B rows of one arm with control period ``period`` [s]: call
+    it with the true (q, v), (b, nq) and (b, nv), at every control update to get what the
+    controllers see. Row b is what one sensor ``sensors[b]`` gives alone: each row has its own
+    generator, seeded with ``seeds[b]`` (default: the sensor's seed)."""
+
+    def __init__(
+        self, sensors: Sequence[Sensor], arm: Arm, period: float,
+        seeds: Sequence[int | None] | None = None,
+    ) -> None:  # fmt: skip
         nv = arm.nv
+        first = sensors[0]
+        for b, other in enumerate(sensors):
+            for name in ("delay", "velocity", "cutoff"):
+                if getattr(other, name) != getattr(first, name):
+                    raise ConfigurationError(
+                        f"sensor: rollout {b} has {name} = {getattr(other, name)!r}, rollout 0 "
+                        f"{getattr(first, name)!r}; the sensors of a batch may differ only in "
+                        "noise, quantization and seed"
+                    )
         self.model = arm.model
         self.euclid = arm.nq == arm.nv
-        self.sigma = broadcast(gain(sensor.noise, "Sensor noise"), nv, "Sensor noise")
-        step = broadcast(gain(sensor.quantization, "Sensor quantization"), nv, "quantization")
+        self.sigma = np.array([broadcast(gain(x.noise, "Sensor noise"), nv, "Sensor noise")
+                               for x in sensors])  # fmt: skip
+        step = np.array([broadcast(gain(x.quantization, "Sensor quantization"), nv,
+                                   "quantization") for x in sensors])  # fmt: skip
         if step.any() and not self.euclid:
             raise ConfigurationError(
                 "Sensor quantization: not supported on an arm with continuous joints (nq != nv); "
@@ -123,30 +144,63 @@ class Measurement:
             )
         self.step = np.where(step > 0, step, 1.0)
         self.quantize = bool(step.any())
-        self.noisy = bool(self.sigma.any())
-        self.rng = np.random.default_rng(sensor.seed)
-        self.filtered = sensor.velocity == "filtered"
+        self.noisy_rows = np.flatnonzero(self.sigma.any(axis=1))
+        self.noisy = bool(self.noisy_rows.size)
+        seeds = [x.seed for x in sensors] if seeds is None else list(seeds)
+        self.rngs = [np.random.default_rng(seed) for seed in seeds]
+        self.draws = np.zeros((len(sensors), NOISE_CHUNK, nv))
+        self.k = NOISE_CHUNK
+        self.filtered = first.velocity == "filtered"
         self.period = period
-        self.alpha = period / (period + 1.0 / (2.0 * math.pi * sensor.cutoff))
-        self.delay = sensor.delay
-        self.buffer: deque[tuple[np.ndarray, np.ndarray]] = deque(maxlen=sensor.delay + 1)
+        self.alpha = period / (period + 1.0 / (2.0 * math.pi * first.cutoff))
+        self.delay = first.delay
+        self.buffer: deque[tuple[np.ndarray, np.ndarray]] = deque(maxlen=first.delay + 1)
         self.last: np.ndarray | None = None
-        self.v_f = np.zeros(nv)
+        self.v_f = np.zeros((len(sensors), nv))
+        self.rows = np.arange(len(sensors))
+
+    def _noise(self) -> np.ndarray:
+        """This update's standard normal draws, (b, nv) (zero on rows without noise)."""
+        if self.k == NOISE_CHUNK:
+            alive = set(self.rows.tolist())
+            for b in self.noisy_rows.tolist():
+                if b in alive:
+                    self.draws[b] = self.rngs[b].standard_normal(self.draws.shape[1:])
+            self.k = 0
+        out = self.draws[self.rows, self.k]
+        self.k += 1
+        return out
+
+    def select(self, keep: np.ndarray) -> None:
+        """Keep only the rows ``keep`` (a boolean mask over the current rows)."""
+        self.rows = self.rows[keep]
+        self.v_f = self.v_f[keep]
+        if self.last is not None:
+            self.last = self.last[keep]
+        self.buffer = deque(((q[keep], v[keep]) for q, v in self.buffer), self.buffer.maxlen)
 
     def __call__(self, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """The (q_m, v_m) the controller sees at this update (copies)."""
+        """The (q_m, v_m) the controllers see at this update, (b, nq) and (b, nv) (copies)."""
         qm = q
         if self.noisy:
-            n = self.sigma * self.rng.standard_normal(self.sigma.shape[0])
-            qm = q + n if self.euclid else np.array(pin.integrate(self.model, q, n))
+            n = self.sigma[self.rows] * self._noise()
+            if self.euclid:
+                qm = q + n
+            else:
+                qm = np.array([pin.integrate(self.model, q[r], n[r]) for r in range(len(q))])
         if self.quantize:
-            qm = self.step * np.round(qm / self.step)
+            step = self.step[self.rows]
+            qm = step * np.round(qm / step)
         qm = np.array(qm, dtype=float)
         if self.filtered:
             if self.last is None:
                 self.v_f = np.array(v, dtype=float)
             else:
-                dq = qm - self.last if self.euclid else pin.difference(self.model, self.last, qm)
+                if self.euclid:
+                    dq = qm - self.last
+                else:
+                    dq = np.array([pin.difference(self.model, self.last[r], qm[r])
+                                   for r in range(len(qm))])  # fmt: skip
                 self.v_f = self.v_f + self.alpha * (dq / self.period - self.v_f)
             self.last = qm
             vm = self.v_f.copy()

@@ -1,0 +1,373 @@
+""":class:`NumpyStepper`: the reference plant stepper (numpy and Pinocchio's Python bindings).
+
+Rows that share a plant model without mimic joints are stepped together, their ABA in one
+``pinocchio.abaInParallel`` call per stage; a single row, and every row of a model with mimic
+joints (Pinocchio 4.1's ``*InParallel`` crash on them), runs the one-row kernel
+:meth:`NumpyStepper._row`, whose arithmetic the vectorised path repeats element for element, so
+a row's numbers do not depend on the batch it is in.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+
+from pinarm.arm.mimic import forward_dynamics, has_mimic
+from pinarm.simulation.plant.seam import VELOCITY_BOUND, Interval, PlantRows
+
+WORLD = pin.Convention.WORLD
+"""The convention of ``abaInParallel``; the one-row kernel calls ``pin.aba`` with it too."""
+
+ROWS_PER_THREAD = 16
+"""A block of fewer rows than this per thread runs on fewer threads (an OpenMP team's fork and
+join costs about as much as a few ABA calls)."""
+
+_NO_HITS = np.empty((0, 3), dtype=np.intp)
+_NO_HIT_V = np.empty(0)
+_BOUND2 = VELOCITY_BOUND * VELOCITY_BOUND
+
+
+class NumpyStepper:
+    """The reference :class:`~pinarm.simulation.plant.seam.Stepper`."""
+
+    def __init__(self, plant: PlantRows) -> None:
+        self.plant = plant
+        models = plant.models
+        self.datas = [m.createData() for m in models]
+        self.abas = [forward_dynamics(m, WORLD) for m in models]
+        self.mimic = [has_mimic(m) for m in models]
+        self.pools: dict[int, pin.ModelPool] = {}
+        first = models[0]
+        self.nq, self.nv = int(first.nq), int(first.nv)
+        self.euclid = self.nq == self.nv
+        self.rk4 = plant.integrator == "rk4"
+        h = np.full(self.nv, plant.dt)
+        self.h, self.h2, self.h6 = h, h / 2.0, h / 6.0
+        fr = plant.friction
+        self._fr_all = None if fr is None else (-fr.viscous, -fr.coulomb, 1.0 / fr.v_s)
+        st = plant.stops
+        self.lo = None if st is None else st.lower
+        self.hi = None if st is None else st.upper
+        self.set_rows(np.arange(len(plant.group), dtype=np.intp))
+
+    # -- rows -------------------------------------------------------------------------------------
+
+    def set_rows(self, rows: np.ndarray) -> None:
+        """The active rows: friction rows taken, rows split into vector blocks and single rows."""
+        self.rows = rows
+        group = self.plant.group[rows]
+        all_fr = self._fr_all
+        self.fr = None if all_fr is None else tuple(x[rows] for x in all_fr)
+        # blocks: (positions in the active rows, or None for all; model index)
+        self.blocks: list[tuple[np.ndarray | None, pin.ModelPool, int]] = []
+        self.singles: list[int] = []  # positions run by the one-row kernel
+        ids = np.unique(group)
+        for g in ids.tolist():
+            where = np.flatnonzero(group == g)
+            if self.mimic[g] or len(where) == 1:
+                self.singles.extend(where.tolist())
+                continue
+            if g not in self.pools:
+                self.pools[g] = pin.ModelPool(self.plant.models[g], max(1, self.plant.threads))
+            nt = max(1, min(self.plant.threads, len(where) // ROWS_PER_THREAD))
+            self.blocks.append((None if len(ids) == 1 else where, self.pools[g], nt))
+        self.singles.sort()
+
+    # -- the interval -----------------------------------------------------------------------------
+
+    def step_interval(
+        self, q: np.ndarray, v: np.ndarray, tau: np.ndarray, ext: np.ndarray | None, n: int,
+        advance: bool, Q: np.ndarray, V: np.ndarray, A: np.ndarray, F: np.ndarray | None,
+    ) -> Interval:  # fmt: skip
+        """See :meth:`pinarm.simulation.plant.seam.Stepper.step_interval`."""
+        if not self.blocks:  # every row by the one-row kernel
+            b = len(q)
+            if b == 1:
+                return self._row(0, q, v, tau, ext, n, advance, Q, V, A, F, 0)
+            parts = [
+                self._row(r, q, v, tau, ext, n, advance, Q, V, A, F, r) for r in range(b)
+            ]
+            return _merge(parts, q, v)
+        if self.singles:
+            return self._mixed(q, v, tau, ext, n, advance, Q, V, A, F)
+        return self._vector(q, v, tau, ext, n, advance, Q, V, A, F)
+
+    def _row(
+        self, r: int, q_in: np.ndarray, v_in: np.ndarray, tau_in: np.ndarray,
+        ext: np.ndarray | None, n: int, advance: bool, Q: np.ndarray, V: np.ndarray,
+        A: np.ndarray, F: np.ndarray | None, label: int,
+    ) -> Interval:  # fmt: skip
+        """One row through the interval: ``pinarm.simulate``'s arithmetic, 1-D arrays."""
+        g = int(self.plant.group[self.rows[r]])
+        model, data, aba = self.plant.models[g], self.datas[g], self.abas[g]
+        integrate, euclid, rk4 = pin.integrate, self.euclid, self.rk4
+        h, h2, h6 = self.h, self.h2, self.h6
+        fr = self.fr
+        if fr is None:
+            fric = None
+        else:
+            nb, nfc, inv = fr[0][r], fr[1][r], fr[2][r]
+
+            def fric(x: np.ndarray) -> np.ndarray:
+                return nb * x + nfc * np.tanh(x * inv)
+
+        lo, hi = self.lo, self.hi
+        q, v, tau = q_in[r], v_in[r], tau_in[r]
+        steps = n if advance else n - 1
+        hits: list[tuple[int, int, int]] = []
+        hit_v: list[float] = []
+        for j in range(n):
+            tau_p = tau if ext is None else tau + ext[j, r]
+            Q[j, r] = q
+            V[j, r] = v
+            if fric is None:
+                k1 = aba(model, data, q, v, tau_p)
+            else:
+                F[j, r] = tf = fric(v)  # type: ignore[index]
+                k1 = aba(model, data, q, v, tau_p + tf)
+            A[j, r] = k1
+            if j == steps:
+                break
+            if rk4:
+                x = h2 * v
+                q2 = q + x if euclid else integrate(model, q, x)
+                v2 = v + h2 * k1
+                k2 = aba(model, data, q2, v2, tau_p if fric is None else tau_p + fric(v2))
+                x = h2 * v2
+                q3 = q + x if euclid else integrate(model, q, x)
+                v3 = v + h2 * k2
+                k3 = aba(model, data, q3, v3, tau_p if fric is None else tau_p + fric(v3))
+                x = h * v3
+                q4 = q + x if euclid else integrate(model, q, x)
+                v4 = v + h * k3
+                k4 = aba(model, data, q4, v4, tau_p if fric is None else tau_p + fric(v4))
+                x = h6 * (v + 2.0 * (v2 + v3) + v4)
+                q = q + x if euclid else integrate(model, q, x)
+                v = v + h6 * (k1 + 2.0 * (k2 + k3) + k4)
+            else:
+                v = v + h * k1
+                x = h * v
+                q = q + x if euclid else integrate(model, q, x)
+            if lo is not None and ((q > hi).any() or (q < lo).any()):
+                q, v = _clamp_row(q, v, lo, hi, self.plant.stops.v_index, j + 1, label, hits, hit_v)  # type: ignore[union-attr]
+            if not v.dot(v) < _BOUND2:
+                if j + 1 < n:
+                    Q[j + 1, r], V[j + 1, r] = q, v
+                failed = np.zeros(len(q_in), dtype=np.intp)
+                failed[r] = j + 1
+                return Interval(q[None], v[None], failed, *_hit_arrays(hits, hit_v))
+        return Interval(q[None], v[None], None, *_hit_arrays(hits, hit_v))
+
+    def _aba(self, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
+        """ABA of every active row (vector blocks only), (b, nv)."""
+        parallel = pin.abaInParallel
+        blocks = self.blocks
+        if len(blocks) == 1 and blocks[0][0] is None:
+            _, pool, nt = blocks[0]
+            return np.asarray(parallel(nt, pool, q.T, v.T, tau.T)).T
+        out = np.empty(v.shape)
+        for where, pool, nt in blocks:
+            w = where if where is not None else slice(None)
+            out[w] = np.asarray(parallel(nt, pool, q[w].T, v[w].T, tau[w].T)).T
+        return out
+
+    def _integrate(self, q: np.ndarray, x: np.ndarray) -> np.ndarray:
+        if self.euclid:
+            return q + x
+        model = self.plant.models[0]
+        integrate = pin.integrate
+        return np.array([integrate(model, q[r], x[r]) for r in range(len(q))])
+
+    def _vector(
+        self, q: np.ndarray, v: np.ndarray, tau: np.ndarray, ext: np.ndarray | None, n: int,
+        advance: bool, Q: np.ndarray, V: np.ndarray, A: np.ndarray, F: np.ndarray | None,
+    ) -> Interval:  # fmt: skip
+        """Every active row in vector blocks: the one-row kernel's arithmetic on (b, ·) arrays."""
+        aba, integrate, rk4 = self._aba, self._integrate, self.rk4
+        h, h2, h6 = self.h, self.h2, self.h6
+        fr = self.fr
+        if fr is None:
+            fric = None
+        else:
+            nb, nfc, inv = fr
+
+            def fric(x: np.ndarray) -> np.ndarray:
+                return nb * x + nfc * np.tanh(x * inv)
+
+        lo, hi = self.lo, self.hi
+        steps = n if advance else n - 1
+        hits: list[np.ndarray] = []
+        hit_v: list[np.ndarray] = []
+        failed: np.ndarray | None = None
+        alive: np.ndarray | None = None
+        lost: list[tuple[int, np.ndarray, np.ndarray, np.ndarray]] = []
+        for j in range(n):
+            tau_p = tau if ext is None else tau + ext[j]
+            Q[j] = q
+            V[j] = v
+            if fric is None:
+                k1 = aba(q, v, tau_p)
+            else:
+                F[j] = tf = fric(v)  # type: ignore[index]
+                k1 = aba(q, v, tau_p + tf)
+            A[j] = k1
+            if j == steps:
+                break
+            if rk4:
+                q2 = integrate(q, h2 * v)
+                v2 = v + h2 * k1
+                k2 = aba(q2, v2, tau_p if fric is None else tau_p + fric(v2))
+                q3 = integrate(q, h2 * v2)
+                v3 = v + h2 * k2
+                k3 = aba(q3, v3, tau_p if fric is None else tau_p + fric(v3))
+                q4 = integrate(q, h * v3)
+                v4 = v + h * k3
+                k4 = aba(q4, v4, tau_p if fric is None else tau_p + fric(v4))
+                q_new = integrate(q, h6 * (v + 2.0 * (v2 + v3) + v4))
+                v_new = v + h6 * (k1 + 2.0 * (k2 + k3) + k4)
+            else:
+                v_new = v + h * k1
+                q_new = integrate(q, h * v_new)
+            if lo is not None:
+                up, down = q_new > hi, q_new < lo
+                hit = up | down
+                if hit.any():
+                    q_new, v_new = _clamp_rows(q_new, v_new, up, hit, self, j + 1, hits, hit_v)
+            bad = ~(np.einsum("ij,ij->i", v_new, v_new) < _BOUND2)
+            if alive is not None:
+                bad &= alive
+            if bad.any():
+                if failed is None:
+                    failed = np.zeros(len(q), dtype=np.intp)
+                    alive = np.ones(len(q), dtype=bool)
+                failed[bad] = j + 1
+                alive[bad] = False  # type: ignore[index]
+                if j + 1 < n:
+                    lost.append((j + 1, bad, q_new[bad], v_new[bad]))
+                if not alive.any() or j + 1 == n:  # type: ignore[union-attr]
+                    q, v = q_new, v_new
+                    break
+                # a failed row steps on from its last good state at rest until the loop drops
+                # it, so that no NaN reaches Pinocchio; its later samples are unspecified
+                q_new = np.where(bad[:, None], q, q_new)
+                v_new = np.where(bad[:, None], 0.0, v_new)
+            q, v = q_new, v_new
+        for j, bad, q_bad, v_bad in lost:  # the failing states, where the seam says they are
+            Q[j, bad], V[j, bad] = q_bad, v_bad
+        return Interval(q, v, failed, *_stack_hits(hits, hit_v))
+
+    def _mixed(
+        self, q: np.ndarray, v: np.ndarray, tau: np.ndarray, ext: np.ndarray | None, n: int,
+        advance: bool, Q: np.ndarray, V: np.ndarray, A: np.ndarray, F: np.ndarray | None,
+    ) -> Interval:  # fmt: skip
+        """Vector blocks and single rows: the single rows by the one-row kernel, the rest by
+        a stepper restricted to them."""
+        singles = np.array(self.singles, dtype=np.intp)
+        rest = np.setdiff1d(np.arange(len(q)), singles)
+        parts = [self._row(int(r), q, v, tau, ext, n, advance, Q, V, A, F, int(r)) for r in singles]
+        sub = _Restricted(self, rest)
+        Qr, Vr, Ar = Q[:, rest], V[:, rest], A[:, rest]
+        Fr = None if F is None else F[:, rest]
+        out = sub.step(q[rest], v[rest], tau[rest], None if ext is None else ext[:, rest], n,
+                       advance, Qr, Vr, Ar, Fr)  # fmt: skip
+        Q[:, rest], V[:, rest], A[:, rest] = Qr, Vr, Ar
+        if F is not None:
+            F[:, rest] = Fr
+        q_end, v_end = np.empty_like(q), np.empty_like(v)
+        q_end[rest], v_end[rest] = out.q, out.v
+        failed = np.zeros(len(q), dtype=np.intp)
+        if out.failed is not None:
+            failed[rest] = out.failed
+        hits = [out.hits.copy()]
+        hits[0][:, 1] = rest[hits[0][:, 1]]
+        hit_v = [out.hit_v]
+        for r, part in zip(singles.tolist(), parts, strict=True):
+            q_end[r], v_end[r] = part.q[0], part.v[0]
+            if part.failed is not None:
+                failed[r] = part.failed[r]
+            hits.append(part.hits)
+            hit_v.append(part.hit_v)
+        return Interval(
+            q_end, v_end, failed if failed.any() else None, *_stack_hits(hits, hit_v, sort=True)
+        )
+
+
+class _Restricted:
+    """A view of a :class:`NumpyStepper` on some of its active rows (the vector blocks)."""
+
+    def __init__(self, parent: NumpyStepper, positions: np.ndarray) -> None:
+        self.parent = parent
+        self.positions = positions
+
+    def step(self, *args: object) -> Interval:
+        p = self.parent
+        saved = (p.rows, p.fr, p.blocks, p.singles)
+        try:
+            p.set_rows(p.rows[self.positions])
+            return p._vector(*args)  # type: ignore[arg-type]
+        finally:
+            p.rows, p.fr, p.blocks, p.singles = saved
+
+
+def _clamp_row(
+    q: np.ndarray, v: np.ndarray, lo: np.ndarray, hi: np.ndarray, v_index: np.ndarray, j: int,
+    r: int, hits: list[tuple[int, int, int]], hit_v: list[float],
+) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+    """Clamp one row's q to [lo, hi]; zero the velocity that points out; note the hits."""
+    up, down = q > hi, q < lo
+    v = v.copy()
+    for iq in np.flatnonzero(up | down).tolist():
+        iv = int(v_index[iq])
+        hits.append((j, r, iq))
+        hit_v.append(float(v[iv]))
+        if (v[iv] > 0.0) if up[iq] else (v[iv] < 0.0):
+            v[iv] = 0.0
+    return np.minimum(np.maximum(q, lo), hi), v
+
+
+def _clamp_rows(
+    q: np.ndarray, v: np.ndarray, up: np.ndarray, hit: np.ndarray, s: NumpyStepper, j: int,
+    hits: list[np.ndarray], hit_v: list[np.ndarray],
+) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+    """The vector form of :func:`_clamp_row`."""
+    v_index = s.plant.stops.v_index  # type: ignore[union-attr]
+    rows, iqs = np.nonzero(hit)
+    ivs = v_index[iqs]
+    before = v[rows, ivs]
+    out = np.where(up[rows, iqs], before > 0.0, before < 0.0)
+    v = v.copy()
+    v[rows[out], ivs[out]] = 0.0
+    hits.append(np.column_stack((np.full(len(rows), j), rows, iqs)).astype(np.intp))
+    hit_v.append(before)
+    return np.minimum(np.maximum(q, s.lo), s.hi), v
+
+
+def _hit_arrays(hits: list[tuple[int, int, int]], hit_v: list[float]) -> tuple[np.ndarray, np.ndarray]:
+    if not hits:
+        return _NO_HITS, _NO_HIT_V
+    return np.array(hits, dtype=np.intp).reshape(-1, 3), np.array(hit_v)
+
+
+def _stack_hits(
+    hits: list[np.ndarray], hit_v: list[np.ndarray], sort: bool = False
+) -> tuple[np.ndarray, np.ndarray]:
+    hits = [h for h in hits if len(h)]
+    if not hits:
+        return _NO_HITS, _NO_HIT_V
+    h, hv = np.concatenate(hits), np.concatenate([x for x in hit_v if len(x)])
+    if sort:  # by sample, then row, then coordinate
+        order = np.lexsort((h[:, 2], h[:, 1], h[:, 0]))
+        h, hv = h[order], hv[order]
+    return h, hv
+
+
+def _merge(parts: list[Interval], q: np.ndarray, v: np.ndarray) -> Interval:
+    """The intervals of rows stepped one by one, as one."""
+    q_end = np.concatenate([p.q for p in parts])
+    v_end = np.concatenate([p.v for p in parts])
+    failed = np.zeros(len(q), dtype=np.intp)
+    for r, p in enumerate(parts):
+        if p.failed is not None:
+            failed[r] = p.failed[r]
+    h, hv = _stack_hits([p.hits for p in parts], [p.hit_v for p in parts], sort=True)
+    return Interval(q_end, v_end, failed if failed.any() else None, h, hv)
