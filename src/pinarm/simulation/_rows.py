@@ -35,19 +35,21 @@ class LawRows:
 class RowLoop:
     """One controller per row, each computing on 1-D arrays (a user's ``compute``)."""
 
-    def __init__(self, controllers: list[Controller]) -> None:
+    def __init__(self, controllers: list[Controller], shared: bool = True) -> None:
         self.controllers = controllers
+        self.shared = shared
         self.s: np.ndarray | None = None
         self.one = controllers[0] if len(controllers) == 1 else None
 
     def compute(self, t: float, q: np.ndarray, v: np.ndarray, ref: RefSample) -> np.ndarray:
         one = self.one
         if one is not None:
-            u = one.compute(t, q[0], v[0], ref if ref[0].ndim == 1 else _row(ref, 0))
+            u = one.compute(t, q[0], v[0], ref if self.shared else _row(ref, 0))
             s = one.s
-            self.s = None if s is None else s[None]
+            if s is not None:
+                self.s = s[None]
             return u[None]  # type: ignore[no-any-return]
-        shared = ref[0].ndim == 1
+        shared = self.shared
         out = np.empty(v.shape)
         rows_s = []
         for k, c in enumerate(self.controllers):
@@ -69,7 +71,7 @@ def _row(ref: RefSample, k: int) -> RefSample:
 
 def bind_rows(
     controller: Controller, arm: Arm, limit: np.ndarray | None, rows: int,
-    gains: Mapping[str, Any] | None, threads: int, *, vectorise: bool,
+    gains: Mapping[str, Any] | None, threads: int, *, vectorise: bool, shared: bool = True,
 ) -> tuple[Any, dict[str, np.ndarray]]:  # fmt: skip
     """The row controller of ``rows`` rows built from the bound template ``controller``, and the
     per-row gain table (name → (B, nv)) for the result."""
@@ -95,4 +97,4 @@ def bind_rows(
             ctl.bind(arm, limit[b])
         ctl.reset()
         copies.append(ctl)
-    return RowLoop(copies), table
+    return RowLoop(copies, shared), table

@@ -265,7 +265,10 @@ def run_batch(
     # the vectorised laws take nq = nv, and their rneaInParallel crashes on mimic joints
     model = getattr(controller, "model", arm.model)
     vectorise = integrator != "adaptive" and arm.nq == arm.nv and not has_mimic(model)
-    row_ctl, table = bind_rows(controller, arm, limit, rows, gains, threads, vectorise=vectorise)
+    row_ctl, table = bind_rows(
+        controller, arm, limit, rows, gains, threads, vectorise=vectorise,
+        shared=ref_index is None,
+    )  # fmt: skip
     plant = PlantRows(models, group, "rk4" if integrator == "adaptive" else integrator, dt,
                       fr_rows, stop_rows, threads)  # fmt: skip
     record = np.full(rows, -1, dtype=np.intp)

@@ -164,17 +164,25 @@ def run_fixed(p: Plan, r: Record, out: Outcome) -> None:
     q, v = p.q0.copy(), p.v0.copy()
     s_cur = None
     prev: tuple[np.ndarray, np.ndarray] | None = None
+    full = (n_total // ratio) * ratio  # intervals from here on are cut short by the end
+    stops = p.stops is not None
     for i in range(0, n_total, ratio):
         t = i * dt
-        n = min(ratio, n_total - i)
-        advance = i + n < n_total
-        b = len(active)
+        if i < full:
+            n, advance = ratio, i + ratio < n_total
+        else:
+            n = n_total - i
+            advance = False
         # the reference over the interval; the controller sees its sample at t
         if shared:
-            for j in range(n):
-                ref = reference((i + j) * dt)
-                qr_[i + j], vr_[i + j], ar_[i + j] = ref
-            ref0 = RefSample(qr_[i], vr_[i], ar_[i]) if n > 1 else ref
+            if n == 1:
+                ref0 = ref = reference(t)
+                qr_[i], vr_[i], ar_[i] = ref
+            else:
+                for j in range(n):
+                    ref = reference((i + j) * dt)
+                    qr_[i + j], vr_[i + j], ar_[i + j] = ref
+                ref0 = RefSample(qr_[i], vr_[i], ar_[i])
         else:
             ref0 = _row_refs(p.references, ref_index, t)
             if n > 1:
@@ -187,7 +195,7 @@ def run_fixed(p: Plan, r: Record, out: Outcome) -> None:
         tau = u if low is None else np.minimum(np.maximum(u, low), limit)  # type: ignore[arg-type]
         s_cur = controller.s
         if dist is not None:
-            ext_i = ext[:n, :b]  # type: ignore[index]
+            ext_i = ext[:n, : len(active)]  # type: ignore[index]
             for j in range(n):
                 tj = (i + j) * dt
                 if dist_rows:
@@ -196,51 +204,49 @@ def run_fixed(p: Plan, r: Record, out: Outcome) -> None:
                     ext_i[j] = dist(tj)  # type: ignore[operator]
         else:
             ext_i = None
-        if whole:
-            Q, V, A = r.q[i : i + n], r.v[i : i + n], r.a[i : i + n]
-            F = None if r.tau_f is None else r.tau_f[i : i + n]
-        else:
-            Q, V, A = scratch[0][:n, :b], scratch[1][:n, :b], scratch[2][:n, :b]
-            F = None if scratch[3] is None else scratch[3][:n, :b]
-        step = stepper.step_interval(q, v, tau, ext_i, n, advance, Q, V, A, F)
-        # record the kept rows
-        if whole:
-            tau_[i : i + n] = tau
-            if s_cur is not None:
-                s_[i : i + n] = s_cur
-            if cmd_ is not None:
-                cmd_[i : i + n] = u
-            if ext_ is not None:
-                ext_[i : i + n] = ext_i
-            if qm_ is not None:
-                qm_[i : i + n], vm_[i : i + n] = qm, vm  # type: ignore[index]
+        if whole:  # the stepper writes straight into the record
+            step = stepper.step_interval(q, v, tau, ext_i, n, advance, r.q, r.v, r.a, r.tau_f, i)
+            if n == 1:
+                tau_[i] = tau
+                if s_cur is not None:
+                    s_[i] = s_cur
+                if cmd_ is not None:
+                    cmd_[i] = u
+                if ext_ is not None:
+                    ext_[i] = ext_i[0]  # type: ignore[index]
+                if qm_ is not None:
+                    qm_[i], vm_[i] = qm, vm  # type: ignore[index]
+            else:
+                tau_[i : i + n] = tau
+                if s_cur is not None:
+                    s_[i : i + n] = s_cur
+                if cmd_ is not None:
+                    cmd_[i : i + n] = u
+                if ext_ is not None:
+                    ext_[i : i + n] = ext_i
+                if qm_ is not None:
+                    qm_[i : i + n], vm_[i : i + n] = qm, vm  # type: ignore[index]
             if not shared:
                 qr_[i], vr_[i], ar_[i] = ref0
                 for j in range(1, n):
                     qr_[i + j], vr_[i + j], ar_[i + j] = later[j - 1]
-        elif d.size:
-            sl = slice(i, i + n)
-            r.q[sl, d], r.v[sl, d], r.a[sl, d] = Q[:, sel], V[:, sel], A[:, sel]
-            if F is not None:
-                r.tau_f[sl, d] = F[:, sel]  # type: ignore[index]
-            tau_[sl, d] = tau[sel]
-            if s_cur is not None:
-                s_[sl, d] = s_cur[sel]
-            if cmd_ is not None:
-                cmd_[sl, d] = u[sel]
-            if ext_ is not None:
-                ext_[sl, d] = ext_i[:, sel]  # type: ignore[index]
-            if qm_ is not None:
-                qm_[sl, d], vm_[sl, d] = qm[sel], vm[sel]  # type: ignore[index]
-            if not shared:
-                qr_[i, d], vr_[i, d], ar_[i, d] = (x[sel] for x in ref0)
-                for j in range(1, n):
-                    qr_[i + j, d], vr_[i + j, d], ar_[i + j, d] = (x[sel] for x in later[j - 1])
-        if p.stops is not None:
-            _events(p, i, n, advance, Q, V, step, active, pressed, fast, out.events)  # type: ignore[arg-type]
-        q, v = step.q, step.v
-        if step.failed is None:
-            prev = (Q[n - 1], V[n - 1]) if whole else (Q[n - 1].copy(), V[n - 1].copy())
+        else:
+            b = len(active)
+            Q, V, A = scratch[0][:n, :b], scratch[1][:n, :b], scratch[2][:n, :b]
+            F = None if scratch[3] is None else scratch[3][:n, :b]
+            step = stepper.step_interval(q, v, tau, ext_i, n, advance, Q, V, A, F)
+            if d.size:
+                _record(r, i, n, d, sel, Q, V, A, F, tau, s_cur, u, ext_i, qm, vm, ref0,
+                        None if shared or n == 1 else later)  # fmt: skip
+        q, v, failed = step[0], step[1], step[2]
+        if stops or failed is not None:
+            if whole:
+                Q, V, A = r.q[i : i + n], r.v[i : i + n], r.a[i : i + n]
+            if stops:
+                _events(p, i, n, advance, Q, V, step, active, pressed, fast, out.events)  # type: ignore[arg-type]
+        if failed is None:
+            if not whole:
+                prev = (Q[n - 1].copy(), V[n - 1].copy())
             continue
         # rows that blew up: their end, then drop them
         bad = step.failed > 0
@@ -255,7 +261,9 @@ def run_fixed(p: Plan, r: Record, out: Outcome) -> None:
             src = j - 1 if last_ok else j - 2
             if src >= 0:
                 out.final_q[row], out.final_v[row] = Q[src, k], V[src, k]
-            elif prev is not None:  # the sample before this interval
+            elif whole and i > 0:  # the sample before this interval, in the record
+                out.final_q[row], out.final_v[row] = r.q[i - 1, k], r.v[i - 1, k]
+            elif prev is not None:
                 out.final_q[row], out.final_v[row] = prev[0][k], prev[1][k]
             out.failures[row] = Failure((i + j) * dt, v_bad, np.asarray(tau_p, dtype=float))
             if dest[row] >= 0:
@@ -280,6 +288,33 @@ def run_fixed(p: Plan, r: Record, out: Outcome) -> None:
         whole = False
     if len(active):
         out.final_q[active], out.final_v[active] = q, v
+
+
+def _record(
+    r: Record, i: int, n: int, d: np.ndarray, sel: np.ndarray, Q: np.ndarray, V: np.ndarray,
+    A: np.ndarray, F: np.ndarray | None, tau: np.ndarray, s: np.ndarray | None, u: np.ndarray,
+    ext: np.ndarray | None, qm: Any, vm: Any, ref0: RefSample, later: list[RefSample] | None,
+) -> None:  # fmt: skip
+    """Copy the kept rows ``sel`` of one interval to their places ``d`` in the record."""
+    sl = slice(i, i + n)
+    r.q[sl, d], r.v[sl, d], r.a[sl, d] = Q[:, sel], V[:, sel], A[:, sel]
+    if F is not None:
+        r.tau_f[sl, d] = F[:, sel]  # type: ignore[index]
+    r.tau[sl, d] = tau[sel]
+    if s is not None:
+        r.s[sl, d] = s[sel]
+    if r.tau_cmd is not None:
+        r.tau_cmd[sl, d] = u[sel]
+    if r.tau_ext is not None:
+        r.tau_ext[sl, d] = ext[:, sel]  # type: ignore[index]
+    if r.q_meas is not None:
+        r.q_meas[sl, d], r.v_meas[sl, d] = qm[sel], vm[sel]  # type: ignore[index]
+    if r.q_ref.ndim == 3:
+        r.q_ref[i, d], r.v_ref[i, d], r.a_ref[i, d] = (x[sel] for x in ref0)
+        for j in range(1, n):
+            r.q_ref[i + j, d], r.v_ref[i + j, d], r.a_ref[i + j, d] = (
+                x[sel] for x in later[j - 1]  # type: ignore[index]
+            )
 
 
 def _row_refs(

@@ -9,6 +9,8 @@ a row's numbers do not depend on the batch it is in.
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 import pinocchio as pin
 
@@ -25,6 +27,18 @@ join costs about as much as a few ABA calls)."""
 _NO_HITS = np.empty((0, 3), dtype=np.intp)
 _NO_HIT_V = np.empty(0)
 _BOUND2 = VELOCITY_BOUND * VELOCITY_BOUND
+_new = tuple.__new__
+
+
+def _aba(model: pin.Model) -> Any:
+    """``aba(model, data, q, v, tau, convention)``: Pinocchio's ABA, or for a model with mimic
+    joints M(q)⁻¹ (τ − h(q, v)) (:func:`pinarm.arm.mimic.forward_dynamics`)."""
+    if not has_mimic(model):
+        return pin.aba  # the convention passed by position: the cheapest call
+    mimic = forward_dynamics(model)
+    return lambda m, d, q, v, tau, _convention: mimic(m, d, q, v, tau)
+
+
 
 
 class NumpyStepper:
@@ -34,7 +48,7 @@ class NumpyStepper:
         self.plant = plant
         models = plant.models
         self.datas = [m.createData() for m in models]
-        self.abas = [forward_dynamics(m, WORLD) for m in models]
+        self.abas = [_aba(m) for m in models]
         self.mimic = [has_mimic(m) for m in models]
         self.pools: dict[int, pin.ModelPool] = {}
         first = models[0]
@@ -43,6 +57,9 @@ class NumpyStepper:
         self.rk4 = plant.integrator == "rk4"
         h = np.full(self.nv, plant.dt)
         self.h, self.h2, self.h6 = h, h / 2.0, h / 6.0
+        self.two = np.full(self.nv, 2.0)
+        nq, nv = self.nq, self.nv
+        self.scratch = tuple(np.empty(w) for w in (nv, nv, nq, nq, nq, nv, nv, nv))
         fr = plant.friction
         self._fr_all = None if fr is None else (-fr.viscous, -fr.coulomb, 1.0 / fr.v_s)
         st = plant.stops
@@ -72,90 +89,105 @@ class NumpyStepper:
             nt = max(1, min(self.plant.threads, len(where) // ROWS_PER_THREAD))
             self.blocks.append((None if len(ids) == 1 else where, self.pools[g], nt))
         self.singles.sort()
+        self.contexts = {r: self._context(r) for r in self.singles}
+        self.one = len(rows) == 1 and not self.blocks
+        # one row: the loop's calls go straight to the kernel (the same arguments)
+        self.__dict__.pop("step_interval", None)
+        if self.one:
+            self.__dict__["step_interval"] = self._row
 
     # -- the interval -----------------------------------------------------------------------------
 
     def step_interval(
         self, q: np.ndarray, v: np.ndarray, tau: np.ndarray, ext: np.ndarray | None, n: int,
         advance: bool, Q: np.ndarray, V: np.ndarray, A: np.ndarray, F: np.ndarray | None,
+        at: int = 0,
     ) -> Interval:  # fmt: skip
         """See :meth:`pinarm.simulation.plant.seam.Stepper.step_interval`."""
+        if self.one:  # a single row: the one-row kernel (set_rows binds it directly)
+            return self._row(q, v, tau, ext, n, advance, Q, V, A, F, at)
         if not self.blocks:  # every row by the one-row kernel
-            b = len(q)
-            if b == 1:
-                return self._row(0, q, v, tau, ext, n, advance, Q, V, A, F, 0)
             parts = [
-                self._row(r, q, v, tau, ext, n, advance, Q, V, A, F, r) for r in range(b)
+                self._row(q, v, tau, ext, n, advance, Q, V, A, F, at, r) for r in range(len(q))
             ]
             return _merge(parts, q, v)
+        if at:
+            Q, V, A = Q[at : at + n], V[at : at + n], A[at : at + n]
+            F = None if F is None else F[at : at + n]
         if self.singles:
             return self._mixed(q, v, tau, ext, n, advance, Q, V, A, F)
         return self._vector(q, v, tau, ext, n, advance, Q, V, A, F)
 
-    def _row(
-        self, r: int, q_in: np.ndarray, v_in: np.ndarray, tau_in: np.ndarray,
-        ext: np.ndarray | None, n: int, advance: bool, Q: np.ndarray, V: np.ndarray,
-        A: np.ndarray, F: np.ndarray | None, label: int,
-    ) -> Interval:  # fmt: skip
-        """One row through the interval: ``pinarm.simulate``'s arithmetic, 1-D arrays."""
+    def _context(self, r: int) -> tuple[Any, ...]:
+        """What the one-row kernel needs of row r (at its position among the active rows)."""
         g = int(self.plant.group[self.rows[r]])
-        model, data, aba = self.plant.models[g], self.datas[g], self.abas[g]
-        integrate, euclid, rk4 = pin.integrate, self.euclid, self.rk4
-        h, h2, h6 = self.h, self.h2, self.h6
         fr = self.fr
-        if fr is None:
-            fric = None
-        else:
+        fric = None
+        if fr is not None:
             nb, nfc, inv = fr[0][r], fr[1][r], fr[2][r]
 
             def fric(x: np.ndarray) -> np.ndarray:
-                return nb * x + nfc * np.tanh(x * inv)
+                return nb * x + nfc * np.tanh(x * inv)  # type: ignore[no-any-return]
 
+        return self.plant.models[g], self.datas[g], self.abas[g], fric
+
+    def _row(
+        self, q_in: np.ndarray, v_in: np.ndarray, tau_in: np.ndarray, ext: np.ndarray | None,
+        n: int, advance: bool, Q: np.ndarray, V: np.ndarray, A: np.ndarray,
+        F: np.ndarray | None, at: int = 0, r: int = 0,
+    ) -> Interval:  # fmt: skip
+        """One row through the interval: ``pinarm.simulate``'s arithmetic, 1-D arrays."""
+        model, data, aba, fric = self.contexts[r]
+        integrate, euclid, rk4, W = pin.integrate, self.euclid, self.rk4, WORLD
+        h, h2, h6 = self.h, self.h2, self.h6
         lo, hi = self.lo, self.hi
         q, v, tau = q_in[r], v_in[r], tau_in[r]
+        mul, add, two = np.multiply, np.add, self.two
+        x, y, b_q2, b_q3, b_q4, b_v2, b_v3, b_v4 = self.scratch
         steps = n if advance else n - 1
-        hits: list[tuple[int, int, int]] = []
+        hits: list[tuple[int, int, int]] | None = None
         hit_v: list[float] = []
         for j in range(n):
             tau_p = tau if ext is None else tau + ext[j, r]
-            Q[j, r] = q
-            V[j, r] = v
+            k = at + j
+            Q[k, r] = q
+            V[k, r] = v
             if fric is None:
-                k1 = aba(model, data, q, v, tau_p)
+                k1 = aba(model, data, q, v, tau_p, W)
             else:
-                F[j, r] = tf = fric(v)  # type: ignore[index]
-                k1 = aba(model, data, q, v, tau_p + tf)
-            A[j, r] = k1
+                F[k, r] = tf = fric(v)  # type: ignore[index]
+                k1 = aba(model, data, q, v, tau_p + tf, W)
+            A[k, r] = k1
             if j == steps:
                 break
-            if rk4:
-                x = h2 * v
-                q2 = q + x if euclid else integrate(model, q, x)
-                v2 = v + h2 * k1
-                k2 = aba(model, data, q2, v2, tau_p if fric is None else tau_p + fric(v2))
-                x = h2 * v2
-                q3 = q + x if euclid else integrate(model, q, x)
-                v3 = v + h2 * k2
-                k3 = aba(model, data, q3, v3, tau_p if fric is None else tau_p + fric(v3))
-                x = h * v3
-                q4 = q + x if euclid else integrate(model, q, x)
-                v4 = v + h * k3
-                k4 = aba(model, data, q4, v4, tau_p if fric is None else tau_p + fric(v4))
-                x = h6 * (v + 2.0 * (v2 + v3) + v4)
+            if rk4:  # the scratch buffers take every intermediate; q and v are new arrays
+                mul(h2, v, x)
+                q2 = add(q, x, b_q2) if euclid else integrate(model, q, x)
+                v2 = add(v, mul(h2, k1, b_v2), b_v2)
+                k2 = aba(model, data, q2, v2, tau_p if fric is None else tau_p + fric(v2), W)
+                mul(h2, v2, x)
+                q3 = add(q, x, b_q3) if euclid else integrate(model, q, x)
+                v3 = add(v, mul(h2, k2, b_v3), b_v3)
+                k3 = aba(model, data, q3, v3, tau_p if fric is None else tau_p + fric(v3), W)
+                mul(h, v3, x)
+                q4 = add(q, x, b_q4) if euclid else integrate(model, q, x)
+                v4 = add(v, mul(h, k3, b_v4), b_v4)
+                k4 = aba(model, data, q4, v4, tau_p if fric is None else tau_p + fric(v4), W)
+                mul(h6, add(add(v, mul(two, add(v2, v3, y), y), y), v4, y), x)
                 q = q + x if euclid else integrate(model, q, x)
-                v = v + h6 * (k1 + 2.0 * (k2 + k3) + k4)
-            else:
-                v = v + h * k1
-                x = h * v
-                q = q + x if euclid else integrate(model, q, x)
+                v = v + mul(h6, add(add(k1, mul(two, add(k2, k3, y), y), y), k4, y), y)
             if lo is not None and ((q > hi).any() or (q < lo).any()):
-                q, v = _clamp_row(q, v, lo, hi, self.plant.stops.v_index, j + 1, label, hits, hit_v)  # type: ignore[union-attr]
+                if hits is None:
+                    hits = []
+                q, v = _clamp_row(q, v, lo, hi, self.plant.stops.v_index, j + 1, r, hits, hit_v)  # type: ignore[union-attr]
             if not v.dot(v) < _BOUND2:
                 if j + 1 < n:
-                    Q[j + 1, r], V[j + 1, r] = q, v
+                    Q[at + j + 1, r], V[at + j + 1, r] = q, v
                 failed = np.zeros(len(q_in), dtype=np.intp)
                 failed[r] = j + 1
                 return Interval(q[None], v[None], failed, *_hit_arrays(hits, hit_v))
+        if hits is None:
+            return _new(Interval, (q[None], v[None], None, _NO_HITS, _NO_HIT_V))
         return Interval(q[None], v[None], None, *_hit_arrays(hits, hit_v))
 
     def _aba(self, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
@@ -264,7 +296,7 @@ class NumpyStepper:
         a stepper restricted to them."""
         singles = np.array(self.singles, dtype=np.intp)
         rest = np.setdiff1d(np.arange(len(q)), singles)
-        parts = [self._row(int(r), q, v, tau, ext, n, advance, Q, V, A, F, int(r)) for r in singles]
+        parts = [self._row(q, v, tau, ext, n, advance, Q, V, A, F, 0, int(r)) for r in singles]
         sub = _Restricted(self, rest)
         Qr, Vr, Ar = Q[:, rest], V[:, rest], A[:, rest]
         Fr = None if F is None else F[:, rest]
@@ -301,12 +333,12 @@ class _Restricted:
 
     def step(self, *args: object) -> Interval:
         p = self.parent
-        saved = (p.rows, p.fr, p.blocks, p.singles)
+        saved = (p.rows, p.fr, p.blocks, p.singles, p.contexts, p.one)
         try:
             p.set_rows(p.rows[self.positions])
             return p._vector(*args)  # type: ignore[arg-type]
         finally:
-            p.rows, p.fr, p.blocks, p.singles = saved
+            p.rows, p.fr, p.blocks, p.singles, p.contexts, p.one = saved
 
 
 def _clamp_row(
@@ -342,7 +374,9 @@ def _clamp_rows(
     return np.minimum(np.maximum(q, s.lo), s.hi), v
 
 
-def _hit_arrays(hits: list[tuple[int, int, int]], hit_v: list[float]) -> tuple[np.ndarray, np.ndarray]:
+def _hit_arrays(
+    hits: list[tuple[int, int, int]] | None, hit_v: list[float]
+) -> tuple[np.ndarray, np.ndarray]:
     if not hits:
         return _NO_HITS, _NO_HIT_V
     return np.array(hits, dtype=np.intp).reshape(-1, 3), np.array(hit_v)
