@@ -55,11 +55,13 @@ def assemble(
             if n:
                 angles[k, :n] = arm.trajectory_angles(q_meas[k, :n])
         q_meas = angles
-    final_q = (
-        out.final_q.copy()
-        if arm.nq == arm.nv
-        else np.array([arm.angles(x) for x in out.final_q]).reshape(rows, nv)
-    )
+    if arm.nq == arm.nv:
+        final_q = out.final_q.copy()
+    else:  # a kept rollout's unwrapped angles; the others' continuous joints in (−π, π]
+        final_q = np.array([arm.angles(x) for x in out.final_q]).reshape(rows, nv)
+        for k, b in enumerate(indices.tolist()):
+            if out.n_valid[b]:
+                final_q[b] = q[k, int(out.n_valid[b]) - 1]
     has_s = p.controller.s is not None
     done = f"reached t = {p.n_steps * p.dt:g} s"
     messages = tuple(

@@ -151,7 +151,8 @@ class BatchResult:
         message: one line per rollout, as :attr:`pinarm.SimulationResult.message`.
         failure_time: when each rollout blew up, (B,) [s], NaN for those that did not.
         indices: the rollouts whose trajectories are kept, (B_kept,) int.
-        final_q: every rollout's last valid joint positions, (B, nv).
+        final_q: every rollout's last valid joint positions, (B, nv) (a continuous joint of a
+            rollout whose trajectory is not kept: its angle in (−π, π]).
         final_v: every rollout's last valid velocity, (B, nv).
         n_valid: every rollout's number of valid samples, (B,) int (N for a success).
         controller: the controller's name.

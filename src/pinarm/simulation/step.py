@@ -162,7 +162,7 @@ def run_fixed(p: Plan, r: Record, out: Outcome) -> None:
     pressed = np.zeros((rows, nq), dtype=bool) if p.stops is not None else None
     fast = np.zeros((rows, nv), dtype=bool) if p.stops is not None else None
     q, v = p.q0.copy(), p.v0.copy()
-    s_cur = None
+    s_cur = qm = vm = None
     prev: tuple[np.ndarray, np.ndarray] | None = None
     full = (n_total // ratio) * ratio  # intervals from here on are cut short by the end
     stops = p.stops is not None

@@ -176,6 +176,9 @@ class NumpyStepper:
                 mul(h6, add(add(v, mul(two, add(v2, v3, y), y), y), v4, y), x)
                 q = q + x if euclid else integrate(model, q, x)
                 v = v + mul(h6, add(add(k1, mul(two, add(k2, k3, y), y), y), k4, y), y)
+            else:
+                v = v + h * k1
+                q = q + h * v if euclid else integrate(model, q, h * v)
             if lo is not None and ((q > hi).any() or (q < lo).any()):
                 if hits is None:
                     hits = []
