@@ -159,8 +159,7 @@ def run_fixed(p: Plan, r: Record, out: Outcome) -> None:
     ext = np.empty((ratio, rows, nv)) if dist is not None else None
     qr_, vr_, ar_, s_, tau_ = r.q_ref, r.v_ref, r.a_ref, r.s, r.tau
     cmd_, ext_, qm_, vm_ = r.tau_cmd, r.tau_ext, r.q_meas, r.v_meas
-    pressed = np.zeros((rows, nq), dtype=bool) if p.stops is not None else None
-    fast = np.zeros((rows, nv), dtype=bool) if p.stops is not None else None
+    contacts = Contacts(rows, nq, p.vmax) if p.stops is not None else None
     q, v = p.q0.copy(), p.v0.copy()
     s_cur = qm = vm = None
     prev: tuple[np.ndarray, np.ndarray] | None = None
@@ -239,11 +238,13 @@ def run_fixed(p: Plan, r: Record, out: Outcome) -> None:
                 _record(r, i, n, d, sel, Q, V, A, F, tau, s_cur, u, ext_i, qm, vm, ref0,
                         None if shared or n == 1 else later)  # fmt: skip
         q, v, failed = step[0], step[1], step[2]
-        if stops or failed is not None:
+        if stops:
             if whole:
-                Q, V, A = r.q[i : i + n], r.v[i : i + n], r.a[i : i + n]
-            if stops:
-                _events(p, i, n, advance, Q, V, step, active, pressed, fast, out.events)  # type: ignore[arg-type]
+                _events(p, i, n, advance, r.q, r.v, i, step, active, contacts, out.events)  # type: ignore[arg-type]
+            else:
+                _events(p, i, n, advance, Q, V, 0, step, active, contacts, out.events)  # type: ignore[arg-type]
+        if failed is not None and whole:
+            Q, V, A = r.q[i : i + n], r.v[i : i + n], r.a[i : i + n]
         if failed is None:
             if not whole:
                 prev = (Q[n - 1].copy(), V[n - 1].copy())
@@ -279,8 +280,8 @@ def run_fixed(p: Plan, r: Record, out: Outcome) -> None:
             sense.select(keep)
         if ref_index is not None:
             ref_index = ref_index[keep]
-        if pressed is not None:
-            pressed, fast = pressed[keep], fast[keep]  # type: ignore[index]
+        if contacts is not None:
+            contacts.select(keep)
         stepper.set_rows(active)
         dest = p.record[active]
         sel = dest >= 0
@@ -336,9 +337,25 @@ def blank(r: Record, k: int, n_ok: int, shared: bool) -> None:
     r.s[n_ok:, k] = np.nan
 
 
+class Contacts:
+    """Which stops are pressed and which joints are beyond their velocity limit, per running row
+    (an event is recorded when one starts)."""
+
+    def __init__(self, rows: int, nq: int, vmax: np.ndarray) -> None:
+        self.pressed = np.zeros((rows, nq), dtype=bool)
+        self.fast = np.zeros((rows, len(vmax)), dtype=bool)
+        self.any_pressed = self.any_fast = False
+        slowest = float(vmax.min()) if len(vmax) else np.inf
+        self.vmin2 = slowest * slowest  # |v_j| > vmax_j for some row implies Σ v² > min(vmax)²
+
+    def select(self, keep: np.ndarray) -> None:
+        self.pressed, self.fast = self.pressed[keep], self.fast[keep]
+        self.any_pressed, self.any_fast = bool(self.pressed.any()), bool(self.fast.any())
+
+
 def _events(
-    p: Plan, i: int, n: int, advance: bool, Q: np.ndarray, V: np.ndarray, step: Any,
-    active: np.ndarray, pressed: np.ndarray, fast: np.ndarray, events: list[list[Event]],
+    p: Plan, i: int, n: int, advance: bool, Q: np.ndarray, V: np.ndarray, at: int, step: Any,
+    active: np.ndarray, c: Contacts, events: list[list[Event]],
 ) -> None:  # fmt: skip
     """The joint-limit events of one interval: a stop hit when a clamp starts, a velocity
     excess when |q̇| rises above the limit (after every step, as the clamp)."""
@@ -348,18 +365,21 @@ def _events(
     last = n if advance else n - 1
     h = 0
     for j in range(1, last + 1):
-        qj, vj = (Q[j], V[j]) if j < n else (step.q, step.v)
-        now = np.zeros_like(pressed)
-        while h < len(hits) and hits[h, 0] == j:
-            _, k, iq = hits[h]
-            now[k, iq] = True
-            if not pressed[k, iq]:
-                kind = "upper" if qj[k, iq] >= stops.upper[iq] else "lower"
-                iv = int(stops.v_index[iq])
-                events[int(active[k])].append(Event((i + j) * dt, names[iv], kind, float(hit_v[h])))
-            h += 1
-        pressed[:] = now
-        over = np.abs(vj) > vmax
-        for k, iv in zip(*np.nonzero(over & ~fast), strict=True):
-            events[int(active[k])].append(Event((i + j) * dt, names[iv], "velocity", float(vj[k, iv])))
-        fast[:] = over
+        vj = V[at + j] if j < n else step.v
+        if len(hits) or c.any_pressed:
+            qj = Q[at + j] if j < n else step.q
+            now = np.zeros_like(c.pressed)
+            while h < len(hits) and hits[h, 0] == j:
+                _, k, iq = hits[h]
+                now[k, iq] = True
+                if not c.pressed[k, iq]:
+                    kind = "upper" if qj[k, iq] >= stops.upper[iq] else "lower"
+                    iv = int(stops.v_index[iq])
+                    events[int(active[k])].append(Event((i + j) * dt, names[iv], kind, float(hit_v[h])))
+                h += 1
+            c.pressed, c.any_pressed = now, bool(now.any())
+        if c.any_fast or np.vdot(vj, vj) > c.vmin2:
+            over = np.abs(vj) > vmax
+            for k, iv in zip(*np.nonzero(over & ~c.fast), strict=True):
+                events[int(active[k])].append(Event((i + j) * dt, names[iv], "velocity", float(vj[k, iv])))
+            c.fast, c.any_fast = over, bool(over.any())
