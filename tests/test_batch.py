@@ -9,7 +9,7 @@ import pytest
 
 import pinarm
 from pinarm.controllers.factory import default_gains
-from pinarm.simulation.batch_laws import with_gains
+from pinarm.sweep.gains import with_gains
 
 TOL = 1e-10
 

@@ -29,7 +29,9 @@ def assert_matches(name: str, result: pinarm.SimulationResult) -> None:
     stored = {k.rsplit("/", 1)[1] for k in FIXTURE.files if k.startswith(name + "/")}
     assert set(got) | {"message", "events"} == stored, name
     for field, value in got.items():
-        np.testing.assert_allclose(value, FIXTURE[f"{name}/{field}"], TOL, TOL, err_msg=f"{name} {field}")
+        np.testing.assert_allclose(
+            value, FIXTURE[f"{name}/{field}"], TOL, TOL, err_msg=f"{name} {field}"
+        )
     assert result.message == str(FIXTURE[f"{name}/message"]), name
     events = np.array([(e.t, e.joint, e.kind, e.value) for e in result.events], dtype=object)
     np.testing.assert_array_equal(events.astype(str), FIXTURE[f"{name}/events"], err_msg=name)
@@ -139,5 +141,3 @@ def test_rollout_of_a_trajectory_not_kept_is_refused(paper_arm) -> None:
         batch.rollout(0)
     with pytest.raises(IndexError, match=r"expected an index in 0..2"):
         batch[3]
-
-

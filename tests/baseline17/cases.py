@@ -149,7 +149,7 @@ def arrays(result: Any) -> dict[str, np.ndarray]:
     """The compared arrays of a SimulationResult: every 10th sample and the last."""
     n = len(result.t)
     rows = np.unique(np.r_[np.arange(0, n, EVERY), n - 1]) if n else np.arange(0)
-    names = list(FIELDS) + ["s", "tau_cmd", "tau_ext", "tau_friction", "q_measured", "v_measured"]
+    names = [*FIELDS, "s", "tau_cmd", "tau_ext", "tau_friction", "q_measured", "v_measured"]
     if result.configuration is not result.q and result.configuration.shape != result.q.shape:
         names.append("configuration")
     out = {"n": np.array(n)}

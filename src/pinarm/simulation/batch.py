@@ -24,7 +24,6 @@ from pinarm.simulation.checks import (
     as_controller,
     as_reference,
     bad_output,
-    check_controller_output,
     check_rows_output,
     control_ratio,
     nonfinite_output,

@@ -144,7 +144,9 @@ def _fail(p: Plan, r: Record, out: Outcome, b: int, n: int, failure: Failure) ->
     """Rollout b stopped: valid samples (those with a finite torque and acceleration) up to n."""
     k = int(p.record[b])
     if k >= 0:
-        while n > 0 and not (np.isfinite(r.tau[n - 1, k]).all() and np.isfinite(r.a[n - 1, k]).all()):
+        while n > 0 and not (
+            np.isfinite(r.tau[n - 1, k]).all() and np.isfinite(r.a[n - 1, k]).all()
+        ):
             n -= 1
         blank(r, k, n, p.ref_index is None)
     out.n_valid[b] = n

@@ -191,7 +191,9 @@ def sensors(sensor: Any, seeds: Any, rows: int) -> tuple[list[Sensor], list[Any]
     """The rows' sensors (one shared or B of them) and per-rollout seeds, checked."""
     if sensor is None:
         if seeds is not None:
-            raise ConfigurationError("seeds: given without a sensor; give sensor=pinarm.Sensor(...)")
+            raise ConfigurationError(
+                "seeds: given without a sensor; give sensor=pinarm.Sensor(...)"
+            )
         return None
     listed = per_rollout(sensor, rows, "sensor")
     out = [sensor] * rows if listed is None else listed

@@ -183,9 +183,9 @@ def run_fixed(p: Plan, r: Record, out: Outcome) -> None:
                     qr_[i + j], vr_[i + j], ar_[i + j] = ref
                 ref0 = RefSample(qr_[i], vr_[i], ar_[i])
         else:
-            ref0 = _row_refs(p.references, ref_index, t)
+            ref0 = _row_refs(p.references, ref_index, t)  # type: ignore[arg-type]
             if n > 1:
-                later = [_row_refs(p.references, ref_index, (i + j) * dt) for j in range(1, n)]
+                later = [_row_refs(p.references, ref_index, (i + j) * dt) for j in range(1, n)]  # type: ignore[arg-type]
         if sense is None:
             u = compute(t, q, v, ref0)
         else:
@@ -204,7 +204,7 @@ def run_fixed(p: Plan, r: Record, out: Outcome) -> None:
         else:
             ext_i = None
         if whole:  # the stepper writes straight into the record
-            step = stepper.step_interval(q, v, tau, ext_i, n, advance, r.q, r.v, r.a, r.tau_f, i)
+            step = stepper.step_interval(q, v, tau, ext_i, n, advance, r.q, r.v, r.a, r.tau_f, at=i)
             if n == 1:
                 tau_[i] = tau
                 if s_cur is not None:
@@ -250,9 +250,9 @@ def run_fixed(p: Plan, r: Record, out: Outcome) -> None:
                 prev = (Q[n - 1].copy(), V[n - 1].copy())
             continue
         # rows that blew up: their end, then drop them
-        bad = step.failed > 0
+        bad: np.ndarray = failed > 0
         for k in np.flatnonzero(bad).tolist():
-            j = int(step.failed[k])
+            j = int(failed[k])
             row = int(active[k])
             tau_p = tau[k] if ext_i is None else tau[k] + ext_i[j - 1, k]
             v_bad = (V[j, k] if j < n else step.v[k]).copy()
@@ -269,7 +269,7 @@ def run_fixed(p: Plan, r: Record, out: Outcome) -> None:
             out.failures[row] = Failure((i + j) * dt, v_bad, np.asarray(tau_p, dtype=float))
             if dest[row] >= 0:
                 blank(r, int(dest[row]), n_ok, shared)
-        keep = ~bad
+        keep: np.ndarray = ~bad
         prev = (Q[n - 1][keep], V[n - 1][keep])
         active = active[keep]
         if not len(active):
@@ -314,7 +314,8 @@ def _record(
         r.q_ref[i, d], r.v_ref[i, d], r.a_ref[i, d] = (x[sel] for x in ref0)
         for j in range(1, n):
             r.q_ref[i + j, d], r.v_ref[i + j, d], r.a_ref[i + j, d] = (
-                x[sel] for x in later[j - 1]  # type: ignore[index]
+                x[sel]
+                for x in later[j - 1]  # type: ignore[index]
             )
 
 
@@ -375,11 +376,15 @@ def _events(
                 if not c.pressed[k, iq]:
                     kind = "upper" if qj[k, iq] >= stops.upper[iq] else "lower"
                     iv = int(stops.v_index[iq])
-                    events[int(active[k])].append(Event((i + j) * dt, names[iv], kind, float(hit_v[h])))
+                    events[int(active[k])].append(
+                        Event((i + j) * dt, names[iv], kind, float(hit_v[h]))
+                    )
                 h += 1
             c.pressed, c.any_pressed = now, bool(now.any())
         if c.any_fast or np.vdot(vj, vj) > c.vmin2:
             over = np.abs(vj) > vmax
             for k, iv in zip(*np.nonzero(over & ~c.fast), strict=True):
-                events[int(active[k])].append(Event((i + j) * dt, names[iv], "velocity", float(vj[k, iv])))
+                events[int(active[k])].append(
+                    Event((i + j) * dt, names[iv], "velocity", float(vj[k, iv]))
+                )
             c.fast, c.any_fast = over, bool(over.any())

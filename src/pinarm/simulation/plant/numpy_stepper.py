@@ -39,8 +39,6 @@ def _aba(model: pin.Model) -> Any:
     return lambda m, d, q, v, tau, _convention: mimic(m, d, q, v, tau)
 
 
-
-
 class NumpyStepper:
     """The reference :class:`~pinarm.simulation.plant.seam.Stepper`."""
 
@@ -65,6 +63,7 @@ class NumpyStepper:
         st = plant.stops
         self.lo = None if st is None else st.lower
         self.hi = None if st is None else st.upper
+        self.v_index = None if st is None else st.v_index
         self.set_rows(np.arange(len(plant.group), dtype=np.intp))
 
     # -- rows -------------------------------------------------------------------------------------
@@ -127,7 +126,7 @@ class NumpyStepper:
             nb, nfc, inv = fr[0][r], fr[1][r], fr[2][r]
 
             def fric(x: np.ndarray) -> np.ndarray:
-                return nb * x + nfc * np.tanh(x * inv)  # type: ignore[no-any-return]
+                return nb * x + nfc * np.tanh(x * inv)
 
         return self.plant.models[g], self.datas[g], self.abas[g], fric
 
@@ -182,7 +181,7 @@ class NumpyStepper:
             if lo is not None and ((q > hi).any() or (q < lo).any()):
                 if hits is None:
                     hits = []
-                q, v = _clamp_row(q, v, lo, hi, self.plant.stops.v_index, j + 1, r, hits, hit_v)  # type: ignore[union-attr]
+                q, v = _clamp_row(q, v, lo, hi, self.v_index, j + 1, r, hits, hit_v)  # type: ignore[arg-type]
             if not v.dot(v) < _BOUND2:
                 if j + 1 < n:
                     Q[at + j + 1, r], V[at + j + 1, r] = q, v
@@ -374,7 +373,7 @@ def _clamp_rows(
     v[rows[out], ivs[out]] = 0.0
     hits.append(np.column_stack((np.full(len(rows), j), rows, iqs)).astype(np.intp))
     hit_v.append(before)
-    return np.minimum(np.maximum(q, s.lo), s.hi), v
+    return np.minimum(np.maximum(q, s.lo), s.hi), v  # type: ignore[arg-type]
 
 
 def _hit_arrays(

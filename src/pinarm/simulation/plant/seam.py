@@ -126,6 +126,7 @@ class Stepper(Protocol):
         V: np.ndarray,
         A: np.ndarray,
         F: np.ndarray | None,
+        at: int = 0,
     ) -> Interval:
         """Step the active rows through one control interval of ``n`` samples.
 
@@ -136,11 +137,13 @@ class Stepper(Protocol):
             ext: (n, b, nv) the disturbance at each sample, held over its step, or ``None``.
             n: samples in the interval, ≥ 1.
             advance: take n steps (``True``) or n − 1 (the run's final sample is the last).
-            Q: (n, b, nq) out: the configuration at each sample (Q[0] = q).
+            Q: (≥ at + n, b, nq) out: the configuration at each sample (Q[at] = q).
             V: (n, b, nv) out: the velocity at each sample.
             A: (n, b, nv) out: ABA at each sample's state, with the plant torque
                 τ + τ_ext,j + τ_f(v_j).
             F: (n, b, nv) out: τ_f(v_j), or ``None`` (required when the plant has friction).
+            at: sample j goes to ``Q[at + j]`` (and V, A, F): the caller may pass its whole
+                (N, b, ·) record and the interval's first sample.
 
         Returns:
             The :class:`Interval`.
