@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping
 from dataclasses import dataclass, fields
 from types import MappingProxyType
@@ -84,6 +83,75 @@ def _endpoint(value: npt.ArrayLike, n: int | None, name: str) -> np.ndarray:
     return arr
 
 
+SETTLING_BAND = 0.02
+"""The settling band's half-width, a fraction of the step |y_final − y0|: python-control's,
+MATLAB's and the study's 2 %. The one default of :func:`step_info`, :func:`step_response`, the
+sweeps, the gain design and the study."""
+
+
+def characteristics(
+    t: np.ndarray, yn: np.ndarray, band: float = SETTLING_BAND,
+    rise_limits: tuple[float, float] = (0.1, 0.9),
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:  # fmt: skip
+    """The step-response definitions on normalized responses (0 → 1), vectorised.
+
+    The one definition (python-control's ``step_info``): rise time from the first sample at or
+    beyond ``rise_limits[0]`` to the first at or beyond ``rise_limits[1]`` (NaN if never);
+    settling time at the first sample after the last one outside the band ``|ỹ − 1| < band``
+    (``t[0]`` if none is outside, NaN if the last is); overshoot and undershoot in percent.
+
+    Args:
+        t: sample times, shape (N,) [s].
+        yn: normalized responses (y − y0) / (y_final − y0), shape (N, ...): time first.
+        band: the settling band's half-width [-].
+        rise_limits: the rise time's lower and upper fractions [-].
+
+    Returns:
+        ``(rise_time, settling_time, overshoot, undershoot, peak_index)``, each of shape
+        ``yn.shape[1:]`` ([s], [s], [%], [%], int).
+    """
+    n = t.size
+    lower, upper = yn >= rise_limits[0], yn >= rise_limits[1]
+    first_low, first_up = np.argmax(lower, axis=0), np.argmax(upper, axis=0)
+    rise = np.where(upper.any(axis=0), t[first_up] - t[first_low], np.nan)
+    outside = np.abs(yn - 1.0) >= band
+    last = n - 1 - np.argmax(outside[::-1], axis=0)
+    settled = np.where(outside.any(axis=0), last + 1, 0)
+    settling = np.where(settled < n, t[np.minimum(settled, n - 1)], np.nan)
+    beyond = yn.max(axis=0) - 1.0
+    wrong_way = yn.min(axis=0)
+    overshoot = np.where(beyond > 0, 100.0 * beyond, 0.0)
+    undershoot = np.where(wrong_way < 0, -100.0 * wrong_way, 0.0)
+    return rise, settling, overshoot, undershoot, np.argmax(np.abs(yn), axis=0)
+
+
+def step_response(
+    t: npt.ArrayLike, y: npt.ArrayLike, y0: npt.ArrayLike, y_final: npt.ArrayLike,
+    band: float = SETTLING_BAND,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # fmt: skip
+    """Settling time and overshoot of B step responses at once, as :func:`step_info` defines
+    them (no input checks: for callers that checked their arrays, e.g. the sweeps).
+
+    Args:
+        t: sample times from the step on, shape (N,) [s].
+        y: responses, shape (B, N, nv).
+        y0: the values before the step, shape (B, nv).
+        y_final: the targets, shape (B, nv).
+        band: the settling band's half-width, a fraction of |y_final − y0|.
+
+    Returns:
+        ``(settling_time, overshoot, moving)``, each (B, nv) ([s], [%], bool): ``moving`` is
+        False for a joint without a step (y_final == y0), whose two values are meaningless.
+    """
+    t, y = np.asarray(t, dtype=float), np.asarray(y, dtype=float)
+    y0, y_final = np.asarray(y0, dtype=float), np.asarray(y_final, dtype=float)
+    size = y_final - y0
+    moving = size != 0
+    yn = (y - y0[:, None, :]) / np.where(moving, size, 1.0)[:, None, :]
+    _, settling, overshoot, _, _ = characteristics(t, yn.transpose(1, 0, 2), band)
+    return settling, overshoot, moving
+
+
 def _one_joint(
     t: np.ndarray,
     y: np.ndarray,
@@ -93,24 +161,15 @@ def _one_joint(
     rise_limits: tuple[float, float],
 ) -> StepInfo:
     """Step characteristics of one response, computed on the normalized response (0 → 1)."""
-    yn = (y - y0) / (y_final - y0)
-
-    lower = np.flatnonzero(yn >= rise_limits[0])
-    upper = np.flatnonzero(yn >= rise_limits[1])
-    rise_time = float(t[upper[0]] - t[lower[0]]) if upper.size else math.nan
-
-    outside = np.flatnonzero(np.abs(yn - 1.0) >= settling_band)
-    settled = 0 if outside.size == 0 else int(outside[-1]) + 1
-    settling_time = float(t[settled]) if settled < t.size else math.nan
-
-    peak_index = int(np.argmax(np.abs(yn)))
-    beyond = float(yn.max()) - 1.0
-    wrong_way = float(yn.min())
+    rise, settling, overshoot, undershoot, peak = characteristics(
+        t, (y - y0) / (y_final - y0), settling_band, rise_limits
+    )
+    peak_index = int(peak)
     return StepInfo(
-        rise_time=rise_time,
-        settling_time=settling_time,
-        overshoot=100.0 * beyond if beyond > 0 else 0.0,
-        undershoot=-100.0 * wrong_way if wrong_way < 0 else 0.0,
+        rise_time=float(rise),
+        settling_time=float(settling),
+        overshoot=float(overshoot),
+        undershoot=float(undershoot),
         peak=float(y[peak_index]),
         peak_time=float(t[peak_index]),
         steady_state_error=float(y[-1] - y_final),
@@ -122,7 +181,7 @@ def step_info(
     y: npt.ArrayLike,
     y0: npt.ArrayLike,
     y_final: npt.ArrayLike,
-    settling_band: float = 0.02,
+    settling_band: float = SETTLING_BAND,
     *,
     rise_limits: tuple[float, float] = (0.1, 0.9),
 ) -> StepInfo | tuple[StepInfo, ...]:

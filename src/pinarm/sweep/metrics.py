@@ -24,6 +24,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from pinarm import metrics as single
+from pinarm.metrics import step
 from pinarm.errors import ConfigurationError
 from pinarm.metrics.of_run import CHATTERING_CUTOFF
 
@@ -43,8 +44,8 @@ METRICS: dict[str, str] = {
 STEP_METRICS = ("settling_time", "overshoot")
 """The metrics that need a step reference."""
 
-SETTLING_BAND = 0.02
-"""The settling band, as a fraction of the step (python-control's and the study's 2 %)."""
+SETTLING_BAND = step.SETTLING_BAND
+"""The settling band (:data:`pinarm.metrics.step.SETTLING_BAND`, the one default)."""
 
 
 def check_metrics(names: Sequence[str] | None, step: bool) -> tuple[str, ...]:
@@ -72,7 +73,8 @@ def step_response(
     y_final: np.ndarray,
     band: float = SETTLING_BAND,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Settling time and overshoot of B step responses at once (:func:`pinarm.metrics.step_info`).
+    """Settling time and overshoot of B step responses at once: the one definition,
+    :func:`pinarm.metrics.step.step_response` (:func:`pinarm.metrics.step_info`'s).
 
     Args:
         t: sample times from the step on, shape (N,) [s].
@@ -85,15 +87,7 @@ def step_response(
         ``(settling_time, overshoot)``, each (B, nv) [s] and [%]; NaN for a joint without a step
         (y_final == y0), and a settling time of NaN where the last sample is outside the band.
     """
-    size = y_final - y0
-    moving = size != 0
-    yn = (y - y0[:, None, :]) / np.where(moving, size, 1.0)[:, None, :]
-    outside = np.abs(yn - 1.0) >= band
-    n = t.size
-    last = n - 1 - np.argmax(outside[:, ::-1, :], axis=1)
-    settled = np.where(outside.any(axis=1), last + 1, 0)
-    settling = np.where(settled < n, t[np.minimum(settled, n - 1)], np.nan)
-    overshoot = 100.0 * np.maximum(yn.max(axis=1) - 1.0, 0.0)
+    settling, overshoot, moving = step.step_response(t, y, y0, y_final, band)
     return np.where(moving, settling, np.nan), np.where(moving, overshoot, np.nan)
 
 

@@ -42,7 +42,7 @@ from pinarm.controllers import gains as rules
 from pinarm.controllers.base import Controller
 from pinarm.controllers.factory import check_kind, default_gains, make_controller
 from pinarm.errors import ConfigurationError
-from pinarm.metrics.step import step_info
+from pinarm.metrics.step import SETTLING_BAND, step_info
 from pinarm.references.step import Step
 from pinarm.simulation.simulate import simulate
 
@@ -63,9 +63,6 @@ SETTLING_TOLERANCE = 0.05
 
 OVERSHOOT_TOLERANCE = 1.0
 """The achieved overshoot is at most the spec plus this [percentage points]."""
-
-SETTLING_BAND = 0.02
-"""The settling band, as a fraction of the step [-]."""
 
 PID_RATIOS = (1.0, 0.5, 0.3, 0.2, 0.1, 0.05)
 """The PID's third-pole ratios α tried in turn, from the triple pole to a slow integral."""

@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from pinarm.errors import ConfigurationError
+from pinarm.metrics.step import SETTLING_BAND
 from pinarm.study.config.fields import Checked, Vec
 
 
@@ -212,7 +213,7 @@ class MetricsSettings(Checked):
         settling_band: the settling band as a fraction of the step size (0.02 = 2 %), in (0, 1) [-].
     """
 
-    settling_band: float = 0.02
+    settling_band: float = SETTLING_BAND
 
     def __post_init__(self) -> None:
         self._number("settling_band", positive=True)
