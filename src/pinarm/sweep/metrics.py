@@ -24,8 +24,8 @@ from collections.abc import Sequence
 import numpy as np
 
 from pinarm import metrics as single
-from pinarm.metrics import step
 from pinarm.errors import ConfigurationError
+from pinarm.metrics import step
 from pinarm.metrics.of_run import CHATTERING_CUTOFF
 
 METRICS: dict[str, str] = {
