@@ -11,6 +11,12 @@ paper's arm), keep="final", grouped and all-distinct plants (a Monte-Carlo over 
 the effect of OpenMP's thread count and wait policy (each policy in its own process, since
 OpenMP reads ``OMP_WAIT_POLICY`` once at start-up).
 
+Then, in the same run, today's one loop against the baseline (``--baseline SRC``, default
+``/tmp/base17/src``: commit f9b2c64, before issue 17): ``simulate_batch`` at B = 1 and B = 1024 on
+one thread by CPU time (targets: ≥ 0.95 × the baseline), the sensor and friction options at
+B = 1024 against the batch without them (target: ≤ 1.3 × its time), and both trees' default thread
+count by wall time on this machine (the default must not collapse under load).
+
 Run: ``.venv/bin/python benchmarks/bench_batch.py [--quick] [--threads N] [--cpu-time]``
 (a few minutes on a quiet machine; ``--quick`` about one). On a machine whose cores are shared
 with other work, wall times measure the neighbours: compare with ``--threads 1 --cpu-time``.
@@ -19,6 +25,7 @@ with other work, wall times measure the neighbours: compare with ``--threads 1 -
 from __future__ import annotations
 
 import argparse
+import inspect
 import json
 import os
 import subprocess
@@ -146,6 +153,89 @@ def measure(name: str, quick: bool, threads: int, probe: bool = False) -> dict[s
     return out
 
 
+def compare(names: list[str], quick: bool) -> dict[str, dict[str, float]]:
+    """The one-loop figures of this tree (the baseline runs it too: only options both have)."""
+    import numpy as np
+
+    import pinarm
+
+    out: dict[str, dict[str, float]] = {}
+    for name in names:
+        arm, smc, (step, start) = setup(name)
+        work = ROLLOUT_STEPS[name] // (10 if quick else 1)
+        rows, steps = 1024, max(work // 1024, 20)
+        rng = np.random.default_rng(0)
+        q0 = start + rng.uniform(-0.05, 0.05, (rows, arm.nv))
+        today = "sensor" in inspect.signature(pinarm.simulate_batch).parameters
+
+        def run(rows: int = rows, steps: int = steps, **kw: Any) -> Callable[[], Any]:
+            return lambda: pinarm.simulate_batch(
+                arm, smc, step, steps * 1e-3, q0=q0[:rows], keep="final", **kw
+            )
+
+        r: dict[str, float] = {}
+        global CLOCK
+        CLOCK = time.process_time
+        r["B=1 1 thread"] = best_rate(
+            run(1, max(work // 200, 100), num_threads=1), max(work // 200, 100)
+        )
+        r["B=1024 1 thread"] = best_rate(run(num_threads=1), rows * steps)
+        r["B=1024 friction 1 thread"] = best_rate(
+            run(num_threads=1, friction=pinarm.Friction(0.05, 0.2)), rows * steps
+        )
+        if today:
+            sensor = pinarm.Sensor(noise=1e-4, delay=1, velocity="filtered", seed=0)
+            r["B=1024 sensor 1 thread"] = best_rate(
+                run(num_threads=1, sensor=sensor, seeds=np.arange(rows)), rows * steps
+            )
+        CLOCK = time.perf_counter
+        r["B=1024 default threads, wall"] = best_rate(run(), rows * steps)
+        threads = getattr(pinarm.simulation.batch, "default_threads", None)
+        if threads is not None:
+            r["default threads"] = float(threads())
+        else:  # the baseline's rule: one per 128 rollouts, at most OpenMP's maximum
+            import pinocchio as pin
+
+            r["default threads"] = float(max(1, min(int(pin.omp_get_max_threads()), rows // 128)))
+        out[name] = r
+    return out
+
+
+def against_baseline(names: list[str], quick: bool, baseline: str | None) -> None:
+    """Print today's one loop against the baseline, each tree in its own child process."""
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import _baseline
+
+    src = _baseline.resolve(baseline)
+    if src is None:
+        return
+    args = ["--compare", *names] + (["--quick"] if quick else [])
+    best: dict[str, dict[str, dict[str, float]]] = {}
+    for _ in range(2):  # interleaved, the best of each
+        for label, tree in (("baseline", src), ("today", None)):
+            got = _baseline.run(__file__, args, tree)
+            mine = best.setdefault(label, {})
+            for name, rates in got.items():
+                row = mine.setdefault(name, {})
+                for key, value in rates.items():
+                    row[key] = max(row.get(key, 0.0), value)
+    print(f"\none loop (today) vs the baseline ({src}), rollout-steps/s, SMC (sat), RK4, 1 ms")
+    for name in names:
+        t, b = best["today"][name], best["baseline"][name]
+        print(f"\n{name}")
+        print(f"  {'':34s} {'today':>12s} {'baseline':>12s} {'ratio':>7s}")
+        for key in ("B=1 1 thread", "B=1024 1 thread", "B=1024 default threads, wall"):
+            print(f"  {key:34s} {t[key]:12,.0f} {b[key]:12,.0f} {t[key] / b[key]:7.3f}")
+        print(
+            f"  default threads: today {t['default threads']:.0f}, baseline {b['default threads']:.0f}"
+        )
+        for option in ("friction", "sensor"):
+            key = f"B=1024 {option} 1 thread"
+            cost = t["B=1024 1 thread"] / t[key]
+            print(f"  {option} at B=1024, time with / without: {cost:.3f}  (target <= 1.3)")
+    print("ratios: today / baseline (targets >= 0.95, CPU time on one thread)")
+
+
 def run_worker(
     names: list[str], quick: bool, threads: int, policy: str | None, probe: bool = False
 ) -> dict[str, Any]:
@@ -197,6 +287,8 @@ def main() -> None:
     )
     parser.add_argument("--worker", action="store_true", help=argparse.SUPPRESS)
     parser.add_argument("--probe", action="store_true", help=argparse.SUPPRESS)
+    parser.add_argument("--compare", action="store_true", help=argparse.SUPPRESS)
+    parser.add_argument("--baseline", default=None, help="the baseline's src folder")
     args = parser.parse_args()
     args.arms = args.arms or list(ARMS)
     if set(args.arms) - set(ARMS):
@@ -204,6 +296,9 @@ def main() -> None:
     threads = args.threads or os.cpu_count() or 1
     global CLOCK
     CLOCK = time.process_time if args.cpu_time else time.perf_counter
+    if args.compare:
+        print(json.dumps(compare(args.arms, args.quick)))
+        return
     if args.worker:
         rates = {name: measure(name, args.quick, threads, args.probe) for name in args.arms}
         print(json.dumps(rates))
@@ -222,6 +317,7 @@ def main() -> None:
             f"  {name if name != 'None' else 'unset':8s} batch {policy[name]:12,.0f}   "
             f"bare {policy[f'{name} bare']:12,.0f}"
         )
+    against_baseline(args.arms, args.quick, args.baseline)
 
 
 if __name__ == "__main__":

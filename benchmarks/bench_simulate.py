@@ -22,13 +22,21 @@ stage) and the joint limits (clamp + velocity reset after each step) on: pinarm 
 ``friction=Friction(...)`` and ``joint_limits=True``, the bare loops with the same arithmetic
 written out. The issue's target: pinarm within 1.25 × the bare loop, with friction and limits on.
 
+Then, in the same run, today's simulate against the baseline's (``--baseline SRC``, default
+``/tmp/base17/src``, the commit f9b2c64 before issue 17 made ``simulate`` the B = 1 case of the one
+batch loop): each in its own child process, interleaved, CPU time (the machine is shared), best of
+``--repeat``; the ratio today / baseline in steps/s (target ≥ 0.95 on each arm).
+
 Run: ``.venv/bin/python benchmarks/bench_simulate.py`` (``--repeat 5`` for steadier figures).
 """
 
 from __future__ import annotations
 
 import argparse
+import json
+import sys
 import time
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -149,6 +157,50 @@ def bench(name: str, arm: pinarm.Arm, repeat: int, plant: bool = False) -> dict[
     return best
 
 
+def worker(arms: list[str], repeat: int) -> None:
+    """Print {arm: steps/s} of ``pinarm_run`` by CPU time, best of ``repeat`` (one JSON line)."""
+    rates = {}
+    for name in arms:
+        arm = (
+            pinarm.load_arm(name, gravity=9.8)
+            if name != "two_link"
+            else pinarm.load_arm(gravity=9.8)
+        )
+        q0 = np.clip(arm.neutral(), arm.lower, arm.upper)
+        q_d = np.clip(
+            q0 + 0.3 * np.where(np.arange(arm.nv) % 2 == 0, 1.0, -1.0), arm.lower, arm.upper
+        )
+        best = np.inf
+        for _ in range(repeat):
+            start = time.process_time()
+            pinarm_run(arm, q0, q_d)
+            best = min(best, time.process_time() - start)
+        rates[name] = N_STEPS / best
+    print(json.dumps(rates))
+
+
+def against_baseline(arms: list[str], repeat: int, baseline: str | None) -> None:
+    """Today's simulate against the baseline's, interleaved child processes."""
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    import _baseline
+
+    src = _baseline.resolve(baseline)
+    if src is None:
+        return
+    best: dict[str, dict[str, float]] = {"today": {}, "baseline": {}}
+    for _ in range(repeat):
+        for label, tree in (("baseline", src), ("today", None)):
+            got = _baseline.run(__file__, ["--worker", "--repeat", "1", "--arms", *arms], tree)
+            for name, rate in got.items():
+                best[label][name] = max(best[label].get(name, 0.0), rate)
+    print(f"\nsimulate today vs the baseline ({src}), CPU time, best of {repeat} interleaved runs:")
+    print(f"{'arm':10} {'today':>12} {'baseline':>12} {'ratio':>7}   [steps/s]")
+    for name in arms:
+        t, b = best["today"][name], best["baseline"][name]
+        print(f"{name:10} {t:>12,.0f} {b:>12,.0f} {t / b:>7.3f}")
+    print("ratio = today's steps/s / the baseline's (target >= 0.95); one row, no threads")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=3, help="runs per loop; the best counts")
@@ -159,7 +211,12 @@ def main() -> None:
         default=True,
         help="also time the runs with friction and joint limits on (default on)",
     )
+    parser.add_argument("--baseline", default=None, help="the baseline's src folder")
+    parser.add_argument("--worker", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args()
+    if args.worker:
+        worker(args.arms, args.repeat)
+        return
     print(
         f"SMC (sat) + RK4, dt = {DT * 1e3:g} ms, {DURATION:g} s = {N_STEPS} steps; "
         f"best of {args.repeat}; pin {pin.__version__}, numpy {np.__version__}"
@@ -188,6 +245,7 @@ def main() -> None:
                 f"{best['pinarm'] / best['bare rnea']:>8.3f}{tail}"
             )
     print("ratio = pinarm's time / the bare loop's time (target ≤ 1.25 against crba+nle)")
+    against_baseline(args.arms, args.repeat, args.baseline)
 
 
 if __name__ == "__main__":

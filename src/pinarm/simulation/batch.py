@@ -256,7 +256,10 @@ def run_batch(
     samplers = tuple(sampler(r) for r in refs)
     check_rows_output(row_ctl, samplers, ref_index, q_start, v_start)
     row_ctl.reset()
-    measure = None if sensing is None else Measurement(sensing[0], arm, dt * ratio, sensing[1])
+    updates = n_steps // ratio + 1
+    measure = (
+        None if sensing is None else Measurement(sensing[0], arm, dt * ratio, sensing[1], updates)
+    )
     plant = PlantRows(models, group, "rk4" if integrator == "adaptive" else integrator, dt,
                       fr_rows, stop_rows, threads)  # fmt: skip
     record = np.full(rows, -1, dtype=np.intp)

@@ -115,11 +115,12 @@ class Measurement:
     """:class:`Sensor` s running on B rows of one arm with control period ``period`` [s]: call
     it with the true (q, v), (b, nq) and (b, nv), at every control update to get what the
     controllers see. Row b is what one sensor ``sensors[b]`` gives alone: each row has its own
-    generator, seeded with ``seeds[b]`` (default: the sensor's seed)."""
+    generator, seeded with ``seeds[b]`` (default: the sensor's seed), drawn ``updates`` control
+    updates at a time (at most :data:`NOISE_CHUNK`)."""
 
     def __init__(
         self, sensors: Sequence[Sensor], arm: Arm, period: float,
-        seeds: Sequence[int | None] | None = None,
+        seeds: Sequence[int | None] | None = None, updates: int = NOISE_CHUNK,
     ) -> None:  # fmt: skip
         nv = arm.nv
         first = sensors[0]
@@ -148,8 +149,9 @@ class Measurement:
         self.noisy = bool(self.noisy_rows.size)
         seeds = [x.seed for x in sensors] if seeds is None else list(seeds)
         self.rngs = [np.random.default_rng(seed) for seed in seeds]
-        self.draws = np.zeros((len(sensors), NOISE_CHUNK, nv))
-        self.k = NOISE_CHUNK
+        self.chunk = max(1, min(NOISE_CHUNK, updates))
+        self.draws = np.zeros((len(sensors), self.chunk, nv))
+        self.k = self.chunk
         self.filtered = first.velocity == "filtered"
         self.period = period
         self.alpha = period / (period + 1.0 / (2.0 * math.pi * first.cutoff))
@@ -161,7 +163,7 @@ class Measurement:
 
     def _noise(self) -> np.ndarray:
         """This update's standard normal draws, (b, nv) (zero on rows without noise)."""
-        if self.k == NOISE_CHUNK:
+        if self.k == self.chunk:
             alive = set(self.rows.tolist())
             for b in self.noisy_rows.tolist():
                 if b in alive:
