@@ -168,9 +168,12 @@ def compare(names: list[str], quick: bool) -> dict[str, dict[str, float]]:
         q0 = start + rng.uniform(-0.05, 0.05, (rows, arm.nv))
         today = "sensor" in inspect.signature(pinarm.simulate_batch).parameters
 
-        def run(rows: int = rows, steps: int = steps, **kw: Any) -> Callable[[], Any]:
+        def run(
+            rows: int = rows, steps: int = steps, case: Any = (arm, smc, step, q0), **kw: Any
+        ) -> Callable[[], Any]:
+            arm_, smc_, step_, q0_ = case
             return lambda: pinarm.simulate_batch(
-                arm, smc, step, steps * 1e-3, q0=q0[:rows], keep="final", **kw
+                arm_, smc_, step_, steps * 1e-3, q0=q0_[:rows], keep="final", **kw
             )
 
         r: dict[str, float] = {}
