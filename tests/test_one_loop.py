@@ -141,3 +141,17 @@ def test_rollout_of_a_trajectory_not_kept_is_refused(paper_arm) -> None:
         batch.rollout(0)
     with pytest.raises(IndexError, match=r"expected an index in 0..2"):
         batch[3]
+
+
+def test_default_threads_is_one_unless_the_environment_says(monkeypatch) -> None:
+    """One plant thread by default (OpenMP's spin collapses a busy machine); PINARM_NUM_THREADS
+    sets it, capped at OpenMP's maximum, and a bad value is one clear line."""
+    from pinarm.simulation.batch import default_threads
+
+    monkeypatch.delenv("PINARM_NUM_THREADS", raising=False)
+    assert default_threads() == 1
+    monkeypatch.setenv("PINARM_NUM_THREADS", "1")
+    assert default_threads() == 1
+    monkeypatch.setenv("PINARM_NUM_THREADS", "two")
+    with pytest.raises(pinarm.ConfigurationError, match="PINARM_NUM_THREADS: expected a thread"):
+        default_threads()

@@ -97,8 +97,9 @@ def sweep(
         dt, integrator, control_dt, torque_limit: as for :func:`pinarm.simulate`.
         keep: rollout indices whose trajectories the result keeps.
         workers: the LocalCluster's worker processes (``scheduler="local"``), default 2.
-        num_threads: OpenMP threads of each batch (:func:`pinarm.simulate_batch`); default
-            Pinocchio's. On a busy machine 1 can be many times faster (idle OpenMP threads spin).
+        num_threads: threads of each batch's plant (:func:`pinarm.simulate_batch`); default
+            :func:`pinarm.simulation.batch.default_threads` (1, or ``PINARM_NUM_THREADS``): on a
+            busy machine more can be many times slower (idle OpenMP threads spin).
         progress: called with (rollouts done, total) after every chunk.
 
     Returns:
