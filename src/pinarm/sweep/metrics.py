@@ -74,19 +74,9 @@ def step_response(
     band: float = SETTLING_BAND,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Settling time and overshoot of B step responses at once: the one definition,
-    :func:`pinarm.metrics.step.step_response` (:func:`pinarm.metrics.step_info`'s).
-
-    Args:
-        t: sample times from the step on, shape (N,) [s].
-        y: responses, shape (B, N, nv).
-        y0: the values before the step, shape (B, nv).
-        y_final: the targets, shape (B, nv).
-        band: the settling band's half-width, a fraction of |y_final − y0|.
-
-    Returns:
-        ``(settling_time, overshoot)``, each (B, nv) [s] and [%]; NaN for a joint without a step
-        (y_final == y0), and a settling time of NaN where the last sample is outside the band.
-    """
+    :func:`pinarm.metrics.step.step_response` (see it for the arguments), with NaN for a joint
+    without a step (y_final == y0); a settling time of NaN where the last sample is outside the
+    band."""
     settling, overshoot, moving = step.step_response(t, y, y0, y_final, band)
     return np.where(moving, settling, np.nan), np.where(moving, overshoot, np.nan)
 

@@ -16,6 +16,15 @@ import pinocchio as pin
 
 from pinarm.arm.mimic import forward_dynamics, has_mimic
 from pinarm.simulation.plant.seam import VELOCITY_BOUND, Interval, PlantRows
+from pinarm.simulation.plant.stops import (
+    NO_HIT_V,
+    NO_HITS,
+    clamp_row,
+    clamp_rows,
+    hit_arrays,
+    merge,
+    stack_hits,
+)
 
 WORLD = pin.Convention.WORLD
 """The convention of ``abaInParallel``; the one-row kernel calls ``pin.aba`` with it too."""
@@ -24,8 +33,6 @@ ROWS_PER_THREAD = 16
 """A block of fewer rows than this per thread runs on fewer threads (an OpenMP team's fork and
 join costs about as much as a few ABA calls)."""
 
-_NO_HITS = np.empty((0, 3), dtype=np.intp)
-_NO_HIT_V = np.empty(0)
 _BOUND2 = VELOCITY_BOUND * VELOCITY_BOUND
 _new = tuple.__new__
 
@@ -109,7 +116,7 @@ class NumpyStepper:
             parts = [
                 self._row(q, v, tau, ext, n, advance, Q, V, A, F, at, r) for r in range(len(q))
             ]
-            return _merge(parts, q, v)
+            return merge(parts, q, v)
         if at:
             Q, V, A = Q[at : at + n], V[at : at + n], A[at : at + n]
             F = None if F is None else F[at : at + n]
@@ -181,16 +188,16 @@ class NumpyStepper:
             if lo is not None and ((q > hi).any() or (q < lo).any()):
                 if hits is None:
                     hits = []
-                q, v = _clamp_row(q, v, lo, hi, self.v_index, j + 1, r, hits, hit_v)  # type: ignore[arg-type]
+                q, v = clamp_row(q, v, lo, hi, self.v_index, j + 1, r, hits, hit_v)  # type: ignore[arg-type]
             if not v.dot(v) < _BOUND2:
                 if j + 1 < n:
                     Q[at + j + 1, r], V[at + j + 1, r] = q, v
                 failed = np.zeros(len(q_in), dtype=np.intp)
                 failed[r] = j + 1
-                return Interval(q[None], v[None], failed, *_hit_arrays(hits, hit_v))
+                return Interval(q[None], v[None], failed, *hit_arrays(hits, hit_v))
         if hits is None:
-            return _new(Interval, (q[None], v[None], None, _NO_HITS, _NO_HIT_V))
-        return Interval(q[None], v[None], None, *_hit_arrays(hits, hit_v))
+            return _new(Interval, (q[None], v[None], None, NO_HITS, NO_HIT_V))
+        return Interval(q[None], v[None], None, *hit_arrays(hits, hit_v))
 
     def _aba(self, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
         """ABA of every active row (vector blocks only), (b, nv)."""
@@ -266,7 +273,9 @@ class NumpyStepper:
                 up, down = q_new > hi, q_new < lo
                 hit = up | down
                 if hit.any():
-                    q_new, v_new = _clamp_rows(q_new, v_new, up, hit, self, j + 1, hits, hit_v)
+                    vi = self.v_index
+                    assert hi is not None and vi is not None
+                    q_new, v_new = clamp_rows(q_new, v_new, up, hit, lo, hi, vi, j + 1, hits, hit_v)
             bad = ~(np.einsum("ij,ij->i", v_new, v_new) < _BOUND2)
             if alive is not None:
                 bad &= alive
@@ -288,7 +297,7 @@ class NumpyStepper:
             q, v = q_new, v_new
         for j, bad, q_bad, v_bad in lost:  # the failing states, where the seam says they are
             Q[j, bad], V[j, bad] = q_bad, v_bad
-        return Interval(q, v, failed, *_stack_hits(hits, hit_v))
+        return Interval(q, v, failed, *stack_hits(hits, hit_v))
 
     def _mixed(
         self, q: np.ndarray, v: np.ndarray, tau: np.ndarray, ext: np.ndarray | None, n: int,
@@ -322,7 +331,7 @@ class NumpyStepper:
             hits.append(part.hits)
             hit_v.append(part.hit_v)
         return Interval(
-            q_end, v_end, failed if failed.any() else None, *_stack_hits(hits, hit_v, sort=True)
+            q_end, v_end, failed if failed.any() else None, *stack_hits(hits, hit_v, sort=True)
         )
 
 
@@ -341,69 +350,3 @@ class _Restricted:
             return p._vector(*args)  # type: ignore[arg-type]
         finally:
             p.rows, p.fr, p.blocks, p.singles, p.contexts, p.one = saved
-
-
-def _clamp_row(
-    q: np.ndarray, v: np.ndarray, lo: np.ndarray, hi: np.ndarray, v_index: np.ndarray, j: int,
-    r: int, hits: list[tuple[int, int, int]], hit_v: list[float],
-) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
-    """Clamp one row's q to [lo, hi]; zero the velocity that points out; note the hits."""
-    up, down = q > hi, q < lo
-    v = v.copy()
-    for iq in np.flatnonzero(up | down).tolist():
-        iv = int(v_index[iq])
-        hits.append((j, r, iq))
-        hit_v.append(float(v[iv]))
-        if (v[iv] > 0.0) if up[iq] else (v[iv] < 0.0):
-            v[iv] = 0.0
-    return np.minimum(np.maximum(q, lo), hi), v
-
-
-def _clamp_rows(
-    q: np.ndarray, v: np.ndarray, up: np.ndarray, hit: np.ndarray, s: NumpyStepper, j: int,
-    hits: list[np.ndarray], hit_v: list[np.ndarray],
-) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
-    """The vector form of :func:`_clamp_row`."""
-    v_index = s.plant.stops.v_index  # type: ignore[union-attr]
-    rows, iqs = np.nonzero(hit)
-    ivs = v_index[iqs]
-    before = v[rows, ivs]
-    out = np.where(up[rows, iqs], before > 0.0, before < 0.0)
-    v = v.copy()
-    v[rows[out], ivs[out]] = 0.0
-    hits.append(np.column_stack((np.full(len(rows), j), rows, iqs)).astype(np.intp))
-    hit_v.append(before)
-    return np.minimum(np.maximum(q, s.lo), s.hi), v  # type: ignore[arg-type]
-
-
-def _hit_arrays(
-    hits: list[tuple[int, int, int]] | None, hit_v: list[float]
-) -> tuple[np.ndarray, np.ndarray]:
-    if not hits:
-        return _NO_HITS, _NO_HIT_V
-    return np.array(hits, dtype=np.intp).reshape(-1, 3), np.array(hit_v)
-
-
-def _stack_hits(
-    hits: list[np.ndarray], hit_v: list[np.ndarray], sort: bool = False
-) -> tuple[np.ndarray, np.ndarray]:
-    hits = [h for h in hits if len(h)]
-    if not hits:
-        return _NO_HITS, _NO_HIT_V
-    h, hv = np.concatenate(hits), np.concatenate([x for x in hit_v if len(x)])
-    if sort:  # by sample, then row, then coordinate
-        order = np.lexsort((h[:, 2], h[:, 1], h[:, 0]))
-        h, hv = h[order], hv[order]
-    return h, hv
-
-
-def _merge(parts: list[Interval], q: np.ndarray, v: np.ndarray) -> Interval:
-    """The intervals of rows stepped one by one, as one."""
-    q_end = np.concatenate([p.q for p in parts])
-    v_end = np.concatenate([p.v for p in parts])
-    failed = np.zeros(len(q), dtype=np.intp)
-    for r, p in enumerate(parts):
-        if p.failed is not None:
-            failed[r] = p.failed[r]
-    h, hv = _stack_hits([p.hits for p in parts], [p.hit_v for p in parts], sort=True)
-    return Interval(q_end, v_end, failed if failed.any() else None, h, hv)
