@@ -101,9 +101,13 @@ class RowLoop(Controller):
         """Every row's copy on its row, τ of shape (rows, nv); :attr:`s` stacks their s."""
         out = np.empty((len(self.copies), v.shape[1]))
         shared = ref.q.ndim == 1
+        nv = v.shape[1]
         for b, ctl in enumerate(self.copies):
             sample = ref if shared else RefSample(ref.q[b], ref.v[b], ref.a[b])
-            out[b] = ctl.compute(t, q[b], v[b], sample)
+            tau = ctl.compute(t, q[b], v[b], sample)
+            if np.shape(tau) != (nv,):  # numpy would broadcast a scalar (or None's NaN) silently
+                raise ValueError(f"rollout {b}: returned shape {np.shape(tau)}, expected ({nv},)")
+            out[b] = tau
         first = self.copies[0].s if self.copies else None
         self.s = None if first is None else np.array([c.s for c in self.copies])
         return out

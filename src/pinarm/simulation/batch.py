@@ -289,15 +289,23 @@ def _fixed(p: Plan, rec: Record, out: Outcome, controller: Controller, nv: int) 
     try:
         run_fixed(p, rec, out)
     except (TypeError, ValueError) as err:  # a callable's output went bad after t = 0
-        if (bad := bad_output(err, controller, nv)) is None:
-            raise
-        t_bad, i, reason = bad
-        for b in np.flatnonzero(out.n_valid > i).tolist():
-            if b not in out.failures:
-                out.n_valid[b] = i
-                out.failures[b] = Failure(t_bad, p.v0[b], p.v0[b], reason)
-                if p.record[b] >= 0:
-                    blank(rec, int(p.record[b]), i, p.ref_index is None)
+        _bad_output(err, p, rec, out, controller, nv, np.flatnonzero(out.n_valid > 0))
+
+
+def _bad_output(
+    err: Exception, p: Plan, rec: Record, out: Outcome, controller: Controller, nv: int,
+    rows: np.ndarray,
+) -> None:  # fmt: skip
+    """The rollouts ``rows`` (not failed yet) stop where a callable failed, or ``err`` is a bug."""
+    if (bad := bad_output(err, controller, nv)) is None:
+        raise err
+    t_bad, i, reason = bad
+    for b in rows.tolist():
+        if b not in out.failures:
+            out.n_valid[b] = min(int(out.n_valid[b]), i)
+            out.failures[b] = Failure(t_bad, p.v0[b], p.v0[b], reason)
+            if p.record[b] >= 0:
+                blank(rec, int(p.record[b]), int(out.n_valid[b]), p.ref_index is None)
 
 
 def _adaptive(
@@ -317,7 +325,10 @@ def _adaptive(
                 ctl.bind(arm, limit, threads=1)
             one = OneRow(ctl)
         one.reset()
-        run_adaptive(arm, p, rec, out, b, one, rtol, atol)
+        try:
+            run_adaptive(arm, p, rec, out, b, one, rtol, atol)
+        except (TypeError, ValueError) as err:  # a callable's output went bad after t = 0
+            _bad_output(err, p, rec, out, one, arm.nv, np.array([b]))
 
 
 def _cut_nonfinite(p: Plan, rec: Record, out: Outcome) -> None:
