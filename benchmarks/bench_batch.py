@@ -160,6 +160,13 @@ def compare(names: list[str], quick: bool) -> dict[str, dict[str, float]]:
     import pinarm
 
     out: dict[str, dict[str, float]] = {}
+    # each tree's default thread count at B = 1024, read before any run (a parallel call with
+    # num_threads=1 lowers OpenMP's maximum for the rest of the process)
+    module = pinarm.simulation.batch
+    if hasattr(module, "default_threads"):
+        default = float(module.default_threads())
+    else:  # the baseline's rule: one per 128 rollouts, at most OpenMP's maximum
+        default = float(module._threads(None, 1024))
     for name in names:
         arm, smc, (step, start) = setup(name)
         work = ROLLOUT_STEPS[name] // (10 if quick else 1)
@@ -193,13 +200,7 @@ def compare(names: list[str], quick: bool) -> dict[str, dict[str, float]]:
             )
         CLOCK = time.perf_counter
         r["B=1024 default threads, wall"] = best_rate(run(), rows * steps)
-        threads = getattr(pinarm.simulation.batch, "default_threads", None)
-        if threads is not None:
-            r["default threads"] = float(threads())
-        else:  # the baseline's rule: one per 128 rollouts, at most OpenMP's maximum
-            import pinocchio as pin
-
-            r["default threads"] = float(max(1, min(int(pin.omp_get_max_threads()), rows // 128)))
+        r["default threads"] = default
         out[name] = r
     return out
 
