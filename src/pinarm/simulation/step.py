@@ -19,6 +19,8 @@ from pinarm.references.base import RefSample
 from pinarm.simulation.plant import Event, Stepper, StopRows
 from pinarm.simulation.sensing import Measurement
 
+_new = tuple.__new__
+
 
 class RowController(Protocol):
     """What the loop needs of the controllers of B rows (:class:`pinarm.Controller` with rows)."""
@@ -165,6 +167,7 @@ def run_fixed(p: Plan, r: Record, out: Outcome) -> None:
     prev: tuple[np.ndarray, np.ndarray] | None = None
     full = (n_total // ratio) * ratio  # intervals from here on are cut short by the end
     stops = p.stops is not None
+    one_row = rows == 1
     for i in range(0, n_total, ratio):
         t = i * dt
         if i < full:
@@ -182,6 +185,8 @@ def run_fixed(p: Plan, r: Record, out: Outcome) -> None:
                     ref = reference((i + j) * dt)
                     qr_[i + j], vr_[i + j], ar_[i + j] = ref
                 ref0 = RefSample(qr_[i], vr_[i], ar_[i])
+            if one_row:  # (1, nv) like the state: numpy's ops on rows do not broadcast then
+                ref0 = _new(RefSample, (ref0[0][None], ref0[1][None], ref0[2][None]))
         else:
             ref0 = _row_refs(p.references, ref_index, t)  # type: ignore[arg-type]
             if n > 1:
