@@ -76,8 +76,9 @@ def simulate_batch(
     reference[b], duration, dt, q0[b], v0[b], ...)``, number for number.
 
     :func:`pinarm.simulate` is this function at B = 1: one loop steps every rollout, the
-    controller on all rows at once (the PID, sliding-mode, computed-torque and zero-torque laws
-    vectorised; any other controller one copy per rollout), the plant through the stepper of
+    controller on all rows at once (every built-in kind computes on rows; a controller that
+    computes one row runs one copy per rollout, :class:`~pinarm.controllers.RowLoop`, slower),
+    the plant through the stepper of
     :mod:`pinarm.simulation.plant` (rollouts that share a plant model in one
     ``abaInParallel`` call; arms with mimic joints, whose ``*InParallel`` Pinocchio 4.1 does
     not support, one rollout after the other in the same loop). A rollout that blows up is
@@ -98,9 +99,8 @@ def simulate_batch(
         torque_limit: as in :func:`simulate` (``"urdf"`` reads ``arm``'s effort limits), or
             one limit per rollout: shape (B, nv) (or (B, 1)).
         plants: ``None``, or B arms with ``arm``'s joints (payloads, scaled masses, ...).
-        gains: per-rollout gains overriding the template's, name → (B,) or (B, nv): ``kp``,
-            ``ki``, ``kd`` (PID); ``lam``, ``k``, ``phi`` (SlidingMode); ``kp``, ``kd``
-            (ComputedTorquePD).
+        gains: per-rollout gains overriding the template's, name → (B,) or (B, nv): any gain
+            the controller's class declares in its ``GAINS`` (e.g. ``ki`` of an IntegralSMC).
         keep: which trajectories to return: ``"all"``, ``"final"`` (none: only the final
             states and outcomes, no (B, N, nv) arrays) or a list of rollout indices.
         num_threads: threads of the plant's parallel calls; default
