@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import linecache
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
@@ -17,7 +17,7 @@ from pinarm.controllers.function import FunctionController
 from pinarm.errors import ConfigurationError, ShapeError
 from pinarm.references.base import Reference, RefSample
 from pinarm.references.function import FunctionReference
-from pinarm.simulation.loops import VELOCITY_BOUND
+from pinarm.simulation.plant.seam import VELOCITY_BOUND
 
 MAX_SAMPLES = 50_000_000
 """The most samples a run may record (⌊duration / dt⌋ + 1); more is refused before allocating."""
@@ -208,6 +208,37 @@ def check_controller_output(
             f"{where}: must be a float64 numpy array of shape {v.shape}, got a {kind}; return "
             "np.asarray(tau, dtype=float), or pass a plain function (t, q, v, ref) -> tau "
             "instead, which may return any array-like"
+        )
+
+
+def check_rows_output(
+    controller: Controller, samplers: Sequence[Callable[[float], RefSample]],
+    ref_index: np.ndarray | None, q: np.ndarray, v: np.ndarray,
+) -> None:  # fmt: skip
+    """One probe call of a bound rows controller at the start states (B rows; the caller resets
+    afterwards). A :class:`~pinarm.controllers.RowLoop` probes its first copy on one row, with
+    the words of :func:`check_controller_output`."""
+    from pinarm.controllers.row_loop import RowLoop
+
+    if isinstance(controller, RowLoop):
+        first = samplers[0 if ref_index is None else int(ref_index[0])]
+        check_controller_output(controller.copies[0], first, q[0], v[0])
+        return
+    controller.reset()
+    if ref_index is None:
+        ref = samplers[0](0.0)
+    else:
+        samples = [r(0.0) for r in samplers]
+        ref = RefSample(*(np.stack([x[j] for x in samples])[ref_index] for j in range(3)))
+    with np.errstate(all="ignore"):  # a huge start makes a huge torque: the run reports it
+        tau = controller.compute(0.0, q.copy(), v.copy(), ref)
+    where = f"torque returned by {type(controller).__name__}.compute() on {len(q)} row(s)"
+    if np.shape(tau) != v.shape:
+        raise ShapeError(where, v.shape, np.shape(tau))
+    if not isinstance(tau, np.ndarray) or tau.dtype != np.float64:
+        raise ConfigurationError(
+            f"{where}: must be a float64 numpy array of shape {v.shape}, got a "
+            f"{type(tau).__name__}; return np.asarray(tau, dtype=float)"
         )
 
 
