@@ -90,7 +90,7 @@ class Job:
 
     def describe(self, result: Any) -> str:
         """One line on the job's outcome for sweep.html."""
-        text = f"{len(result)} rollouts, {100 * result.success_rate:.1f} % reached the end"
+        text = result.summary(self.label).line()
         if self.found is not None:
             gains = "; ".join(
                 f"{k} = {np.round(v, 4).tolist()}" for k, v in self.found.gains.items()

@@ -134,10 +134,10 @@ def run(args: argparse.Namespace) -> int:
         fps=float(config["output"].get("fps", 30.0)),
         config=config,
     )
-    ok = 100 * float(np.mean(table["success"])) if len(table) else float("nan")
-    print(
-        f"wrote {out}/: {', '.join(OUTPUTS)}, figures ({len(table)} rollouts, {ok:.1f} % success)"
-    )
+    from pinarm.sweep.summary import format_text
+
+    print(f"wrote {out}/: {', '.join(OUTPUTS)}, figures ({len(table)} rollouts)")
+    print(format_text([result.summary(job.label) for job, result in results]))
     for job, result in results:
         if job.found is not None:
             gains = ", ".join(

@@ -1,12 +1,15 @@
 r"""The metrics of a batch of rollouts, vectorised over the batch, equal to :mod:`pinarm.metrics`'.
 
 Every per-joint metric is a column ``name[j]`` (joint j from 0) and an aggregate column ``name``,
-the largest over the joints (for ``settling_time``: NaN if a joint never settles; joints without a
-step are left out). A failed rollout (its state blew up) has NaN metrics and ``success`` false.
+the largest over the joints (for ``settling_time``: +inf if a joint never settles, for
+``overshoot``: NaN if a joint never rose to its target; joints without a step are left out). A failed rollout (its state blew up) has NaN metrics and ``success`` false.
 
 - ``settling_time`` [s], ``overshoot`` [%]: of a step reference, exactly as
   :func:`pinarm.metrics.step_info` defines them (2 % band by default), from the rollout's initial
-  angles to the step's target, with times measured from the step's ``t0``;
+  angles to the step's target, with times measured from the step's ``t0``; except that a joint
+  that never settles within the run has settling time +inf (step_info: NaN), and its overshoot
+  is NaN (undefined) if it never went beyond the target either: it never rose to it
+  (:func:`never_settled`);
 - ``tracking_rms``, ``max_error`` [rad]: :func:`pinarm.metrics.rms_error`,
   :func:`~pinarm.metrics.max_error` of e = q ⊖ q_d;
 - ``peak_torque``, ``rms_torque`` [N·m]: :func:`pinarm.metrics.peak_torque`,
@@ -97,6 +100,16 @@ def step_response(
     return np.where(moving, settling, np.nan), np.where(moving, overshoot, np.nan)
 
 
+def never_settled(settling: np.ndarray, overshoot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The table's values of :func:`step_response`'s (B, nv) results: a joint with a step that
+    never settles within the run has settling time +inf (its true value is beyond the run, not
+    missing), and one that never settles and never went beyond its target (overshoot 0) never
+    rose to it: its overshoot is undefined, NaN. A joint without a step stays NaN in both."""
+    inf = np.isnan(settling) & ~np.isnan(overshoot)
+    rose = ~(inf & (overshoot == 0.0))
+    return np.where(inf, np.inf, settling), np.where(rose, overshoot, np.nan)
+
+
 def _columns(t: np.ndarray, x: np.ndarray) -> np.ndarray:
     """(B, N, nv) → (N, B·nv): the single-run metrics reduce every column at once."""
     b, n, nv = x.shape
@@ -163,7 +176,7 @@ def batch_metrics(
             keep = t >= t0 - 0.5 * dt
             y = np.where(clean, angles[:, keep], 0.0)
             settling, overshoot = step_response(t[keep] - t0, y, y0, y_final, band)
-            per_joint["settling_time"], per_joint["overshoot"] = settling, overshoot
+            per_joint["settling_time"], per_joint["overshoot"] = never_settled(settling, overshoot)
     moving = np.ones((b, nv), dtype=bool) if y0 is None or y_final is None else y_final != y0
     out: dict[str, np.ndarray] = {}
     for name in names:

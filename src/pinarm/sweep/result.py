@@ -14,6 +14,7 @@ from pinarm.simulation import SimulationResult, simulate
 from pinarm.sweep.case import Case, Trajectory
 from pinarm.sweep.gains import with_gains
 from pinarm.sweep.pareto import pareto_mask
+from pinarm.sweep.summary import GroupSummary, summarize
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -65,10 +66,30 @@ class SweepResult:
 
     def __repr__(self) -> str:
         return (
-            f"SweepResult({len(self)} rollouts, {len(self.params)} parameters, "
-            f"success {self.success_rate:.1%}, {self.elapsed:.1f} s"
-            f"{'' if self.complete else ', incomplete'})"
+            f"SweepResult({self.summary().line()}; {len(self.params)} parameters, "
+            f"{self.elapsed:.1f} s{'' if self.complete else ', incomplete'})"
         )
+
+    @property
+    def horizon(self) -> float | None:
+        """The time from the step to the end of each rollout [s]: the longest settling time a
+        rollout can show (``None`` without a step reference, or once read from files)."""
+        from pinarm.references.step import Step
+
+        if self.case is None or not isinstance(self.case.reference, Step):
+            return None
+        return float(self.case.duration - self.case.reference.t0)
+
+    def summary(self, label: str | None = None) -> GroupSummary:
+        """Counted: rollouts, how many finished, how many settled, and each metric's median and
+        95th percentile counting the rest (never settled = +inf; see :mod:`pinarm.sweep.summary`).
+        ``str(result.summary())``-like text: :func:`pinarm.sweep.summary.format_text`.
+
+        Args:
+            label: the controller's name in the summary (default the case's controller's).
+        """
+        name = label if label is not None else (self.case.controller.name if self.case else "")
+        return summarize(self.columns, group=name, horizon=self.horizon)
 
     @property
     def table(self) -> pd.DataFrame:
@@ -80,7 +101,8 @@ class SweepResult:
 
     @property
     def success_rate(self) -> float:
-        """The share of rollouts that reached the end [-]."""
+        """The share of rollouts that reached the end (finished) [-]; not that they settled:
+        :meth:`summary` counts those."""
         ok = np.asarray(self.columns.get("success", []), dtype=bool)
         return float(ok.mean()) if ok.size else float("nan")
 

@@ -85,13 +85,13 @@ def build(runs: Sequence[Run], *, fps: float, speed: float, title: str) -> Recor
         offset = np.array([spacing * (i - (len(runs) - 1) / 2), 0.0, 0.0])
         cloud.append(pts + offset)
         node = root[f"run{i}"]
-        node.set_transform(_translation(offset))
+        node.set_transform(translation(offset))
         color = run.tint if run.tint is not None else PATH_COLOR
         scene = ArmScene(run.arm, node, tint=run.tint)
         _animate_arm(scene, frames, root, node, animation)
-        _line(node["ee_path"], ee, color)
+        line(node["ee_path"], ee, color)
         if ref is not None:
-            _line(node["reference/path"], ref, REFERENCE_COLOR, opacity=0.7)
+            line(node["reference/path"], ref, REFERENCE_COLOR, opacity=0.7)
             radius = 0.03 * max(float(np.ptp(pts, axis=0).max()), 0.5)
             node["reference/marker"].set_object(
                 mg.Sphere(radius),
@@ -101,31 +101,13 @@ def build(runs: Sequence[Run], *, fps: float, speed: float, title: str) -> Recor
             )
             for k, p in enumerate(ref):
                 with animation.at_frame(root, k) as frame:
-                    frame[_relative(node["reference/marker"], root)].set_transform(_translation(p))
-            node["reference/marker"].set_transform(_translation(ref[0]))
+                    frame[_relative(node["reference/marker"], root)].set_transform(translation(p))
+            node["reference/marker"].set_transform(translation(ref[0]))
         own = () if run.tint is not None else _own_colors(scene)
         legend.append(LegendEntry(run.label, color, scene.skipped, own_colors=own))
     panel = _panel(runs)
-    points = np.vstack(cloud)
-    framing = frame_points(points, aspect=VIEW_ASPECT if panel else 16 / 9)
-    shift = _translation(-framing.center)
-    root.set_transform(shift)
-    floor = None if framing.planar else float(np.linalg.norm(framing.eye))
-    scale = np.diag([*[grid_cell(points, floor) / MESHCAT_GRID_CELL] * 3, 1.0])
-    grid = root["/Grid"]
-    if framing.planar:
-        behind = _translation([0.0, 0.3 * spacing if len(runs) > 1 else 0.3, 0.0])
-        grid.set_transform(shift @ behind @ _rotation_x(np.pi / 2) @ scale)
-    else:
-        grid.set_transform(shift @ scale)
-    root["/Axes"].set_transform(shift)
-    if len(runs) > 1:
-        root["/Axes"].set_property("visible", False)  # the world origin is no run's base
-    camera = root["/Cameras/default/rotated/<object>"]
-    camera.set_property("fov", FIELD_OF_VIEW_DEG)
-    camera.set_property("position", framing.camera_position())
-    root["/Background"].set_property("top_color", BACKGROUND[0])
-    root["/Background"].set_property("bottom_color", BACKGROUND[1])
+    behind = 0.3 * spacing if len(runs) > 1 else 0.3
+    stage(root, np.vstack(cloud), panel=panel is not None, behind=behind, axes=len(runs) == 1)
     root.window.send(SetAnimation(animation, play=False, repetitions=1))
     return Recording(
         commands=tuple(recorder.commands()),
@@ -139,6 +121,39 @@ def build(runs: Sequence[Run], *, fps: float, speed: float, title: str) -> Recor
         reference_color=REFERENCE_COLOR if any(r.q_ref is not None for r in runs) else None,
         panel=panel,
     )
+
+
+def stage(
+    root: meshcat.Visualizer, points: np.ndarray, *, panel: bool, behind: float, axes: bool
+) -> None:
+    """Camera, floor grid, axes and background for a scene that must keep ``points`` in view
+    (world, [m]): the scene is shifted to the framed box's center (see :mod:`.camera`).
+
+    Args:
+        root: the scene's root.
+        points: every point to keep in view, shape (M, 3) [m].
+        panel: whether the plot panel takes the right third of the window.
+        behind: how far behind the arms a planar scene's upright grid stands [m].
+        axes: whether to show the world axes (hidden when they are no arm's base).
+    """
+    framing = frame_points(points, aspect=VIEW_ASPECT if panel else 16 / 9)
+    shift = translation(-framing.center)
+    root.set_transform(shift)
+    floor = None if framing.planar else float(np.linalg.norm(framing.eye))
+    scale = np.diag([*[grid_cell(points, floor) / MESHCAT_GRID_CELL] * 3, 1.0])
+    grid = root["/Grid"]
+    if framing.planar:
+        grid.set_transform(shift @ translation([0.0, behind, 0.0]) @ _rotation_x(np.pi / 2) @ scale)
+    else:
+        grid.set_transform(shift @ scale)
+    root["/Axes"].set_transform(shift)
+    if not axes:
+        root["/Axes"].set_property("visible", False)
+    camera = root["/Cameras/default/rotated/<object>"]
+    camera.set_property("fov", FIELD_OF_VIEW_DEG)
+    camera.set_property("position", framing.camera_position())
+    root["/Background"].set_property("top_color", BACKGROUND[0])
+    root["/Background"].set_property("bottom_color", BACKGROUND[1])
 
 
 def _panel(runs: Sequence[Run]) -> dict[str, Any] | None:
@@ -203,7 +218,7 @@ def _relative(vis: meshcat.Visualizer, root: meshcat.Visualizer) -> str:
     return "/".join(entries)
 
 
-def _line(
+def line(
     vis: meshcat.Visualizer, points: np.ndarray, rgb: Sequence[float], opacity: float = 1.0
 ) -> None:
     geometry = mg.PointsGeometry(np.asarray(points, dtype=np.float32).T)
@@ -213,7 +228,7 @@ def _line(
     vis.set_object(mg.Line(geometry, material))
 
 
-def _translation(p: Sequence[float] | np.ndarray) -> np.ndarray:
+def translation(p: Sequence[float] | np.ndarray) -> np.ndarray:
     T = np.eye(4)
     T[:3, 3] = np.asarray(p, dtype=float)
     return T

@@ -218,6 +218,12 @@ body.no-panel #pinarm-panel { display: none; }
 .pinarm-plot-title { font-size: 11px; color: #444; }
 .pinarm-key { font-size: 11px; color: #444; display: flex; flex-wrap: wrap; gap: 2px 10px; }
 .pinarm-key canvas { vertical-align: middle; margin-right: 3px; }
+#pinarm-rollouts { flex: 0 1 auto; max-height: 34%; overflow: auto; font-size: 11px; margin-top: 4px; }
+#pinarm-rollouts table { border-collapse: collapse; width: 100%; }
+#pinarm-rollouts th { position: sticky; top: 0; background: #f2f2f2; text-align: left; }
+#pinarm-rollouts td, #pinarm-rollouts th { padding: 1px 4px; border-bottom: 1px solid #eee; white-space: nowrap; }
+#pinarm-rollouts tr[data-ghost] { cursor: pointer; }
+#pinarm-rollouts tr.on { background: #ffe9a8; }
 #pinarm-controls { grid-column: 1; grid-row: 2; display: flex; flex-wrap: wrap; align-items: center;
   gap: 4px 10px; padding: 4px 8px; background: #f2f2f2; border-top: 1px solid #ddd; }
 #pinarm-controls label { white-space: nowrap; }

@@ -13,6 +13,10 @@ them, except that every typed array and every animation track is a reference int
   shows the whole mesh on a screen narrower than 65 000 px.
 - ``{"@": ["u16" | "u32" | "u8" | "i32", offset, n, type]}``: integers (indices are sent as 16 bits when
   they fit, as differences modulo 2^16 like ``q16``), restored as the original ``type``.
+- in the extra fields (the player's data), a numpy array is a ``f32`` reference and a
+  :class:`Quantised` array of shape (rows, columns) is a ``q16`` one with ``size`` = columns
+  (each column over its own range, differences taken down the rows: a batch page's poses and
+  curves, row = time);
 - an animation track's ``keys`` become ``times`` and ``values`` (Float32Array, as three.js keeps
   them anyway), which ``THREE.AnimationClip.parse`` takes as they are.
 
@@ -39,6 +43,16 @@ _FLOAT32 = 0x17
 _CODES = {name: code for code, (name, _) in _TYPES.items()} | {"Float32Array": _FLOAT32}
 
 
+class Quantised:
+    """An array (rows, columns) that the page may hold at 16 bits per value: each column over its
+    own range (error at most half its range / 65 535), differences taken down the rows."""
+
+    def __init__(self, values: np.ndarray) -> None:
+        self.values = np.asarray(values, dtype=float)
+        if self.values.ndim != 2:
+            raise ValueError(f"Quantised: expected a 2-D array, got shape {self.values.shape}")
+
+
 def deflate64(data: bytes) -> str:
     """``data`` deflated (zlib format, level 9) and base64-encoded."""
     return base64.b64encode(zlib.compress(data, 9)).decode("ascii")
@@ -60,6 +74,20 @@ class _Buffer:
         self.data += b"\0" * (-len(self.data) % 4)
         self.seen[raw] = offset
         return offset
+
+    def q16(self, values: np.ndarray) -> dict[str, Any]:
+        """``values`` (rows, columns), each column quantised to 16 bits over its own range."""
+        v = np.asarray(values, dtype=float)
+        size = v.shape[1]
+        if v.size == 0:
+            return self.f32(v)
+        lo = v.min(axis=0)
+        step = (v.max(axis=0) - lo) / 65535.0
+        step[step == 0] = 1.0
+        u = np.rint((v - lo) / step).astype(np.int64)
+        raw = _shuffle(_delta(u), 2)
+        short = [float(f"{x:.9g}") for x in lo], [float(f"{x:.9g}") for x in step]
+        return {"@": ["q16", self.add(raw), int(v.size), size, *short]}
 
     def f32(self, values: np.ndarray) -> dict[str, Any]:
         v = np.ascontiguousarray(values, dtype="<f4").reshape(-1)
@@ -90,7 +118,7 @@ def pack(commands: Sequence[Command], extra: dict[str, Any] | None = None) -> st
     buf = _Buffer()
     skeleton = [_encode(umsgpack.unpackb(c.data), buf) for c in commands]
     doc = json.dumps(
-        {"commands": skeleton, **(extra or {})}, separators=(",", ":"), allow_nan=False
+        {"commands": skeleton, **_encode(extra or {}, buf)}, separators=(",", ":"), allow_nan=False
     ).encode()
     doc += b" " * (-(len(doc) + 4) % 4)
     return deflate64(struct.pack("<I", len(doc)) + doc + bytes(buf.data))
@@ -114,6 +142,10 @@ def _encode(obj: Any, buf: _Buffer) -> Any:
         return _ext(obj, buf)
     if isinstance(obj, bytes | bytearray):
         return {"@": ["u8", buf.add(bytes(obj)), len(obj), "bytes"]}
+    if isinstance(obj, Quantised):
+        return buf.q16(obj.values)
+    if isinstance(obj, np.ndarray):
+        return buf.f32(obj)
     return obj
 
 
@@ -170,7 +202,7 @@ def unpack(payload: str) -> tuple[list[dict[str, Any]], dict[str, Any]]:
     doc = json.loads(raw[4 : 4 + n])
     binary = raw[4 + n :]
     commands = [_decode(c, binary) for c in doc.pop("commands")]
-    return commands, doc
+    return commands, _decode(doc, binary)
 
 
 def _decode(obj: Any, binary: bytes) -> Any:

@@ -105,25 +105,35 @@ def panel_data(
     return {"t0": t0, "t1": t1, "times": times, "plots": plots, "key": key}
 
 
-def _edges(n: int) -> np.ndarray | None:
-    return None if n <= 2 * BUCKETS else np.linspace(0, n, BUCKETS + 1).astype(int)
+def _edges(n: int, buckets: int = BUCKETS) -> np.ndarray | None:
+    return None if n <= 2 * buckets else np.linspace(0, n, buckets + 1).astype(int)
 
 
-def _bucket_times(t: np.ndarray) -> np.ndarray:
-    edges = _edges(t.size)
+def _bucket_times(t: np.ndarray, buckets: int = BUCKETS) -> np.ndarray:
+    edges = _edges(t.size, buckets)
     if edges is None:
         return t
     return np.column_stack([t[edges[:-1]], t[edges[1:] - 1]]).reshape(-1)
 
 
+def min_max(
+    t: np.ndarray, y: np.ndarray, buckets: int = BUCKETS
+) -> tuple[np.ndarray, np.ndarray]:
+    """A line of more than 2 · ``buckets`` samples as each bucket's minimum and maximum (in the
+    order they come), so chattering stays visible: the times (M,) and values (M, ...) along
+    axis 0 of ``y`` (N, ...)."""
+    edges = _edges(t.size, buckets)
+    if edges is None:
+        return t, y
+    lo = np.minimum.reduceat(y, edges[:-1], axis=0)
+    hi = np.maximum.reduceat(y, edges[:-1], axis=0)
+    rising = y[edges[:-1]] <= y[edges[1:] - 1]
+    pairs = np.stack([np.where(rising, lo, hi), np.where(rising, hi, lo)], axis=1)
+    return _bucket_times(t, buckets), pairs.reshape(-1, *y.shape[1:])
+
+
 def _line(t: np.ndarray, y: np.ndarray) -> list[float]:
-    edges = _edges(t.size)
-    if edges is not None:
-        lo = np.minimum.reduceat(y, edges[:-1])
-        hi = np.maximum.reduceat(y, edges[:-1])
-        rising = y[edges[:-1]] <= y[edges[1:] - 1]
-        y = np.column_stack([np.where(rising, lo, hi), np.where(rising, hi, lo)]).reshape(-1)
-    return _round(y, 5)
+    return _round(min_max(t, y)[1], 5)
 
 
 def _round(y: np.ndarray, digits: int) -> list[float]:

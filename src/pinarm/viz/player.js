@@ -45,7 +45,7 @@
       if (kind === "f32") return new Float32Array(unshuffle(off, count, 4));
       if (kind === "q16") {
         var u = new Uint16Array(unshuffle(off, count, 2)), size = ref[3], lo = ref[4], st = ref[5];
-        var out = new Float32Array(count), acc = [0, 0, 0, 0];
+        var out = new Float32Array(count), acc = new Array(size).fill(0);
         for (var i = 0; i < count; i++) {
           var c = i % size;
           acc[c] = (acc[c] + u[i]) & 0xffff;
@@ -74,6 +74,7 @@
       return x;
     }
     doc.commands = doc.commands.map(resolve);
+    if (doc.player) doc.player = resolve(doc.player);
     return doc;
   }
 
@@ -150,6 +151,15 @@
       return o && o.geometry ? o : null;
     }).filter(Boolean);
     var panel = cfg.panel ? makePanel(cfg.panel, function (t) { seekSim(t); }, function () { pause(); }) : null;
+    var ghosts = cfg.ghosts ? makeGhosts(viewer, cfg.ghosts) : null;
+    var list = ghosts && cfg.table ? makeList(cfg.table, function (g) { highlight(g); }) : null;
+    function highlight(g) {
+      g = Math.max(0, Math.min(ghosts.count - 1, Math.floor(Number(g))));
+      ghosts.highlight(g);
+      if (panel) panel.highlight(g, cfg.ghosts.list[g].group);
+      if (list) list.mark(g);
+      viewer.set_dirty();
+    }
     ui.slider.max = String(duration);
     ui.slider.step = String(1 / fps);
 
@@ -157,6 +167,7 @@
       st.tau = Math.max(0, Math.min(duration, tau));
       viewer.animator.seek(st.tau);
       var k = Math.round(st.tau * fps);
+      if (ghosts) ghosts.show(Math.min(k, c.frames - 1));
       paths.forEach(function (o) { o.geometry.setDrawRange(0, st.whole ? Infinity : k + 1); });
       var t = t0 + speed * st.tau;
       ui.clock.textContent = "t = " + t.toFixed(2) + " s";
@@ -205,6 +216,7 @@
       else if (e.key === "ArrowLeft") { pause(); show(st.tau - 1 / fps); }
     });
     window.addEventListener("resize", function () { if (panel) panel.draw(); });
+    if (ghosts) highlight(cfg.ghosts.highlight || 0);
     show(0);
     requestAnimationFrame(tick);
 
@@ -222,6 +234,12 @@
     api.setRate = function (r) { setRate(r); ui.rate.value = String(r); };
     api.setLoop = function (on) { st.loop = !!on; ui.loop.checked = st.loop; };
     api.setWholePath = function (on) { st.whole = !!on; ui.whole.checked = st.whole; show(st.tau); };
+    if (ghosts) {
+      api.ghosts = ghosts.count;
+      api.highlight = function (g) { highlight(g); return nextFrame(); };
+      api.highlighted = function () { return ghosts.current; };
+      api.rollout = function (g) { return cfg.ghosts.list[g].rollout; };
+    }
     api.layout = function (o) {
       var shown = { controls: "pinarm-controls", panel: "pinarm-panel", legend: "pinarm-legend" };
       Object.keys(o || {}).forEach(function (k) {
@@ -235,6 +253,68 @@
       return nextFrame();
     };
     return { play: play, autoplay: cfg.autoplay !== false };
+  }
+
+  // ---- a batch page's ghosts: one table of poses moves every one (batch.py) ----
+  function makeGhosts(viewer, g) {
+    var width = g.nodes.length * 7, poses = g.poses;
+    var objects = g.nodes.map(function (p) { return viewer.scene_tree.find(p).object; });
+    var roots = g.roots.map(function (p) { return viewer.scene_tree.find(p).object; });
+    var only = g.only.map(function (list) {
+      return list.map(function (p) { return viewer.scene_tree.find(p).object; });
+    });
+    var me = { count: roots.length, current: -1 };
+    me.show = function (k) {
+      var base = k * width;
+      for (var n = 0; n < objects.length; n++) {
+        var o = objects[n], i = base + 7 * n;
+        o.position.set(poses[i], poses[i + 1], poses[i + 2]);
+        o.quaternion.set(poses[i + 3], poses[i + 4], poses[i + 5], poses[i + 6]);
+      }
+    };
+    me.highlight = function (h) {
+      me.current = h;
+      roots.forEach(function (root, r) {
+        var on = r === h;
+        root.traverse(function (o) {
+          if (!o.material) return;
+          [].concat(o.material).forEach(function (m) {
+            if (m.userData.pinarmOpacity === undefined) m.userData.pinarmOpacity = m.opacity;
+            m.transparent = !on || m.userData.pinarmOpacity < 1;
+            m.opacity = on ? m.userData.pinarmOpacity : g.opacity * m.userData.pinarmOpacity;
+            m.depthWrite = on;
+            m.needsUpdate = true;
+          });
+          o.renderOrder = on ? 1 : 0;
+        });
+        only[r].forEach(function (o) { if (o) o.visible = on; });
+      });
+    };
+    return me;
+  }
+  function makeList(table, pick) {
+    var host = document.getElementById("pinarm-panel");
+    var box = document.createElement("div");
+    box.id = "pinarm-rollouts";
+    var t = document.createElement("table"), head = document.createElement("tr");
+    table.columns.forEach(function (c) {
+      var th = document.createElement("th"); th.textContent = c; head.appendChild(th);
+    });
+    t.appendChild(head);
+    var trs = table.rows.map(function (row, g) {
+      var tr = document.createElement("tr");
+      tr.setAttribute("data-ghost", String(g));
+      row.forEach(function (v) { var td = document.createElement("td"); td.textContent = v; tr.appendChild(td); });
+      tr.addEventListener("click", function () { pick(g); });
+      t.appendChild(tr);
+      return tr;
+    });
+    box.appendChild(t);
+    host.appendChild(box);
+    return { mark: function (g) {
+      trs.forEach(function (tr, i) { tr.classList.toggle("on", i === g); });
+      if (trs[g] && trs[g].scrollIntoView) trs[g].scrollIntoView({ block: "nearest" });
+    } };
   }
 
   // ---- the plot panel: one canvas per signal, a cursor at the animation's time ----
@@ -251,9 +331,10 @@
       box.appendChild(canvas);
       host.appendChild(box);
       var lo = Infinity, hi = -Infinity;
-      spec.lines.forEach(function (l) {
-        l.y.forEach(function (v) { if (v < lo) lo = v; if (v > hi) hi = v; });
-      });
+      function span(y) { for (var i = 0; i < y.length; i++) { if (y[i] < lo) lo = y[i]; if (y[i] > hi) hi = y[i]; } }
+      spec.lines.forEach(function (l) { span(l.y); });
+      (spec.bands || []).forEach(function (b) { span(b.lo); span(b.hi); });
+      if (spec.curves) span(spec.curves);
       if (!(hi > lo)) { lo -= 1; hi += 1; }
       var pad = 0.06 * (hi - lo);
       var plot = { spec: spec, canvas: canvas, lo: lo - pad, hi: hi + pad };
@@ -286,7 +367,35 @@
       });
       host.insertBefore(key, host.firstChild);
     }
-    var now = data.t0;
+    var now = data.t0, lit = 0, litGroup = 0;
+    function drawBands(g, plot, X, Y) {
+      var t = data.times[0];
+      (plot.spec.bands || []).forEach(function (b) {
+        if (b.group !== litGroup) return;
+        g.fillStyle = b.color; g.globalAlpha = 0.18;
+        g.beginPath();
+        for (var i = 0; i < t.length; i++) g.lineTo(X(t[i]), Y(b.hi[i]));
+        for (var k = t.length - 1; k >= 0; k--) g.lineTo(X(t[k]), Y(b.lo[k]));
+        g.closePath(); g.fill();
+        g.globalAlpha = 0.7; g.strokeStyle = b.color; g.lineWidth = 1; g.setLineDash([3, 3]);
+        g.beginPath();
+        for (var m = 0; m < t.length; m++) { if (m === 0) g.moveTo(X(t[m]), Y(b.mid[m])); else g.lineTo(X(t[m]), Y(b.mid[m])); }
+        g.stroke();
+        g.globalAlpha = 1; g.setLineDash([]);
+      });
+      if (!plot.spec.curves) return;
+      var nv = plot.spec.nv, width = data.ghosts * nv, y = plot.spec.curves, tc = data.times[1];
+      var until = data.until ? data.until[lit] : Infinity;
+      for (var j = 0; j < nv; j++) {
+        g.strokeStyle = data.key[j] ? data.key[j].color : "#222"; g.lineWidth = 1.6;
+        g.beginPath();
+        for (var i2 = 0; i2 < tc.length && tc[i2] <= until + 1e-9; i2++) {
+          var v = y[i2 * width + lit * nv + j];
+          if (i2 === 0) g.moveTo(X(tc[i2]), Y(v)); else g.lineTo(X(tc[i2]), Y(v));
+        }
+        g.stroke();
+      }
+    }
     function drawOne(plot) {
       var cv = plot.canvas, dpr = window.devicePixelRatio || 1;
       var w = cv.clientWidth, h = cv.clientHeight;
@@ -319,6 +428,7 @@
       }
       g.save();
       g.beginPath(); g.rect(m.l, m.t, w - m.l - m.r, h - m.t - m.b); g.clip();
+      drawBands(g, plot, X, Y);
       plot.spec.lines.forEach(function (l) {
         var t = data.times[l.run];
         g.strokeStyle = l.color; g.lineWidth = 1.3; g.setLineDash(l.dash || []);
@@ -335,7 +445,10 @@
     }
     function draw() { plots.forEach(drawOne); }
     draw();
-    return { cursor: function (t) { now = t; draw(); }, draw: draw };
+    return {
+      cursor: function (t) { now = t; draw(); }, draw: draw,
+      highlight: function (g, group) { lit = g; litGroup = group; draw(); }
+    };
   }
   function ticks(lo, hi, n) {
     var span = hi - lo;

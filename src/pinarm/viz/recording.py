@@ -26,6 +26,9 @@ class Recording:
         legend: one entry per arm.
         reference_color: the color of the reference marker and path, or ``None`` without one.
         panel: the plot panel's data (see :mod:`pinarm.viz.panel`), or ``None`` for no panel.
+        player: more of the page's player data: a batch page's ghosts, rollout list and the
+            lines drawn up to now (``"paths"``, replacing one per legend entry); see
+            :mod:`pinarm.viz.batch`.
     """
 
     commands: tuple[Command, ...]
@@ -38,6 +41,7 @@ class Recording:
     legend: tuple[LegendEntry, ...]
     reference_color: tuple[float, float, float] | None = None
     panel: dict[str, Any] | None = field(default=None, repr=False, compare=False)
+    player: dict[str, Any] | None = field(default=None, repr=False, compare=False)
 
     @property
     def duration(self) -> float:
@@ -63,6 +67,7 @@ class Recording:
                     ["meshcat", f"run{i}", "ee_path", "<object>"] for i in range(len(self.legend))
                 ],
                 "panel": self.panel,
+                **(self.player or {}),
             },
         )
 
