@@ -20,7 +20,7 @@ from pinarm.controllers.base import Controller
 from pinarm.errors import ConfigurationError
 from pinarm.references.base import Reference
 from pinarm.references.step import Step
-from pinarm.simulation import simulate_batch
+from pinarm.simulation import BatchResult, simulate_batch
 from pinarm.sweep.metrics import batch_metrics
 from pinarm.sweep.space import PLANT_PARAMETERS, STATE_PARAMETERS, split_name
 
@@ -134,19 +134,11 @@ class ChunkOutput:
     trajectories: tuple[Trajectory, ...]
 
 
-def run_chunk(
-    case: Case,
-    indices: np.ndarray,
-    columns: Mapping[str, np.ndarray],
-    keep: tuple[int, ...] = (),
-) -> ChunkOutput:
-    """Run the rollouts ``indices`` (rows ``columns``) as one batch and reduce them to metrics.
+def simulate_rows(case: Case, columns: Mapping[str, np.ndarray]) -> tuple[BatchResult, np.ndarray]:
+    """The rollouts of these rows of the parameter table as one batch, every trajectory kept.
 
-    Args:
-        case: the shared setting.
-        indices: the rollouts' global indices, shape (b,).
-        columns: their parameter values, by name, each shape (b,).
-        keep: global indices whose trajectories to send back.
+    Returns:
+        The :class:`~pinarm.simulation.BatchResult` and the rollouts' initial angles (b, nv).
     """
     arm = case.arm
     angles0 = case.per_joint(columns, "q0", case.q0)
@@ -163,11 +155,29 @@ def run_chunk(
         torque_limit=case.torque_limit, plants=case.plants_of(columns),
         gains=gains or None, keep="all", num_threads=case.num_threads,
     )  # fmt: skip
+    return result, angles0
+
+
+def run_chunk(
+    case: Case,
+    indices: np.ndarray,
+    columns: Mapping[str, np.ndarray],
+    keep: tuple[int, ...] = (),
+) -> ChunkOutput:
+    """Run the rollouts ``indices`` (rows ``columns``) as one batch and reduce them to metrics.
+
+    Args:
+        case: the shared setting.
+        indices: the rollouts' global indices, shape (b,).
+        columns: their parameter values, by name, each shape (b,).
+        keep: global indices whose trajectories to send back.
+    """
+    result, angles0 = simulate_rows(case, columns)
     step = case.reference if isinstance(case.reference, Step) else None
     metrics = batch_metrics(
         case.metrics, result.t, result.e, result.tau, result.success, dt=case.dt,
         angles=None if step is None else result.q_ref + result.e,
-        y0=angles0, y_final=None if step is None else np.tile(step.target, (len(q0), 1)),
+        y0=angles0, y_final=None if step is None else np.tile(step.target, (len(angles0), 1)),
         t0=0.0 if step is None else step.t0,
     )  # fmt: skip
     wanted = set(keep)

@@ -143,6 +143,34 @@ class SweepResult:
             control_dt=c.control_dt, torque_limit=c.torque_limit,
         )  # fmt: skip
 
+    def record(
+        self,
+        rollouts: Sequence[int] | None = None,
+        *,
+        n: int = 3,
+        metric: str | None = None,
+        fps: float = 30.0,
+        speed: float = 1.0,
+        title: str | None = None,
+    ) -> Any:
+        """Rerun rollouts as one batch and draw them in one page (:func:`pinarm.viz.record_batch`'s
+        ghosts, envelopes and list, with each rollout's parameters and metrics).
+
+        Args:
+            rollouts: the rollout indices to draw; default ``n`` picked by rank of ``metric``:
+                the best, the median and the worst first (:func:`pinarm.sweep.record.notable`).
+            n: how many to pick without ``rollouts``.
+            metric: the metric that ranks them (default the headline one: settling time, else
+                tracking RMS, else peak torque).
+            fps, speed, title: as for :func:`pinarm.viz.record_batch`.
+
+        Returns:
+            The :class:`pinarm.viz.Recording`; ``.save("rollouts.html")`` writes the page.
+        """
+        from pinarm.sweep.record import record
+
+        return record(self, rollouts, n=n, metric=metric, fps=fps, speed=speed, title=title)
+
     def save(self, folder: str | Path) -> dict[str, Path]:
         """Write ``results.parquet`` and ``results.csv`` (and ``trajectories.npz`` if any kept).
 
