@@ -59,7 +59,27 @@ def add(sub: Any) -> None:
         help="OpenMP threads per batch (default Pinocchio's; 1 is steadier on a busy machine)",
     )
     p.add_argument("--no-animations", action="store_true", help="no animations in sweep.html")
+    p.add_argument(
+        "--record",
+        metavar="N",
+        type=_count,
+        default=3,
+        help="rollouts of each controller embedded in sweep.html as one playable view, picked "
+        "by rank of the headline metric: the best, the median and the worst first (default 3; "
+        "0 embeds none); a gain search adds its Pareto front",
+    )
     p.set_defaults(run=run)
+
+
+def _count(text: str) -> int:
+    """``--record``'s N: a whole number ≥ 0."""
+    try:
+        n = int(text)
+    except ValueError:
+        n = -1
+    if n < 0:
+        raise argparse.ArgumentTypeError(f"expected a whole number of rollouts >= 0, got {text!r}")
+    return n
 
 
 class ProgressBar:
@@ -130,7 +150,7 @@ def run(args: argparse.Namespace) -> int:
         results,
         out,
         path,
-        animations=not args.no_animations and not interrupted,
+        record=0 if args.no_animations or interrupted else args.record,
         fps=float(config["output"].get("fps", 30.0)),
         config=config,
     )
@@ -158,14 +178,24 @@ def write_results(
     out: Path,
     config_path: Path,
     *,
-    animations: bool,
+    record: int,
     fps: float,
     config: dict[str, Any],
 ) -> Any:
-    """Write every file of the sweep into ``out``; returns the combined table."""
+    """Write every file of the sweep into ``out``; returns the combined table.
+
+    Args:
+        results: (job, :class:`~pinarm.sweep.SweepResult`) per controller.
+        out: the output folder.
+        config_path: the config file (copied as ``config.toml``).
+        record: rollouts of each controller embedded in ``sweep.html`` (0: none).
+        fps: the embedded view's display rate [frames/s].
+        config: the checked config.
+    """
     import pandas as pd
 
     from pinarm.sweep import page
+    from pinarm.sweep.record import primary_metric
     from pinarm.sweep.result import require
 
     require("pyarrow")
@@ -180,9 +210,16 @@ def write_results(
     if config_path.resolve() != (out / "config.toml").resolve():
         shutil.copyfile(config_path, out / "config.toml")
     params = list(dict.fromkeys(p for _, r in results for p in r.params))
-    figures = page.write_figures(table.reset_index(), params, out)
-    primary = page.primary_metric(list(table.columns))
-    movies = _animations(results, primary, fps) if animations else []
+    summaries = [result.summary(job.label) for job, result in results]
+    page.write_figures(table.reset_index(), params, out, summaries)
+    primary = primary_metric(list(table.columns))
+    parts = [(job.label, job.kind, result) for job, result in results]
+    searched = [job.found is not None for job, _ in results]
+    fronts = [
+        *page.pareto_fronts(parts, "settling_time", "peak_torque", searched),
+        *page.pareto_fronts(parts, "settling_time", "chattering", searched),
+    ]
+    view, embedded = _view(results, primary, record, fps, fronts) if record else (None, [])
     lines = [
         f"Written by pinarm sweep from {config_path.name}: {len(table)} rollouts of "
         f"{', '.join(job.label for job, _ in results)}; {sum(r.elapsed for _, r in results):.1f} s.",
@@ -190,40 +227,39 @@ def write_results(
         f"the headline metric is {primary}.",
         *[f"{job.label}: {job.describe(result)}" for job, result in results],
     ]
-    text = page.page("pinarm sweep", lines, table, figures, movies, config_path.read_text("utf-8"))
+    data = page.explorer_data(parts, embedded, fronts)
+    text = page.page("pinarm sweep", lines, summaries, data, view, config_path.read_text("utf-8"))
     (out / "sweep.html").write_text(text, encoding="utf-8")
     return table
 
 
-def _animations(results: list[tuple[Any, Any]], metric: str, fps: float) -> list[tuple[str, str]]:
-    """The best and worst rollout of each job by ``metric`` (or the first headline metric with a
-    finite value), side by side, as viz pages."""
-    import pinarm.viz
-    from pinarm.sweep import page
+MAX_FRONT = 8
+"""The most Pareto-front rollouts of a gain search embedded in sweep.html."""
 
-    movies = []
-    for job, result in results:
-        finite = [
-            m for m in (metric, *page.PRIMARY)
-            if np.isfinite(np.asarray(result.columns.get(m, []), dtype=float)).any()
-        ]  # fmt: skip
-        if not finite or result.case is None:
+
+def _view(
+    results: list[tuple[Any, Any]], metric: str, n: int, fps: float, fronts: list[dict[str, Any]]
+) -> tuple[Any, list[tuple[int, int]]]:
+    """The embedded view: ``n`` rollouts of each controller by rank of ``metric`` (best, median,
+    worst first) and up to :data:`MAX_FRONT` of a search's Pareto front, rerun as one batch
+    each and drawn as one :func:`pinarm.viz.batch.record_groups` page."""
+    from pinarm.sweep import page
+    from pinarm.sweep.record import group_of, notable
+    from pinarm.viz.batch import record_groups
+
+    groups, embedded = [], []
+    for gi, (job, result) in enumerate(results):
+        if result.case is None or len(result) == 0:
             continue
-        chosen = finite[0]
-        values = np.asarray(result.columns[chosen], dtype=float)
-        best = result.best(chosen)
-        index = np.asarray(result.columns["index"])
-        failed = ~np.asarray(result.columns["success"], dtype=bool)
-        # the worst: a rollout that blew up, else one that never met the metric, else the largest
-        bad = failed if failed.any() else ~np.isfinite(values)
-        worst = int(index[np.flatnonzero(bad)[0]] if bad.any() else index[np.nanargmax(values)])
-        runs = []
-        for name, i in (("best", best), ("worst", worst)):
-            run = result.rerun(i)
-            row = result.row(i)
-            plant = result.case.plants_of({k: np.array([row[k]]) for k in result.params})
-            arm = result.case.arm if plant is None else plant[0]
-            runs.append((arm, run, f"{job.label} {name}: rollout {i}, {chosen} {row[chosen]:.3g}"))
-        rec = pinarm.viz.record_comparison(runs, fps=fps)
-        movies.append((f"{job.label}: best and worst rollout by {chosen}", rec.html()))
-    return movies
+        chosen = notable(result, metric if metric in result.columns else None, n)
+        for f in fronts:
+            if f["group"] == gi:
+                chosen += f["rollouts"][:MAX_FRONT]
+        chosen = list(dict.fromkeys(chosen))
+        groups.append(group_of(result, chosen, job.label, page.rgb(job.kind)))
+        embedded += [(gi, i) for i in chosen]
+    if not groups:
+        return None, []
+    arm = results[0][1].case.arm
+    title = f"pinarm sweep: {arm.name}, {len(embedded)} embedded rollouts"
+    return record_groups(arm, groups, fps=fps, title=title), embedded

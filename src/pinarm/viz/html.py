@@ -102,6 +102,7 @@ def page(
     legend: Sequence[LegendEntry] = (),
     reference: Sequence[float] | None = None,
     player: dict[str, Any] | None = None,
+    nonce: str | None = None,
 ) -> str:
     """The page that plays ``commands`` in meshcat's viewer.
 
@@ -114,8 +115,10 @@ def page(
             scene paths of the lines drawn up to the current time (``"paths"``) and the plot
             panel's data (``"panel"``, see :mod:`pinarm.viz.panel`); ``None`` shows the scene
             with no controls.
+        nonce: the scripts' nonce (default a fresh random one); a page held in another page's
+            ``srcdoc`` iframe takes the outer page's, whose Content-Security-Policy it inherits.
     """
-    nonce = secrets.token_urlsafe(16)
+    nonce = nonce or secrets.token_urlsafe(16)
     script = _fill(
         _PLAYER.read_text(encoding="utf-8"),
         VIEWER=viewer_payload(),

@@ -239,6 +239,13 @@
       api.highlight = function (g) { highlight(g); return nextFrame(); };
       api.highlighted = function () { return ghosts.current; };
       api.rollout = function (g) { return cfg.ghosts.list[g].rollout; };
+      window.addEventListener("message", function (e) {  // the sweep page: play this rollout
+        var m = e.data;
+        if (e.source !== window.parent || !m || m.pinarm !== "highlight") return;
+        highlight(m.ghost);
+        show(0);
+        play();
+      });
     }
     api.layout = function (o) {
       var shown = { controls: "pinarm-controls", panel: "pinarm-panel", legend: "pinarm-legend" };

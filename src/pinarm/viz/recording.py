@@ -48,8 +48,9 @@ class Recording:
         """How long the animation plays at its speed [s]."""
         return (self.frames - 1) / self.fps
 
-    def html(self) -> str:
-        """The self-contained page: meshcat's viewer inline, the commands embedded, no URL."""
+    def html(self, nonce: str | None = None) -> str:
+        """The self-contained page: meshcat's viewer inline, the commands embedded, no URL
+        (``nonce``: its scripts' nonce, for a page inside another page; default a fresh one)."""
         return page(
             self.commands,
             title=self.title,
@@ -69,6 +70,7 @@ class Recording:
                 "panel": self.panel,
                 **(self.player or {}),
             },
+            nonce=nonce,
         )
 
     def save(self, path: str | os.PathLike[str]) -> Path:
