@@ -73,8 +73,29 @@ def add(sub: Any) -> None:
         action="store_true",
         help="overwrite --out even if it is not a pinarm page (or, for a video, not a video)",
     )
+    p.add_argument(
+        "--batch",
+        metavar="RESULT_DIR",
+        default=None,
+        help="view a saved sweep's rollouts instead: the folder pinarm sweep --out wrote; its "
+        "rollouts are rerun from its config.toml and drawn as ghosts in one page",
+    )
+    p.add_argument(
+        "--rollouts",
+        metavar="I,J,...",
+        type=_rollouts,
+        default=None,
+        help="with --batch: the rollout indices to draw (of every controller that has them); "
+        "default the best, the median and the worst of each controller",
+    )
     add_gain_flags(p)
     p.set_defaults(run=run)
+
+
+def _rollouts(text: str) -> list[int]:
+    from pinarm.cli.animate_batch import parse_rollouts
+
+    return parse_rollouts(text)
 
 
 def _record_default(name: str) -> Deferred:
@@ -180,12 +201,31 @@ def simulate_runs(args: argparse.Namespace) -> tuple[Any, list[tuple[str, Any]]]
     return arm, runs
 
 
+def _run_batch(args: argparse.Namespace) -> int:
+    """``--batch``: refuse the options that make no sense with it, then write its page."""
+    from pinarm.cli import animate_batch
+
+    if args.batch is None:
+        raise ConfigurationError("--rollouts: applies to --batch RESULT_DIR only")
+    given = set(getattr(args, "given", ()))
+    clashes = [flag for flag, on in (("--compare", args.compare is not None), ("--live", args.live),
+               ("--controller", "controller" in given)) if on]  # fmt: skip
+    if clashes or is_video(args.out):
+        what = ", ".join(clashes) or f"a video --out ({args.out.name})"
+        raise ConfigurationError(
+            f"--batch: the rollouts and their controllers come from the sweep's folder; drop {what}"
+        )
+    return animate_batch.run(args)
+
+
 def run(args: argparse.Namespace) -> int:
     """Simulate, record, write the page (and play it live with ``--live``)."""
     from pinarm import viz
     from pinarm.controllers.factory import label
 
     check_out(args.out, force=args.force)
+    if args.batch is not None or args.rollouts is not None:
+        return _run_batch(args)
     video = is_video(args.out)
     if "size" in getattr(args, "given", ()) and not video:
         raise ConfigurationError(
