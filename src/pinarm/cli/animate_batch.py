@@ -58,7 +58,9 @@ def saved_results(folder: Path) -> tuple[list[Any], list[Any]]:
     try:
         table = pandas.read_parquet(folder / "results.parquet")
     except Exception as err:  # pyarrow's errors have no common base; say which file
-        raise ConfigurationError(f"--batch: cannot read {folder / 'results.parquet'}: {err}") from err
+        raise ConfigurationError(
+            f"--batch: cannot read {folder / 'results.parquet'}: {err}"
+        ) from err
     if "controller" not in table.columns:
         raise ConfigurationError(f"--batch: {folder / 'results.parquet'} has no controller column")
     jobs, results = [], []
@@ -78,7 +80,9 @@ def saved_results(folder: Path) -> tuple[list[Any], list[Any]]:
         jobs.append(job)
         results.append(SweepResult(columns=columns, params=params, metric_names=metrics, case=case))
     if not jobs:
-        raise ConfigurationError(f"--batch: {folder / 'results.parquet'} has no rollout of the config's controllers")
+        raise ConfigurationError(
+            f"--batch: {folder / 'results.parquet'} has no rollout of the config's controllers"
+        )
     return jobs, results
 
 

@@ -131,7 +131,11 @@ def explorer_data(
         cols = r.columns
         for i in range(len(r)):
             rows.append(
-                [gi, int(cols["index"][i]), *[_cell(cols[k][i]) if k in cols else None for k in keys]]
+                [
+                    gi,
+                    int(cols["index"][i]),
+                    *[_cell(cols[k][i]) if k in cols else None for k in keys],
+                ]
             )
     groups = [{"name": name, "color": color(kind)} for name, kind, _ in parts]
     varied = [p for p in params if len({row[2 + keys.index(p)] for row in rows}) > 1]
@@ -221,7 +225,7 @@ def page(
         "(the worst joint of each rollout). A rollout that never settled counts as +inf in the "
         "settling time (shown as “&gt; T s”, T the time the run could show); overshoot is "
         "undefined for one that never rose to its target. Hover a heading for its meaning.</p>",
-        f"<table id=\"sweep-summary\"><thead><tr>{heading}</tr></thead>"
+        f'<table id="sweep-summary"><thead><tr>{heading}</tr></thead>'
         f"<tbody>{body_rows}</tbody></table>",
         "<h2>Explore</h2>",
         "<p>Drag across a histogram to keep only the rollouts in that range (the table below and "
@@ -294,23 +298,38 @@ def write_figures(
                 values = table.loc[table["controller"] == g, name].to_numpy(dtype=float)
                 ax.hist(values[np.isfinite(values)], bins=bins, alpha=0.55, color=color(g))
         left = int((~np.isfinite(table[name].to_numpy(dtype=float))).sum())
-        ax.set_xlabel(label(name) + (f"\n({left} never settled / undefined, not drawn)" if left else ""))
+        ax.set_xlabel(
+            label(name) + (f"\n({left} never settled / undefined, not drawn)" if left else "")
+        )
         ax.set_ylabel("rollouts")
         ax.ticklabel_format(axis="x", useOffset=False)
     for ax in axes[len(metrics) :]:
         ax.set_visible(False)
     _legend(fig, groups)
-    out.append(("Distributions of the metrics (finite values)", _save(fig, folder, "distributions.png")))
+    out.append(
+        ("Distributions of the metrics (finite values)", _save(fig, folder, "distributions.png"))
+    )
     if summaries:
         fig, (ax,) = _figure(1)
         x = np.arange(len(summaries))
         ax.bar(x - 0.2, [s.finished for s in summaries], 0.4, color="#999", label="finished")
         settled = [s.settled or 0 for s in summaries]
-        ax.bar(x + 0.2, settled, 0.4, color=[color(g) for g in groups][: len(summaries)], label="settled")
+        ax.bar(
+            x + 0.2,
+            settled,
+            0.4,
+            color=[color(g) for g in groups][: len(summaries)],
+            label="settled",
+        )
         ax.set_xticks(x, [s.group for s in summaries])
         ax.set_ylabel("rollouts")
         ax.legend(fontsize="small")
-        out.append(("Rollouts that finished, and that settled within the band", _save(fig, folder, "success.png")))
+        out.append(
+            (
+                "Rollouts that finished, and that settled within the band",
+                _save(fig, folder, "success.png"),
+            )
+        )
     shown = [p for p in params if p in table.columns and table[p].nunique() > 1][:4]
     if shown:
         fig, axes = _figure(len(shown))

@@ -2,7 +2,7 @@
 
 :func:`notable` picks rollouts by rank of a metric (best, median, worst first); :func:`group_of`
 reruns them as one :func:`pinarm.simulate_batch` of the sweep's own case (the same numbers as the
-sweep's rows) and makes them a :class:`pinarm.viz.batch.Group`: ghosts, envelopes and a list
+sweep's rows) and makes them a :class:`pinarm.viz.group.Group`: ghosts, envelopes and a list
 showing each rollout's parameters and metrics.
 """
 
@@ -20,7 +20,7 @@ from pinarm.sweep.summary import label
 
 if TYPE_CHECKING:
     from pinarm.sweep.result import SweepResult
-    from pinarm.viz.batch import Group
+    from pinarm.viz.group import Group
 
 PRIMARY = ("settling_time", "tracking_rms", "peak_torque")
 """The headline metric of a sweep: the first of these it has."""
@@ -69,7 +69,7 @@ def group_of(
     color: tuple[float, float, float],
 ) -> Group:
     """Rollouts ``indices`` of ``result`` rerun as one batch, as a ``record_groups`` group."""
-    from pinarm.viz.batch import Group, rollouts_of
+    from pinarm.viz.group import Group, rollouts_of
 
     if result.case is None:
         raise ConfigurationError("record: this result has no case (it was read from files)")

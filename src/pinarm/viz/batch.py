@@ -19,9 +19,7 @@ linear in rollouts × frames for the poses and in rollouts alone for the curves.
 
 from __future__ import annotations
 
-import warnings
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
 from typing import Any
 
 import meshcat
@@ -35,9 +33,10 @@ from pinarm.arm import Arm
 from pinarm.errors import ConfigurationError
 from pinarm.style import RUN_TINTS
 from pinarm.viz.build import REFERENCE_COLOR, line, stage, translation
+from pinarm.viz.envelope import batch_panel
+from pinarm.viz.group import Group, Rollout, rollout_table, rollouts_of
 from pinarm.viz.html import LegendEntry
 from pinarm.viz.packing import Quantised
-from pinarm.viz.panel import BUCKETS, JOINT_COLORS, min_max
 from pinarm.viz.recorder import Recorder
 from pinarm.viz.recording import Recording
 from pinarm.viz.sampling import check_rate, frame_times
@@ -45,84 +44,9 @@ from pinarm.viz.scene import ArmScene, hex_color
 
 GHOST_OPACITY = 0.22
 """The opacity of a ghost that is not highlighted (the highlighted one is opaque)."""
-CURVE_BUCKETS = BUCKETS // 2
-"""A rollout's curve keeps the minimum and maximum of this many buckets (400 points)."""
 STEEL = 7850.0
 """The density a payload ball is drawn with [kg/m³]: 1 kg is a ball of 3.1 cm radius."""
 PAYLOAD_COLOR = (0.35, 0.35, 0.38)
-SIGNALS = (("e", "joint error e", "position"), ("tau", "torque τ", "effort"),
-           ("s", "sliding variable s", "velocity"))  # fmt: skip
-
-
-@dataclass(frozen=True)
-class Rollout:
-    """One rollout of a batch, as the page reads it.
-
-    Attributes:
-        index: its rollout number in the batch (``BatchResult.indices``).
-        t: sample times (N,) [s].
-        q, q_ref, e, tau: joint positions, desired positions, errors, torques (N, nv); NaN
-            after ``n_valid`` samples for a rollout that failed.
-        s: the sliding variable (N, nv), or ``None``.
-        success: whether it reached the end.
-        n_valid: how many samples are valid.
-    """
-
-    index: int
-    t: np.ndarray
-    q: np.ndarray
-    q_ref: np.ndarray
-    e: np.ndarray
-    tau: np.ndarray
-    s: np.ndarray | None
-    success: bool
-    n_valid: int
-
-
-def rollouts_of(result: Any) -> list[Rollout]:
-    """Every kept rollout of a :class:`~pinarm.simulation.BatchResult`: the one place that reads
-    it (``t``, ``q``, ``q_ref``, ``e``, ``tau``, ``s``, ``success``, ``indices``, ``n_valid``)."""
-    for name in ("t", "q", "q_ref", "e", "tau", "success", "indices", "n_valid"):
-        if not hasattr(result, name):
-            raise ConfigurationError(
-                f"batch_result: expected a pinarm BatchResult (pinarm.simulate_batch), got "
-                f"{type(result).__name__} without .{name}"
-            )
-    s = getattr(result, "s", None)
-    out = []
-    for k, b in enumerate(np.asarray(result.indices, dtype=int)):
-        out.append(
-            Rollout(
-                int(b), np.asarray(result.t, dtype=float), np.asarray(result.q[k], dtype=float),
-                np.asarray(result.q_ref[k], dtype=float), np.asarray(result.e[k], dtype=float),
-                np.asarray(result.tau[k], dtype=float),
-                None if s is None else np.asarray(s[k], dtype=float),
-                bool(result.success[b]), int(result.n_valid[b]),
-            )  # fmt: skip
-        )
-    return out
-
-
-@dataclass(frozen=True)
-class Group:
-    """Rollouts of one controller (or one batch), drawn in one color.
-
-    Attributes:
-        label: its name in the legend and the list.
-        color: RGB in [0, 1] of its ghosts.
-        rollouts: every rollout of the group (the envelopes are over all of them).
-        shown: which of them get a ghost (positions in ``rollouts``).
-        plants: the plant of each rollout (for its payload), or ``None``.
-        rows: what the list shows of each rollout, by column (parameters, metrics).
-    """
-
-    label: str
-    color: tuple[float, float, float]
-    rollouts: Sequence[Rollout]
-    shown: Sequence[int]
-    plants: Sequence[Arm | None] | None = None
-    rows: Sequence[Mapping[str, Any]] | None = None
-    units: Mapping[str, str] = field(default_factory=dict)
 
 
 def record_batch(
@@ -209,7 +133,9 @@ def _limit(max_rollouts: int) -> int:
 
 
 def _some(numbers: Sequence[int]) -> str:
-    return ", ".join(map(str, numbers[:8])) + (f" … and {len(numbers) - 8} more" if len(numbers) > 8 else "")
+    return ", ".join(map(str, numbers[:8])) + (
+        f" … and {len(numbers) - 8} more" if len(numbers) > 8 else ""
+    )
 
 
 def _position(numbers: Sequence[int], k: int, what: str) -> int:
@@ -309,12 +235,12 @@ def record_groups(
             "only": [[["meshcat", f"ghost{g}", p] for p in ("ee_path", "reference")]
                      for g in range(len(ghosts))],
         },
-        "table": _table(groups),
+        "table": rollout_table(groups),
     }  # fmt: skip
     return Recording(
         commands=tuple(recorder.commands()), fps=fps, speed=speed, t0=t0, t1=t1,
         frames=len(times), title=title, legend=tuple(legend), reference_color=REFERENCE_COLOR,
-        panel=_panel(arm, groups, ghosts, t0, t1), player=player,
+        panel=batch_panel(arm, groups, ghosts, t0, t1), player=player,
     )  # fmt: skip
 
 
@@ -363,7 +289,7 @@ def _payloads(plant: Arm | None) -> list[tuple[str, float]]:
 
 
 def _joint_points(arm: Arm, data: pin.Data, frames: np.ndarray) -> np.ndarray:
-    out = []
+    out: list[np.ndarray] = []
     for q in frames[:: max(1, len(frames) // 20)]:
         pin.forwardKinematics(arm.model, data, q)
         out.extend(np.array(m.translation) for m in data.oMi)
@@ -378,98 +304,3 @@ def _ghost_index(groups: Sequence[Group], highlight: tuple[int, int]) -> int:
                 return g
             g += 1
     return 0
-
-
-def _table(groups: Sequence[Group]) -> dict[str, Any]:
-    """The rollout list: its columns and, per ghost, its values as text."""
-    columns: list[str] = []
-    for group in groups:
-        for pos in group.shown:
-            for k in (group.rows or [{}] * len(group.rollouts))[pos]:
-                if k not in columns:
-                    columns.append(str(k))
-    rows = []
-    for group in groups:
-        for pos in group.shown:
-            row = (group.rows or [{}] * len(group.rollouts))[pos]
-            rows.append([group.label, str(group.rollouts[pos].index),
-                         *[_text(row.get(c)) for c in columns]])  # fmt: skip
-    return {"columns": ["group", "rollout", *columns], "rows": rows}
-
-
-def _text(value: Any) -> str:
-    if value is None:
-        return ""
-    if isinstance(value, bool | np.bool_):
-        return "yes" if value else "no"
-    if isinstance(value, float | np.floating):
-        v = float(value)
-        return "∞" if np.isinf(v) and v > 0 else ("—" if np.isnan(v) else f"{v:.4g}")
-    return str(value)
-
-
-def _unit(arm: Arm, kind: str) -> str:
-    units = {"position": arm.position_units, "effort": arm.effort_units,
-             "velocity": arm.velocity_units}[kind]  # fmt: skip
-    shown = list(dict.fromkeys(str(u) for u in units))
-    return " or ".join(shown)
-
-
-def _panel(
-    arm: Arm, groups: Sequence[Group], ghosts: Sequence[Mapping[str, Any]], t0: float, t1: float
-) -> dict[str, Any]:
-    """Per signal: each group's median and 5–95 % band per joint (over every rollout of the
-    group, each bucket's minimum and maximum), and every ghost's curve (min/max per bucket)."""
-    t = groups[0].rollouts[0].t
-    plots = []
-    env_t, curve_t = _bucket_edges_times(t), t
-    for name, title, kind in SIGNALS:
-        if any(getattr(r, name) is None for g in groups for r in g.rollouts):
-            continue
-        bands = []
-        for gi, group in enumerate(groups):
-            stack = np.stack([getattr(r, name) for r in group.rollouts])  # (K, N, nv)
-            with np.errstate(all="ignore"), warnings.catch_warnings():
-                warnings.simplefilter("ignore", RuntimeWarning)  # a bucket where all failed
-                lo_b = _bucketed(t, stack, np.minimum.reduceat, 5)
-                hi_b = _bucketed(t, stack, np.maximum.reduceat, 95)
-                mid = _bucketed(t, stack, None, 50)
-            for j in range(stack.shape[2]):
-                bands.append({"group": gi, "color": JOINT_COLORS[j % len(JOINT_COLORS)],
-                              "lo": _finite(lo_b[:, j]), "mid": _finite(mid[:, j]),
-                              "hi": _finite(hi_b[:, j])})  # fmt: skip
-        curves = []
-        for g in ghosts:
-            r = groups[int(g["group"])].rollouts[int(g["position"])]
-            y = np.where(np.isfinite(getattr(r, name)), getattr(r, name), 0.0)
-            curve_t, yb = min_max(t, y, CURVE_BUCKETS)
-            curves.append(yb)
-        plots.append({"title": title, "unit": _unit(arm, kind), "lines": [], "bands": bands,
-                      "curves": Quantised(np.hstack(curves)), "nv": arm.nv})  # fmt: skip
-    key = [{"label": n, "color": JOINT_COLORS[j % len(JOINT_COLORS)], "dash": []}
-           for j, n in enumerate(arm.joint_names)]  # fmt: skip
-    return {"t0": t0, "t1": t1, "times": [np.asarray(env_t), np.asarray(curve_t)],
-            "plots": plots, "key": key, "ghosts": len(ghosts),
-            "until": [float(g["until"]) for g in ghosts]}  # fmt: skip
-
-
-def _edges(n: int) -> np.ndarray:
-    return np.linspace(0, n, min(n, BUCKETS) + 1).astype(int)
-
-
-def _bucket_edges_times(t: np.ndarray) -> np.ndarray:
-    e = _edges(t.size)
-    return 0.5 * (t[e[:-1]] + t[e[1:] - 1])
-
-
-def _bucketed(t: np.ndarray, stack: np.ndarray, reduce: Any, q: float) -> np.ndarray:
-    """(K, N, nv) → (buckets, nv): per bucket of samples, the ``q``-th percentile over the
-    rollouts of each rollout's bucket ``reduce`` (minimum, maximum; the middle sample for
-    ``None``); NaN samples (after a rollout failed) are left out."""
-    e = _edges(t.size)
-    per = stack[:, (e[:-1] + e[1:] - 1) // 2] if reduce is None else reduce(stack, e[:-1], axis=1)
-    return np.asarray(np.nanpercentile(per, q, axis=0))
-
-
-def _finite(y: np.ndarray) -> np.ndarray:
-    return np.where(np.isfinite(y), y, 0.0).astype(float)

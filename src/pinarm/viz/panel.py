@@ -116,9 +116,7 @@ def _bucket_times(t: np.ndarray, buckets: int = BUCKETS) -> np.ndarray:
     return np.column_stack([t[edges[:-1]], t[edges[1:] - 1]]).reshape(-1)
 
 
-def min_max(
-    t: np.ndarray, y: np.ndarray, buckets: int = BUCKETS
-) -> tuple[np.ndarray, np.ndarray]:
+def min_max(t: np.ndarray, y: np.ndarray, buckets: int = BUCKETS) -> tuple[np.ndarray, np.ndarray]:
     """A line of more than 2 · ``buckets`` samples as each bucket's minimum and maximum (in the
     order they come), so chattering stays visible: the times (M,) and values (M, ...) along
     axis 0 of ``y`` (N, ...)."""
