@@ -129,8 +129,13 @@ def test_every_metric_equals_the_single_run_function(arm: pinarm.Arm) -> None:
         for j in range(2):
             info = metrics.step_info(run.t, run.q[:, j], y0[j], PICK[j])
             assert isinstance(info, metrics.StepInfo)
-            np.testing.assert_allclose(row[f"settling_time[{j}]"], info.settling_time, atol=1e-12)
-            np.testing.assert_allclose(row[f"overshoot[{j}]"], info.overshoot, atol=1e-8)
+            # a sweep's table says +inf where step_info says NaN (never settles within the run)
+            settling = np.inf if np.isnan(info.settling_time) else info.settling_time
+            np.testing.assert_allclose(row[f"settling_time[{j}]"], settling, atol=1e-12)
+            if np.isfinite(settling) or info.overshoot > 0:
+                np.testing.assert_allclose(row[f"overshoot[{j}]"], info.overshoot, atol=1e-8)
+            else:  # it never rose to the target: undefined
+                assert np.isnan(row[f"overshoot[{j}]"])
         chatter = metrics.chattering_index(run.t, run.tau, cutoff=10.0)
         singles = {
             "tracking_rms": metrics.rms_error(run.t, run.e),
@@ -145,7 +150,7 @@ def test_every_metric_equals_the_single_run_function(arm: pinarm.Arm) -> None:
             np.testing.assert_allclose(got, value, rtol=1e-8, atol=1e-10, err_msg=name)
             np.testing.assert_allclose(row[name], np.max(value), rtol=1e-8, atol=1e-10)
         both = [row["settling_time[0]"], row["settling_time[1]"]]
-        np.testing.assert_equal(row["settling_time"], np.max(both))  # NaN if a joint never settles
+        np.testing.assert_equal(row["settling_time"], np.max(both))  # inf if a joint never settles
 
 
 def test_vectorised_step_response_matches_step_info_on_random_signals() -> None:

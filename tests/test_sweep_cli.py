@@ -30,7 +30,8 @@ payload = { uniform = [0.0, 1.0], step = 0.5 }
 
 
 def test_a_sweep_writes_every_output(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    """results.parquet, results.csv, sweep.html (figures embedded), the PNGs, config.toml."""
+    """results.parquet, results.csv, sweep.html (its data and the embedded rollouts), the PNGs,
+    config.toml; the printed summary counts finished and settled rollouts."""
     import pandas as pd
 
     config = tmp_path / "sweep.toml"
@@ -43,9 +44,11 @@ def test_a_sweep_writes_every_output(tmp_path: Path, capsys: pytest.CaptureFixtu
     assert len(table) == 6 and set(table["controller"]) == {"pid", "smc"}
     assert {"payload", "settling_time", "overshoot", "peak_torque", "success"} <= set(table)
     page = (out / "sweep.html").read_text(encoding="utf-8")
-    assert page.count("data:image/png;base64,") >= 3 and "<iframe srcdoc=" in page
+    assert 'id="pinarm-sweep-data"' in page and 'id="sweep-view"' in page and "srcdoc=" in page
     assert (out / "config.toml").read_text(encoding="utf-8") == SMALL
-    assert "6 rollouts" in capsys.readouterr().out
+    printed = capsys.readouterr().out
+    assert "6 rollouts" in printed and "% success" not in printed
+    assert "SMC (sat): 3 rollouts: 3 finished, " in printed and "never settled" in printed
 
 
 @pytest.mark.parametrize(

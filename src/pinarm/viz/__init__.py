@@ -15,10 +15,13 @@ The page has its own play/pause, time slider, speed and loop controls, and plots
 errors, torques and sliding variable s(t) whose cursor follows the animation (click one to seek);
 Collada meshes keep their materials' colors. In a notebook ``pinarm.viz.show(rec)`` (or a bare
 ``rec``) shows it inline; ``pinarm.viz.live(rec)`` plays it in a meshcat server on 127.0.0.1.
+``pinarm.viz.record_batch(arm, batch_result)`` draws many rollouts of ``pinarm.simulate_batch`` in
+one page: translucent ghosts, envelopes of e, τ and s, and a list to highlight one.
 """
 
 from pinarm.viz import _quiet  # noqa: F401  (first: imports meshcat quietly)
 from pinarm.viz.api import record, record_comparison
+from pinarm.viz.batch import record_batch
 from pinarm.viz.command import Command
 from pinarm.viz.html import LegendEntry
 from pinarm.viz.jupyter import show
@@ -34,6 +37,7 @@ __all__ = [
     "Recording",
     "live",
     "record",
+    "record_batch",
     "record_comparison",
     "show",
 ]
