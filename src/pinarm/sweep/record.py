@@ -8,9 +8,9 @@ showing each rollout's parameters and metrics.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import replace
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 
@@ -19,8 +19,30 @@ from pinarm.sweep.case import simulate_rows
 from pinarm.sweep.summary import label
 
 if TYPE_CHECKING:
-    from pinarm.sweep.result import SweepResult
+    from pinarm.sweep.case import Case
     from pinarm.viz.group import Group
+
+
+class SweepResult(Protocol):
+    """What these functions read of a :class:`pinarm.sweep.SweepResult` (a protocol: the
+    result module calls them)."""
+
+    @property
+    def columns(self) -> Mapping[str, np.ndarray]: ...
+
+    @property
+    def params(self) -> tuple[str, ...]: ...
+
+    @property
+    def metric_names(self) -> tuple[str, ...]: ...
+
+    @property
+    def case(self) -> Case | None: ...
+
+    def __len__(self) -> int: ...
+
+    def row(self, index: int) -> dict[str, Any]: ...
+
 
 PRIMARY = ("settling_time", "tracking_rms", "peak_torque")
 """The headline metric of a sweep: the first of these it has."""
