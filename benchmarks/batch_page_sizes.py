@@ -3,8 +3,8 @@
 Prints, in one run:
 
 - UR5, CTC-PD, 10 s at 30 frames/s: one rollout's ``pinarm.viz.record`` page (the baseline) and
-  ``record_batch`` pages of 16, 32 and 64 ghosts, and 64 ghosts over 5 s; sizes [MB], the ratio
-  to the one-rollout page, and the fitted growth (fixed + per ghost + per ghost-frame). Target:
+  ``record_batch`` pages of 16, 32 and 64 ghosts, and 64 ghosts at 60 frames/s; sizes [MB], the
+  ratio to the one-rollout page, and the growth (fixed + per ghost + per ghost-frame). Target:
   64 ghosts ≤ 3 MB.
 - the paper's arm: a 1,002-rollout ``pinarm sweep`` (PID, SMC, CTC × 334 payload/mass draws,
   4 s) with ``--record 4`` (12 embedded rollouts): sweep.html's size [MB]. Target ≤ 2 MB.
@@ -64,24 +64,20 @@ def ur5_pages() -> None:
     base = mb(record(arm, one).html())
     print(f"UR5, CTC-PD, 10 s at 30 fps; baseline: one rollout's record page {base:.2f} MB")
     rows = []
-    for n, seconds in ((16, 10.0), (32, 10.0), (64, 10.0), (64, 5.0)):
-        rec = record_batch(arm, result, rollouts=range(n), speed=1.0)
-        if seconds < 10.0:  # the same ghosts over the first half: half the frames
-            half = pinarm.simulate_batch(
-                arm, ctc, step, seconds, q0=starts, keep="all", dt=2e-3, num_threads=1
-            )
-            rec = record_batch(arm, half, rollouts=range(n))
+    for n, fps in ((16, 30.0), (32, 30.0), (64, 30.0), (64, 60.0)):
+        rec = record_batch(arm, result, rollouts=range(n), fps=fps)
         size = mb(rec.html())
         rows.append((n, rec.frames, size))
         print(f"  {n:3d} ghosts, {rec.frames} frames: {size:.2f} MB ({size / base:.2f}× baseline)")
     (n1, f1, s1), _, (n3, _, s3), (_, f4, s4) = rows
     per_ghost = (s3 - s1) / (n3 - n1)
-    per_ghost_frame = (s3 - s4) / (n3 * (f1 - f4))
+    per_ghost_frame = (s4 - s3) / (n3 * (f4 - f1))
     fixed = s3 - n3 * per_ghost
     print(
-        f"  growth: about {fixed:.2f} MB + {1e3 * per_ghost:.1f} kB per ghost at {f1} frames, of "
-        f"which {1e6 * per_ghost_frame:.0f} B per ghost-frame (poses) and the rest its curves; "
-        f"target 64 ghosts <= 3 MB: {'met' if s3 <= 3.0 else 'MISSED'}"
+        f"  growth: {fixed:.2f} MB (viewer and meshes, once) + {1e3 * per_ghost:.1f} kB per ghost "
+        f"at {f1} frames; doubling the frames (60 fps) adds {1e6 * per_ghost_frame:.0f} B per "
+        f"ghost-frame (smooth poses deflate well); target 64 ghosts at 30 fps <= 3 MB: "
+        f"{'met' if s3 <= 3.0 else 'MISSED'}"
     )
 
 
