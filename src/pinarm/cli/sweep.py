@@ -158,11 +158,9 @@ def run(args: argparse.Namespace) -> int:
 
     print(f"wrote {out}/: {', '.join(OUTPUTS)}, figures ({len(table)} rollouts)")
     print(format_text([result.summary(job.label) for job, result in results]))
-    for job, result in results:
+    for job, _ in results:
         if job.found is not None:
-            gains = ", ".join(
-                f"{k} = {np.round(v, 4).tolist()}" for k, v in result.best_gains.items()
-            )
+            gains = ", ".join(f"{k} = {np.round(v, 4).tolist()}" for k, v in job.best_gains.items())
             print(f"{job.label}: best gains {gains}")
     if interrupted:
         print(
@@ -216,8 +214,8 @@ def write_results(
     parts = [(job.label, job.kind, result) for job, result in results]
     searched = [job.found is not None for job, _ in results]
     fronts = [
-        *page.pareto_fronts(parts, "settling_time", "peak_torque", searched),
-        *page.pareto_fronts(parts, "settling_time", "chattering", searched),
+        *page.pareto_fronts(parts, primary, "peak_torque", searched),
+        *page.pareto_fronts(parts, primary, "chattering", searched),
     ]
     view, embedded = _view(results, primary, record, fps, fronts) if record else (None, [])
     lines = [

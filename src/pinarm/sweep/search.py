@@ -36,6 +36,10 @@ FAILED_COST = 1e9
 PENALTY = 1e3
 """The weight of a relative constraint violation."""
 
+FRONT = ("peak_torque", "chattering")
+"""Metrics every search also measures (besides its objective and constraints), for the Pareto
+front of the objective against them."""
+
 
 @dataclass(frozen=True, eq=False)
 class SearchResult:
@@ -178,7 +182,8 @@ def search_gains(
                 f"{', '.join(known)}"
             )
     wanted = [objective] if isinstance(objective, str) else list(objective)
-    metric_names = sorted({_metric_base(m) for m in [*wanted, *constraints]})
+    # peak torque and chattering too: the sweep page draws a search's Pareto front of them
+    metric_names = sorted({_metric_base(m) for m in [*wanted, *constraints]} | set(FRONT))
     start = np.array([_start(known, n) for n in box.names])
     es = cma.CMAEvolutionStrategy(
         box.unit(start), sigma,
