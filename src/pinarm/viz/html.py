@@ -123,6 +123,7 @@ def page(
         _PLAYER.read_text(encoding="utf-8"),
         VIEWER=viewer_payload(),
         PAYLOAD=pack(commands, {"player": player}),
+        GHOSTS=_GHOSTS.read_text(encoding="utf-8"),
     )
     has_panel = bool(player and player.get("panel"))
     return _fill(
@@ -186,6 +187,7 @@ def _css(rgb: Sequence[float]) -> str:
 
 
 _PLAYER = Path(__file__).with_name("player.js")
+_GHOSTS = Path(__file__).with_name("ghosts.js")
 
 _CONTROLS = """<div id="pinarm-controls" class="pinarm-ui">
 <button id="pinarm-play" type="button" aria-label="play" title="play / pause (space)">&#9654;</button>
