@@ -76,7 +76,8 @@ class _Buffer:
         return offset
 
     def q16(self, values: np.ndarray) -> dict[str, Any]:
-        """``values`` (rows, columns), each column quantised to 16 bits over its own range."""
+        """``values`` (rows, columns), each column quantised to 16 bits over its own range (its
+        low end and step written to 9 significant digits: 1e-9 of the value, far below a step)."""
         v = np.asarray(values, dtype=float)
         size = v.shape[1]
         if v.size == 0:
@@ -159,15 +160,7 @@ def _is_mesh(obj: dict[str, Any]) -> bool:
 
 def _quantised(obj: dict[str, Any], buf: _Buffer) -> dict[str, Any]:
     size = int(obj["itemSize"])
-    v = np.frombuffer(obj["array"].data, "<f4").astype(float).reshape(-1, size)
-    if v.size == 0:
-        return buf.f32(v)
-    lo = v.min(axis=0)
-    step = (v.max(axis=0) - lo) / 65535.0
-    step[step == 0] = 1.0
-    u = np.rint((v - lo) / step).astype(np.int64)
-    raw = _shuffle(_delta(u), 2)
-    return {"@": ["q16", buf.add(raw), int(v.size), size, lo.tolist(), step.tolist()]}
+    return buf.q16(np.frombuffer(obj["array"].data, "<f4").astype(float).reshape(-1, size))
 
 
 def _ext(ext: umsgpack.Ext, buf: _Buffer) -> dict[str, Any]:
