@@ -139,29 +139,6 @@ def sweep(
     return _assemble(case, columns, outputs, start, lost)
 
 
-def prepare(
-    arm: Arm,
-    controller: Controller,
-    reference: Any,
-    duration: float,
-    *,
-    q0: npt.ArrayLike,
-    dt: float = 1e-3,
-    integrator: str = "rk4",
-    control_dt: float | None = None,
-    torque_limit: float | npt.ArrayLike | str | None = None,
-    metrics: Sequence[str] | None = None,
-) -> Case:
-    """The shared setting :func:`sweep` would run these arguments in, checked the same way: to
-    rerun rows of a saved sweep's table (:meth:`SweepResult.record`)."""
-    case, _ = _case(
-        arm, controller, reference, duration, q0=q0, v0=None, plants=None, gains=None,
-        space=None, metrics=metrics, seed=None, dt=dt, integrator=integrator,
-        control_dt=control_dt, torque_limit=torque_limit, num_threads=None,
-    )  # fmt: skip
-    return case
-
-
 def chunk_size(chunk: int | None, arm: Arm, duration: float, dt: float) -> int:
     """``chunk`` checked, or the largest that keeps a chunk's trajectories in :data:`CHUNK_BYTES`."""
     if chunk is not None:
@@ -257,6 +234,29 @@ def _case(
     case.check_columns([k for k in columns if k != "plant"])
     b = len(next(iter(columns.values()))) if columns else 1
     return case, {"index": np.arange(b), **columns}
+
+
+def prepare(
+    arm: Arm,
+    controller: Controller,
+    reference: Any,
+    duration: float,
+    *,
+    q0: npt.ArrayLike,
+    dt: float = 1e-3,
+    integrator: str = "rk4",
+    control_dt: float | None = None,
+    torque_limit: float | npt.ArrayLike | str | None = None,
+    metrics: Sequence[str] | None = None,
+) -> Case:
+    """The shared setting :func:`sweep` would run these arguments in, checked the same way: to
+    rerun rows of a saved sweep's table (:meth:`SweepResult.record`)."""
+    case, _ = _case(
+        arm, controller, reference, duration, q0=q0, v0=None, plants=None, gains=None,
+        space=None, metrics=metrics, seed=None, dt=dt, integrator=integrator,
+        control_dt=control_dt, torque_limit=torque_limit, num_threads=None,
+    )  # fmt: skip
+    return case
 
 
 def _explicit_columns(
