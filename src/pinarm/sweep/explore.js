@@ -52,7 +52,10 @@
   var body = document.getElementById("sweep-rows"), count = document.getElementById("sweep-count");
   var trs = rows.map(function (row) {
     var tr = document.createElement("tr");
-    var cells = [groups[row[0]].name, String(row[1])].concat(cols.map(function (c) { return fmt(value(row, c.key)); }));
+    var cells = [groups[row[0]].name, String(row[1])].concat(cols.map(function (c) {
+      var v = value(row, c.key);
+      return c.key === "success" ? (v ? "yes" : "no") : fmt(v);
+    }));
     cells.forEach(function (text) { var td = document.createElement("td"); td.textContent = text; tr.appendChild(td); });
     var g = ghostOf(row);
     if (g >= 0) {
@@ -63,14 +66,20 @@
     body.appendChild(tr);
     return tr;
   });
+  var LIMIT = 2000;  // rows drawn at once; the count says how many match
   function refresh() {
     var n = 0;
-    rows.forEach(function (row, i) { var on = passes(row); trs[i].style.display = on ? "" : "none"; if (on) n++; });
+    rows.forEach(function (row, i) {
+      var on = passes(row);
+      trs[i].style.display = on && n < LIMIT ? "" : "none";
+      if (on) n++;
+    });
     var active = Object.keys(filters).map(function (k) {
       var f = filters[k], c = cols[keyIndex[k] - 2];
       return c.label + " in [" + fmt(f[0]) + ", " + fmt(f[1]) + "]";
     });
-    count.textContent = n + " of " + rows.length + " rollouts shown" +
+    count.textContent = n + " of " + rows.length + " rollouts match" +
+      (n > LIMIT ? " (the first " + LIMIT + " are listed)" : "") +
       (active.length ? " (" + active.join("; ") + "; double-click a histogram to clear it)" : " (drag across a histogram to filter)");
     hists.forEach(function (h) { h.draw(); });
     if (scatter) scatter.draw();
@@ -266,7 +275,7 @@
   }
   window.addEventListener("resize", refresh);
   api.filters = function () { return JSON.parse(JSON.stringify(filters, function (k, v) { return v === Infinity ? "inf" : v; })); };
-  api.shown = function () { return trs.filter(function (tr) { return tr.style.display !== "none"; }).length; };
+  api.shown = function () { return rows.filter(passes).length; };
   api.clear = function () { filters = {}; refresh(); };
   refresh();
   api.ready = true;
