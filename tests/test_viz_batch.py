@@ -221,3 +221,15 @@ def test_a_failed_rollout_holds_its_last_pose_and_its_curve_stops(arm: pinarm.Ar
     mine = [i for i, path in enumerate(nodes) if path[1] == "ghost0"]
     after = rec.t0 + np.arange(rec.frames) / rec.fps > until[0] + 1e-9
     assert after.sum() > 10 and np.ptp(poses[after][:, mine], axis=0).max() < 1e-6
+
+
+def test_a_batch_page_is_not_sent_to_the_live_viewer(arm: pinarm.Arm, batch: Any) -> None:
+    """meshcat's live viewer would show the ghosts frozen (their script moves them): refused in
+    one line before any server starts."""
+    from pinarm.errors import PinarmError
+    from pinarm.viz import live
+
+    rec = record_batch(arm, batch[0], rollouts=[0, 1])
+    with pytest.raises(PinarmError, match="live viewer does not run") as err:
+        live(rec)
+    assert "\n" not in str(err.value)

@@ -102,6 +102,7 @@ class LiveViewer:
         """
         if self._closed:
             raise PinarmError("the live viewer is closed; start a new one with pinarm.viz.live()")
+        _check_live(recording)
         for cmd in recording.commands:
             data = cmd.data
             if cmd.type == "set_animation":
@@ -200,6 +201,8 @@ def live(
     Returns:
         The running :class:`LiveViewer`; close it (or use ``with``) to stop the server.
     """
+    if recording is not None:
+        _check_live(recording)  # before a server starts
     viewer = LiveViewer()
     try:
         if recording is not None:
@@ -210,3 +213,13 @@ def live(
         viewer.close()
         raise
     return viewer
+
+
+def _check_live(recording: Recording) -> None:
+    """Refuse a recording the live viewer cannot play: a ``record_batch`` page's ghosts are moved
+    by the page's own script, which meshcat's viewer does not run (they would stand still)."""
+    if recording.player and "ghosts" in recording.player:
+        raise PinarmError(
+            "a record_batch page moves its ghosts with its own script, which meshcat's live "
+            "viewer does not run; save it (.save('batch.html')) or show it in a notebook"
+        )
