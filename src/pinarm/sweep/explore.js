@@ -189,9 +189,23 @@
     });
     cv.addEventListener("pointermove", function (e) {
       var r = cv.getBoundingClientRect(), L = layout(), x = e.clientX - r.left;
-      if (start === null) {
-        var v = vOf(x, L);
-        showTip([c.label + ": " + (v === Infinity ? "never settled" : "about " + fmt(v))], e.clientX, e.clientY);
+      if (start === null) {  // the bar under the pointer: its range and its rollouts per controller
+        var v = vOf(x, L), b = v === Infinity ? nb : Math.floor((v - lo) / (hi - lo) * nb);
+        if (!(b >= 0 && b <= nb) || (b === nb && v !== Infinity)) { hideTip(); return; }
+        var a0 = lo + b * (hi - lo) / nb, a1 = lo + (b + 1) * (hi - lo) / nb;
+        var lines = [c.label + ": " + (b === nb ? "never settled (\u221e)" : fmt(a0) + " to " + fmt(a1))];
+        groups.forEach(function (grp, gi) {
+          var n = 0, on = 0;
+          rows.forEach(function (r) {
+            if (r[0] !== gi) return;
+            var w = value(r, c.key);
+            if (isNaN(w)) return;
+            var k = w === Infinity ? nb : Math.min(nb - 1, Math.floor((w - lo) / (hi - lo) * nb));
+            if (k === b) { n++; if (passes(r)) on++; }
+          });
+          lines.push(grp.name + ": " + n + " rollouts" + (on !== n ? " (" + on + " pass the filters)" : ""));
+        });
+        showTip(lines, e.clientX, e.clientY);
         return;
       }
       var a = Math.min(start, x), z = Math.max(start, x);
