@@ -102,6 +102,7 @@ def page(
     legend: Sequence[LegendEntry] = (),
     reference: Sequence[float] | None = None,
     player: dict[str, Any] | None = None,
+    nonce: str | None = None,
 ) -> str:
     """The page that plays ``commands`` in meshcat's viewer.
 
@@ -114,12 +115,15 @@ def page(
             scene paths of the lines drawn up to the current time (``"paths"``) and the plot
             panel's data (``"panel"``, see :mod:`pinarm.viz.panel`); ``None`` shows the scene
             with no controls.
+        nonce: the scripts' nonce (default a fresh random one); a page held in another page's
+            ``srcdoc`` iframe takes the outer page's, whose Content-Security-Policy it inherits.
     """
-    nonce = secrets.token_urlsafe(16)
+    nonce = nonce or secrets.token_urlsafe(16)
     script = _fill(
         _PLAYER.read_text(encoding="utf-8"),
         VIEWER=viewer_payload(),
         PAYLOAD=pack(commands, {"player": player}),
+        GHOSTS=_GHOSTS.read_text(encoding="utf-8"),
     )
     has_panel = bool(player and player.get("panel"))
     return _fill(
@@ -183,6 +187,7 @@ def _css(rgb: Sequence[float]) -> str:
 
 
 _PLAYER = Path(__file__).with_name("player.js")
+_GHOSTS = Path(__file__).with_name("ghosts.js")
 
 _CONTROLS = """<div id="pinarm-controls" class="pinarm-ui">
 <button id="pinarm-play" type="button" aria-label="play" title="play / pause (space)">&#9654;</button>
@@ -218,6 +223,12 @@ body.no-panel #pinarm-panel { display: none; }
 .pinarm-plot-title { font-size: 11px; color: #444; }
 .pinarm-key { font-size: 11px; color: #444; display: flex; flex-wrap: wrap; gap: 2px 10px; }
 .pinarm-key canvas { vertical-align: middle; margin-right: 3px; }
+#pinarm-rollouts { flex: 0 1 auto; max-height: 34%; overflow: auto; font-size: 11px; margin-top: 4px; }
+#pinarm-rollouts table { border-collapse: collapse; width: 100%; }
+#pinarm-rollouts th { position: sticky; top: 0; background: #f2f2f2; text-align: left; }
+#pinarm-rollouts td, #pinarm-rollouts th { padding: 1px 4px; border-bottom: 1px solid #eee; white-space: nowrap; }
+#pinarm-rollouts tr[data-ghost] { cursor: pointer; }
+#pinarm-rollouts tr.on { background: #ffe9a8; }
 #pinarm-controls { grid-column: 1; grid-row: 2; display: flex; flex-wrap: wrap; align-items: center;
   gap: 4px 10px; padding: 4px 8px; background: #f2f2f2; border-top: 1px solid #ddd; }
 #pinarm-controls label { white-space: nowrap; }

@@ -26,6 +26,9 @@ class Recording:
         legend: one entry per arm.
         reference_color: the color of the reference marker and path, or ``None`` without one.
         panel: the plot panel's data (see :mod:`pinarm.viz.panel`), or ``None`` for no panel.
+        player: more of the page's player data: a batch page's ghosts, rollout list and the
+            lines drawn up to now (``"paths"``, replacing one per legend entry); see
+            :mod:`pinarm.viz.batch`.
     """
 
     commands: tuple[Command, ...]
@@ -38,14 +41,16 @@ class Recording:
     legend: tuple[LegendEntry, ...]
     reference_color: tuple[float, float, float] | None = None
     panel: dict[str, Any] | None = field(default=None, repr=False, compare=False)
+    player: dict[str, Any] | None = field(default=None, repr=False, compare=False)
 
     @property
     def duration(self) -> float:
         """How long the animation plays at its speed [s]."""
         return (self.frames - 1) / self.fps
 
-    def html(self) -> str:
-        """The self-contained page: meshcat's viewer inline, the commands embedded, no URL."""
+    def html(self, nonce: str | None = None) -> str:
+        """The self-contained page: meshcat's viewer inline, the commands embedded, no URL
+        (``nonce``: its scripts' nonce, for a page inside another page; default a fresh one)."""
         return page(
             self.commands,
             title=self.title,
@@ -63,7 +68,9 @@ class Recording:
                     ["meshcat", f"run{i}", "ee_path", "<object>"] for i in range(len(self.legend))
                 ],
                 "panel": self.panel,
+                **(self.player or {}),
             },
+            nonce=nonce,
         )
 
     def save(self, path: str | os.PathLike[str]) -> Path:
