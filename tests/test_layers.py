@@ -11,7 +11,8 @@ through the root.
 The layers, from top to bottom (a module may import its own layer package and lower layers; the
 ``|`` siblings are independent and may not import each other):
 
-    pinarm.cli > pinarm.study > pinarm.sweep > pinarm.viz | pinarm.plots | pinarm.design
+    pinarm.cli > pinarm.study > pinarm.testing > pinarm.sweep | pinarm.check
+    > pinarm.viz | pinarm.plots | pinarm.design
     > pinarm.simulation > pinarm.controllers > pinarm.references
     > pinarm.arm | pinarm.metrics | pinarm.analytic
     > pinarm.style | pinarm._validate > pinarm.errors
@@ -33,7 +34,8 @@ ROOT = "pinarm"
 LAYERS: tuple[tuple[str, ...], ...] = (
     ("pinarm.cli",),
     ("pinarm.study",),
-    ("pinarm.sweep",),
+    ("pinarm.testing",),
+    ("pinarm.sweep", "pinarm.check"),
     ("pinarm.viz", "pinarm.plots", "pinarm.design"),
     ("pinarm.simulation",),
     ("pinarm.controllers",),

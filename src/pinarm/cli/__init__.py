@@ -19,6 +19,7 @@ import numpy as np
 
 from pinarm.cli._shared import CommandParser, speak_cli
 from pinarm.cli.animate import add as _add_animate
+from pinarm.cli.check import add as _add_check
 from pinarm.cli.compare import add_compare
 from pinarm.cli.info import add as _add_info
 from pinarm.cli.simulate import add as _add_simulate
@@ -40,6 +41,7 @@ COMMANDS: list[Callable[[Any], None]] = [
     _add_simulate,
     _add_animate,
     _add_sweep,
+    _add_check,
 ]
 
 
