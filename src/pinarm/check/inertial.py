@@ -22,6 +22,10 @@ DENSITY_WARN = (50.0, 12_000.0)
 INERTIA_RATIO = (8.0, 40.0)
 """The largest ratio of a principal moment to the geometry's at the same mass (either way):
 above the first a warning, above the second a failure (kg·mm² is 10⁶)."""
+FRAME_RATIO = (2.0, 2.0)
+"""The inertia reads as written about the link frame (not the centre of mass) when it is more
+than 2× off the geometry's about the centre of mass, and matches the geometry's about the link
+frame at least 2× better and within 2×."""
 AXES_DEG = 45.0
 """The angle between the file's and the geometry's distinct principal axis above which the axes
 are reported [deg]. A warning, never a failure: real links are not uniform (a motor off the
@@ -264,16 +268,16 @@ def _against_geometry(lk: LinkFacts, solid: Solid) -> list[Check]:
     shifted = geo + lk.mass * (float(c @ c) * np.eye(3) - np.outer(c, c))
     about_origin = _ratio(moments, np.linalg.eigvalsh(shifted))
     if (
-        ratio > INERTIA_RATIO[0]
-        and about_origin < ratio / 4
-        and about_origin < INERTIA_RATIO[0] / 2
-        and float(np.trace(shifted)) > 4 * float(np.trace(geo))
+        ratio > FRAME_RATIO[0]
+        and about_origin < min(ratio / FRAME_RATIO[0], FRAME_RATIO[1])
+        and float(np.trace(shifted)) > 2 * float(np.trace(geo))
     ):
+        status: Status = "fail" if ratio > INERTIA_RATIO[0] else "warn"
         out.append(
             Check(
                 "inertia.frame",
                 lk.name,
-                "fail",
+                status,
                 ratio,
                 INERTIA_RATIO[0],
                 f"the inertia matches the geometry's about the link frame's origin "
