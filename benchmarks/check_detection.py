@@ -20,11 +20,10 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 
-import check_defects as corpus  # noqa: E402
-
-import pinarm  # noqa: E402
-from pinarm.check import check_arm  # noqa: E402
-from pinarm.errors import PinarmError  # noqa: E402
+import check_defects as corpus
+import pinarm
+from pinarm.check import check_arm
+from pinarm.errors import PinarmError
 
 
 def main() -> None:

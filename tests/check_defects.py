@@ -176,7 +176,9 @@ def _write_tensor(link: etree._Element, com: np.ndarray, inertia: np.ndarray) ->
     origin.set("rpy", "0 0 0")
     el = inertial.find("inertia")
     for key, (i, j) in zip(
-        ("ixx", "ixy", "ixz", "iyy", "iyz", "izz"), ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))
+        ("ixx", "ixy", "ixz", "iyy", "iyz", "izz"),
+        ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2)),
+        strict=True,
     ):
         el.set(key, repr(float(inertia[i, j])))
 
