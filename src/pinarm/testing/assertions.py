@@ -113,7 +113,7 @@ def _compare(
         return None
     excess = np.where(np.isfinite(excess), excess, np.inf)
     k = np.unravel_index(int(np.argmax(excess)), excess.shape)
-    entry = ", ".join(names[i] for i in k)
+    entry = ", ".join(names[int(i)] for i in k)
     bad = int((excess > 0).sum())
     return (
         f"{what}[{entry}] at q = {np.round(x, 4).tolist()}: {labels[0]} {expected[k]:.9g}, "
