@@ -270,7 +270,7 @@ def _against_geometry(lk: LinkFacts, solid: Solid) -> list[Check]:
     if (
         ratio > FRAME_RATIO[0]
         and about_origin < min(ratio / FRAME_RATIO[0], FRAME_RATIO[1])
-        and float(np.trace(shifted)) > 2 * float(np.trace(geo))
+        and float(np.trace(shifted)) > 1.5 * float(np.trace(geo))
     ):
         status: Status = "fail" if ratio > INERTIA_RATIO[0] else "warn"
         out.append(
