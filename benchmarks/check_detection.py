@@ -4,7 +4,8 @@
 
 For each arm of the corpus (``tests/check_defects.py``: the paper's arm, a primitive-geometry arm,
 UR5 and Panda) every defect kind is planted on every eligible link or joint (or K of them); a
-defect counts as found when a finding that is not ``pass`` names its element. Then every arm pinarm
+defect counts as found when a finding that is not ``pass`` names its element and is not in the
+clean arm's report already (a link that warns as shipped must warn or fail anew). Then every arm pinarm
 knows by name is checked as shipped, and its failures and warnings are listed.
 """
 
@@ -38,6 +39,7 @@ def main() -> None:
     start = time.perf_counter()
     with tempfile.TemporaryDirectory() as tmp:
         for arm in corpus.ARMS:
+            clean = corpus.clean_report(arm, args.samples)
             for k, defect in enumerate(corpus.planted(arm, per_kind=args.per_kind)):
                 path = Path(tmp) / f"{arm}_{k}.urdf"
                 path.write_text(defect.urdf)
@@ -49,7 +51,7 @@ def main() -> None:
                 except PinarmError as err:
                     misses.append(f"{arm} {defect.kind} {defect.element}: refused: {err}")
                     continue
-                if corpus.detected(report, defect):
+                if corpus.detected(report, defect, clean):
                     found[arm, defect.kind] += 1
                 else:
                     flagged = [f"{c.check}@{c.element}" for c in report.flagged()][:4]

@@ -121,12 +121,34 @@ def planted(
             yield Defect(arm, kind, name, etree.tostring(root, encoding="unicode"))
 
 
-def detected(report: pinarm.check.CheckReport, defect: Defect) -> bool:
-    """Whether the report flags (warn or fail) the defect's element by name."""
+def detected(
+    report: pinarm.check.CheckReport,
+    defect: Defect,
+    clean: pinarm.check.CheckReport | None = None,
+) -> bool:
+    """Whether the report flags (warn or fail) the defect's element by name, with a finding the
+    clean arm's report (``clean``) does not already have at that status."""
+    before = {(c.check, c.element, c.status) for c in clean.checks} if clean is not None else set()
     return any(
-        c.status != "pass" and c.element is not None and defect.element in c.element.split(", ")
+        c.status != "pass"
+        and c.element is not None
+        and defect.element in c.element.split(", ")
+        and (c.check, c.element, c.status) not in before
         for c in report.checks
     )
+
+
+def clean_report(arm: str, samples: int = 4) -> pinarm.check.CheckReport:
+    """The check of the arm's clean text, loaded from a file as the defects are."""
+    import tempfile
+    from pathlib import Path
+
+    from pinarm.check import check_arm
+
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / f"{arm}.urdf"
+        path.write_text(clean_text(arm))
+        return check_arm(path, samples=samples)
 
 
 def _from_text(text: str) -> pinarm.Arm:

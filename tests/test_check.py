@@ -15,7 +15,7 @@ import pytest
 from lxml import etree
 
 import pinarm
-from check_defects import KINDS, PRIMITIVE_ARM, detected, planted
+from check_defects import KINDS, PRIMITIVE_ARM, clean_report, detected, planted
 from pinarm.check import check_arm
 from pinarm.check.geometry import link_solid, mesh_part
 from pinarm.check.page import box_sides
@@ -107,13 +107,14 @@ def test_each_defect_kind_is_found_on_the_primitive_arm(kind: str, tmp_path: Pat
 
 def test_planted_defects_on_real_arms_are_found(tmp_path: Path) -> None:
     """At least 90 % of the corpus's defects (one per kind and arm, UR5 and Panda with meshes)
-    are flagged naming their link or joint."""
+    are flagged naming their link or joint, by a finding the clean file does not have."""
     found = total = 0
     for arm in ("ur5", "panda"):
+        clean = clean_report(arm, samples=2)
         for k, defect in enumerate(planted(arm, per_kind=1)):
             report = check_arm(_write(tmp_path, defect.urdf, f"{arm}{k}.urdf"), samples=2)
             total += 1
-            found += detected(report, defect)
+            found += detected(report, defect, clean)
     assert total >= 18 and found >= 0.9 * total, (found, total)
 
 
