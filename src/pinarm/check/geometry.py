@@ -76,10 +76,12 @@ def _floats(text: str | None, n: int) -> np.ndarray:
     return np.array(values if len(values) == n else [0.0] * n, dtype=float)
 
 
-def link_solid(link: etree._Element) -> Solid | None:
-    """The solid of a link's collision shapes (or visual ones when it has none), or ``None``
-    when it has no shape that can be measured."""
-    for tag in ("collision", "visual"):
+def link_solid(
+    link: etree._Element, tags: tuple[str, ...] = ("collision", "visual")
+) -> Solid | None:
+    """The solid of a link's collision shapes (or visual ones when it has none; ``tags`` says
+    which, in order), or ``None`` when it has no shape that can be measured."""
+    for tag in tags:
         shapes = link.findall(tag)
         parts, kinds, meshes = [], [], []
         for shape in shapes:

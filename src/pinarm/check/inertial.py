@@ -22,6 +22,9 @@ DENSITY_WARN = (50.0, 12_000.0)
 INERTIA_RATIO = (8.0, 40.0)
 """The largest ratio of a principal moment to the geometry's at the same mass (either way):
 above the first a warning, above the second a failure (kg·mm² is 10⁶)."""
+UNIT_RATIO = 1e4
+"""At or beyond this ratio the finding is ``inertia.units``: no mass distribution explains it, a
+unit does (kg·mm² is 10⁶ kg·m² written as kg·m²)."""
 FRAME_RATIO = (2.0, 2.0)
 """The inertia reads as written about the link frame (not the centre of mass) when it is more
 than 2× off the geometry's about the centre of mass, and matches the geometry's about the link
@@ -51,6 +54,8 @@ def inertial_checks(facts: Facts) -> list[Check]:
     for lk in facts.links.values():
         if lk.solid is not None:
             out.append(_scale(lk, lk.solid, spacing))
+        if lk.visual is not None:
+            out.append(_scale(lk, lk.visual, spacing, "visual"))
         if not lk.has_inertial and not (lk.moving and lk.carries):
             continue
         out.append(_mass(lk, typical))
@@ -80,9 +85,9 @@ def _measurable(solid: Solid, spacing: float) -> bool:
     return solid.volume > 0 and (spacing == 0 or solid.size < MM_SCALE * spacing)
 
 
-def _scale(lk: LinkFacts, solid: Solid, spacing: float) -> Check:
+def _scale(lk: LinkFacts, solid: Solid, spacing: float, which: str = "") -> Check:
     ratio = solid.size / spacing if spacing > 0 else math.nan
-    name = "geometry.scale"
+    name = "geometry.scale" + (f"_{which}" if which else "")
     if spacing > 0 and ratio > MM_SCALE:
         mesh = f" (mesh scale {list(solid.meshes[0][1])})" if solid.meshes else ""
         return Check(
@@ -296,7 +301,7 @@ def _against_geometry(lk: LinkFacts, solid: Solid) -> list[Check]:
     )
     out.append(
         Check(
-            "inertia.geometry",
+            "inertia.units" if ratio >= UNIT_RATIO else "inertia.geometry",
             lk.name,
             status,
             ratio,

@@ -33,6 +33,10 @@ class LinkFacts:
         carries: whether a movable joint is below it (it carries moving links).
         reach: the distance to its farthest child joint [m].
         on_movable: whether it is the child of a movable joint (not of a fixed one).
+        visual: the solid of its visual shapes alone, when its collision shapes are all
+            primitives (for the scale check: a visual mesh in millimetres beside boxes);
+            ``None`` otherwise (collision meshes are checked in ``solid``, and reading the visual
+            meshes too would double the time).
         solid: its geometry (:class:`~pinarm.check.geometry.Solid`), or ``None``.
     """
 
@@ -46,6 +50,7 @@ class LinkFacts:
     reach: float
     solid: Solid | None
     on_movable: bool = False
+    visual: Solid | None = None
 
 
 @dataclass(frozen=True)
@@ -130,8 +135,15 @@ def read_facts(arm: Arm) -> Facts | None:
             reach=reach.get(name, 0.0),
             solid=link_solid(link),
             on_movable=name in parent_of and parent_of[name].kind in MOVABLE,
+            visual=link_solid(link, ("visual",)) if _primitive_collisions(link) else None,
         )
     return facts
+
+
+def _primitive_collisions(link: etree._Element) -> bool:
+    """Whether the link has collision shapes and none of them is a mesh."""
+    shapes = link.findall("collision")
+    return bool(shapes) and not any(c.find("geometry/mesh") is not None for c in shapes)
 
 
 def _value(element: etree._Element | None, name: str, default: float = math.nan) -> float:
