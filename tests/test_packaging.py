@@ -61,3 +61,16 @@ def test_unpacked_wheel_loads_the_paper_arm(wheel: Path, tmp_path: Path) -> None
     module, urdf = (Path(line) for line in run.stdout.splitlines())
     assert module.is_relative_to(site)
     assert urdf == site / "pinarm" / "urdf" / "two_link.urdf"
+
+
+def test_wheel_registers_the_pytest_plugin(wheel: Path) -> None:
+    """The wheel's entry points name pinarm's pytest plugin (``pytest11``), so an installed pinarm
+    gives every pytest run the ``pinarm_arm`` fixture and ``--pinarm-arm``."""
+    import configparser
+
+    with zipfile.ZipFile(wheel) as zf:
+        (name,) = [n for n in zf.namelist() if n.endswith(".dist-info/entry_points.txt")]
+        points = configparser.ConfigParser()
+        points.read_string(zf.read(name).decode())
+    assert points["pytest11"]["pinarm"] == "pinarm.testing.plugin"
+    assert "pinarm/testing/plugin.py" in zf.namelist()

@@ -19,6 +19,8 @@ PACKAGES = (
     "pinarm.viz",
     "pinarm.study",
     "pinarm.sweep",
+    "pinarm.check",
+    "pinarm.testing",
 )
 """The packages users import from: each declares ``__all__``."""
 
