@@ -226,6 +226,24 @@ def test_mujoco_agrees_on_ur5_rnea() -> None:
         assert c.status == "pass", c.message
 
 
+def test_mujoco_agrees_with_joints_locked_off_neutral() -> None:
+    """UR5 with two joints welded away from zero: MuJoCo's model of the file with those joints
+    made fixed at their angles has the reduced arm's M, g and τ (to 1e-6)."""
+    arm = pinarm.load_arm("ur5", locked={"elbow_joint": 0.7, "wrist_2_joint": -1.2})
+    report = check_arm(arm, samples=4, against="mujoco")
+    found = {c.check: c.status for c in report.checks if c.check.startswith("mujoco")}
+    assert found == {"mujoco.M": "pass", "mujoco.g": "pass", "mujoco.tau": "pass"}
+
+
+def test_mujoco_difference_fails() -> None:
+    """An arm whose model is not its file's (a 2 kg payload added in Python) differs from MuJoCo's
+    model of the file: M, g and τ fail, no import rule explaining it."""
+    arm = pinarm.load_arm("ur5").with_payload(2.0)
+    report = check_arm(arm, samples=4, against="mujoco")
+    failed = {c.check for c in report.failures()}
+    assert {"mujoco.M", "mujoco.g", "mujoco.tau"} <= failed
+
+
 def test_mujoco_missing_is_one_line(monkeypatch: pytest.MonkeyPatch) -> None:
     """Without MuJoCo the comparison is skipped with the install command; the rest runs."""
     monkeypatch.setitem(sys.modules, "mujoco", None)

@@ -11,16 +11,19 @@ fails. ``pip install 'pinarm[mujoco]'``.
 from __future__ import annotations
 
 import contextlib
+import math
 import os
 import sys
 from collections.abc import Iterator
 from typing import Any
 
 import numpy as np
+import pinocchio as pin
 from lxml import etree
 
 from pinarm.arm import Arm
 from pinarm.check.dynamics import State
+from pinarm.check.geometry import placement
 from pinarm.check.result import Check, Status
 from pinarm.check.source import urdf_text
 
@@ -42,7 +45,8 @@ def mujoco_checks(arm: Arm, states: list[State], skipped: list[str]) -> list[Che
     if xml is None:
         skipped.append("second engine: the arm has no URDF text to give MuJoCo")
         return []
-    model, problem = _compile(mujoco, xml, fuse=True)
+    locked = locked_positions(arm)
+    model, problem = _compile(mujoco, xml, fuse=True, locked=locked)
     if model is None:
         return [
             Check(
@@ -63,7 +67,7 @@ def mujoco_checks(arm: Arm, states: list[State], skipped: list[str]) -> list[Che
         skipped.append(
             "second engine: the joints differ by name (pinarm only: "
             f"{', '.join(missing) or 'none'}; MuJoCo only: {', '.join(extra) or 'none'}, "
-            "locked joints?); not compared"
+            "not compared"
         )
         return out
     if followers:
@@ -79,8 +83,14 @@ def mujoco_checks(arm: Arm, states: list[State], skipped: list[str]) -> list[Che
             )
         )
     diff = _difference(mujoco, model, arm, states)
+    if arm.mimic_joints:
+        del diff["tau"]
+        skipped.append(
+            "second engine: RNEA's τ not compared (MuJoCo's model has no mimic constraint, so "
+            "its velocity terms differ by construction)"
+        )
     if max(diff.values()) > TOLERANCE[0]:
-        unfused, _ = _compile(mujoco, xml, fuse=False)
+        unfused, _ = _compile(mujoco, xml, fuse=False, locked=locked)
         if (
             unfused is not None
             and max(_difference(mujoco, unfused, arm, states).values()) <= TOLERANCE[0]
@@ -114,25 +124,81 @@ def _cause(arm: Arm) -> str:
 
 
 @contextlib.contextmanager
-def _quiet_stdout() -> Iterator[None]:
-    """File descriptor 1 sent to /dev/null (C code's printf), restored afterwards."""
+def _quiet_c_output() -> Iterator[None]:
+    """File descriptors 1 and 2 sent to /dev/null (MuJoCo's compiler prints its warnings from C),
+    restored afterwards."""
     sys.stdout.flush()
+    sys.stderr.flush()
+    saved = []
     try:
-        saved = os.dup(1)
-    except OSError:  # no stdout at all
-        yield
-        return
+        for fd in (1, 2):
+            saved.append((fd, os.dup(fd)))
+    except OSError:  # no such descriptor: nothing to quiet
+        pass
     try:
         with open(os.devnull, "wb") as null:
-            os.dup2(null.fileno(), 1)
+            for fd, _ in saved:
+                os.dup2(null.fileno(), fd)
         yield
     finally:
-        os.dup2(saved, 1)
-        os.close(saved)
+        for fd, copy in saved:
+            os.dup2(copy, fd)
+            os.close(copy)
 
 
-def _compile(mujoco: Any, xml: str, *, fuse: bool) -> tuple[Any, str]:
+def locked_positions(arm: Arm) -> dict[str, float]:
+    """The joints the arm was loaded with locked, and the position each is welded at."""
+    loader = arm._geometry_loader  # GeometryBuilder keeps the full model and the welded q
+    full, q = getattr(loader, "full", None), getattr(loader, "lock_q", None)
+    out: dict[str, float] = {}
+    if full is None or q is None:
+        return out
+    for jid in getattr(loader, "lock_ids", []):
+        joint = full.joints[jid]
+        if joint.nq == 2:  # continuous: (cos θ, sin θ)
+            value = math.atan2(q[joint.idx_q + 1], q[joint.idx_q])
+        else:
+            value = float(q[joint.idx_q])
+        out[str(full.names[jid])] = value
+    return out
+
+
+def _weld(root: etree._Element, locked: dict[str, float]) -> None:
+    """Turn each locked joint of the file into a fixed joint at its welded position."""
+    for joint in root.findall("joint"):
+        name = joint.get("name", "")
+        if name not in locked:
+            continue
+        R, p = placement(joint.find("origin"))
+        axis = np.array(
+            [
+                float(x)
+                for x in (
+                    joint.find("axis").get("xyz") if joint.find("axis") is not None else "1 0 0"
+                ).split()
+            ]
+        )
+        axis = axis / np.linalg.norm(axis)
+        if joint.get("type") == "prismatic":
+            p = p + R @ axis * locked[name]
+        else:
+            R = R @ np.asarray(pin.AngleAxis(locked[name], axis).matrix())
+        origin = joint.find("origin")
+        if origin is None:
+            origin = etree.SubElement(joint, "origin")
+        origin.set("xyz", " ".join(repr(float(x)) for x in p))
+        origin.set("rpy", " ".join(repr(float(x)) for x in pin.rpy.matrixToRpy(R)))
+        joint.set("type", "fixed")
+        for tag in ("axis", "limit", "mimic", "dynamics"):
+            for el in joint.findall(tag):
+                joint.remove(el)
+
+
+def _compile(
+    mujoco: Any, xml: str, *, fuse: bool, locked: dict[str, float] | None = None
+) -> tuple[Any, str]:
     root = etree.fromstring(xml.encode(), etree.XMLParser(resolve_entities=False, no_network=True))
+    _weld(root, locked or {})
     for tag in ("visual", "collision"):
         for el in list(root.iter(tag)):
             el.getparent().remove(el)
@@ -143,7 +209,7 @@ def _compile(mujoco: Any, xml: str, *, fuse: bool) -> tuple[Any, str]:
         extension, "compiler", fusestatic="true" if fuse else "false", balanceinertia="false"
     )
     try:
-        with _quiet_stdout():  # MuJoCo's compiler prints its warnings from C
+        with _quiet_c_output():
             model = mujoco.MjModel.from_xml_string(etree.tostring(root, encoding="unicode"))
     except Exception as err:  # MuJoCo's ValueError carries its compiler's message
         return None, " ".join(str(err).split())[:200]
