@@ -36,8 +36,9 @@ link's axis turns its principal axes), and several clean arms are off by more.""
 ANISOTROPY = 0.25
 """The relative gap of the distinct principal moment below which a body counts as round (its
 axes are then not compared)."""
-COM_OUTSIDE = (0.15, 0.5)
-"""The centre of mass's distance outside the geometry's box, as a share of the box's diagonal."""
+COM_OUTSIDE = (0.15, 1.0)
+"""The centre of mass's distance outside the geometry's box, as a share of the box's diagonal
+(warn, fail): UR's wrists, as example-robot-data ships them, are 30–47 % outside."""
 MM_SCALE = 30.0
 """A link geometry more than this many times larger than the arm's joint spacing reads as mm."""
 RADIUS_OF_GYRATION = (3.0, 10.0)

@@ -95,7 +95,7 @@ def _rates(j: JointFacts, all_zero: dict[int, bool]) -> list[Check]:
                     "(controllers and the actuation check need it)",
                 )
             )
-        elif value < 0 or (value == 0 and not all_zero[k]):
+        elif value < 0:
             out.append(
                 Check(
                     name,
@@ -103,8 +103,19 @@ def _rates(j: JointFacts, all_zero: dict[int, bool]) -> list[Check]:
                     "fail",
                     value,
                     0.0,
-                    f"the {what} limit is {value:g} {unit}, where other joints have one > 0: "
-                    f"give this joint its real {what} limit",
+                    f"the {what} limit is negative ({value:g} {unit}): give its real {what} limit",
+                )
+            )
+        elif value == 0 and not all_zero[k]:
+            out.append(
+                Check(
+                    name,
+                    j.name,
+                    "warn",
+                    value,
+                    0.0,
+                    f"the {what} limit is 0 {unit}, where other joints have one > 0 (a passive "
+                    f"joint, or a missing value?): give this joint its real {what} limit",
                 )
             )
         elif value == 0:
