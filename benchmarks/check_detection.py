@@ -32,13 +32,17 @@ def main() -> None:
     parser.add_argument("--per-kind", type=int, default=None)
     parser.add_argument("--samples", type=int, default=4)
     parser.add_argument("--quiet", action="store_true", help="no per-defect misses")
+    parser.add_argument(
+        "--arms", default=",".join(corpus.ARMS), help="comma-separated arms (default the corpus's)"
+    )
+    parser.add_argument("--no-clean", action="store_true", help="skip the named arms as shipped")
     args = parser.parse_args()
     found: Counter[tuple[str, str]] = Counter()
     total: Counter[tuple[str, str]] = Counter()
     misses = []
     start = time.perf_counter()
     with tempfile.TemporaryDirectory() as tmp:
-        for arm in corpus.ARMS:
+        for arm in args.arms.split(","):
             clean = corpus.clean_report(arm, args.samples)
             for k, defect in enumerate(corpus.planted(arm, per_kind=args.per_kind)):
                 path = Path(tmp) / f"{arm}_{k}.urdf"
@@ -57,7 +61,7 @@ def main() -> None:
                     flagged = [f"{c.check}@{c.element}" for c in report.flagged()][:4]
                     misses.append(f"{arm} {defect.kind} {defect.element}: flagged {flagged}")
     elapsed = time.perf_counter() - start
-    arms = corpus.ARMS
+    arms = args.arms.split(",")
     print(f"{'defect':26}" + "".join(f"{a:>15}" for a in arms) + f"{'all':>12}")
     for kind in corpus.KINDS:
         cells = []
@@ -72,6 +76,8 @@ def main() -> None:
     if not args.quiet:
         for line in misses:
             print("  missed:", line)
+    if args.no_clean:
+        return
     print()
     print("clean arms, as shipped (failures and warnings):")
     for name in pinarm.robot_names():

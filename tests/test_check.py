@@ -163,6 +163,27 @@ def test_json_and_exit_status(tmp_path: Path, capsys: pytest.CaptureFixture[str]
     assert len(err) == 1 and err[0].startswith("pinarm check: error:")
 
 
+@pytest.mark.parametrize(
+    ("flags", "words"),
+    [
+        (["--samples", "0"], "--samples: expected a whole number"),
+        (["--payload", "-1"], "--payload: expected a mass >= 0"),
+        (["--payload", "nan"], "--payload: expected a mass >= 0"),
+        (["--against", "drake"], "--against: invalid choice"),
+        (["--seed", "-3"], "--seed: expected a whole number >= 0"),
+    ],
+)
+def test_bad_options_are_one_line(
+    flags: list[str], words: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A bad option value exits 2 with one line naming the flag."""
+    with pytest.raises(SystemExit) as exit_:
+        main(["check", "two_link", *flags])
+    assert exit_.value.code == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and words in err[0]
+
+
 def test_strict_refusal_is_a_finding(tmp_path: Path) -> None:
     """A triangle-inequality violation, which the strict loader refuses, is checked anyway: the
     refusal is the failed check load.strict naming the link, and the rest still runs."""
@@ -242,6 +263,23 @@ def test_mujoco_difference_fails() -> None:
     report = check_arm(arm, samples=4, against="mujoco")
     failed = {c.check for c in report.failures()}
     assert {"mujoco.M", "mujoco.g", "mujoco.tau"} <= failed
+
+
+def test_mujoco_agrees_on_a_rotated_fixed_child(tmp_path: Path) -> None:
+    """A tool on a fixed joint with a rotated origin and a rotated inertial: MuJoCo's merge of the
+    fixed link (fusestatic) gives Pinocchio's M, g and τ (the importer bug the issue names is not
+    in MuJoCo 3)."""
+    tool = PRIMITIVE_ARM.replace(
+        "</robot>",
+        '<joint name="tool_fix" type="fixed"><parent link="forearm"/><child link="tool"/>'
+        '<origin xyz="0.3 0 0" rpy="0.3 1.1 0.5"/></joint><link name="tool"><inertial>'
+        '<origin xyz="0.05 0.02 0" rpy="0.4 0.2 0.9"/><mass value="2"/>'
+        '<inertia ixx="0.011" iyy="0.01" izz="0.02" ixy="0" ixz="0" iyz="0"/></inertial>'
+        "</link></robot>",
+    )
+    report = check_arm(_write(tmp_path, tool), samples=4, against="mujoco")
+    found = {c.check: c.status for c in report.checks if c.check in ("mujoco.M", "mujoco.g")}
+    assert found == {"mujoco.M": "pass", "mujoco.g": "pass"}
 
 
 def test_mujoco_missing_is_one_line(monkeypatch: pytest.MonkeyPatch) -> None:

@@ -9,7 +9,7 @@ from typing import Any
 
 from pinarm.arm import Arm, load_arm
 from pinarm.check.actuation import actuation_checks
-from pinarm.check.dynamics import dynamics_checks, sample_states
+from pinarm.check.dynamics import State, dynamics_checks, sample_states
 from pinarm.check.inertial import inertial_checks
 from pinarm.check.result import Check, CheckReport
 from pinarm.check.source import read_facts
@@ -55,6 +55,8 @@ def check_arm(
         ConfigurationError: bad ``samples``, ``payload`` or ``against``.
     """
     samples, payload = _options(samples, payload, against)
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+        raise ConfigurationError(f"seed must be a whole number >= 0, got {seed!r}")
     loaded: list[Check] = []
     if not isinstance(arm, Arm):
         source, strict = arm, bool(load_options.pop("strict", True))
@@ -68,10 +70,17 @@ def check_arm(
     else:
         _guarded(report, "structure", lambda: structure_checks(facts))
         _guarded(report, "inertial", lambda: inertial_checks(facts))
-    states = sample_states(arm, samples, seed)
-    _guarded(report, "dynamics", lambda: dynamics_checks(arm, states))
+    states: list[State] = []
+
+    def sample() -> list[Check]:
+        states.extend(sample_states(arm, samples, seed))
+        return []
+
+    _guarded(report, "states", sample)
+    if states:
+        _guarded(report, "dynamics", lambda: dynamics_checks(arm, states))
     _guarded(report, "actuation", lambda: actuation_checks(arm, samples, seed, payload))
-    if against is not None:
+    if against is not None and states:
         from pinarm.check.second_engine import mujoco_checks
 
         _guarded(report, "second engine", lambda: mujoco_checks(arm, states, report.skipped))

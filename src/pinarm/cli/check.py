@@ -32,15 +32,15 @@ def add(sub: Any) -> None:
     p.add_argument("--against", choices=ENGINES, default=None, help="compare with a second engine")
     p.add_argument(
         "--samples",
-        type=int,
+        type=_samples,
         default=SAMPLES,
         metavar="N",
         help="random states of the dynamics checks (default %(default)s)",
     )
-    p.add_argument("--seed", type=int, default=0, metavar="S", help="their seed (default 0)")
+    p.add_argument("--seed", type=_seed, default=0, metavar="S", help="their seed (default 0)")
     p.add_argument(
         "--payload",
-        type=float,
+        type=_payload,
         default=0.0,
         metavar="KG",
         help="a point mass at the end effector for the actuation check [kg]",
@@ -48,6 +48,36 @@ def add(sub: Any) -> None:
     p.add_argument("--all", action="store_true", help="list the passed checks too")
     add_load_flags(p)
     p.set_defaults(run=run)
+
+
+def _samples(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        n = 0
+    if not 1 <= n <= 100_000:
+        raise argparse.ArgumentTypeError(f"expected a whole number from 1 to 100000, got {text!r}")
+    return n
+
+
+def _seed(text: str) -> int:
+    try:
+        seed = int(text)
+    except ValueError:
+        seed = -1
+    if seed < 0:
+        raise argparse.ArgumentTypeError(f"expected a whole number >= 0, got {text!r}")
+    return seed
+
+
+def _payload(text: str) -> float:
+    try:
+        mass = float(text)
+    except ValueError:
+        mass = float("nan")
+    if not 0 <= mass < 1e6:
+        raise argparse.ArgumentTypeError(f"expected a mass >= 0 [kg], got {text!r}")
+    return mass
 
 
 def run(args: argparse.Namespace) -> int:
