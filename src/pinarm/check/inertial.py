@@ -25,10 +25,16 @@ above the first a warning, above the second a failure (kg·mm² is 10⁶)."""
 UNIT_RATIO = 1e4
 """At or beyond this ratio the finding is ``inertia.units``: no mass distribution explains it, a
 unit does (kg·mm² is 10⁶ kg·m² written as kg·m²)."""
-FRAME_RATIO = (2.0, 2.0)
-"""The inertia reads as written about the link frame (not the centre of mass) when it is more
-than 2× off the geometry's about the centre of mass, and matches the geometry's about the link
-frame at least 2× better and within 2×."""
+FRAME_RATIO = (1.5, 2.2)
+"""The inertia reads as written about the link frame's origin (not the centre of mass) when it
+matches the geometry's shifted there within 2.2× and 1.5× better than about the centre of mass;
+measured on the arms pinarm ships, clean links match about their centre of mass (1–5×, or about
+neither) and links with the mistake planted match about the origin (1–2×)."""
+FRAME_SHIFT = 0.5
+"""The shift m(|c|²I − ccᵀ) must add at least half the geometry's own trace to be told apart."""
+FRAME_CLEAR = 1.5
+"""A failure (not a warning) when the match about the origin is this close and the one about the
+centre of mass beyond INERTIA_RATIO's warning."""
 AXES_DEG = 45.0
 """The angle between the file's and the geometry's distinct principal axis above which the axes
 are reported [deg]. A warning, never a failure: real links are not uniform (a motor off the
@@ -269,29 +275,9 @@ def _against_geometry(lk: LinkFacts, solid: Solid) -> list[Check]:
         return []
     ratio = _ratio(moments, g_moments)
     out = []
-    # the inertia written about the link frame's origin instead of the centre of mass
-    c = lk.com
-    shifted = geo + lk.mass * (float(c @ c) * np.eye(3) - np.outer(c, c))
-    about_origin = _ratio(moments, np.linalg.eigvalsh(shifted))
-    if (
-        ratio > FRAME_RATIO[0]
-        and about_origin < min(ratio / FRAME_RATIO[0], FRAME_RATIO[1])
-        and float(np.trace(shifted)) > 1.5 * float(np.trace(geo))
-    ):
-        status: Status = "fail" if ratio > INERTIA_RATIO[0] else "warn"
-        out.append(
-            Check(
-                "inertia.frame",
-                lk.name,
-                status,
-                ratio,
-                INERTIA_RATIO[0],
-                f"the inertia matches the geometry's about the link frame's origin "
-                f"({about_origin:.2g}× off), not about the centre of mass ({ratio:.2g}× off): "
-                "URDF wants it about the centre of mass; subtract m(|c|²I − ccᵀ)",
-            )
-        )
-        return out
+    frame = _frame(lk, geo)
+    if frame is not None:
+        out.append(frame)
     status = grade(ratio, *INERTIA_RATIO)
     big = float(np.max(moments / g_moments))
     way = "larger" if big >= 1 else "smaller"
@@ -315,6 +301,43 @@ def _against_geometry(lk: LinkFacts, solid: Solid) -> list[Check]:
     )
     out.append(_axes(lk, geo))
     return out
+
+
+def _frame(lk: LinkFacts, geo: np.ndarray) -> Check | None:
+    """A finding when the inertia reads as written about the link frame's origin: it matches the
+    geometry's shifted there by m(|c|²I − ccᵀ) well, and much better than about the centre of
+    mass (tensors compared in the link frame's axes, :func:`aligned_ratio`)."""
+    c = lk.com
+    shift = lk.mass * (float(c @ c) * np.eye(3) - np.outer(c, c))
+    if float(np.trace(shift)) < FRAME_SHIFT * float(np.trace(geo)):
+        return None  # the mistake would change little
+    about_com = aligned_ratio(lk.inertia, geo)
+    about_origin = aligned_ratio(lk.inertia, geo + shift)
+    if not (about_origin < FRAME_RATIO[1] and about_origin * FRAME_RATIO[0] < about_com):
+        return None
+    clear = about_com > INERTIA_RATIO[0] and about_origin < FRAME_CLEAR
+    return Check(
+        "inertia.frame",
+        lk.name,
+        "fail" if clear else "warn",
+        about_com,
+        INERTIA_RATIO[0],
+        f"the inertia matches the geometry's about the link frame's origin "
+        f"({about_origin:.2g}× off), not about the centre of mass ({about_com:.2g}× off): URDF "
+        "wants it about the centre of mass (subtract m(|c|²I − ccᵀ)), or the link is far from "
+        "uniform",
+    )
+
+
+def aligned_ratio(a: np.ndarray, b: np.ndarray) -> float:
+    """How far tensor ``a`` is from ``b`` in every direction: the largest of λ and 1/λ over the
+    eigenvalues λ of b^(−½) a b^(−½) (1 for equal tensors; a turned tensor is far even when its
+    principal moments equal b's). ``b`` positive definite."""
+    w, V = np.linalg.eigh(b)
+    root = V @ np.diag(w**-0.5) @ V.T
+    lam = np.linalg.eigvalsh(root @ a @ root)
+    lam = np.maximum(lam, 1e-12 * max(float(lam.max()), 1e-300))
+    return float(max(lam.max(), 1.0 / lam.min()))
 
 
 def _ratio(a: np.ndarray, b: np.ndarray) -> float:
