@@ -63,6 +63,19 @@ def test_mesh_solid_is_its_box(tmp_path: Path) -> None:
     np.testing.assert_allclose(part.inertia, expected, rtol=1e-9, atol=1e-15)
 
 
+def test_aligned_ratio_sees_scale_and_turn() -> None:
+    """aligned_ratio is 1 for equal tensors, k for a tensor scaled by k (either way), and the
+    anisotropy of a rod turned 90° although its principal moments are unchanged."""
+    from pinarm.check.inertial import aligned_ratio
+
+    rod = np.diag([1.0, 10.0, 10.0])
+    turned = np.diag([10.0, 1.0, 10.0])
+    assert aligned_ratio(rod, rod) == pytest.approx(1.0)
+    assert aligned_ratio(3 * rod, rod) == pytest.approx(3.0)
+    assert aligned_ratio(rod / 3, rod) == pytest.approx(3.0)
+    assert aligned_ratio(turned, rod) == pytest.approx(10.0)
+
+
 def test_equivalent_box_has_the_moments() -> None:
     """The page's equivalent box of mass m and sides s has the moments it was made from."""
     m, moments = 2.0, np.array([0.01, 0.02, 0.025])
