@@ -66,7 +66,7 @@ def test_mesh_solid_is_its_box(tmp_path: Path) -> None:
 def test_aligned_ratio_sees_scale_and_turn() -> None:
     """aligned_ratio is 1 for equal tensors, k for a tensor scaled by k (either way), and the
     anisotropy of a rod turned 90° although its principal moments are unchanged."""
-    from pinarm.check.inertial import aligned_ratio
+    from pinarm.check.moments import aligned_ratio
 
     rod = np.diag([1.0, 10.0, 10.0])
     turned = np.diag([10.0, 1.0, 10.0])
