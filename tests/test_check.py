@@ -132,15 +132,45 @@ def test_planted_defects_on_real_arms_are_found(tmp_path: Path) -> None:
 
 
 def test_inverted_limits_name_the_joint(tmp_path: Path) -> None:
-    """Swapped limits fail under joint.limits naming the joint, as JSON's ``element``."""
+    """Swapped limits warn under joint.limits naming the joint, as JSON's ``element`` (a warning:
+    pybullet's files use lower > upper for "no limit", which pinarm reads the same way)."""
     text = PRIMITIVE_ARM.replace('lower="-2.5" upper="2.5"', 'lower="2.5" upper="-2.5"')
     (finding,) = [
         c
-        for c in check_arm(_write(tmp_path, text), samples=2).failures()
+        for c in check_arm(_write(tmp_path, text), samples=2).warnings()
         if c.check == "joint.limits"
     ]
     assert finding.element == "elbow" and finding.value == pytest.approx(-5.0)
     assert "swap" in finding.message
+
+
+HANGING = """<robot name="hanging">
+  <link name="base"/>
+  <joint name="hip" type="revolute"><parent link="base"/><child link="thigh"/><axis xyz="0 1 0"/>
+    <limit lower="-1" upper="1" effort="100" velocity="1"/></joint>
+  <link name="thigh"><inertial><origin xyz="0 0 -0.25"/><mass value="2"/>
+    <inertia ixx="0.0425" iyy="0.0425" izz="0.0025" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="knee" type="revolute"><parent link="thigh"/><child link="shank"/>
+    <origin xyz="0 0 -0.5"/><axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="100" velocity="1"/></joint>
+  <link name="shank"><inertial><origin xyz="0 0 -0.2"/><mass value="1"/>
+    <inertia ixx="0.0135" iyy="0.0135" izz="0.001" ixy="0" ixz="0" iyz="0"/></inertial></link>
+</robot>"""
+"""A two-link leg hanging straight down at q = 0, where g(q) = 0 exactly."""
+
+
+def test_gravity_identity_holds_where_gravity_vanishes(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """At q = 0 the hanging leg's g is 0; with rounding of 1e-15 N·m there (as Pinocchio leaves
+    on Minitaur's legs) the gravity identity still passes: its error is relative to the gravity
+    torque over all states, not to that state's own |g| (which made it 10⁷× its tolerance)."""
+    arm = pinarm.load_arm(_write(tmp_path, HANGING))
+    exact = arm.gravity
+    assert np.abs(exact(arm.neutral())).max() == 0.0
+    monkeypatch.setattr(arm, "gravity", lambda q: exact(q) + 1e-15)
+    report = check_arm(arm, samples=4)
+    (c,) = [c for c in report.checks if c.check == "dynamics.gravity"]
+    assert c.status == "pass", c.message
 
 
 def test_dynamics_identities_can_fail(monkeypatch: pytest.MonkeyPatch) -> None:

@@ -61,6 +61,9 @@ def sample_states(arm: Arm, samples: int, seed: int) -> list[State]:
 def dynamics_checks(arm: Arm, states: list[State]) -> list[Check]:
     """Every identity at every state, one finding per identity (the worst state)."""
     worst: dict[str, tuple[float, int, int]] = {}
+    # the gravity torque's size over all states: at a pose where g vanishes (a leg hanging
+    # straight) the finite difference's rounding must not count as a relative error
+    g_scale = max(float(np.abs(arm.gravity(s.q)).max()) for s in states) or 1.0
 
     def note(name: str, value: float, k: int, joint: int = -1) -> None:
         if name not in worst or not value <= worst[name][0]:
@@ -85,7 +88,7 @@ def dynamics_checks(arm: Arm, states: list[State]) -> list[Check]:
         cols = np.array([arm.inverse_dynamics(s.q, zero, e) - g for e in np.eye(arm.nv)]).T
         err = np.abs(cols - M).max(axis=0) / scale
         note("crba_rnea", float(err.max()), k, int(err.argmax()))
-        err = _gravity_gradient(arm, s.q, g)
+        err = _gravity_gradient(arm, s.q, g, g_scale)
         note("gravity", float(err.max()), k, int(err.argmax()))
     out = [
         _finding(
@@ -142,7 +145,7 @@ def dynamics_checks(arm: Arm, states: list[State]) -> list[Check]:
             FINITE_DIFFERENCE,
             states,
             "g(q) differs from ∂V/∂q: the gravity torque and the potential energy disagree",
-            "max |g − ∂V/∂q| / max |g|, by central differences",
+            "max |g − ∂V/∂q| / max |g| over the states, by central differences",
         ),
     ]
     out.append(_energy(arm, states[min(1, len(states) - 1)]))
@@ -206,15 +209,13 @@ def _skew(arm: Arm, s: State, M: np.ndarray) -> float:
     )
 
 
-def _gravity_gradient(arm: Arm, q: np.ndarray, g: np.ndarray) -> np.ndarray:
+def _gravity_gradient(arm: Arm, q: np.ndarray, g: np.ndarray, scale: float) -> np.ndarray:
     grad = np.empty(arm.nv)
     for i, e in enumerate(np.eye(arm.nv)):
         up = arm.potential_energy(_step(arm, q, FD_STEP * e))
         down = arm.potential_energy(_step(arm, q, -FD_STEP * e))
         grad[i] = (up - down) / (2 * FD_STEP)
-    scale = float(np.abs(g).max())
-    size = scale if scale > 0 else 1.0
-    return np.abs(grad - g) / size
+    return np.abs(grad - g) / scale
 
 
 def _energy(arm: Arm, s: State) -> Check:

@@ -57,11 +57,11 @@ def _range(j: JointFacts) -> Check:
         return Check(
             name,
             j.name,
-            "fail",
+            "warn",
             width,
             0.0,
-            f"the limits are inverted (lower {lower:g} > upper {upper:g} {unit}); pinarm reads "
-            "them as no limit: swap lower and upper",
+            f"the limits are inverted (lower {lower:g} > upper {upper:g} {unit}): pinarm, like "
+            "pybullet, reads them as no limit; if the joint has a range, swap lower and upper",
         )
     if width == 0:
         return Check(
