@@ -62,9 +62,11 @@ def against_geometry(lk: LinkFacts, solid: Solid) -> list[Check]:
     big = float(np.max(moments / g_moments))
     way = "larger" if big >= 1 else "smaller"
     hint = (
-        "kg·mm² written as kg·m²? (10⁶), or a density far from uniform"
-        if ratio > 1e3
-        else "the inertia of another link, or a CAD export in other units? recompute it"
+        "a unit (kg·mm² written as kg·m² is 10⁶×) or a placeholder value; recompute it from "
+        "the CAD model"
+        if ratio >= UNIT_RATIO
+        else "a placeholder value, another link's inertia, or a CAD export in other units? "
+        "recompute it"
     )
     out.append(
         Check(
