@@ -1,6 +1,7 @@
 """How many planted defects ``pinarm check`` flags, by kind, and what it finds on clean arms.
 
-    PYTHONPATH=src python benchmarks/check_detection.py [--per-kind K] [--samples N]
+    PYTHONPATH=src python benchmarks/check_detection.py [--per-kind K] [--samples N] [--arms A,B]
+    PYTHONPATH=src python benchmarks/check_detection.py --pybullet
 
 For each arm of the corpus (``tests/check_defects.py``: the paper's arm, a primitive-geometry arm,
 UR5 and Panda) every defect kind is planted on every eligible link or joint (or K of them); a
@@ -20,6 +21,7 @@ from collections import Counter
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import check_defects as corpus
 import pinarm
@@ -36,7 +38,14 @@ def main() -> None:
         "--arms", default=",".join(corpus.ARMS), help="comma-separated arms (default the corpus's)"
     )
     parser.add_argument("--no-clean", action="store_true", help="skip the named arms as shipped")
+    parser.add_argument(
+        "--pybullet",
+        action="store_true",
+        help="instead: check every URDF of pybullet_data that loads, one line per file",
+    )
     args = parser.parse_args()
+    if args.pybullet:
+        return pybullet_files()
     found: Counter[tuple[str, str]] = Counter()
     total: Counter[tuple[str, str]] = Counter()
     misses = []
@@ -88,6 +97,26 @@ def main() -> None:
         print(f"  {name}: {report.verdict} ({counts['fail']} fail, {counts['warn']} warn)")
         for c in report.flagged():
             print(f"    {c.status:4} {c.check:18} {c.element}: {c.message[:150]}")
+
+
+def pybullet_files() -> None:
+    """Every URDF of pybullet_data that loads: its verdict and the checks that failed."""
+    from urdf_corpus import corpus_roots
+
+    roots = [root for name, root in corpus_roots().items() if "pybullet" in name]
+    paths = sorted(p for root in roots for p in root.rglob("*.urdf"))
+    loaded = 0
+    for path in paths:
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                report = check_arm(path, samples=2)
+        except PinarmError:
+            continue
+        loaded += 1
+        failed = sorted({c.check for c in report.failures()})
+        print(f"{str(path).split('pybullet_data/')[-1]:45} {report.verdict:5} {failed}")
+    print(f"{loaded} of {len(paths)} files load; the others are refused with a named error")
 
 
 if __name__ == "__main__":
