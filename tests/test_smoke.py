@@ -21,6 +21,8 @@ PACKAGES = (
     "pinarm.sweep",
     "pinarm.tuning",
     "pinarm.identify",
+    "pinarm.check",
+    "pinarm.testing",
 )
 """The packages users import from: each declares ``__all__``."""
 

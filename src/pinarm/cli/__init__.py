@@ -19,6 +19,7 @@ import numpy as np
 
 from pinarm.cli._shared import CommandParser, speak_cli
 from pinarm.cli.animate import add as _add_animate
+from pinarm.cli.check import add as _add_check
 from pinarm.cli.compare import add_compare
 from pinarm.cli.excite import add as _add_excite
 from pinarm.cli.identify import add as _add_identify
@@ -44,6 +45,7 @@ COMMANDS: list[Callable[[Any], None]] = [
     _add_sweep,
     _add_excite,
     _add_identify,
+    _add_check,
 ]
 
 
