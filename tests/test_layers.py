@@ -18,6 +18,10 @@ The layers, from top to bottom (a module may import its own layer package and lo
 
 The package root ``pinarm/__init__.py`` (the public API) is exempt; nothing else may import the
 root itself. The simulator, though above metrics and plotting, imports neither.
+
+The contract holds inside every package too: seen from a package, its direct parts (modules and
+subpackages, each subpackage standing for every module in it) import each other without a cycle,
+so ``pinarm.study.report`` may build on ``pinarm.study.runner`` or the other way round, not both.
 """
 
 from __future__ import annotations
@@ -189,6 +193,32 @@ def cycles(all_edges: list[Edge]) -> list[list[str]]:
     return sorted(found)
 
 
+def part_of(module: str, package: str) -> str:
+    """The direct part of ``package`` that holds ``module``: ``pinarm.study.report.text`` →
+    ``pinarm.study.report`` for the package ``pinarm.study``."""
+    depth = package.count(".") + 2
+    return ".".join(module.split(".")[:depth])
+
+
+def part_edges(all_edges: list[Edge], package: str) -> list[Edge]:
+    """The imports between different direct parts of ``package``, as edges between the parts."""
+    inside = f"{package}."
+    out = []
+    for e in all_edges:
+        if e.source.startswith(inside) and e.target.startswith(inside):
+            a, b = part_of(e.source, package), part_of(e.target, package)
+            if a != b:
+                out.append(Edge(a, b, e.path, e.line, e.where))
+    return out
+
+
+def part_cycles(all_edges: list[Edge], src: Path = SRC) -> dict[str, list[list[str]]]:
+    """Every package's cycles among its direct parts (:func:`cycles` of :func:`part_edges`)."""
+    packages = [m for m, path in modules(src).items() if path.name == "__init__.py"]
+    found = {p: cycles(part_edges(all_edges, p)) for p in packages}
+    return {p: c for p, c in found.items() if c}
+
+
 def cycle_path(component: list[str], all_edges: list[Edge]) -> list[Edge]:
     """One closed path through the component's first module, as the import edges that make it."""
     inside = set(component)
@@ -235,6 +265,20 @@ def test_no_import_cycles() -> None:
     )
 
 
+def test_no_cycles_between_the_parts_of_a_package() -> None:
+    """Inside each package, its modules and subpackages import each other without a cycle."""
+    all_edges = edges()
+    found = part_cycles(all_edges)
+    report = [
+        f"in {package}:\n" + describe_cycle(c, part_edges(all_edges, package))
+        for package, components in found.items()
+        for c in components
+    ]
+    assert not report, f"{len(report)} cycle(s) between the parts of a package:\n" + "\n".join(
+        report
+    )
+
+
 def test_imports_only_go_down_the_layers() -> None:
     """Every import goes to the module's own layer package or to a lower layer."""
     bad = layer_violations(edges())
@@ -278,3 +322,24 @@ def test_the_checker_sees_every_kind_of_import(tmp_path: Path) -> None:
     ]
     bad = layer_violations(all_edges)
     assert len(bad) == 2 and all("below" in b or "siblings" in b for b in bad), bad
+
+
+def test_the_checker_sees_cycles_between_subpackages(tmp_path: Path) -> None:
+    """Two subpackages whose modules import each other (no module-level cycle) are a cycle of
+    their package; one that only builds on the other is not."""
+    pkg = tmp_path / ROOT
+    for folder in ("study", "study/report", "study/analysis"):
+        (pkg / folder).mkdir(parents=True)
+        (pkg / folder / "__init__.py").write_text("")
+    (pkg / "__init__.py").write_text("")
+    (pkg / "study" / "runner.py").write_text("from pinarm.study.analysis import measure\n")
+    (pkg / "study" / "analysis" / "measure.py").write_text("x = 1\n")
+    (pkg / "study" / "report" / "text.py").write_text("from pinarm.study import runner\n")
+    all_edges = edges(tmp_path)
+    assert cycles(all_edges) == [] and part_cycles(all_edges, tmp_path) == {}
+    (pkg / "study" / "analysis" / "claims.py").write_text("from pinarm.study.report import text\n")
+    all_edges = edges(tmp_path)
+    assert cycles(all_edges) == []  # no module imports itself back ...
+    assert part_cycles(all_edges, tmp_path) == {  # ... but analysis and report do
+        "pinarm.study": [["pinarm.study.analysis", "pinarm.study.report", "pinarm.study.runner"]]
+    }

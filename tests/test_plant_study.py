@@ -8,10 +8,10 @@ import pytest
 from pinarm.arm.load import load_arm
 from pinarm.errors import ConfigurationError
 from pinarm.study import config_from_dict
-from pinarm.study.analysis.claims import friction_claim
 from pinarm.study.config import RealPlantSettings
 from pinarm.study.design import design_gains, gains_used
 from pinarm.study.real_plant import CONTROLLERS, conditions, run_real_plant
+from pinarm.study.report.claims import friction_claim
 
 SHORT_F = {"duration": 1.2, "window_start": 0.8, "dt": 1e-3}
 

@@ -7,7 +7,7 @@ import dataclasses
 import numpy as np
 
 from pinarm.study import FIGURES, build_tables, claim_bullets
-from pinarm.study.analysis.claims import settles_before, verdict
+from pinarm.study.report.claims import settles_before, verdict
 from pinarm.study.report.table import UNDERSHOOT_SHOWN
 
 

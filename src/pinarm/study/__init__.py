@@ -27,7 +27,6 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
-    from pinarm.study.analysis.claims import claim_bullets
     from pinarm.study.analysis.measure import step_figures
     from pinarm.study.analysis.predictions import pid_step, smc_step
     from pinarm.study.config import StudyConfig
@@ -43,6 +42,7 @@ if TYPE_CHECKING:
     from pinarm.study.paper import TABLE2 as PAPER_TABLE2
     from pinarm.study.report.animations import ANIMATIONS, AnimationFile
     from pinarm.study.report.blocks import Bullets, TableBlock
+    from pinarm.study.report.claims import claim_bullets
     from pinarm.study.report.figures import FIGURES
     from pinarm.study.report.render import to_markdown
     from pinarm.study.report.table import format_value
@@ -66,7 +66,7 @@ _LAZY: dict[str, tuple[str, str]] = {
     "StudyResults": ("pinarm.study.runner", "StudyResults"),
     "TableBlock": ("pinarm.study.report.blocks", "TableBlock"),
     "build_tables": ("pinarm.study.report.tables", "build_tables"),
-    "claim_bullets": ("pinarm.study.analysis.claims", "claim_bullets"),
+    "claim_bullets": ("pinarm.study.report.claims", "claim_bullets"),
     "config_from_dict": ("pinarm.study.config.toml", "config_from_dict"),
     "config_to_dict": ("pinarm.study.config.toml", "config_to_dict"),
     "controller_gains": ("pinarm.study.scenarios", "controller_gains"),

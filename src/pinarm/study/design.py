@@ -38,7 +38,6 @@ rate: :math:`\Phi_i = K_i T_c / r` with the ``layer_rate`` r, so that the sample
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
@@ -149,7 +148,7 @@ class StudyGains:
     torque_limit: Vec
     set_by_config: tuple[str, ...]
 
-    def of(self, kind: str) -> dict[str, Any]:
+    def of(self, kind: str) -> dict[str, Vec]:
         """The gains of a controller kind (``"pid"``, ``"smc"``, ``"ctc"``; ``{}`` for others)."""
         return dict({"pid": self.pid, "smc": self.smc, "ctc": self.ctc}.get(kind, {}))
 

@@ -1,7 +1,7 @@
 """The paper's facts, written once: what it is, its Table 2, its printed claims and its errata.
 
 Everything here is what the paper prints, not what the study measures. The CLI's summary line
-(:func:`table2_text`), the claims' verdicts (:mod:`pinarm.study.analysis.claims`), the report's text
+(:func:`table2_text`), the claims' verdicts (:mod:`pinarm.study.report.claims`), the report's text
 (:mod:`pinarm.study.report.text`), metrics.json's ``table2.paper`` and :mod:`pinarm.analytic` (the
 closed-form model, which corrects the model's errata) all read this module.
 """

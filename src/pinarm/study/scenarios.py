@@ -27,7 +27,7 @@ def controller_gains(
         gains: the gains the run uses (:attr:`pinarm.study.StudyResults.gains`).
         switching: the SMC's switching function; default ``config.smc.switching``.
     """
-    kwargs = gains.of(kind)
+    kwargs: dict[str, Any] = dict(gains.of(kind))
     if kind == "pid":
         kwargs["derivative"] = config.pid.derivative
     elif kind == "smc":

@@ -1,2 +1,2 @@
-"""The study's measurements and verdicts: per-joint step figures, the simple models' predictions
-and the paper's claims tested."""
+"""The study's measurements: per-joint step figures and the simple models' predictions (the
+paper's claims tested against them are the report's, :mod:`pinarm.study.report.claims`)."""

@@ -13,9 +13,9 @@ import dataclasses
 import os
 import stat
 import sys
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Protocol
 
 import tomli_w
 
@@ -24,7 +24,6 @@ from pinarm.study.config import DERIVED, SECTION_ORDER, SECTIONS, StudyConfig
 
 if TYPE_CHECKING:
     from pinarm.arm import Arm
-    from pinarm.study.design import StudyGains
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -192,7 +191,19 @@ def _checked(data: dict[str, Any], path: Path) -> dict[str, Any]:
     return data
 
 
-def save_config(config: StudyConfig, path: str | Path, *, gains: StudyGains | None = None) -> Path:
+class UsedGains(Protocol):
+    """The gains a run used, as :class:`pinarm.study.design.StudyGains` gives them (the config
+    layer sits below the design rules, so it names only what it reads)."""
+
+    @property
+    def torque_limit(self) -> Sequence[float]:
+        """The fairness experiment's |τ| bound per joint [N·m]."""
+
+    def of(self, kind: str) -> Mapping[str, Sequence[float]]:
+        """The gains of a controller kind, by name."""
+
+
+def save_config(config: StudyConfig, path: str | Path, *, gains: UsedGains | None = None) -> Path:
     """Write every setting as TOML that :func:`load_config` reads back to an equal config.
 
     Args:
@@ -209,7 +220,7 @@ def save_config(config: StudyConfig, path: str | Path, *, gains: StudyGains | No
     return path
 
 
-def _with_derived(text: str, config: StudyConfig, gains: StudyGains) -> str:
+def _with_derived(text: str, config: StudyConfig, gains: UsedGains) -> str:
     """``text`` with a comment line per derived gain, right under its section's header."""
     used = {kind: gains.of(kind) for kind in ("pid", "smc", "ctc")}
     used["fairness"] = {"torque_limit": gains.torque_limit}

@@ -10,7 +10,6 @@ import numpy as np
 
 from pinarm._version import __version__
 from pinarm.study import paper
-from pinarm.study.analysis.claims import claim_bullets
 from pinarm.study.analysis.measure import StepFigures
 from pinarm.study.report.animations import AnimationFile
 from pinarm.study.report.blocks import (
@@ -22,6 +21,7 @@ from pinarm.study.report.blocks import (
     Paragraph,
     TableBlock,
 )
+from pinarm.study.report.claims import claim_bullets
 from pinarm.study.report.figures import FigureFile
 from pinarm.study.report.real_plant import real_plant_blocks
 from pinarm.study.report.table import UNDERSHOOT_SHOWN, Table, format_value
