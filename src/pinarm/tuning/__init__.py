@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING
 
 from pinarm.tuning.design import (
     InfeasibleSpecError,
+    SpecCheck,
     SpecDesign,
     ctc_from_spec,
     gains_from_spec,
@@ -30,6 +31,7 @@ if TYPE_CHECKING:
 __all__ = [
     "InfeasibleSpecError",
     "SearchResult",
+    "SpecCheck",
     "SpecDesign",
     "ctc_from_spec",
     "gains_from_spec",

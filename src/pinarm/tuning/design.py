@@ -1,30 +1,38 @@
-r"""Gains from a step-response spec, verified by simulation on the nominal arm.
+r"""Gains from a step-response spec, verified by simulation on the nominal arm and the user's task.
 
 :func:`pid_from_spec`, :func:`smc_from_spec` and :func:`ctc_from_spec` (and
-:func:`gains_from_spec` for any kind of :data:`~pinarm.controllers.factory.KINDS`) search the
-rules of :mod:`pinarm.controllers.gains` for gains whose simulated step response meets a settling
-time and an overshoot:
+:func:`gains_from_spec` for any kind of :data:`~pinarm.controllers.factory.KINDS`) search for gains
+whose simulated step response meets a settling time and an overshoot:
 
-- The response is the nominal arm's (the controller's model is the plant) to a step of ``step``
-  rad on every joint from ``start`` (default the neutral pose), at rest, under the given torque
-  limit. Settling time is the 2 % band's (:func:`pinarm.metrics.step_info`), overshoot is in
-  percent of the step; both are the worst over the joints.
-- The search is over the rule's bandwidth ω (bracketed, then bisected in log ω) until the settling
-  time is within :data:`SETTLING_TOLERANCE` (relative) of the spec. For the PID it is repeated for
-  each third-pole ratio α of :data:`PID_RATIOS`
-  (:func:`~pinarm.controllers.gains.pid_pole_ratio`) until the overshoot is at most the spec +
-  :data:`OVERSHOOT_TOLERANCE` percentage points; the other rules have one knob, ω, and the
-  overshoot their structure gives. The SMC's design rule reaches its boundary layer within a
-  quarter of the settling time (``DesignSpec(reaching_time=settling_time / 4)``).
-- A spec no gain of the rule meets (too fast for the torque limit, or less overshoot than the
-  structure allows) raises :class:`InfeasibleSpecError`, which says what was reached.
+- **The task** is the step the user will run: ``start`` (default the neutral pose) at rest, then a
+  step of ``step`` on every joint (a number or one per joint; 0 holds that joint), on the nominal
+  arm (the controller's model is the plant), under the given torque limit. Pass the task you will
+  simulate: a design holds for the task it was verified on, and gravity and coupling make another
+  task's figures differ, sometimes by far (:meth:`SpecDesign.verify` measures another one).
+  :attr:`SpecDesign.task` says which task it was verified on.
+- **Met** means the achieved 2 % settling time (:func:`pinarm.metrics.step_info`, the worst moving
+  joint) is at most the spec, and the achieved overshoot (percent of the step, the worst moving
+  joint) at most the one allowed, with no tolerance on either.
+- **The rule's ω** is searched first (bracketed, then bisected in log ω) until the settling time
+  falls in [(1 − :data:`SETTLING_TOLERANCE`) t_s, t_s], so that the gains ask no more of the
+  actuators than the spec needs. For the PID this is repeated for each third-pole ratio α of
+  :data:`PID_RATIOS` (:func:`~pinarm.controllers.gains.pid_pole_ratio`); the other rules have
+  one knob, ω, and the overshoot their structure gives. The SMC's design rule reaches its boundary
+  layer within a quarter of the settling time (``DesignSpec(reaching_time=settling_time / 4)``).
+- **The PID's three gains** are then searched per joint, beyond the pole-placement rule, when no
+  ratio meets the spec: an evolution strategy in log gains from the rule's closest design, each
+  generation one :func:`pinarm.simulate_batch` (:meth:`~pinarm.tuning._spec_search.SpecSearch.pid_gains`).
+- **A spec nothing meets** (too fast for the torque limit, or less overshoot than the structure
+  allows) raises :class:`InfeasibleSpecError`, one line with the best reached and what to change.
 
 Examples:
     >>> import pinarm
     >>> arm = pinarm.load_arm(gravity=9.8)
     >>> d = pinarm.design.ctc_from_spec(arm, settling_time=1.0, overshoot=5.0)
-    >>> abs(d.settling_time - 1.0) <= 0.05, d.overshoot, d.gains["kp"] == [d.bandwidth**2] * 2
+    >>> 0.95 <= d.settling_time <= 1.0, d.overshoot, d.gains["kp"] == [d.bandwidth**2] * 2
     (True, 0.0, True)
+    >>> d.task
+    'a step of 0.5 rad on every joint from the neutral pose, at rest'
 """
 
 from __future__ import annotations
@@ -38,19 +46,18 @@ import numpy.typing as npt
 
 from pinarm._validate import vector
 from pinarm.arm import Arm
-from pinarm.controllers import gains as rules
 from pinarm.controllers.base import Controller
-from pinarm.controllers.factory import check_kind, default_gains, make_controller
+from pinarm.controllers.factory import check_kind, make_controller
 from pinarm.errors import ConfigurationError
-from pinarm.metrics.step import step_info
 from pinarm.references.step import Step
 from pinarm.simulation.simulate import simulate
+from pinarm.tuning._spec_search import RUN_LENGTH, Gains, Run, SpecSearch, measure
 
 __all__ = [
-    "OVERSHOOT_TOLERANCE",
     "PID_RATIOS",
     "SETTLING_TOLERANCE",
     "InfeasibleSpecError",
+    "SpecCheck",
     "SpecDesign",
     "ctc_from_spec",
     "gains_from_spec",
@@ -59,41 +66,70 @@ __all__ = [
 ]
 
 SETTLING_TOLERANCE = 0.05
-"""The achieved settling time is within this fraction of the spec [-]."""
-
-OVERSHOOT_TOLERANCE = 1.0
-"""The achieved overshoot is at most the spec plus this [percentage points]."""
-
-SETTLING_BAND = 0.02
-"""The settling band, as a fraction of the step [-]."""
+"""The rule's ω is searched until the settling time is in [(1 − this) t_s, t_s] [-]."""
 
 PID_RATIOS = (1.0, 0.5, 0.3, 0.2, 0.1, 0.05)
 """The PID's third-pole ratios α tried in turn, from the triple pole to a slow integral."""
 
-MAX_RUNS = 24
-"""Simulations per ω search, at most."""
-
-RUN_LENGTH = 3.0
-"""Each run lasts this many times the specified settling time."""
-
 
 class InfeasibleSpecError(ConfigurationError):
-    """No gains of the rule meet the spec (on the nominal arm, under the torque limit)."""
+    """No gains found meet the spec (on the nominal arm and the task, under the torque limit)."""
+
+
+@dataclass(frozen=True)
+class SpecCheck:
+    """A set of gains measured on one task against a spec.
+
+    Attributes:
+        task: the task, in words (the step, where from).
+        settling_time: the achieved 2 % settling time, worst moving joint [s]; ``inf`` when a
+            joint never settles within the run.
+        overshoot: the achieved overshoot, worst moving joint [%].
+        peak_torque: the largest |τ| of the run per joint [N·m or N].
+        spec_settling_time: the specified settling time [s].
+        spec_overshoot: the largest overshoot allowed [%].
+    """
+
+    task: str
+    settling_time: float
+    overshoot: float
+    peak_torque: tuple[float, ...]
+    spec_settling_time: float
+    spec_overshoot: float
+
+    @property
+    def met(self) -> bool:
+        """Whether the spec is met: settling time and overshoot at most the spec's."""
+        return (
+            self.settling_time <= self.spec_settling_time and self.overshoot <= self.spec_overshoot
+        )
+
+    def __str__(self) -> str:
+        verdict = "meets" if self.met else "misses"
+        return (
+            f"{verdict} the spec ({self.spec_settling_time:g} s, {self.spec_overshoot:g} %) on "
+            f"{self.task}: settling {_seconds(self.settling_time)}, overshoot "
+            f"{self.overshoot:.3g} %"
+        )
 
 
 @dataclass(frozen=True)
 class SpecDesign:
-    """Gains that meet a spec, and what they achieve in simulation.
+    """Gains that meet a spec on a task, and what they achieve in simulation.
 
     Attributes:
         kind: the controller kind (``"pid"``, ``"smc"``, ...).
         gains: the controller's keyword arguments (:func:`~pinarm.controllers.factory.make_controller`).
-        bandwidth: the rule's ω [rad/s].
-        settling_time: the achieved 2 % settling time, worst joint [s].
-        overshoot: the achieved overshoot, worst joint [%].
-        peak_torque: the largest |τ| of the verifying run per joint [N·m].
+        bandwidth: the rule's ω [rad/s] (for PID gains of the three-gain search, the ω of the
+            rule's design the search started from).
+        settling_time: the achieved 2 % settling time, worst moving joint [s].
+        overshoot: the achieved overshoot, worst moving joint [%].
+        peak_torque: the largest |τ| of the verifying run per joint [N·m or N].
         spec_settling_time: the specified settling time [s].
         spec_overshoot: the largest overshoot allowed [%].
+        task: the task the design was verified on, in words.
+        method: how the gains were found: ``"rule"`` (the rule's ω; for the PID, also its
+            third-pole ratio) or ``"search"`` (the PID's three gains per joint).
     """
 
     kind: str
@@ -104,121 +140,58 @@ class SpecDesign:
     peak_torque: tuple[float, ...]
     spec_settling_time: float
     spec_overshoot: float
+    task: str = ""
+    method: str = "rule"
 
     def controller(self, model_arm: Arm) -> Controller:
         """A fresh controller with these gains on ``model_arm``."""
         return make_controller(self.kind, model_arm, **self.gains)
 
+    def __str__(self) -> str:
+        return (
+            f"{self.kind} gains ({self.method}) meet the spec ({self.spec_settling_time:g} s, "
+            f"{self.spec_overshoot:g} %) on {self.task}: settling {self.settling_time:.3g} s, "
+            f"overshoot {self.overshoot:.3g} %; another task gives other figures "
+            "(SpecDesign.verify measures it)"
+        )
 
-@dataclass(frozen=True)
-class _Run:
-    settling_time: float  # inf when the run fails or never settles
-    overshoot: float
-    peak_torque: tuple[float, ...]
-
-
-class _Search:
-    """One spec on one arm: the step, the runs, and the gains of the rule for (ω, α)."""
-
-    def __init__(
+    def verify(
         self,
         arm: Arm,
-        kind: str,
-        settling_time: float,
-        overshoot: float,
-        step: npt.ArrayLike,
-        start: npt.ArrayLike | None,
-        torque_limit: Any,
-        dt: float,
-        control_dt: float | None,
-    ) -> None:
-        self.arm, self.kind, self.ts, self.os = arm, kind, settling_time, overshoot
-        self.start = np.zeros(arm.nv) if start is None else vector(start, arm.nv, "start")
-        steps = np.asarray(step, dtype=float)
-        self.step = vector(
-            np.full(arm.nv, float(steps)) if steps.ndim == 0 else steps, arm.nv, "step"
-        )
-        if not np.any(self.step != 0):
-            raise ConfigurationError("step: every joint's step is zero; give a step to settle")
-        self.moving = self.step != 0
-        self.torque_limit, self.dt, self.control_dt = torque_limit, dt, control_dt
-        self.inertia = rules.largest_inertia(arm) if kind == "pid" else None
-        self.spec = rules.DesignSpec(reaching_time=settling_time / 4)
+        target: npt.ArrayLike,
+        start: npt.ArrayLike | None = None,
+        *,
+        torque_limit: float | npt.ArrayLike | str | None = None,
+        dt: float = 1e-3,
+        control_dt: float | None = None,
+    ) -> SpecCheck:
+        """These gains on another step, from rest at ``start`` to ``target`` (joint positions,
+        one per joint [rad or m]; ``start`` default neutral), on the nominal ``arm``, measured
+        against the spec. ``step.initial`` and ``step.target`` of a :class:`pinarm.Step` fit.
 
-    def gains(self, w: float, ratio: float) -> dict[str, Any]:
-        if self.kind == "pid":
-            return rules.pid_pole_ratio(self.arm, w, ratio, inertia=self.inertia)
-        period = self.dt if self.control_dt is None else self.control_dt
-        return default_gains(
-            self.arm,
-            self.kind,
-            w,
-            largest_step=np.abs(self.step),
-            control_period=period,
-            spec=self.spec,
-        )
-
-    def run(self, gains: dict[str, Any]) -> _Run:
-        target = self.start + self.step
+        Examples:
+            >>> import pinarm
+            >>> arm = pinarm.load_arm(gravity=9.8)
+            >>> d = pinarm.design.ctc_from_spec(arm, settling_time=1.0, overshoot=5.0)
+            >>> print(d.verify(arm, [0.8, 0.4], [-1.5708, 0.0]))  # doctest: +ELLIPSIS
+            meets the spec (1 s, 5 %) on a step of [2.371, 0.4] rad from [-1.571, 0] rad, ...
+        """
+        begin = np.zeros(arm.nv) if start is None else vector(start, arm.nv, "start")
+        step = vector(target, arm.nv, "target") - begin
         result = simulate(
-            self.arm,
-            make_controller(self.kind, self.arm, **gains),
-            Step(target, initial=self.start),
-            RUN_LENGTH * self.ts,
-            dt=self.dt,
-            control_dt=self.control_dt,
-            torque_limit=self.torque_limit,
+            arm,
+            self.controller(arm),
+            Step(begin + step, initial=begin),
+            RUN_LENGTH * self.spec_settling_time,
+            dt=dt,
+            control_dt=control_dt,
+            torque_limit=torque_limit,
         )
-        peak = tuple(float(x) for x in np.abs(result.tau).max(axis=0))
-        if not result.success:
-            return _Run(math.inf, math.inf, peak)
-        cols = np.flatnonzero(self.moving)
-        infos = step_info(
-            result.t, result.q[:, cols], self.start[cols], target[cols], SETTLING_BAND
-        )
-        infos = infos if isinstance(infos, tuple) else (infos,)
-        ts = max(i.settling_time for i in infos)
-        return _Run(math.inf if math.isnan(ts) else ts, max(i.overshoot for i in infos), peak)
-
-    def bandwidth(self, ratio: float) -> tuple[float, _Run]:
-        """The ω whose settling time is within tolerance of the spec, and its run."""
-        w, lo, hi = 6.0 / self.ts, 0.0, math.inf
-        best: tuple[float, _Run] | None = None
-        stalled = 0  # runs since the best gap to the spec last shrank by 1 %
-        for _ in range(MAX_RUNS):
-            r = self.run(self.gains(w, ratio))
-            gap = abs(r.settling_time - self.ts)
-            best_gap = math.inf if best is None else abs(best[1].settling_time - self.ts)
-            stalled = 0 if gap < 0.99 * best_gap else stalled + 1
-            if gap < best_gap:
-                best = (w, r)
-            if abs(r.settling_time / self.ts - 1) <= 0.8 * SETTLING_TOLERANCE or stalled >= 4:
-                break
-            if r.settling_time > self.ts:
-                lo = w
-            else:
-                hi = w
-            if lo > 0 and math.isfinite(hi):
-                w = math.sqrt(lo * hi)  # bracketed: bisect in log ω
-            else:  # settling time ∝ 1/ω for a loop that scales with ω
-                w *= min(max(r.settling_time / self.ts, 0.25), 4.0)
-        assert best is not None
-        if abs(best[1].settling_time / self.ts - 1) <= SETTLING_TOLERANCE:
-            return best
-        raise InfeasibleSpecError(
-            f"settling_time: {self.ts:g} s is out of reach for the {self.kind} rule on the arm "
-            f"{self.arm.name!r}{self._limit()}: the closest found is "
-            f"{best[1].settling_time:.4g} s (ω = {best[0]:.4g} rad/s); {self._advice(best[1])}"
-        )
-
-    def _advice(self, closest: _Run) -> str:
-        if closest.settling_time < self.ts:
-            return "ask for a faster settling time"
-        more = " or a larger torque limit" if self.torque_limit is not None else ""
-        return f"ask for a slower settling time{more}"
-
-    def _limit(self) -> str:
-        return "" if self.torque_limit is None else f" under the torque limit {self.torque_limit}"
+        r = measure(result.t, result.q, result.tau, result.success, begin, step)
+        return SpecCheck(
+            describe_task(arm, begin, step), r.settling_time, r.overshoot, r.peak_torque,
+            self.spec_settling_time, self.spec_overshoot,
+        )  # fmt: skip
 
 
 def gains_from_spec(
@@ -233,25 +206,27 @@ def gains_from_spec(
     dt: float = 1e-3,
     control_dt: float | None = None,
 ) -> SpecDesign:
-    """Gains of ``kind`` by its rule that meet the spec in simulation (the module docstring).
+    """Gains of ``kind`` that meet the spec in simulation on the task (the module docstring).
 
     Args:
         arm: the arm (the plant and the controller's model).
         kind: one of :data:`~pinarm.controllers.factory.KINDS` except ``"none"``.
-        settling_time: the 2 % settling time wanted [s], at least 50 integration steps.
+        settling_time: the 2 % settling time wanted, at most [s]; at least 50 integration steps.
         overshoot: the largest overshoot allowed [%], ≥ 0.
-        step: the step on every joint [rad], one number or one per joint (0: that joint holds).
-        start: the joint angles the step starts from [rad]; default neutral.
+        step: the step on every joint [rad or m], one number or one per joint (0: that joint
+            holds); give the task you will run.
+        start: the joint positions the step starts from, at rest [rad or m]; default neutral.
         torque_limit: the actuators' limit, as :func:`pinarm.simulate` takes it.
         dt: the integration step [s].
         control_dt: the control period [s]; default ``dt``.
 
     Returns:
-        The :class:`SpecDesign`: the gains, ω, and the achieved settling time and overshoot.
+        The :class:`SpecDesign`: the gains, ω, the achieved settling time and overshoot, and the
+        task they were verified on.
 
     Raises:
-        InfeasibleSpecError: no gains of the rule meet the spec.
-        ConfigurationError: a bad spec or kind.
+        InfeasibleSpecError: no gains found meet the spec; the message gives the best reached.
+        ConfigurationError: a bad spec, task or kind.
     """
     if check_kind(kind) == "none":
         raise ConfigurationError("kind: the zero-torque controller has no gains to design")
@@ -261,35 +236,106 @@ def gains_from_spec(
         )
     if not (math.isfinite(overshoot) and overshoot >= 0):
         raise ConfigurationError(f"overshoot: must be a percentage >= 0, got {overshoot}")
-    search = _Search(arm, kind, settling_time, overshoot, step, start, torque_limit, dt, control_dt)
-    tried = []
-    failure: InfeasibleSpecError | None = None
+    begin = np.zeros(arm.nv) if start is None else vector(start, arm.nv, "start")
+    steps = np.asarray(step, dtype=float)
+    move = vector(np.full(arm.nv, float(steps)) if steps.ndim == 0 else steps, arm.nv, "step")
+    if not np.any(move != 0):
+        raise ConfigurationError("step: every joint's step is zero; give a step to settle")
+    task = describe_task(arm, begin, move, start is None)
+    search = SpecSearch(
+        arm, kind, settling_time, overshoot, SETTLING_TOLERANCE, begin, move, torque_limit, dt,
+        control_dt,
+    )  # fmt: skip
+    found: list[tuple[float, float, Run]] = []  # (ω, α, its run)
     for ratio in PID_RATIOS if kind == "pid" else (1.0,):
-        try:
-            w, run = search.bandwidth(ratio)
-        except InfeasibleSpecError as err:  # this α cannot settle in time; try the next
-            failure = failure or err
-            continue
-        if run.overshoot <= overshoot + OVERSHOOT_TOLERANCE:
-            return SpecDesign(
-                kind,
-                search.gains(w, ratio),
-                w,
-                run.settling_time,
-                run.overshoot,
-                run.peak_torque,
-                settling_time,
-                overshoot,
-            )
-        tried.append(run.overshoot)
-    if not tried:
-        assert failure is not None
-        raise failure
-    raise InfeasibleSpecError(
-        f"overshoot: {overshoot:g} % is out of reach for the {kind} rule on the arm {arm.name!r} "
-        f"at a settling time of {settling_time:g} s: the least found is {min(tried):.3g} %; "
-        f"allow more overshoot, or choose a model-based controller (smc, ctc)"
+        w, run, _ = search.bandwidth(ratio)
+        found.append((w, ratio, run))
+        if search.met(run):
+            return _design(search, search.gains(w, ratio), w, run, task, "rule")
+    closest = min(found, key=lambda f: (search.cost(f[2]), f[2].overshoot))
+    if kind == "pid":
+        gains, run, ok = search.pid_gains(search.gains(closest[0], closest[1]))
+        if ok:
+            return _design(search, gains, closest[0], run, task, "search")
+        if search.cost(run) < search.cost(closest[2]):
+            closest = (closest[0], closest[1], run)
+    raise InfeasibleSpecError(_infeasible(search, task, closest[0], closest[2]))
+
+
+def _design(s: SpecSearch, gains: Gains, w: float, r: Run, task: str, method: str) -> SpecDesign:
+    return SpecDesign(
+        s.kind, dict(gains), w, r.settling_time, r.overshoot, r.peak_torque, s.ts, s.os, task,
+        method,
+    )  # fmt: skip
+
+
+def _infeasible(s: SpecSearch, task: str, w: float, best: Run) -> str:
+    """The one line of :class:`InfeasibleSpecError`: the spec, the best reached, what to change."""
+    n = len(PID_RATIOS)
+    tried = (
+        f"the pid rule (ω, {n} pole ratio{'s' if n > 1 else ''}) and a search of kp, ki, kd"
+        if s.kind == "pid"
+        else f"the {s.kind} rule (its ω)"
     )
+    limit = "" if s.torque_limit is None else f" under the torque limit {_limit(s.torque_limit)}"
+    late = best.settling_time > s.ts
+    high = best.overshoot > s.os and math.isfinite(best.settling_time)  # of a run that settles
+    missed, advice = [], []
+    if late:
+        missed.append(f"settling_time: {s.ts:g} s")
+        advice.append("a slower settling time" + (" or a larger torque limit" if limit else ""))
+    if high or not late:
+        missed.append(f"overshoot <= {s.os:g} %" if late else f"overshoot: {s.os:g} %")
+        advice.append("more overshoot")
+    model_based = ", or a model-based controller (smc, ctc)" if s.kind == "pid" and high else ""
+    return (
+        f"{' with '.join(missed)} is out of reach for {tried} on the arm {s.arm.name!r}{limit}, "
+        f"on {task}: the closest found {_settles(best.settling_time)} with {best.overshoot:.3g} % "
+        f"overshoot (ω = {w:.4g} rad/s, {s.runs} runs); ask for {' and '.join(advice)}"
+        f"{model_based}"
+    )
+
+
+def _seconds(t: float) -> str:
+    return (
+        f"{t:.3g} s"
+        if math.isfinite(t)
+        else f"never within the run (∞ s, {RUN_LENGTH:g} × the spec)"
+    )
+
+
+def _settles(t: float) -> str:
+    return (
+        f"settles in {t:.3g} s"
+        if math.isfinite(t)
+        else (f"never settles within the run ({RUN_LENGTH:g} × the spec's time)")
+    )
+
+
+def _limit(limit: float | npt.ArrayLike | str) -> str:
+    if isinstance(limit, str):
+        return repr(limit)
+    values = np.atleast_1d(np.asarray(limit, dtype=float))
+    return f"{values[0]:g}" if values.size == 1 else f"[{', '.join(f'{v:g}' for v in values)}]"
+
+
+def describe_task(arm: Arm, start: np.ndarray, step: np.ndarray, neutral: bool = False) -> str:
+    """The task in words, units from the joints: ``"a step of 0.5 rad on every joint from the
+    neutral pose, at rest"`` or ``"a step of [0.8, 0.4] rad from [-1.571, 0] rad, at rest"``."""
+    units = arm.position_units
+
+    def pose(x: np.ndarray) -> str:
+        if len(set(units)) == 1:
+            return f"[{', '.join(f'{v:.4g}' for v in x)}] {units[0]}"
+        return f"[{', '.join(f'{v:.4g} {u}' for v, u in zip(x, units, strict=True))}]"
+
+    if np.all(step == step[0]) and len(set(units)) == 1:
+        what = f"a step of {step[0]:.4g} {units[0]} on every joint"
+    else:
+        what = f"a step of {pose(step)}"
+    if neutral or not np.any(start):
+        return f"{what} from the neutral pose, at rest"
+    return f"{what} from {pose(start)}, at rest"
 
 
 def pid_from_spec(arm: Arm, settling_time: float, overshoot: float, **options: Any) -> SpecDesign:
