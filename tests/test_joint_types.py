@@ -159,3 +159,38 @@ def test_the_mimic_joint_follows_its_leader(arm: pinarm.Arm) -> None:
     a = arm.frame_position([0.0, 0.0, 0.0], "twin")
     b = arm.frame_position([0.0, 0.0, 0.2], "twin")
     np.testing.assert_allclose(b - a, [0.0, 0.0, 0.1], atol=1e-12)
+
+
+def test_the_panel_and_the_verdict_take_their_units_from_the_joints(arm: pinarm.Arm) -> None:
+    """The recording's plot panel gives the revolute joints' e in rad and τ in N·m and the slide's
+    in m and N, each unit its own plot (one axis cannot carry two); the verdict's band and error
+    are printed in each joint's unit, and a run that does not settle names its worst joint."""
+    ctc = pinarm.ComputedTorquePD(arm, kp=100.0, kd=20.0)
+    result = pinarm.simulate(arm, ctc, pinarm.Step(TARGET), 2.0)
+    panel = pinarm.viz.record(arm, result, fps=30).panel
+    assert panel is not None
+    plots = [(p["title"], p["unit"], len(p["lines"])) for p in panel["plots"]]
+    assert plots == [
+        ("joint error e", "rad", 2), ("joint error e", "m", 1),
+        ("torque \u03c4", "N\u00b7m", 2), ("torque \u03c4", "N", 1),
+    ]  # fmt: skip
+    slide = next(p for p in panel["plots"] if p["unit"] == "m")["lines"][0]["y"]
+    assert max(np.abs(slide)) == pytest.approx(np.abs(result.e[:, 2]).max(), rel=1e-3)
+    v = pinarm.metrics.verdict(result)
+    assert v.settled and v.units == ("rad", "rad", "m")
+    assert v.headline.startswith("settled within 0.01 rad on revolute, 0.01 m on prismatic joints")
+    short = pinarm.simulate(arm, ctc, pinarm.Step(TARGET), 0.05)  # stopped mid-move
+    line = pinarm.metrics.verdict(short).headline
+    worst = int(np.argmax(np.abs(short.e[-max(1, short.n_samples // 10) :]).max(axis=0)))
+    unit, name = ("rad", "m")[worst == 2], arm.joint_names[worst]
+    assert line.startswith("NOT SETTLED: max |e| = ") and f" {unit} ({name}) over the last" in line
+
+
+def test_joint_colors_stay_distinct_beyond_the_palette() -> None:
+    """Every joint of a 40-joint arm gets its own color and, in a comparison, its own dashes."""
+    from pinarm.viz.panel import JOINT_COLORS, joint_color, joint_dash
+
+    colors = [joint_color(j) for j in range(40)]
+    assert colors[: len(JOINT_COLORS)] == list(JOINT_COLORS)
+    assert len(set(colors)) == 40 and all(len(c) == 7 and c.startswith("#") for c in colors)
+    assert len({joint_dash(j) for j in range(40)}) == 40

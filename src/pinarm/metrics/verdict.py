@@ -69,8 +69,9 @@ class Verdict:
         ok: the run reached its end, settled, and no sampled-stability warning.
         completed: the integration reached the end (``result.success``).
         settled: max |e| over the last 10 % of the run ≤ ``band``.
-        band: the band [rad].
-        final_error: max_j |e_j| over the last 10 % [rad].
+        band: the band on every joint's |e|, in that joint's unit [rad or m].
+        final_error: max_j |e_j| over the last 10 %, in the worst joint's unit [rad or m].
+        units: the unit of the band and the error per joint (the result's position units).
         settle_time: the time from which max_j |e_j| stays ≤ band [s], or ``None``.
         limit_hits: the number of position-stop hits; ``velocity_excess``: of velocity-limit
             excesses.
@@ -94,10 +95,12 @@ class Verdict:
     switching_bound: float | None
     radius: float | None
     lines: tuple[str, ...]
+    units: tuple[str, ...] = ()
 
     @property
     def headline(self) -> str:
-        """The first finding, e.g. ``"settled within 0.01 rad at t = 1.2 s"``."""
+        """The first finding, e.g. ``"settled within 0.01 rad at t = 1.2 s"`` (the unit is the
+        joints': m for prismatic ones)."""
         return self.lines[0]
 
     def __str__(self) -> str:
@@ -115,7 +118,9 @@ def verdict(result: Any, band: float = 0.01) -> Verdict:
 
     Args:
         result: the run.
-        band: the settling band on every joint's |e| [rad], > 0.
+        band: the settling band on every joint's |e| [rad for a revolute joint, m for a
+            prismatic one: the joint's own unit, as the result's ``position_units`` say], > 0.
+            The lines print it with that unit; for an arm of both kinds of joint, with each.
 
     Examples:
         >>> import pinarm
@@ -139,15 +144,18 @@ def verdict(result: Any, band: float = 0.01) -> Verdict:
         if outside.size == 0
         else float(t[min(outside[-1] + 1, n - 1)])
     )
+    units = _units(result, e.shape[1] if e.ndim == 2 else 0)
     lines = []
     if not result.success:
         lines.append(f"FAILED: {result.message}")
     elif settled:
-        lines.append(f"settled within {band:g} rad at t = {settle_time:.4g} s")
+        lines.append(f"settled within {_band(band, units)} at t = {settle_time:.4g} s")
     else:
+        j = int(np.argmax(e[min(int(n * (1.0 - TAIL)), n - 1) :].max(axis=0))) if tail.size else 0
+        which = "" if len(set(units)) <= 1 else f" ({_joint(result, j)})"
         lines.append(
-            f"NOT SETTLED: max |e| = {final:.3g} rad over the last {TAIL:.0%} of the run "
-            f"(band {band:g} rad)"
+            f"NOT SETTLED: max |e| = {final:.3g} {units[j] if units else 'rad'}{which} over the "
+            f"last {TAIL:.0%} of the run (band {_band(band, units)})"
         )
     events = tuple(result.events)
     hits = sum(ev.kind in ("lower", "upper") for ev in events)
@@ -178,7 +186,29 @@ def verdict(result: Any, band: float = 0.01) -> Verdict:
         switching_bound=bound,
         radius=radius,
         lines=tuple(lines),
+        units=units,
     )
+
+
+def _units(result: Any, nv: int) -> tuple[str, ...]:
+    """The position unit of each joint: the result's, or rad where it does not say."""
+    given = tuple(getattr(result, "position_units", ()) or ())
+    return given if len(given) == nv else ("rad",) * nv
+
+
+def _band(band: float, units: tuple[str, ...]) -> str:
+    """``"0.01 rad"``, or for joints of both kinds ``"0.01 rad on revolute, 0.01 m on prismatic
+    joints"``."""
+    kinds = list(dict.fromkeys(units)) or ["rad"]
+    if len(kinds) == 1:
+        return f"{band:g} {kinds[0]}"
+    named = {"rad": "revolute", "m": "prismatic"}
+    return ", ".join(f"{band:g} {u} on {named.get(u, u)}" for u in kinds) + " joints"
+
+
+def _joint(result: Any, j: int) -> str:
+    names = tuple(getattr(result, "joint_names", ()) or ())
+    return names[j] if j < len(names) else f"joint {j + 1}"
 
 
 def _sampled(result: Any, lines: list[str]) -> tuple[float | None, float | None, float | None]:
@@ -188,7 +218,10 @@ def _sampled(result: Any, lines: list[str]) -> tuple[float | None, float | None,
     T, d = float(result.control_dt), int(getattr(result, "delay", 0))
     if law.switching == "sign":
         band = float(np.max((d + 1) * law.k * T))
-        lines.append(f"sign switching: s chatters in a band of about {band:.3g} rad/s")
+        kinds = list(dict.fromkeys(getattr(result, "velocity_units", ()) or ())) or ["rad/s"]
+        lines.append(
+            f"sign switching: s chatters in a band of about {band:.3g} {' or '.join(kinds)}"
+        )
         return None, None, None
     ratio = law.k / law.phi
     gain, bound = float(np.max(ratio * T)), switching_bound(d)

@@ -171,7 +171,12 @@ def _run(
     if label is None:
         label = f"{arm.name}: {controller}" if controller else arm.name
     joints = [arm.model.names[j] for j in range(1, arm.model.njoints) if arm.model.nvs[j] > 0]
-    signals = signals_of(result, t, qs, arm.nv, joints)
+    units = {
+        "position": arm.position_units,
+        "velocity": arm.velocity_units,
+        "effort": arm.effort_units,
+    }
+    signals = signals_of(result, t, qs, arm.nv, joints, units)
     return Run(arm=arm, t=t, q=qs, q_ref=q_ref, label=label, tint=tint, signals=signals)
 
 
