@@ -26,6 +26,7 @@ from pinarm.cli._shared import (
     out_path,
     task_gains,
 )
+from pinarm.cli.progress import ProgressBar
 from pinarm.errors import ConfigurationError, PinarmError
 
 
@@ -152,18 +153,6 @@ def _kinds(args: argparse.Namespace) -> list[str]:
     return kinds
 
 
-def _progress() -> Any:
-    """A frame counter on stderr when it is a terminal (``None`` otherwise)."""
-    if not sys.stderr.isatty():
-        return None
-
-    def show(done: int, total: int) -> None:
-        end = "\n" if done == total else ""
-        print(f"\r  frame {done}/{total}", end=end, file=sys.stderr, flush=True)
-
-    return show
-
-
 def simulate_runs(args: argparse.Namespace) -> tuple[Any, list[tuple[str, Any]]]:
     """Load the arm and simulate the task once per controller kind; returns (arm, [(kind, result)])."""
     from pinarm.controllers.factory import make_controller
@@ -211,7 +200,11 @@ def run(args: argparse.Namespace) -> int:
             print(f"filming {args.out.name}: {rec.duration:.1f} s at {rec.fps:g} fps …", flush=True)
             from pinarm.viz.video import save_video
 
-            path = save_video(rec, args.out, fps=rec.fps, size=size, progress=_progress())
+            bar = ProgressBar(0, "pinarm animate", "frames")
+            try:
+                path = save_video(rec, args.out, fps=rec.fps, size=size, progress=bar)
+            finally:
+                bar.close()
         else:
             path = rec.save(args.out)
     except OSError as err:

@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from pinarm.cli._shared import out_path, output_folder
+from pinarm.cli.progress import ProgressBar
 
 
 def add_compare(sub: Any) -> None:
@@ -54,15 +55,14 @@ def run_compare(args: argparse.Namespace) -> int:
     """Run the study with the parsed arguments; returns the exit status."""
     from pinarm import study
     from pinarm.study.paper import table2_text
-    from pinarm.study.progress import TerminalProgress
     from pinarm.study.real_plant import runs_of
 
     config = study.load_config(args.config) if args.config else study.default_config()
     if args.no_animations:
         config = replace(config, output=replace(config.output, animations=False))
     output_folder(Path(args.out))
-    progress = TerminalProgress(study.RUNS + runs_of(config))
-    results = study.run_study(config, progress=progress)
+    progress = ProgressBar(study.RUNS + runs_of(config), "pinarm compare", "runs")
+    results = study.run_study(config, progress=progress.step)
     extra = []
     if args.table2_inversion:
         from pinarm.study.inversion import inversion_blocks, invert_table2

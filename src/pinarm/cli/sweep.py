@@ -11,13 +11,13 @@ from __future__ import annotations
 import argparse
 import shutil
 import sys
-import time
 from pathlib import Path
-from typing import Any, TextIO
+from typing import Any
 
 import numpy as np
 
 from pinarm.cli._shared import output_folder
+from pinarm.cli.progress import ProgressBar
 
 OUTPUTS = ("results.parquet", "results.csv", "sweep.html", "config.toml")
 """The files every sweep writes, besides the PNGs."""
@@ -60,40 +60,6 @@ def add(sub: Any) -> None:
     )
     p.add_argument("--no-animations", action="store_true", help="no animations in sweep.html")
     p.set_defaults(run=run)
-
-
-class ProgressBar:
-    """``[#####-----] 1200/5000 rollouts, 850/s, ETA 4 s`` on a terminal, redrawn in place."""
-
-    def __init__(self, total: int, stream: TextIO | None = None) -> None:
-        self.total = total
-        self.stream = stream if stream is not None else sys.stderr
-        self.enabled = self.stream.isatty()
-        self.base = 0
-        self.start = time.perf_counter()
-
-    def __call__(self, done: int, _total: int) -> None:
-        if not self.enabled:
-            return
-        n = self.base + done
-        rate = n / max(time.perf_counter() - self.start, 1e-9)
-        eta = (self.total - n) / rate if rate > 0 else float("inf")
-        filled = int(30 * n / max(self.total, 1))
-        bar = "#" * filled + "-" * (30 - filled)
-        print(
-            f"\rpinarm sweep: [{bar}] {n}/{self.total} rollouts, {rate:.0f}/s, ETA {eta:.0f} s ",
-            end="",
-            file=self.stream,
-            flush=True,
-        )
-
-    def next_job(self, size: int) -> None:
-        """A job of ``size`` rollouts finished: later counts start after it."""
-        self.base += size
-
-    def close(self) -> None:
-        if self.enabled:
-            print(file=self.stream, flush=True)
 
 
 def run(args: argparse.Namespace) -> int:
