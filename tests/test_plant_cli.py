@@ -122,6 +122,8 @@ def test_the_command_line_wins_over_the_file(tmp_path: Path) -> None:
         ('friction = "dry"\n', "friction: expected one of 'none', 'urdf', got 'dry'"),
         ('dt = "fast"\n', "dt: "),
         ("limits = [\n", "not valid TOML"),
+        ("kp = " + "[" * 40 + "]" * 40 + "\n", "nested deeper than 8 levels"),
+        ("noise = 1" + "0" * 30 + "\n", "more than 19 digits"),
     ],
 )
 def test_a_bad_config_file_is_one_line(tmp_path: Path, capfd, text, words) -> None:

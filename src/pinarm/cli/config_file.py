@@ -9,16 +9,11 @@ choices, so a file and a command line are checked alike.
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
 from typing import Any
 
+from pinarm._validate import read_toml
 from pinarm.errors import ConfigurationError
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover
-    import tomli as tomllib
 
 
 def add_config_flag(p: argparse.ArgumentParser) -> None:
@@ -42,10 +37,9 @@ def apply_config(args: argparse.Namespace) -> argparse.Namespace:
         return args
     parser: argparse.ArgumentParser = args.parser_of_config
     try:
-        with open(path, "rb") as fh:
-            data = tomllib.load(fh)
-    except tomllib.TOMLDecodeError as err:
-        raise ConfigurationError(f"--config {path}: not valid TOML: {err}") from None
+        data = read_toml(path)  # bounded: size, nesting, integers; never blocks on a FIFO
+    except ConfigurationError as err:
+        raise ConfigurationError(f"--config {err}") from None
     actions = {
         a.dest: a for a in parser._actions if a.option_strings and a.dest not in ("help", "config")
     }

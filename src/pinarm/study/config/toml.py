@@ -10,25 +10,18 @@ config; given the gains a run used, it also lists the derived ones as comments.
 from __future__ import annotations
 
 import dataclasses
-import os
-import stat
-import sys
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Protocol
 
 import tomli_w
 
+from pinarm._validate import read_toml
 from pinarm.errors import ConfigurationError
 from pinarm.study.config import DERIVED, SECTION_ORDER, SECTIONS, StudyConfig
 
 if TYPE_CHECKING:
     from pinarm.arm import Arm
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover - Python 3.10
-    import tomli as tomllib
 
 HEADER = """\
 # pinarm compare: every setting of the study. `pinarm compare --config THIS_FILE` reproduces it.
@@ -116,79 +109,6 @@ def load_config(path: str | Path, *, arm: Arm | None = None) -> StudyConfig:
     """
     path = Path(path)
     return config_from_dict(read_toml(path), source=str(path), arm=arm)
-
-
-def read_toml(path: str | Path) -> dict[str, Any]:
-    """A TOML file's tables, read as :func:`read_text` reads and checked as :func:`_checked`
-    checks (``pinarm compare`` and ``pinarm sweep`` read their configs so).
-
-    Raises:
-        ConfigurationError: the file is missing, not a regular file, too large, not UTF-8, not
-            TOML, or nested or numbered beyond the bounds.
-    """
-    path = Path(path)
-    return _checked(_parse(path), path)
-
-
-MAX_CONFIG_BYTES = 1 * 2**20
-"""The largest config file read [bytes] (the study's full config takes about 3 kB)."""
-
-MAX_NESTING = 8
-"""The deepest nesting of tables and arrays a config may have (the study's is 2)."""
-
-MAX_INT = 2**63
-"""The largest magnitude of an integer in a config file."""
-
-
-def read_text(path: Path, what: str = "config file") -> str:
-    """The UTF-8 text of a regular file below :data:`MAX_CONFIG_BYTES`; never blocks on a FIFO
-    or a device (they are refused before opening)."""
-    try:
-        info = os.stat(path)
-    except OSError as err:
-        raise ConfigurationError(f"{path}: cannot read the {what} ({err.strerror})") from err
-    if not stat.S_ISREG(info.st_mode):
-        raise ConfigurationError(f"{path}: not a regular file (a folder, pipe or device)")
-    if info.st_size > MAX_CONFIG_BYTES:
-        raise ConfigurationError(
-            f"{path}: {info.st_size} bytes, larger than a {what} may be ({MAX_CONFIG_BYTES})"
-        )
-    try:
-        raw = path.read_bytes()[: MAX_CONFIG_BYTES + 1]
-    except OSError as err:
-        raise ConfigurationError(f"{path}: cannot read the {what} ({err.strerror})") from err
-    try:
-        return raw.decode("utf-8")
-    except UnicodeDecodeError as err:
-        raise ConfigurationError(
-            f"{path}: the {what} is not UTF-8 text (byte {err.start}); save it as UTF-8"
-        ) from None
-
-
-def _parse(path: Path) -> dict[str, Any]:
-    text = read_text(path)
-    try:
-        return tomllib.loads(text)
-    except tomllib.TOMLDecodeError as err:
-        raise ConfigurationError(f"{path}: not valid TOML: {err}") from err
-    except RecursionError:  # tomllib recurses per level of nesting
-        raise ConfigurationError(f"{path}: nested deeper than {MAX_NESTING} levels") from None
-
-
-def _checked(data: dict[str, Any], path: Path) -> dict[str, Any]:
-    """``data`` if its nesting and integers are within bounds (an iterative walk)."""
-    stack: list[tuple[Any, int]] = [(data, 0)]
-    while stack:
-        value, depth = stack.pop()
-        if depth > MAX_NESTING:
-            raise ConfigurationError(f"{path}: nested deeper than {MAX_NESTING} levels")
-        if isinstance(value, dict):
-            stack.extend((v, depth + 1) for v in value.values())
-        elif isinstance(value, list):
-            stack.extend((v, depth + 1) for v in value)
-        elif isinstance(value, int) and not isinstance(value, bool) and abs(value) > MAX_INT:
-            raise ConfigurationError(f"{path}: an integer with more than 19 digits; use a float")
-    return data
 
 
 class UsedGains(Protocol):
