@@ -20,6 +20,7 @@ from pinarm.arm.mimic import Mimic, lock_followers, mimic_joints
 from pinarm.arm.native import call_parser, check_mass_matrix
 from pinarm.arm.packages import PackageMap, ancestors, ros_package_path
 from pinarm.arm.robots import ROBOTS, default_urdf, example_robot_data_share, registry_path
+from pinarm.arm.units import STANDARD_GRAVITY
 from pinarm.arm.urdf import URDFDocument, parse_urdf
 from pinarm.arm.xacro_expand import expand_xacro, is_xacro
 from pinarm.errors import ConfigurationError, URDFError, URDFWarning
@@ -31,7 +32,7 @@ def load_arm(
     source: PathLike | None = None,
     *,
     package_dirs: PathLike | Sequence[PathLike] | Mapping[str, PathLike] | None = None,
-    gravity: float = 9.81,
+    gravity: float = STANDARD_GRAVITY,
     strict: bool = True,
     locked: Locked | None = None,
     xacro_args: Mapping[str, Any] | None = None,
@@ -100,7 +101,7 @@ def load_arm(
 def arm_from_document(
     doc: URDFDocument,
     *,
-    gravity: float = 9.81,
+    gravity: float = STANDARD_GRAVITY,
     ee_frame: str | None = None,
     package_dirs: Sequence[Path] = (),
     locked: Locked | None = None,

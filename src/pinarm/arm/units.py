@@ -22,6 +22,10 @@ UNITS: dict[str, dict[str, str]] = {
 }
 """The unit of each quantity, for a rotating (revolute, continuous) and a sliding joint."""
 
+STANDARD_GRAVITY = 9.81
+"""The gravity an arm is loaded with unless told otherwise [m/s²] (:func:`pinarm.load_arm`'s
+default; the paper's 9.8 is :data:`pinarm.analytic.PAPER`'s ``g``, the study's default)."""
+
 
 PRISMATIC = frozenset({"JointModelPX", "JointModelPY", "JointModelPZ"})
 

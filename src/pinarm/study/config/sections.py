@@ -6,6 +6,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from pinarm.analytic import PAPER
 from pinarm.errors import ConfigurationError
 from pinarm.study.config.fields import Checked, Vec
 
@@ -18,7 +19,7 @@ class ArmSettings(Checked):
         gravity: gravity [m/s²], the paper's (see the module docstring).
     """
 
-    gravity: float = 9.8
+    gravity: float = PAPER.g
 
     def __post_init__(self) -> None:
         self._number("gravity", minimum=0.0)
