@@ -41,14 +41,16 @@ def test_inline_material_reused_by_name_later_loads_silently() -> None:
     assert len(load(text).visual_model.geometryObjects) == 2
 
 
-def test_a_material_defined_nowhere_is_refused_strictly_and_skipped_otherwise() -> None:
-    """A material named but defined nowhere: today's error, or (strict=False) no colour + warning."""
+def test_a_material_defined_nowhere_is_a_warning_in_both_modes() -> None:
+    """A material named but defined nowhere changes no dynamics: strict or not, the visual loads
+    without its colour and a warning names the material; the dynamics equal the file's without it."""
     text = mutate("</inertial>", f'</inertial><visual>{BOX}<material name="nope"/></visual>')
-    with pytest.raises(URDFError, match="material 'nope' is not defined"):
-        load(text)
-    with pytest.warns(URDFWarning, match=r"probe.urdf: link 'l1': <material> skipped"):
-        arm = load(text, strict=False)
-    assert len(arm.visual_model.geometryObjects) == 1
+    for strict in (True, False):
+        with pytest.warns(URDFWarning, match=r"probe.urdf: link 'l1': <material> skipped: "
+                          r"material 'nope' is not defined"):  # fmt: skip
+            arm = load(text, strict=strict)
+        assert len(arm.visual_model.geometryObjects) == 1
+        same_dynamics(arm)
 
 
 @pytest.mark.parametrize(

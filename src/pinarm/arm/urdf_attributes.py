@@ -163,11 +163,14 @@ def _check_materials(root: etree._Element, path: str, report: Report) -> None:
         for material in visual.findall("material"):
             name = material.get("name") or ""
             if not _has_colour(material) and name not in defined:
-                report.drop(
-                    material,
-                    f"material {name!r} is not defined; define it at the top level "
-                    f'(<material name="{name}"><color rgba="..."/></material>) or give it a color',
-                    owner(material),
+                # a color never changes the dynamics: skipped with a warning in both modes
+                where = owner(material)
+                visual.remove(material)
+                report.note(
+                    f"<material> skipped: material {name!r} is not defined, so the visual is "
+                    f"drawn in the default color; define it at the top level "
+                    f'(<material name="{name}"><color rgba="..."/></material>) to color it',
+                    where,
                 )
 
 
