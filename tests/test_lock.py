@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import json
+import pickle
+
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -77,3 +80,25 @@ def test_locking_keeps_the_mimic_pairs_it_does_not_touch(tmp_path) -> None:  # t
     arm = pinarm.load_arm(write_mixed_arm(tmp_path), locked=["elbow"])
     assert arm.joint_names == ("shoulder", "slide") and arm.mimic_joints
     assert arm.mass_matrix([0.0, 0.1])[1, 1] == pytest.approx(0.3 + 0.25 * 0.2, rel=1e-12)
+
+
+def test_pinarm_info_shows_the_locked_joints_where_they_are_welded(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """``panda_arm`` (fingers locked by the registry) and ``--lock panda_joint7=0.5``: the arm
+    records each weld, its copies and pickles keep it, and ``pinarm info`` lists it with its unit
+    (text and JSON); the <dynamics> note says the simulator applies them with --friction urdf."""
+    arm = pinarm.load_arm("panda", locked={"panda_joint7": 0.5, "panda_finger_joint1": 0.01})
+    assert arm.locked_joints == pytest.approx(
+        {"panda_joint7": 0.5, "panda_finger_joint1": 0.01, "panda_finger_joint2": 0.01}
+    )  # the mimic follower is welded with its leader
+    assert pickle.loads(pickle.dumps(arm)).locked_joints == arm.locked_joints
+    assert arm.with_payload(1.0).locked_joints == arm.locked_joints
+    assert pinarm.load_arm("panda").locked_joints == {}
+    assert main(["info", "panda_arm"]) == 0
+    text = capsys.readouterr().out
+    assert "panda_finger_joint1 is locked at 0 m" in text and "not applied" not in text
+    assert "applies them with --friction urdf" in text
+    assert main(["info", "panda", "--lock", "panda_joint7=0.5", "--json"]) == 0
+    locked = json.loads(capsys.readouterr().out)["locked"]
+    assert locked == [{"name": "panda_joint7", "position": 0.5, "unit": "rad"}]

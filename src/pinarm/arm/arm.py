@@ -60,8 +60,12 @@ class Arm(DynamicsTerms):
         armature: each joint's reflected rotor inertia from ``<dynamics armature>`` (an
             extension some tools write), shape (nv,) [kg·m² or kg].
 
-        The three are read and exposed, not applied: :meth:`mass_matrix`, the dynamics terms and
-        :func:`pinarm.simulate`'s plant do not include them.
+        The three are read and exposed; :meth:`mass_matrix` and the other dynamics terms leave
+        them out, and :func:`pinarm.simulate` applies them to its plant with ``friction="urdf"``
+        (``pinarm simulate --friction urdf``).
+        locked_joints: each joint welded by ``load_arm(locked=...)`` (or by a registry robot,
+            such as ``"panda_arm"``'s fingers) → the position it is welded at [rad or m]; it has
+            no entry in q, v or τ.
         link_masses: the mass of every URDF link [kg], as read from the file, scaled by
             :meth:`with_scaled_masses`, with an entry ``"payload at FRAME"`` per
             :meth:`with_payload`.
@@ -85,6 +89,7 @@ class Arm(DynamicsTerms):
         armature: dict[str, float] | None = None,
         mimic: Mimic | None = None,
         mimic_joints: dict[str, tuple[str, float, float]] | None = None,
+        locked_joints: dict[str, float] | None = None,
     ) -> None:
         self.model = model
         self.data = model.createData()
@@ -97,6 +102,7 @@ class Arm(DynamicsTerms):
         )
         self._mimic = mimic
         self.mimic_joints = dict(mimic_joints or {}) if mimic is not None else {}
+        self.locked_joints: dict[str, float] = dict(locked_joints or {})
         self._aba = forward_dynamics(model)
         self._frame_ids = chart.frame_index(model)
         self._geometry_loader = geometry_loader
@@ -348,6 +354,7 @@ class Arm(DynamicsTerms):
             armature=self._armature_by_joint(),
             mimic=None if self._mimic is None else self._mimic.with_inertias(model),
             mimic_joints=self.mimic_joints,
+            locked_joints=self.locked_joints,
         )
         arm._geometry = self._geometry
         return arm

@@ -66,6 +66,10 @@ def arm_summary(arm: Arm) -> dict[str, Any]:
             {"name": k, "leader": leader, "multiplier": r, "offset": o}
             for k, (leader, r, o) in arm.mimic_joints.items()
         ],
+        "locked": [
+            {"name": k, "position": x, "unit": _position_unit(arm, k)}
+            for k, x in arm.locked_joints.items()
+        ],
         "neutral": arm.angles(q0).tolist(),
         "configuration": q0.tolist(),
         "mass_matrix": arm.mass_matrix(q0).tolist(),
@@ -134,12 +138,18 @@ def format_summary(s: dict[str, Any]) -> str:
         lines.append("  " + "  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)).rstrip())
     lines.append(
         "  (units: of lower/upper, effort and velocity; damping in effort·s per position unit "
-        "and friction in the effort unit, from <dynamics>, not applied by the simulator)"
+        "and friction in the effort unit, from <dynamics>: the simulator applies them with "
+        "--friction urdf)"
     )
     for m in s.get("mimic", []):
         lines.append(
             f"  {m['name']} follows {m['leader']}: q = {m['multiplier']:g} · q_{m['leader']} "
             f"+ {m['offset']:g} (mimic; no coordinate of its own)"
+        )
+    for k in s.get("locked", []):
+        lines.append(
+            f"  {k['name']} is locked at {k['position']:.4g} {k['unit']} (welded: no coordinate "
+            "of its own)"
         )
     lines += ["", "links"]
     width = max([len(k["name"]) for k in s["links"]] + [4])
@@ -165,6 +175,12 @@ def _shown(values: object, digits: int = 5) -> np.ndarray:
     """``values`` as printed at ``digits`` decimals, with what rounds to zero shown as 0, not -0."""
     a = np.asarray(values, dtype=float)
     return np.where(np.abs(a) < 0.5 * 10.0**-digits, 0.0, a)
+
+
+def _position_unit(arm: Arm, joint: str) -> str:
+    """A joint's position unit from its URDF type (a locked joint is in no per-entry list)."""
+    kind = "translation" if arm.joint_axes.get(joint, ("",))[0] == "prismatic" else "rotation"
+    return UNITS[kind]["position"]
 
 
 def _units(units: dict[str, str] | None) -> str:

@@ -14,7 +14,7 @@ from lxml import etree
 
 from pinarm.arm.arm import Arm
 from pinarm.arm.guard import MAX_GRAVITY, audit_model, check_file, check_source
-from pinarm.arm.lock import Locked, locked_positions, reduce
+from pinarm.arm.lock import Locked, locked_positions, reduce, welded_at
 from pinarm.arm.meshes import drop_meshes_coal_rejects, drop_unloadable_meshes, resolve_meshes
 from pinarm.arm.mimic import Mimic, lock_followers, mimic_joints
 from pinarm.arm.native import call_parser, check_mass_matrix
@@ -176,6 +176,7 @@ def arm_from_document(
         armature=doc.joint_armature(),
         mimic=mimic,
         mimic_joints=mimics,
+        locked_joints=welded_at(base, lock_ids, lock_q) if lock_q is not None else None,
     )
 
 

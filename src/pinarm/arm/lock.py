@@ -82,3 +82,14 @@ def reduce(
     if len(set(ids)) == len(names):
         raise ConfigurationError("locked: every joint is locked; leave at least one free")
     return pin.buildReducedModel(model, ids, q_ref), ids, q_ref
+
+
+def welded_at(model: pin.Model, ids: Sequence[int], q: np.ndarray) -> dict[str, float]:
+    """Each locked joint of ``model`` (by id, as :func:`reduce` returns them) → the position it is
+    welded at in the configuration ``q`` [rad or m; a continuous joint's angle]."""
+    out: dict[str, float] = {}
+    for jid in ids:
+        joint = model.joints[jid]
+        x = q[joint.idx_q : joint.idx_q + joint.nq]
+        out[str(model.names[jid])] = float(np.arctan2(x[1], x[0]) if joint.nq == 2 else x[0])
+    return out
