@@ -262,7 +262,7 @@ def _parse(path: Path) -> dict[str, Any]:
 
 def _checked(data: dict[str, Any], path: Path) -> dict[str, Any]:
     """``data`` if its nesting and integers are within bounds (an iterative walk)."""
-    stack: list[tuple[Any, int]] = [(data, 0)]
+    stack: list[tuple[object, int]] = [(data, 0)]
     while stack:
         value, depth = stack.pop()
         if depth > MAX_NESTING:

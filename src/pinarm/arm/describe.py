@@ -5,6 +5,7 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 import pinocchio as pin
 
 from pinarm.arm.arm import Arm
@@ -90,12 +91,12 @@ def arm_summary(arm: Arm) -> dict[str, Any]:
     }
 
 
-def _finite_or_none(values: Any) -> list[float | None] | float | None:
+def _finite_or_none(values: npt.ArrayLike) -> list[float | None] | float | None:
     out = [float(x) if np.isfinite(x) else None for x in np.asarray(values, dtype=float)]
     return out[0] if len(out) == 1 else out
 
 
-def _fmt(x: Any) -> str:
+def _fmt(x: object) -> str:
     if x is None:
         return "-"
     if isinstance(x, list):

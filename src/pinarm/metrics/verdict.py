@@ -27,13 +27,46 @@ has no linear region: the sampled law chatters in a band |s| ≲ (d + 1) K T ins
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import asdict, dataclass
-from typing import Any
+from typing import Any, Protocol
 
 import numpy as np
 
 TAIL = 0.1
 """The share of the run (at the end) over which ``settled`` is judged."""
+
+
+class LimitEvent(Protocol):
+    """A limit hit as the verdict reads it (:class:`pinarm.simulation.plant.Event` has it)."""
+
+    @property
+    def joint(self) -> str: ...
+    @property
+    def kind(self) -> str: ...  # "lower", "upper" or "velocity"
+
+
+class JudgedRun(Protocol):
+    """What the verdict reads of a run (a :class:`~pinarm.simulation.SimulationResult` has it;
+    ``position_units``, ``velocity_units``, ``joint_names``, ``switching_law`` and ``delay`` are
+    read where present)."""
+
+    @property
+    def t(self) -> np.ndarray: ...  # sample times, shape (N,) [s]
+    @property
+    def e(self) -> np.ndarray: ...  # e = q ⊖ q_ref, shape (N, nv) [rad or m]
+    @property
+    def tau(self) -> np.ndarray: ...  # applied torque, shape (N, nv) [N·m or N]
+    @property
+    def tau_cmd(self) -> np.ndarray | None: ...  # the controller's, before the limit
+    @property
+    def success(self) -> bool: ...
+    @property
+    def message(self) -> str: ...
+    @property
+    def events(self) -> Sequence[LimitEvent]: ...
+    @property
+    def control_dt(self) -> float: ...  # [s]
 
 
 def switching_bound(delay: int) -> float:
@@ -113,7 +146,7 @@ class Verdict:
         return d
 
 
-def verdict(result: Any, band: float = 0.01) -> Verdict:
+def verdict(result: JudgedRun, band: float = 0.01) -> Verdict:
     """The verdict of a :class:`~pinarm.SimulationResult`.
 
     Args:
@@ -190,7 +223,7 @@ def verdict(result: Any, band: float = 0.01) -> Verdict:
     )
 
 
-def _units(result: Any, nv: int) -> tuple[str, ...]:
+def _units(result: JudgedRun, nv: int) -> tuple[str, ...]:
     """The position unit of each joint: the result's, or rad where it does not say."""
     given = tuple(getattr(result, "position_units", ()) or ())
     return given if len(given) == nv else ("rad",) * nv
@@ -206,12 +239,14 @@ def _band(band: float, units: tuple[str, ...]) -> str:
     return ", ".join(f"{band:g} {u} on {named.get(u, u)}" for u in kinds) + " joints"
 
 
-def _joint(result: Any, j: int) -> str:
+def _joint(result: JudgedRun, j: int) -> str:
     names = tuple(getattr(result, "joint_names", ()) or ())
     return names[j] if j < len(names) else f"joint {j + 1}"
 
 
-def _sampled(result: Any, lines: list[str]) -> tuple[float | None, float | None, float | None]:
+def _sampled(
+    result: JudgedRun, lines: list[str]
+) -> tuple[float | None, float | None, float | None]:
     law = getattr(result, "switching_law", None)  # simulation's SwitchingLaw: lam, k, phi
     if law is None:
         return None, None, None

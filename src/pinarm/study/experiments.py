@@ -38,7 +38,7 @@ class Uncompensated:
     """Experiment A. ``energy`` and ``kinetic`` [J] per sample; ``drift`` = max |E(t) − E(0)| [J];
     ``exchanged`` = the range of the potential energy over the run [J], the drift's scale."""
 
-    run: Any
+    run: SimulationResult
     energy: np.ndarray
     kinetic: np.ndarray
     drift: float
@@ -61,7 +61,7 @@ class Regulation:
     """Experiment B: ``runs[kind]`` and ``steps[kind][k]``, the figures of move k."""
 
     moves: tuple[Move, ...]
-    runs: dict[str, Any]
+    runs: dict[str, SimulationResult]
     steps: dict[str, tuple[StepFigures, ...]]
 
 
@@ -70,7 +70,7 @@ class Tracking:
     """Experiment C: per controller kind, RMS and max error after the transient, RMS over the run
     [rad]."""
 
-    runs: dict[str, Any]
+    runs: dict[str, SimulationResult]
     rms: dict[str, np.ndarray]
     max: dict[str, np.ndarray]
     rms_all: dict[str, np.ndarray]
@@ -85,7 +85,7 @@ class Chattering:
     tracking error's RMS and ``peak`` [N·m] the peak torque in the window.
     """
 
-    runs: dict[str, Any]
+    runs: dict[str, SimulationResult]
     variation: dict[str, np.ndarray]
     hf_share: dict[str, np.ndarray]
     rms: dict[str, np.ndarray]
@@ -97,7 +97,7 @@ class Robustness:
     """Experiment E1, per controller kind: step figures before the disturbance, the largest |e|
     after it [rad] and the final |e| [rad]."""
 
-    runs: dict[str, Any]
+    runs: dict[str, SimulationResult]
     steps: dict[str, StepFigures]
     max_after: dict[str, np.ndarray]
     final: dict[str, np.ndarray]
@@ -108,7 +108,7 @@ class Fairness:
     """Experiment E2, per controller kind: step figures, peak |τ| [N·m] and the share of time at
     the limit [-]."""
 
-    runs: dict[str, Any]
+    runs: dict[str, SimulationResult]
     steps: dict[str, StepFigures]
     peak: dict[str, np.ndarray]
     saturated: dict[str, np.ndarray]
@@ -195,7 +195,7 @@ def run_regulation(
     """Experiment B: each controller regulates rest → pick → place by steps, the exact model."""
     moves = regulation_moves(config)
     reference = StepSequence(moves[0].start, [m.t0 for m in moves], [m.target for m in moves])
-    runs: dict[str, Any] = {}
+    runs: dict[str, SimulationResult] = {}
     steps: dict[str, tuple[StepFigures, ...]] = {}
     band = config.metrics.settling_band
     rest = np.array(config.poses.rest)
@@ -224,14 +224,17 @@ def run_tracking(
     c = config.tracking
     reference = Sinusoid(c.amplitude, c.frequency, offset=c.offset, phase=c.phase)
     q0 = np.array(reference(0.0)[0], dtype=float)
-    out: dict[str, dict[str, Any]] = {"runs": {}, "rms": {}, "max": {}, "rms_all": {}}
+    runs: dict[str, SimulationResult] = {}
+    rms: dict[str, np.ndarray] = {}
+    largest: dict[str, np.ndarray] = {}
+    rms_all: dict[str, np.ndarray] = {}
     for kind, name, run in _compared(config, gains, arm, reference, c.duration, q0):
-        out["runs"][kind] = run
-        out["rms"][kind] = measure.rms_error(run.t, run.e, after=c.transient)
-        out["max"][kind] = measure.max_error(run.t, run.e, after=c.transient)
-        out["rms_all"][kind] = measure.rms_error(run.t, run.e)
+        runs[kind] = run
+        rms[kind] = measure.rms_error(run.t, run.e, after=c.transient)
+        largest[kind] = measure.max_error(run.t, run.e, after=c.transient)
+        rms_all[kind] = measure.rms_error(run.t, run.e)
         _done(progress, f"C: {name} sinusoid")
-    return Tracking(**out)
+    return Tracking(runs=runs, rms=rms, max=largest, rms_all=rms_all)
 
 
 def run_chattering(
@@ -239,9 +242,11 @@ def run_chattering(
 ) -> Chattering:
     """Experiment D: the SMC with each switching function on rest → pick, a sampled controller."""
     c = config.chattering
-    out: dict[str, dict[str, Any]] = {
-        k: {} for k in ("runs", "variation", "hf_share", "rms", "peak")
-    }
+    runs: dict[str, SimulationResult] = {}
+    variations: dict[str, np.ndarray] = {}
+    shares: dict[str, np.ndarray] = {}
+    rms: dict[str, np.ndarray] = {}
+    peak: dict[str, np.ndarray] = {}
     for switching in SWITCHINGS:
         run = simulate(
             arm,
@@ -255,13 +260,13 @@ def run_chattering(
             control_dt=c.control_dt,
         )
         variation, share = measure.chattering(run.t, run.tau, c.cutoff, after=c.window_start)
-        out["runs"][switching] = run
-        out["variation"][switching] = variation
-        out["hf_share"][switching] = share
-        out["rms"][switching] = measure.rms_error(run.t, run.e, after=c.window_start)
-        out["peak"][switching] = measure.peak_torque(run.t, run.tau, after=c.window_start)
+        runs[switching] = run
+        variations[switching] = variation
+        shares[switching] = share
+        rms[switching] = measure.rms_error(run.t, run.e, after=c.window_start)
+        peak[switching] = measure.peak_torque(run.t, run.tau, after=c.window_start)
         _done(progress, f"D: {label('smc', switching)} at {1e3 * c.control_dt:g} ms control period")
-    return Chattering(**out)
+    return Chattering(runs=runs, variation=variations, hf_share=shares, rms=rms, peak=peak)
 
 
 def run_robustness(
@@ -272,19 +277,22 @@ def run_robustness(
     plant = arm.with_payload(c.payload)
     disturbance = StepDisturbance(c.disturbance, c.disturbance_time)
     pick, rest = np.array(config.poses.pick), np.array(config.poses.rest)
-    out: dict[str, dict[str, Any]] = {k: {} for k in ("runs", "steps", "max_after", "final")}
-    runs = _compared(
+    runs: dict[str, SimulationResult] = {}
+    steps: dict[str, StepFigures] = {}
+    max_after: dict[str, np.ndarray] = {}
+    final: dict[str, np.ndarray] = {}
+    compared = _compared(
         config, gains, arm, Step(pick), c.duration, rest, plant, disturbance=disturbance
     )
-    for kind, name, run in runs:
-        out["runs"][kind] = run
-        out["steps"][kind] = measure.step_figures(
+    for kind, name, run in compared:
+        runs[kind] = run
+        steps[kind] = measure.step_figures(
             run.t, run.q, 0.0, c.disturbance_time, rest, pick, config.metrics.settling_band
         )
-        out["max_after"][kind] = measure.max_error(run.t, run.e, after=c.disturbance_time)
-        out["final"][kind] = np.abs(run.e[-1])
+        max_after[kind] = measure.max_error(run.t, run.e, after=c.disturbance_time)
+        final[kind] = np.abs(run.e[-1])
         _done(progress, f"E1: {name} with a {c.payload:g} kg payload and a disturbance")
-    return Robustness(**out)
+    return Robustness(runs=runs, steps=steps, max_after=max_after, final=final)
 
 
 def run_fairness(
@@ -294,17 +302,20 @@ def run_fairness(
     c = config.fairness
     limit = np.array(gains.torque_limit)
     pick, rest = np.array(config.poses.pick), np.array(config.poses.rest)
-    out: dict[str, dict[str, Any]] = {k: {} for k in ("runs", "steps", "peak", "saturated")}
-    runs = _compared(config, gains, arm, Step(pick), c.duration, rest, torque_limit=limit)
-    for kind, name, run in runs:
-        out["runs"][kind] = run
-        out["steps"][kind] = measure.step_figures(
+    runs: dict[str, SimulationResult] = {}
+    steps: dict[str, StepFigures] = {}
+    peak: dict[str, np.ndarray] = {}
+    saturated: dict[str, np.ndarray] = {}
+    compared = _compared(config, gains, arm, Step(pick), c.duration, rest, torque_limit=limit)
+    for kind, name, run in compared:
+        runs[kind] = run
+        steps[kind] = measure.step_figures(
             run.t, run.q, 0.0, np.inf, rest, pick, config.metrics.settling_band
         )
-        out["peak"][kind] = measure.peak_torque(run.t, run.tau)
-        out["saturated"][kind] = np.mean(np.abs(run.tau) >= limit * (1 - 1e-9), axis=0)
+        peak[kind] = measure.peak_torque(run.t, run.tau)
+        saturated[kind] = np.mean(np.abs(run.tau) >= limit * (1 - 1e-9), axis=0)
         _done(progress, f"E2: {name} under a {limit[0]:g} / {limit[1]:g} N·m limit")
-    return Fairness(**out)
+    return Fairness(runs=runs, steps=steps, peak=peak, saturated=saturated)
 
 
 def _name(kind: str, config: StudyConfig) -> str:

@@ -19,11 +19,12 @@ import numpy as np
 
 from pinarm.arm import Arm
 from pinarm.controllers import gains as rules
+from pinarm.controllers.base import Controller
 from pinarm.controllers.factory import label, make_controller
 from pinarm.metrics import verdict
 from pinarm.metrics.verdict import Verdict
 from pinarm.references import Sinusoid
-from pinarm.simulation import Friction, Sensor, simulate
+from pinarm.simulation import Friction, Sensor, SimulationResult, simulate
 from pinarm.study.analysis import measure
 from pinarm.study.config import StudyConfig
 from pinarm.study.design import StudyGains
@@ -71,7 +72,7 @@ class RealPlant:
         k: the SMC's switching gain K [rad/s²].
     """
 
-    runs: dict[str, dict[str, Any]]
+    runs: dict[str, dict[str, SimulationResult]]
     rms: dict[str, dict[str, np.ndarray]]
     max: dict[str, dict[str, np.ndarray]]
     variation: dict[str, dict[str, np.ndarray]]
@@ -91,7 +92,7 @@ class RealPlant:
         return bool(np.all(self.increase("smc-sat") < self.increase("pid")))
 
 
-def _controller(key: str, config: StudyConfig, gains: StudyGains, arm: Arm) -> Any:
+def _controller(key: str, config: StudyConfig, gains: StudyGains, arm: Arm) -> Controller:
     if key == "super-twisting":
         smc = {name: list(value) for name, value in gains.smc.items()}
         sta = rules.super_twisting_levant(smc, config.design.bandwidth)
@@ -100,14 +101,13 @@ def _controller(key: str, config: StudyConfig, gains: StudyGains, arm: Arm) -> A
     return make_controller(kind, arm, **controller_gains(kind, config, gains, switching or None))
 
 
-def _friction_accel(arm: Arm, run: Any, after: float) -> np.ndarray:
+def _friction_accel(arm: Arm, run: SimulationResult, after: float) -> np.ndarray:
     """max over every 10th sample from ``after`` on of |M(q)⁻¹ τ_f| [rad/s²]."""
     if run.tau_friction is None:  # zero friction
         return np.zeros(arm.nv)
     rows = np.flatnonzero(run.t >= after)[::10]
-    acc = [
-        np.linalg.solve(arm.mass_matrix(run.configuration[i]), run.tau_friction[i]) for i in rows
-    ]
+    q = run.q if run.configuration is None else run.configuration
+    acc = [np.linalg.solve(arm.mass_matrix(q[i]), run.tau_friction[i]) for i in rows]
     return np.max(np.abs(acc), axis=0)
 
 

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-from typing import Any
 
 from pinarm.errors import ConfigurationError
 
@@ -17,7 +16,7 @@ Vec = tuple[float, ...]
 class Checked:
     """Mixin: typed, validated fields for frozen dataclasses (lists become tuples of floats)."""
 
-    def _set(self, name: str, value: Any) -> None:
+    def _set(self, name: str, value: object) -> None:
         object.__setattr__(self, name, value)
 
     def _number(self, name: str, *, positive: bool = False, minimum: float | None = None) -> None:
@@ -88,7 +87,7 @@ class Checked:
             )
 
 
-def _as_float(value: Any, name: str) -> float:
+def _as_float(value: object, name: str) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise ConfigurationError(f"{name}: expected a number, got {value!r}")
     try:

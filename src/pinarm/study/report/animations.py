@@ -13,9 +13,9 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
 from pinarm.arm import Arm
+from pinarm.simulation import SimulationResult
 from pinarm.study.runner import StudyResults
 from pinarm.style import CONTROLLER_STYLES, RGB
 
@@ -49,7 +49,7 @@ class AnimationFile:
 class _Page:
     title: str
     caption: str
-    runs: list[tuple[Arm, Any, str]]
+    runs: list[tuple[Arm, SimulationResult, str]]
     controllers: tuple[str, ...] = ()
     reference: bool = True
 
@@ -63,7 +63,7 @@ PAIR = ("pid", "smc")
 """The paper's pair, the controller kinds the comparison pages show (PID left)."""
 
 
-def _pair(r: StudyResults, runs: dict[str, Any]) -> list[tuple[str, Any]]:
+def _pair(r: StudyResults, runs: dict[str, SimulationResult]) -> list[tuple[str, SimulationResult]]:
     """(label, run) of the paper's pair, PID then SMC, from an experiment's runs by kind."""
     return [(r.label(kind), runs[kind]) for kind in PAIR]
 
