@@ -4,9 +4,12 @@ verdict line of its summary."""
 from __future__ import annotations
 
 import argparse
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from pinarm.errors import ConfigurationError
+
+if TYPE_CHECKING:
+    from pinarm.simulation import SimulationResult
 
 
 def add_plant_flags(p: argparse.ArgumentParser) -> None:
@@ -89,7 +92,7 @@ def plant_setup(options: dict[str, Any]) -> dict[str, Any]:
     }
 
 
-def verdict_lines(result: Any) -> list[str]:
+def verdict_lines(result: SimulationResult) -> list[str]:
     """The summary's verdict: the headline, then one indented line per further finding."""
     from pinarm.metrics import verdict
 
