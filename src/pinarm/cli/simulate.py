@@ -79,14 +79,17 @@ def add(sub: Any) -> None:
         help="rk4 (default), euler (semi-implicit Euler, also called semi-implicit or "
         "semi-implicit-euler) or adaptive (scipy's RK45)",
     )
-    g = p.add_argument_group("poses and references (angles in rad, one number or one per joint)")
+    g = p.add_argument_group(
+        "poses and references (joint positions in each joint's unit, rad or m; one number or one "
+        "per joint)"
+    )
     g.add_argument(
         "--start", type=parse_numbers, default=None, help="initial pose (default neutral)"
     )
     g.add_argument("--target", type=parse_numbers, default=None, help="step target / pick pose")
     g.add_argument("--place", type=parse_numbers, default=None, help="place pose (pick-place)")
     for flag, kind, what in (
-        ("amplitude", parse_numbers, "sine amplitude [rad]"),
+        ("amplitude", parse_numbers, "sine amplitude [rad or m]"),
         ("frequency", parse_numbers, "sine frequency [Hz]"),
         ("move-time", float, "pick-place move [s]"),
         ("dwell-time", float, "pick-place dwell [s]"),
