@@ -7,7 +7,6 @@ frame positions by forward kinematics. Each method takes a configuration (nq,) o
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -17,7 +16,7 @@ import pinocchio as pin
 from pinarm._validate import finite_result, vector
 
 if TYPE_CHECKING:
-    from pinarm.arm.mimic import Mimic
+    from pinarm.arm.mimic import ForwardDynamics, Mimic
 
 
 class DynamicsTerms:
@@ -31,7 +30,7 @@ class DynamicsTerms:
     data: pin.Data
     nv: int
     _mimic: Mimic | None
-    _aba: Callable[[pin.Model, pin.Data, np.ndarray, np.ndarray, np.ndarray], np.ndarray]
+    _aba: ForwardDynamics
     _ee_id: int
 
     if TYPE_CHECKING:

@@ -15,7 +15,6 @@ import functools
 import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 import pinocchio as pin
@@ -68,13 +67,19 @@ def lock_followers(
     return out
 
 
-def forward_dynamics(model: pin.Model, convention: Any = None) -> Callable[..., Any]:
+ForwardDynamics = Callable[[pin.Model, pin.Data, np.ndarray, np.ndarray, np.ndarray], np.ndarray]
+"""``aba(model, data, q, v, tau) -> a``: Pinocchio's ABA, or its stand-in for a mimic model."""
+
+
+def forward_dynamics(model: pin.Model, convention: object = None) -> ForwardDynamics:
     """``aba(model, data, q, v, tau)`` for ``model``: Pinocchio's ABA (in ``convention`` when
     given), or for a model with mimic joints M(q)⁻¹ (τ − h(q, v)) from CRBA and RNEA."""
     if not has_mimic(model):
         return pin.aba if convention is None else functools.partial(pin.aba, convention=convention)
 
-    def aba(m: pin.Model, data: pin.Data, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> Any:
+    def aba(
+        m: pin.Model, data: pin.Data, q: np.ndarray, v: np.ndarray, tau: np.ndarray
+    ) -> np.ndarray:
         M = pin.crba(m, data, q)
         M = np.triu(M) + np.triu(M, 1).T
         return np.linalg.solve(M, tau - pin.nonLinearEffects(m, data, q, v))
