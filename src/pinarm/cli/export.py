@@ -10,47 +10,46 @@ beyond numpy; Parquet needs pyarrow (``pip install 'pinarm[parquet]'``).
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import Any
 
 import numpy as np
 
 from pinarm.errors import ConfigurationError, MissingDependencyError
 
-if TYPE_CHECKING:
-    from pinarm.arm import Arm
-    from pinarm.simulation import SimulationResult
-
 PARQUET_INSTALL = "pip install 'pinarm[parquet]'"
 
 
-def time_series(result: SimulationResult, arm: Arm) -> dict[str, np.ndarray]:
-    """The run's signals as named columns (name with unit → values, shape (N,)), in order; each
-    joint's units are the arm's (rad or m, N·m or N: :attr:`pinarm.Arm.position_units`, ...)."""
+def _prismatic(arm: Any) -> list[bool]:
+    """Per moving joint, whether it is prismatic (its coordinate a length [m])."""
+    kinds = [joint.shortname() for joint in arm.model.joints[1:] if joint.nv > 0]
+    return [bool(re.fullmatch(r"JointModel(P[XYZ]|PrismaticUnaligned)", k)) for k in kinds]
+
+
+def time_series(result: Any, arm: Any) -> dict[str, np.ndarray]:
+    """The run's signals as named columns (name with unit → values, shape (N,)), in order."""
     nv = result.e.shape[1]
     names = list(result.joint_names) or [f"joint{j + 1}" for j in range(nv)]
-    units = {
-        "position": arm.position_units, "velocity": arm.velocity_units,
-        "acceleration": arm.acceleration_units, "effort": arm.effort_units,
-    }  # fmt: skip
-    if any(len(u) != nv for u in units.values()):  # another arm's run: say nothing wrong
-        units = {k: ("?",) * nv for k in units}
+    linear = _prismatic(arm)
+    if len(linear) != nv:
+        linear = [False] * nv
     q = result.q if result.q.shape[1] == nv else result.q_ref + result.e
-    signals: list[tuple[str, np.ndarray, str]] = [
-        ("q", q, "position"),
-        ("v", result.v, "velocity"),
-        ("tau", result.tau, "effort"),
-        ("q_ref", result.q_ref, "position"),
-        ("v_ref", result.v_ref, "velocity"),
-        ("a_ref", result.a_ref, "acceleration"),
-        ("e", result.e, "position"),
+    signals: list[tuple[str, np.ndarray, tuple[str, str]]] = [
+        ("q", q, ("rad", "m")),
+        ("v", result.v, ("rad/s", "m/s")),
+        ("tau", result.tau, ("N·m", "N")),
+        ("q_ref", result.q_ref, ("rad", "m")),
+        ("v_ref", result.v_ref, ("rad/s", "m/s")),
+        ("a_ref", result.a_ref, ("rad/s²", "m/s²")),
+        ("e", result.e, ("rad", "m")),
     ]
     if result.s is not None:
-        signals.append(("s", result.s, "velocity"))
+        signals.append(("s", result.s, ("rad/s", "m/s")))
     columns: dict[str, np.ndarray] = {"t [s]": np.asarray(result.t, dtype=float)}
-    for signal, values, kind in signals:
+    for signal, values, units in signals:
         for j, name in enumerate(names):
-            columns[f"{signal}_{name} [{units[kind][j]}]"] = np.asarray(values[:, j], dtype=float)
+            columns[f"{signal}_{name} [{units[linear[j]]}]"] = np.asarray(values[:, j], dtype=float)
     return columns
 
 
@@ -61,7 +60,7 @@ def _target(path: Path, flag: str) -> Path:
     return path
 
 
-def write_csv(result: SimulationResult, arm: Arm, path: Path) -> Path:
+def write_csv(result: Any, arm: Any, path: Path) -> Path:
     """Write :func:`time_series` as CSV (UTF-8, a header row of names with units)."""
     columns = time_series(result, arm)
     out = _target(Path(path), "--csv")
@@ -86,7 +85,7 @@ def check_parquet() -> None:
         raise MissingDependencyError("--parquet", "pyarrow", PARQUET_INSTALL) from None
 
 
-def write_parquet(result: SimulationResult, arm: Arm, path: Path) -> Path:
+def write_parquet(result: Any, arm: Any, path: Path) -> Path:
     """Write :func:`time_series` as a Parquet file (one float64 column per name)."""
     check_parquet()
     import pyarrow as pa
