@@ -177,3 +177,14 @@ def test_pinarm_design_is_the_tuning_module_under_its_earlier_name() -> None:
     assert pinarm.design is design
     assert importlib.import_module("pinarm.design") is design
     assert pinarm.design.pid_from_spec is pinarm.tuning.pid_from_spec
+
+
+def test_the_gain_search_is_found_under_its_earlier_name() -> None:
+    """``pinarm.sweep.search`` (the name scripts and the old README used) is the tuning module."""
+    import importlib
+
+    from pinarm.sweep.search import search_gains
+
+    search = importlib.import_module("pinarm.tuning.search")
+    assert search_gains is search.search_gains
+    assert importlib.import_module("pinarm.sweep.search") is search

@@ -50,6 +50,8 @@ from pinarm.simulation import (
     simulate_batch,
 )
 
+sys.meta_path.append(tuning.EarlierNames())  # ``import pinarm.sweep.search`` still works
+
 design = tuning.design
 """``pinarm.design`` is :mod:`pinarm.tuning.design` under its earlier name (gains from a spec)."""
 sys.modules[f"{__name__}.design"] = design  # ``import pinarm.design`` finds it too

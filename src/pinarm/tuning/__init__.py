@@ -13,6 +13,12 @@ The package sits above the simulator and the sweeps, below the study and the CLI
 
 from __future__ import annotations
 
+import importlib
+import importlib.abc
+import importlib.machinery
+import importlib.util
+from collections.abc import Sequence
+from types import ModuleType
 from typing import TYPE_CHECKING
 
 from pinarm.tuning.design import (
@@ -41,10 +47,31 @@ __all__ = [
 ]
 
 
+EARLIER_NAMES = {"pinarm.sweep.search": "pinarm.tuning.search"}
+"""Modules of this package by the names they had before it (scripts import them so)."""
+
+
+class EarlierNames(importlib.abc.MetaPathFinder, importlib.abc.Loader):
+    """Finds a module of :data:`EARLIER_NAMES` under its earlier name: ``import
+    pinarm.sweep.search`` gives :mod:`pinarm.tuning.search` itself (``pinarm/__init__.py``
+    installs it on ``sys.meta_path``)."""
+
+    def find_spec(
+        self, fullname: str, path: Sequence[str] | None, target: ModuleType | None = None
+    ) -> importlib.machinery.ModuleSpec | None:
+        if fullname not in EARLIER_NAMES:
+            return None
+        return importlib.util.spec_from_loader(fullname, self)
+
+    def create_module(self, spec: importlib.machinery.ModuleSpec) -> ModuleType:
+        return importlib.import_module(EARLIER_NAMES[spec.name])
+
+    def exec_module(self, module: ModuleType) -> None:
+        """Nothing to run: the module was imported under its own name."""
+
+
 def __getattr__(name: str) -> object:
     if name in ("SearchResult", "search_gains", "search"):
-        import importlib
-
         search = importlib.import_module("pinarm.tuning.search")
         return search if name == "search" else getattr(search, name)
     raise AttributeError(f"module 'pinarm.tuning' has no attribute {name!r}")
