@@ -152,6 +152,9 @@ def test_a_spec_beyond_the_search_is_infeasible_and_names_what_it_misses(
     assert text.endswith(
         "ask for a slower settling time and more overshoot, or a model-based controller (smc, ctc)"
     )
+    with pytest.raises(design.InfeasibleSpecError) as info:  # the rule alone, no search
+        design.pid_from_spec(paper_arm, settling_time=1.5, overshoot=0.0, pid_search=False)
+    assert "(ω, 1 pole ratio) on the arm" in str(info.value)
 
 
 @pytest.mark.parametrize(
@@ -162,6 +165,7 @@ def test_a_spec_beyond_the_search_is_infeasible_and_names_what_it_misses(
         ({"settling_time": 1.0, "kind": "none"}, "no gains to design"),
         ({"settling_time": 1.0, "kind": "lqr"}, "controller: expected one of"),
         ({"settling_time": 1.0, "step": 0.0}, "step:"),
+        ({"settling_time": 1.0, "pid_search": "yes"}, "pid_search: expected True or False"),
     ],
 )
 def test_bad_specs_are_one_clear_error(paper_arm, kwargs, words) -> None:

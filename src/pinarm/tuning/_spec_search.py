@@ -34,6 +34,9 @@ RUN_LENGTH = 3.0
 GENERATIONS = 12
 """Generations of the PID's three-gain search, at most."""
 
+STALL = 3
+"""The three-gain search stops after this many generations without a better candidate."""
+
 SPREAD = 0.6
 """The three-gain search's first step, in natural-log units of each gain (a factor e^0.6 ≈ 1.8)."""
 
@@ -178,20 +181,23 @@ class SpecSearch:
         to the weighted best quarter by :meth:`cost` and widens the step after a generation that
         improved on the best (narrows it otherwise). Among gains that meet the spec it prefers
         those that settle latest (they ask least of the actuators); it stops once one settles in
-        the window [(1 − tolerance) t_s, t_s], or after :data:`GENERATIONS`. Returns the best
-        gains, their run and whether they meet the spec.
+        the window [(1 − tolerance) t_s, t_s], after :data:`STALL` generations without a better
+        one, or after :data:`GENERATIONS`. Returns the best gains, their run and whether they
+        meet the spec. At most 16 (24 beyond six gains) × :data:`GENERATIONS` rollouts: seconds
+        on an arm whose batch is vectorised, minutes on one simulated rollout by rollout
+        (continuous or mimic joints).
         """
         names = ("kp", "ki", "kd")
         nv = self.arm.nv
         mean = np.log(np.concatenate([np.asarray(first[n], dtype=float) for n in names]))
         dim = mean.size
-        size = int(min(32, max(16, 4 * dim)))
-        size -= size % 2
+        size = 16 if dim <= 6 else 24  # rollouts per generation (one batch)
         weights = np.log(size / 4 + 0.5) - np.log(np.arange(1, size // 4 + 1))
         weights /= weights.sum()
         rng = np.random.default_rng(seed)
         sigma = SPREAD
         best: tuple[float, np.ndarray, Run] | None = None
+        stalled = 0
         for generation in range(GENERATIONS):
             noise = rng.standard_normal((size // 2, dim))
             x = mean + sigma * np.concatenate([noise, -noise])
@@ -204,7 +210,8 @@ class SpecSearch:
             if improved:
                 best = (float(costs[order[0]]), x[order[0]].copy(), runs[order[0]])
             assert best is not None
-            if self.met(best[2]) and self.gap(best[2]) == 0.0:
+            stalled = 0 if improved else stalled + 1
+            if (self.met(best[2]) and self.gap(best[2]) == 0.0) or stalled >= STALL:
                 break
             mean = weights @ x[order[: size // 4]]
             sigma *= 1.25 if improved else 0.7

@@ -205,6 +205,7 @@ def gains_from_spec(
     torque_limit: float | npt.ArrayLike | str | None = None,
     dt: float = 1e-3,
     control_dt: float | None = None,
+    pid_search: bool = True,
 ) -> SpecDesign:
     """Gains of ``kind`` that meet the spec in simulation on the task (the module docstring).
 
@@ -219,6 +220,9 @@ def gains_from_spec(
         torque_limit: the actuators' limit, as :func:`pinarm.simulate` takes it.
         dt: the integration step [s].
         control_dt: the control period [s]; default ``dt``.
+        pid_search: for the PID, search kp, ki and kd per joint when no pole ratio meets the
+            spec (the module docstring; up to a few hundred rollouts); ``False`` stops at the
+            rule.
 
     Returns:
         The :class:`SpecDesign`: the gains, ω, the achieved settling time and overshoot, and the
@@ -236,6 +240,8 @@ def gains_from_spec(
         )
     if not (math.isfinite(overshoot) and overshoot >= 0):
         raise ConfigurationError(f"overshoot: must be a percentage >= 0, got {overshoot}")
+    if not isinstance(pid_search, bool):
+        raise ConfigurationError(f"pid_search: expected True or False, got {pid_search!r}")
     begin = np.zeros(arm.nv) if start is None else vector(start, arm.nv, "start")
     steps = np.asarray(step, dtype=float)
     move = vector(np.full(arm.nv, float(steps)) if steps.ndim == 0 else steps, arm.nv, "step")
@@ -253,13 +259,15 @@ def gains_from_spec(
         if search.met(run):
             return _design(search, search.gains(w, ratio), w, run, task, "rule")
     closest = min(found, key=lambda f: (search.cost(f[2]), f[2].overshoot))
-    if kind == "pid":
+    if kind == "pid" and pid_search:
         gains, run, ok = search.pid_gains(search.gains(closest[0], closest[1]))
         if ok:
             return _design(search, gains, closest[0], run, task, "search")
         if search.cost(run) < search.cost(closest[2]):
             closest = (closest[0], closest[1], run)
-    raise InfeasibleSpecError(_infeasible(search, task, closest[0], closest[2]))
+    raise InfeasibleSpecError(
+        _infeasible(search, task, closest[0], closest[2], kind == "pid" and pid_search)
+    )
 
 
 def _design(s: SpecSearch, gains: Gains, w: float, r: Run, task: str, method: str) -> SpecDesign:
@@ -269,11 +277,12 @@ def _design(s: SpecSearch, gains: Gains, w: float, r: Run, task: str, method: st
     )  # fmt: skip
 
 
-def _infeasible(s: SpecSearch, task: str, w: float, best: Run) -> str:
+def _infeasible(s: SpecSearch, task: str, w: float, best: Run, searched: bool) -> str:
     """The one line of :class:`InfeasibleSpecError`: the spec, the best reached, what to change."""
     n = len(PID_RATIOS)
     tried = (
-        f"the pid rule (ω, {n} pole ratio{'s' if n > 1 else ''}) and a search of kp, ki, kd"
+        f"the pid rule (ω, {n} pole ratio{'s' if n > 1 else ''})"
+        + (" and a search of kp, ki, kd" if searched else "")
         if s.kind == "pid"
         else f"the {s.kind} rule (its ω)"
     )
