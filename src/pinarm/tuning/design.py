@@ -133,7 +133,7 @@ class SpecDesign:
     """
 
     kind: str
-    gains: dict[str, Any]
+    gains: Gains
     bandwidth: float
     settling_time: float
     overshoot: float
