@@ -10,6 +10,7 @@ searches the PID's three gains per joint (an evolution strategy in log gains, ea
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -130,35 +131,20 @@ class SpecSearch:
     def bandwidth(self, ratio: float) -> tuple[float, Run, bool]:
         """The ω whose settling time is in the window (or the closest found), its run, and
         whether it is in the window."""
-        w, lo, hi = 6.0 / self.ts, 0.0, math.inf
-        goal = (1 - self.tol / 2) * self.ts
-        best: tuple[float, Run] | None = None
-        stalled = 0  # runs since the best gap to the window last shrank by 1 %
+        return self.bandwidths((ratio,))[0]
+
+    def bandwidths(self, ratios: tuple[float, ...]) -> list[tuple[float, Run, bool]]:
+        """:meth:`bandwidth` of each ratio, the searches run side by side: each step simulates
+        every search still going as one batch (one row per ratio)."""
+        searches = [_Bisection(6.0 / self.ts, self.ts, self.tol, self.gap) for _ in ratios]
         for _ in range(MAX_RUNS):
-            r = self.run(self.gains(w, ratio))
-            gap = self.gap(r)
-            best_gap = math.inf if best is None else self.gap(best[1])
-            stalled = 0 if gap < 0.99 * best_gap else stalled + 1
-            if (
-                best is None
-                or gap < best_gap
-                or (gap == best_gap and r.overshoot < best[1].overshoot)
-            ):
-                best = (w, r)
-            if gap == 0.0 or stalled >= 4:
+            going = [k for k, b in enumerate(searches) if not b.done]
+            if not going:
                 break
-            if r.settling_time > self.ts:
-                lo = w
-            else:
-                hi = w
-            if lo > 0 and math.isfinite(hi):
-                w = math.sqrt(lo * hi)  # bracketed: bisect in log ω
-            elif math.isinf(r.settling_time):
-                w *= 2.0  # never settles within the run: faster
-            else:  # settling time ∝ 1/ω for a loop that scales with ω
-                w *= min(max(r.settling_time / goal, 0.25), 4.0)
-        assert best is not None  # MAX_RUNS > 0
-        return best[0], best[1], self.gap(best[1]) == 0.0
+            runs = self._rows([self.gains(searches[k].w, ratios[k]) for k in going])
+            for k, r in zip(going, runs, strict=True):
+                searches[k].update(r)
+        return [b.result() for b in searches]
 
     # -- the PID's three gains --------------------------------------------------------------------
 
@@ -203,7 +189,7 @@ class SpecSearch:
             x = mean + sigma * np.concatenate([noise, -noise])
             if generation == 0:
                 x[0] = mean
-            runs = self._batch(np.exp(x), names)
+            runs = self._rows([self._named(v, names, nv) for v in np.exp(x)])
             costs = np.array([self.cost(r) for r in runs])
             order = np.argsort(costs, kind="stable")
             improved = best is None or costs[order[0]] < best[0]
@@ -218,19 +204,19 @@ class SpecSearch:
         assert best is not None  # GENERATIONS > 0
         return self._named(np.exp(best[1]), names, nv), best[2], self.met(best[2])
 
-    def _batch(self, values: np.ndarray, names: tuple[str, ...]) -> list[Run]:
-        """Simulate PID gain rows (B, 3·nv) on the task as one batch."""
-        rows, nv = len(values), self.arm.nv
-        self.runs += rows
-        per_gain = {n: values[:, i * nv : (i + 1) * nv] for i, n in enumerate(names)}
-        template = make_controller("pid", self.arm, **self._named(values[0], names, nv))
+    def _rows(self, rows: list[Gains]) -> list[Run]:
+        """Simulate each row's gains on the task: one :meth:`run`, or several as one batch."""
+        if len(rows) == 1:
+            return [self.run(rows[0])]
+        self.runs += len(rows)
+        per_gain = {n: np.array([g[n] for g in rows], dtype=float) for n in rows[0]}
         result = simulate_batch(
             self.arm,
-            template,
+            make_controller(self.kind, self.arm, **rows[0]),
             Step(self.start + self.step, initial=self.start),
             RUN_LENGTH * self.ts,
             dt=self.dt,
-            q0=np.tile(self.start, (rows, 1)),
+            q0=np.tile(self.start, (len(rows), 1)),
             control_dt=self.control_dt,
             torque_limit=self.torque_limit,
             gains=per_gain,
@@ -239,9 +225,52 @@ class SpecSearch:
             measure(
                 result.t, result.q[k], result.tau[k], bool(result.success[k]), self.start, self.step
             )
-            for k in range(rows)
+            for k in range(len(rows))
         ]
 
     @staticmethod
     def _named(row: np.ndarray, names: tuple[str, ...], nv: int) -> Gains:
         return {n: [float(g) for g in row[i * nv : (i + 1) * nv]] for i, n in enumerate(names)}
+
+
+class _Bisection:
+    """One ω search (:meth:`SpecSearch.bandwidth`): bracket the window by scaling ω, then bisect
+    in log ω; stop in the window, after 4 runs without the gap shrinking by 1 %, or when the
+    caller runs out of runs."""
+
+    def __init__(self, w: float, ts: float, tol: float, gap: Callable[[Run], float]) -> None:
+        self.w, self.lo, self.hi = w, 0.0, math.inf
+        self.ts, self.goal, self.gap = ts, (1 - tol / 2) * ts, gap
+        self.best: tuple[float, Run] | None = None
+        self.stalled = 0  # runs since the best gap to the window last shrank by 1 %
+        self.done = False
+
+    def update(self, r: Run) -> None:
+        """Take the run at the current ω and choose the next ω (or stop)."""
+        gap = self.gap(r)
+        best_gap = math.inf if self.best is None else self.gap(self.best[1])
+        self.stalled = 0 if gap < 0.99 * best_gap else self.stalled + 1
+        if (
+            self.best is None
+            or gap < best_gap
+            or (gap == best_gap and r.overshoot < self.best[1].overshoot)
+        ):
+            self.best = (self.w, r)
+        if gap == 0.0 or self.stalled >= 4:
+            self.done = True
+            return
+        if r.settling_time > self.ts:
+            self.lo = self.w
+        else:
+            self.hi = self.w
+        if self.lo > 0 and math.isfinite(self.hi):
+            self.w = math.sqrt(self.lo * self.hi)  # bracketed: bisect in log ω
+        elif math.isinf(r.settling_time):
+            self.w *= 2.0  # never settles within the run: faster
+        else:  # settling time ∝ 1/ω for a loop that scales with ω
+            self.w *= min(max(r.settling_time / self.goal, 0.25), 4.0)
+
+    def result(self) -> tuple[float, Run, bool]:
+        """The best ω, its run, and whether its settling time is in the window."""
+        assert self.best is not None  # at least one run (MAX_RUNS > 0)
+        return self.best[0], self.best[1], self.gap(self.best[1]) == 0.0

@@ -252,10 +252,10 @@ def gains_from_spec(
         arm, kind, settling_time, overshoot, SETTLING_TOLERANCE, begin, move, torque_limit, dt,
         control_dt,
     )  # fmt: skip
-    found: list[tuple[float, float, Run]] = []  # (ω, α, its run)
-    for ratio in PID_RATIOS if kind == "pid" else (1.0,):
-        w, run, _ = search.bandwidth(ratio)
-        found.append((w, ratio, run))
+    ratios = PID_RATIOS if kind == "pid" else (1.0,)
+    searched = zip(ratios, search.bandwidths(ratios), strict=True)
+    found = [(w, ratio, run) for ratio, (w, run, _) in searched]
+    for w, ratio, run in found:  # the first ratio, in order, that meets the spec
         if search.met(run):
             return _design(search, search.gains(w, ratio), w, run, task, "rule")
     closest = min(found, key=lambda f: (search.cost(f[2]), f[2].overshoot))
