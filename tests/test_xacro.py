@@ -77,7 +77,9 @@ def test_an_explicit_package_mapping_serves_find(xacro_file: Path, tmp_path: Pat
 def test_without_xacro_the_error_names_the_extra(
     xacro_file: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    """No xacro installed: a PinarmError saying pip install 'pinarm[xacro]'."""
+    """No xacro installed: trust_xacro=True is a PinarmError saying pip install 'pinarm[xacro]';
+    the safe evaluator (the default) needs no xacro package."""
     monkeypatch.setitem(sys.modules, "xacro", None)
     with pytest.raises(pinarm.PinarmError, match=r"pip install 'pinarm\[xacro\]'"):
-        pinarm.load_arm(xacro_file)
+        pinarm.load_arm(xacro_file, trust_xacro=True)
+    assert pinarm.load_arm(xacro_file).nv == 1

@@ -28,6 +28,8 @@ from pinarm.errors import (
     UnknownRobotError,
     URDFError,
     URDFWarning,
+    XacroLimitError,
+    XacroUnsafeError,
 )
 from pinarm.references import (
     CartesianPickAndPlace,
@@ -95,6 +97,8 @@ __all__ = [  # noqa: RUF022 (plain sorted(), as tests/test_smoke.py checks)
     "SuperTwistingSMC",
     "URDFError",
     "URDFWarning",
+    "XacroLimitError",
+    "XacroUnsafeError",
     "UnknownRobotError",
     "ZeroTorque",
     "design",

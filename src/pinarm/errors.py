@@ -86,6 +86,25 @@ class URDFError(PinarmError, ValueError):
         super().__init__(one_line(where + problem))
 
 
+class XacroUnsafeError(URDFError):
+    """A ``.xacro`` file asks for what pinarm's safe evaluator refuses: Python beyond arithmetic
+    and ``math``, a file outside the allowed folders, an environment variable or argument the
+    user did not pass. ``trust_xacro=True`` (``--trust-xacro``) expands it with the full xacro."""
+
+
+class XacroLimitError(URDFError):
+    """A ``.xacro`` file's expansion passed a limit of :data:`pinarm.arm.xacro_limits`.
+
+    Attributes:
+        limit: the attribute of the limit passed (``"max_seconds"``, ``"max_bytes"``,
+            ``"max_depth"``, ``"max_files"``, ``"max_items"`` or ``"max_int_bits"``).
+    """
+
+    def __init__(self, path: str | Path, problem: str, limit: str) -> None:
+        self.limit = limit
+        super().__init__(path, problem)
+
+
 def one_line(text: str) -> str:
     """``text`` with its line breaks and other control characters escaped (``\\n``), so that a
     name read from a file cannot split a message over lines."""

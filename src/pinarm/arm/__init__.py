@@ -6,11 +6,13 @@ from pinarm.arm.guard import Limits, limits
 from pinarm.arm.load import arm_from_document, load_arm
 from pinarm.arm.robots import default_urdf, robot_names
 from pinarm.arm.urdf import URDFDocument, parse_urdf
+from pinarm.arm.xacro_eval import XacroLimits, xacro_limits
 
 __all__ = [
     "Arm",
     "Limits",
     "URDFDocument",
+    "XacroLimits",
     "arm_from_document",
     "arm_summary",
     "default_urdf",
@@ -19,4 +21,5 @@ __all__ = [
     "load_arm",
     "parse_urdf",
     "robot_names",
+    "xacro_limits",
 ]

@@ -251,3 +251,41 @@ def _changed(what: str) -> str:
         f"Pinocchio's model differs from the URDF ({what}); a name or element it treats "
         "specially is the likely cause: rename it"
     )
+
+
+def read_regular(path: Path, limit: int, what: str = "file") -> bytes:
+    """The bytes of ``path``, read only if it is a regular file of at most ``limit`` bytes.
+
+    The file is opened without blocking (a FIFO opens at once and is refused), then checked on
+    the open descriptor, so a file swapped after the check is not read either.
+
+    Raises:
+        URDFError: not a regular file, too large, or unreadable.
+    """
+    try:
+        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_NOCTTY", 0))
+    except (OSError, ValueError) as err:
+        reason = err.strerror if isinstance(err, OSError) and err.strerror else str(err)
+        raise URDFError(path, f"cannot read the {what}: {reason}") from None
+    try:
+        info = os.fstat(fd)
+        if not stat.S_ISREG(info.st_mode):
+            raise URDFError(path, f"the {what} is not a regular file (a pipe, socket or device)")
+        if info.st_size > limit:
+            raise URDFError(
+                path, f"the {what} has {info.st_size} bytes, more than the limit of {limit}"
+            )
+        chunks, size = [], 0
+        while size <= limit:
+            chunk = os.read(fd, min(1 << 20, limit + 1 - size))
+            if not chunk:
+                break
+            chunks.append(chunk)
+            size += len(chunk)
+        if size > limit:
+            raise URDFError(path, f"the {what} grew past the limit of {limit} bytes while read")
+        return b"".join(chunks)
+    except OSError as err:
+        raise URDFError(path, f"cannot read the {what}: {err.strerror or err}") from None
+    finally:
+        os.close(fd)

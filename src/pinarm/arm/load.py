@@ -22,9 +22,14 @@ from pinarm.arm.packages import PackageMap, ancestors, ros_package_path
 from pinarm.arm.robots import ROBOTS, default_urdf, example_robot_data_share, registry_path
 from pinarm.arm.urdf import URDFDocument, parse_urdf
 from pinarm.arm.xacro_expand import expand_xacro, is_xacro
+from pinarm.arm.xacro_safe import expand_safely
 from pinarm.errors import ConfigurationError, URDFError, URDFWarning
 
 PathLike = str | os.PathLike[str]
+
+LOAD_OPTIONS = ("package_dirs", "gravity", "strict", "locked", "xacro_args", "trust_xacro")
+""":func:`load_arm`'s loading options: the keys of a config file's ``[arm]`` section, and what
+every command's arm flags set (:mod:`pinarm.cli.arm_options`)."""
 
 
 def load_arm(
@@ -35,6 +40,7 @@ def load_arm(
     strict: bool = True,
     locked: Locked | None = None,
     xacro_args: Mapping[str, Any] | None = None,
+    trust_xacro: bool = False,
 ) -> Arm:
     """Load a fixed-base arm from a URDF.
 
@@ -58,9 +64,16 @@ def load_arm(
             or, given as names, at its neutral position: the arm is Pinocchio's reduced model
             (``buildReducedModel``), without those degrees of freedom. A registry robot may lock
             joints itself (``"panda_arm"`` is Panda with its fingers locked).
-        xacro_args: arguments of a ``.xacro`` source (``{"arm_id": "fr3"}``), which is expanded
-            without ROS by the ``xacro`` package (``pip install 'pinarm[xacro]'``), its
-            ``$(find PKG)`` resolved like ``package://`` paths.
+        xacro_args: arguments of a ``.xacro`` source (``{"arm_id": "fr3"}``): its ``$(arg NAME)``
+            and ``$(env NAME)`` see these names and no others. ``$(find PKG)`` resolves like
+            ``package://`` paths.
+        trust_xacro: a ``.xacro`` source is a program. By default pinarm expands it with its own
+            restricted evaluator (:mod:`pinarm.arm.xacro_safe`: numbers, strings, arithmetic,
+            comparisons, conditionals, ``math`` functions, properties, macros; includes and
+            ``load_yaml`` only inside the file's folder and the package folders; limits on time,
+            size and recursion). ``True`` runs the full ``xacro`` package instead (``pip install
+            'pinarm[xacro]'``), which can run any Python code and read any file: only for files
+            you trust.
 
     Returns:
         The :class:`Arm`.
@@ -83,8 +96,14 @@ def load_arm(
     path, ee_frame, preset = _resolve_source(source)
     check_file(path)
     dirs, packages = _search_dirs(path, package_dirs)
+    if not isinstance(trust_xacro, bool):
+        raise ConfigurationError(f"trust_xacro must be True or False, got {trust_xacro!r}")
     if is_xacro(path):
-        data = expand_xacro(path, xacro_args, packages)
+        args = _xacro_args(xacro_args)
+        if trust_xacro:
+            data = expand_xacro(path, args, packages)
+        else:
+            data = expand_safely(path, args, packages)
     else:
         try:
             data = path.read_bytes()
@@ -293,23 +312,65 @@ def _resolve_source(source: PathLike | None) -> tuple[Path, str | None, tuple[st
 
 
 def _search_dirs(
-    urdf: Path, extra: PathLike | Sequence[PathLike] | Mapping[str, PathLike] | None
+    urdf: Path,
+    extra: PathLike | Sequence[PathLike | Mapping[str, PathLike]] | Mapping[str, PathLike] | None,
 ) -> tuple[list[Path], PackageMap]:
-    """The folders mesh names are resolved in, and the package map (:mod:`pinarm.arm.packages`)."""
+    """The folders mesh names are resolved in, and the package map (:mod:`pinarm.arm.packages`):
+    what the user gave first, then the URDF's own package and ``ROS_PACKAGE_PATH`` /
+    ``AMENT_PREFIX_PATH``, then example-robot-data's share folder."""
     explicit: dict[str, Path] = {}
-    if isinstance(extra, Mapping):
-        explicit = {str(k): _folder(v) for k, v in extra.items()}
-        extra = list(explicit.values())
-    elif isinstance(extra, (str, os.PathLike)):
-        extra = [extra]
-    given = [_folder(d) for d in extra or ()]
+    given: list[Path] = []
+    entries: list[Any]
+    if extra is None:
+        entries = []
+    elif isinstance(extra, (str, os.PathLike, Mapping)):
+        entries = [extra]
+    elif isinstance(extra, (list, tuple)):
+        entries = list(extra)
+    else:
+        raise ConfigurationError(
+            "package_dirs must be a folder, a list of folders or a mapping {package: folder}, "
+            f"got {type(extra).__name__}"
+        )
+    for entry in entries:
+        if isinstance(entry, Mapping):
+            for k, v in entry.items():
+                if not isinstance(k, str) or not k:
+                    raise ConfigurationError(
+                        f"package_dirs: a package name must be a non-empty string, got {k!r}"
+                    )
+                explicit[k] = _folder(v)
+        else:
+            given.append(_folder(entry))
+    given.extend(explicit.values())
     share = example_robot_data_share()
-    roots = [*given, *ros_package_path(), *([share] if share is not None else [])]
-    dirs = list(dict.fromkeys([*ancestors(urdf.parent), *roots]))
-    return dirs, PackageMap(urdf.parent, explicit, roots)
+    system = [*ros_package_path(), *([share] if share is not None else [])]
+    dirs = list(dict.fromkeys([*given, *ancestors(urdf.parent), *system]))
+    return dirs, PackageMap(urdf.parent, explicit, list(dict.fromkeys(given)), system)
 
 
-def _folder(d: PathLike) -> Path:
+def _xacro_args(args: Mapping[str, Any] | None) -> dict[str, str]:
+    if args is None:
+        return {}
+    if not isinstance(args, Mapping):
+        raise ConfigurationError(
+            f"xacro_args must be a mapping {{name: value}}, got {type(args).__name__}"
+        )
+    out = {}
+    for k, v in args.items():
+        if not isinstance(k, str) or not k:
+            raise ConfigurationError(f"xacro_args: a name must be a non-empty string, got {k!r}")
+        if not isinstance(v, (str, int, float, bool)):
+            raise ConfigurationError(
+                f"xacro_args: {k!r} must be a string or a number, got {type(v).__name__}"
+            )
+        out[k] = str(v).lower() if isinstance(v, bool) else str(v)
+    return out
+
+
+def _folder(d: Any) -> Path:
+    if not isinstance(d, (str, os.PathLike)):
+        raise ConfigurationError(f"package_dirs: a folder must be a path, got {type(d).__name__}")
     p = Path(os.fspath(d)).expanduser()
     if not p.is_dir():
         raise ConfigurationError(f"package_dirs: {p} is not a folder")
