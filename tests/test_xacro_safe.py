@@ -11,13 +11,13 @@ from pathlib import Path
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from xacro_corpus import HEAD, canonical, write_corpus
 
 import pinarm
 from pinarm.arm.load import _search_dirs
 from pinarm.arm.robots import example_robot_data_share
 from pinarm.arm.xacro_safe import expand_safely
 from pinarm.errors import URDFError, XacroLimitError, XacroUnsafeError
+from xacro_corpus import HEAD, canonical, write_corpus
 
 xacro = pytest.importorskip("xacro")
 from pinarm.arm.xacro_expand import expand_xacro  # noqa: E402
