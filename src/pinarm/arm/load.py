@@ -93,13 +93,15 @@ def load_arm(
         ('ee', [1.8, 0.0, 0.0])
     """
     g = _gravity(gravity)
+    if not isinstance(trust_xacro, bool):
+        raise ConfigurationError(f"trust_xacro must be True or False, got {trust_xacro!r}")
+    if not isinstance(strict, bool):
+        raise ConfigurationError(f"strict must be True or False, got {strict!r}")
+    args = _xacro_args(xacro_args)
     path, ee_frame, preset = _resolve_source(source)
     check_file(path)
     dirs, packages = _search_dirs(path, package_dirs)
-    if not isinstance(trust_xacro, bool):
-        raise ConfigurationError(f"trust_xacro must be True or False, got {trust_xacro!r}")
     if is_xacro(path):
-        args = _xacro_args(xacro_args)
         if trust_xacro:
             data = expand_xacro(path, args, packages)
         else:

@@ -10,7 +10,8 @@ import numpy as np
 
 from pinarm.arm import Arm
 from pinarm.arm.load import load_arm
-from pinarm.cli._shared import build_task
+from pinarm.cli.arm_options import section_options
+from pinarm.cli.task import build_task
 from pinarm.controllers import gains as rules
 from pinarm.controllers.factory import check_kind, default_gains, label, make_controller
 from pinarm.errors import ConfigurationError
@@ -104,14 +105,20 @@ class Job:
         return text
 
 
-def build_jobs(config: Mapping[str, Mapping[str, Any]], folder: Path) -> list[Job]:
+def build_jobs(
+    config: Mapping[str, Mapping[str, Any]],
+    folder: Path,
+    flags: Mapping[str, Any] | None = None,
+) -> list[Job]:
     """The jobs of a checked config (:func:`pinarm.sweep.config.check_config`).
 
     Args:
         config: the sections.
         folder: the config file's folder (a relative ``urdf`` is read from there).
+        flags: the loading options given on the command line (``arm`` for ``--arm``, and
+            :func:`~pinarm.load_arm`'s keywords); each replaces the ``[arm]`` key of that name.
     """
-    arm = _arm(config["arm"], folder)
+    arm = _arm(config["arm"], folder, flags or {})
     t = config["task"]
     task = build_task(
         arm, t.get("reference", "step"), start=t.get("start"), target=t.get("target"),
@@ -158,13 +165,21 @@ def build_jobs(config: Mapping[str, Mapping[str, Any]], folder: Path) -> list[Jo
     return jobs
 
 
-def _arm(section: Mapping[str, Any], folder: Path) -> Arm:
+def _arm(section: Mapping[str, Any], folder: Path, flags: Mapping[str, Any]) -> Arm:
     if "robot" in section and "urdf" in section:
         raise ConfigurationError("[arm]: give robot or urdf, not both")
     robot = section.get("robot", "paper")
-    if "urdf" in section:
-        source: Any = folder / str(section["urdf"])
+    if not isinstance(robot, str) or not isinstance(section.get("urdf", ""), str):
+        raise ConfigurationError("[arm]: robot and urdf must be strings")
+    source: Any
+    if flags.get("arm") is not None:
+        source = flags["arm"]
+    elif "urdf" in section:
+        source = folder / str(section["urdf"])
     else:
         source = None if robot == "paper" else str(robot)
-    gravity = float(section.get("gravity", PAPER_GRAVITY if source is None else 9.81))
-    return load_arm(source, gravity=gravity)
+    options = section_options(section, folder)
+    options.update({k: v for k, v in flags.items() if k != "arm" and v is not None})
+    if source is None:  # the paper's arm: the paper's gravity unless told otherwise
+        options.setdefault("gravity", PAPER_GRAVITY)
+    return load_arm(source, **options)

@@ -48,22 +48,34 @@ STUDY_GRAVITY = Deferred(study_gravity, "the study's gravity")
 """The default of ``--gravity`` for commands that reproduce the study."""
 
 
-def add_arm_flags(p: argparse.ArgumentParser, *, study: bool = False) -> None:
+def add_arm_flags(
+    p: argparse.ArgumentParser, *, study: bool = False, over_config: bool = False
+) -> None:
     """``--arm`` and the loading options (:func:`add_load_flags`); ``study``: the default gravity
-    is the study's instead of :func:`~pinarm.load_arm`'s."""
+    is the study's instead of :func:`~pinarm.load_arm`'s; ``over_config``: as
+    :func:`add_load_flags`'s."""
     p.add_argument(
         "--arm",
-        default=_default("source"),
+        default=None if over_config else _default("source"),
         metavar="SOURCE",
-        help="URDF or xacro file, or robot name (default: the paper's arm)",
+        help="URDF or xacro file, or robot name (default: "
+        + ("the config's [arm]" if over_config else "the paper's arm")
+        + ")",
     )
-    add_load_flags(p, study=study)
+    add_load_flags(p, study=study, over_config=over_config)
 
 
-def add_load_flags(p: argparse.ArgumentParser, *, study: bool = False) -> None:
+def add_load_flags(
+    p: argparse.ArgumentParser, *, study: bool = False, over_config: bool = False
+) -> None:
     """``--package-dir``, ``--xacro-arg``, ``--trust-xacro``, ``--gravity``, ``--no-strict`` and
-    ``--lock``, for a command that names its arm otherwise."""
-    g = p.add_argument_group("loading the arm")
+    ``--lock``, for a command that names its arm otherwise. With ``over_config`` every default
+    is ``None`` (a flag replaces the config file's key of that name only when given; see
+    :func:`given_options`)."""
+    unset = over_config
+    g = p.add_argument_group(
+        "loading the arm" + (" (each replaces the config's key)" if unset else "")
+    )
     g.add_argument(
         "--package-dir",
         action="append",
@@ -83,22 +95,26 @@ def add_load_flags(p: argparse.ArgumentParser, *, study: bool = False) -> None:
     )
     g.add_argument(
         "--trust-xacro",
-        action="store_true",
-        default=_default("trust_xacro"),
+        action="store_const",
+        const=True,
+        default=None if unset else _default("trust_xacro"),
         help="expand a .xacro file with the full xacro package, which can run any Python code "
         "and read any file: only for files you trust (default: pinarm's safe evaluator)",
     )
     g.add_argument(
         "--gravity",
         type=float,
-        default=STUDY_GRAVITY if study else _default("gravity"),
-        help=f"gravity [m/s²] (default %(default)s, {'the study' if study else 'load_arm'}'s)",
+        default=None if unset else STUDY_GRAVITY if study else _default("gravity"),
+        help="gravity [m/s²] (default "
+        + ("the config's" if unset else f"%(default)s, {'the study' if study else 'load_arm'}'s")
+        + ")",
     )
     g.add_argument(
         "--no-strict",
         dest="strict",
-        action="store_false",
-        default=_default("strict"),
+        action="store_const",
+        const=False,
+        default=None if unset else _default("strict"),
         help="load a URDF whose inertias are non-physical (triangle inequality, slightly "
         "negative moments) with a warning instead of refusing it; malformed visuals are skipped",
     )
@@ -130,6 +146,14 @@ def load_options(args: argparse.Namespace) -> dict[str, Any]:
         "xacro_args": dict(getattr(args, "xacro_arg", None) or []),
         "trust_xacro": bool(getattr(args, "trust_xacro", False)),
     }
+
+
+def given_options(args: argparse.Namespace) -> dict[str, Any]:
+    """The loading options given on the command line (flags of ``over_config``), ``--arm`` as
+    ``arm``: what replaces a config file's ``[arm]`` keys."""
+    options = {**load_options(args), "trust_xacro": getattr(args, "trust_xacro", None)}
+    given = {k: v for k, v in options.items() if v is not None and v != {}}
+    return {"arm": getattr(args, "arm", None), **given}
 
 
 def load(args: argparse.Namespace) -> Arm:

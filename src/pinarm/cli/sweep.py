@@ -18,6 +18,7 @@ from typing import Any, TextIO
 import numpy as np
 
 from pinarm.cli._shared import output_folder
+from pinarm.cli.arm_options import add_arm_flags, given_options
 
 OUTPUTS = ("results.parquet", "results.csv", "sweep.html", "config.toml")
 """The files every sweep writes, besides the PNGs."""
@@ -59,6 +60,7 @@ def add(sub: Any) -> None:
         help="OpenMP threads per batch (default Pinocchio's; 1 is steadier on a busy machine)",
     )
     p.add_argument("--no-animations", action="store_true", help="no animations in sweep.html")
+    add_arm_flags(p, over_config=True)
     p.set_defaults(run=run)
 
 
@@ -106,7 +108,7 @@ def run(args: argparse.Namespace) -> int:
     config = check_config(read_toml(path), source=str(path))
     out = Path(args.out)
     output_folder(out)
-    jobs = build_jobs(config, path.parent)
+    jobs = build_jobs(config, path.parent, given_options(args))
     bar = ProgressBar(sum(job.size for job in jobs))
     options = {"scheduler": args.scheduler, "workers": args.workers, "num_threads": args.threads}
     results: list[tuple[Any, Any]] = []

@@ -3,8 +3,12 @@
 A file (see ``examples/sweeps/``) has the sections
 
 - ``[arm]``: ``robot`` (``"paper"``, default, or a robot name such as ``"ur5"``), or ``urdf`` (a
-  path, relative to the file), and ``gravity`` [m/s²] (default: the paper's 9.8 for its arm,
-  9.81 otherwise);
+  URDF or xacro path, relative to the file), and :func:`pinarm.load_arm`'s loading options under
+  its own names (:data:`~pinarm.arm.load.LOAD_OPTIONS`, the same as every command's flags):
+  ``gravity`` [m/s²] (default: the paper's 9.8 for its arm, 9.81 otherwise), ``strict``,
+  ``locked`` (a list of joint names or a table name = position), ``package_dirs`` (a folder, a
+  list, or a table PKG = folder, relative to the file), ``xacro_args`` (a table) and
+  ``trust_xacro``;
 - ``[task]``: ``reference`` (``"step"``, ``"sine"``, ``"pick-place"``), ``start``, ``target``,
   ``place``, ``amplitude``, ``frequency``, ``duration`` — as ``pinarm simulate``'s flags;
 - ``[controllers]``: ``kinds`` (e.g. ``["pid", "smc", "ctc"]``), ``bandwidth``, ``switching``,
@@ -25,11 +29,12 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
+from pinarm.arm.load import LOAD_OPTIONS
 from pinarm.errors import ConfigurationError
 from pinarm.sweep.space import Space, dimension_from_dict
 
 KEYS: dict[str, tuple[str, ...]] = {
-    "arm": ("robot", "urdf", "gravity"),
+    "arm": ("robot", "urdf", *LOAD_OPTIONS),
     "task": ("reference", "start", "target", "place", "amplitude", "frequency", "duration"),
     "controllers": ("kinds", "bandwidth", "switching", "pid", "smc", "ctc"),
     "simulation": ("dt", "integrator", "control_dt", "torque_limit"),
