@@ -23,6 +23,15 @@ _LONG_WORD = re.compile(r"""[^\s'"<>=,;:/()\[\]]{80,}""")
 _CONTROL = re.compile(r"[\x00-\x1f\x7f\x85\u2028\u2029]")
 
 
+def listing(items: Sequence[object], limit: int = 6, sep: str = ", ") -> str:
+    """``items`` joined with ``sep``, the ones past ``limit`` counted instead: ``"a, b, c … and 9
+    more"`` (an error line names what matters and stays short without being cut)."""
+    words = [str(i) for i in items]
+    if len(words) <= limit + 1:
+        return sep.join(words)
+    return f"{sep.join(words[:limit])} … and {len(words) - limit} more"
+
+
 def short(message: str) -> str:
     """``message`` on one line (control characters, such as a newline in a link's name, shown as
     escapes like ``\\n``), each word over 80 characters cut in its middle, at most
@@ -129,7 +138,8 @@ class UnknownRobotError(PinarmError, KeyError):
     def __str__(self) -> str:
         return short(
             f"unknown robot {self.name!r}: not a URDF file and not one of the robots shipped by "
-            f"example-robot-data that pinarm knows: {', '.join(self.valid)}. "
+            f"example-robot-data that pinarm knows: {listing(self.valid, 12)} "
+            "(pinarm.robot_names() lists them all). "
             "Give a path to a .urdf file or one of these names."
         )
 
@@ -149,7 +159,7 @@ class FrameNotFound(PinarmError, KeyError):
 
     def __str__(self) -> str:
         return short(
-            f"frame {self.name!r} does not exist; the arm's frames are: {', '.join(self.frames)}"
+            f"frame {self.name!r} does not exist; the arm's frames are: {listing(self.frames, 12)}"
         )
 
 

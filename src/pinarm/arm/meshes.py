@@ -23,7 +23,7 @@ from lxml import etree
 from pinarm.arm.guard import quietly
 from pinarm.arm.packages import PackageMap
 from pinarm.arm.urdf import URDFDocument
-from pinarm.errors import MeshLoadWarning, MeshNotFoundWarning
+from pinarm.errors import MeshLoadWarning, MeshNotFoundWarning, listing
 
 MESH_SUFFIXES = frozenset(
     ".stl .dae .obj .ply .3ds .fbx .gltf .glb .off .x .blend .ase .lwo .lws .ms3d .ac .dxf .3mf "
@@ -64,7 +64,7 @@ def resolve_meshes(
         drop_geometry(
             doc.path,
             mesh,
-            f"not found (searched {', '.join(str(d) for d in _searched(dirs, packages)) or 'nowhere'}); the model "
+            f"not found (searched {listing(_searched(dirs, packages), 4) or 'nowhere'}); the model "
             "loads for dynamics, this geometry is skipped. Pass package_dirs=[...] with the "
             "folder that holds it.",
             MeshNotFoundWarning,

@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from pinarm.arm.packages import PackageMap
-from pinarm.errors import PinarmError, URDFError
+from pinarm.errors import PinarmError, URDFError, listing
 
 XACRO_SUFFIX = ".xacro"
 
@@ -58,7 +58,7 @@ def _finding_packages(module: Any, path: Path, packages: PackageMap) -> Iterator
     def find(package: str) -> str:
         folder = packages.find(package)
         if folder is None:
-            searched = ", ".join(str(d) for d in packages.searched) or "nowhere"
+            searched = listing(packages.searched, 4) or "nowhere"
             raise URDFError(
                 path,
                 f"$(find {package}): package {package!r} not found (searched {searched}); pass "

@@ -30,7 +30,7 @@ from lxml import etree
 from pinarm.arm.guard import limits, read_regular
 from pinarm.arm.packages import PackageMap, ancestors, inside, package_name
 from pinarm.arm.xacro_eval import Budget, Evaluator, Function, NameSpace, global_names
-from pinarm.errors import URDFError, XacroUnsafeError
+from pinarm.errors import URDFError, XacroUnsafeError, listing
 
 XACRO_NS = "http://www.ros.org/wiki/xacro"
 _LEXER = [
@@ -233,7 +233,7 @@ class Expander:
     def find(self, package: str) -> Path:
         folder = self.packages.find(package)
         if folder is None:
-            searched = ", ".join(str(d) for d in self.packages.searched[:5]) or "nowhere"
+            searched = listing(self.packages.searched, 4) or "nowhere"
             raise self.error(
                 f"$(find {package}): package {package!r} not found (searched {searched}); pass "
                 f'package_dirs={{"{package}": folder}} or a folder holding it'
@@ -256,7 +256,7 @@ class Expander:
             raise XacroUnsafeError(
                 self.files[-1],
                 f"the {what} {name!r} lies outside the file's package and the packages it finds "
-                f"({', '.join(str(a) for a in dict.fromkeys(self.allowed))}); refused",
+                f"({listing(list(dict.fromkeys(self.allowed)), 4)}); refused",
             )
         self.budget.files += 1
         if self.budget.files > self.budget.limits.max_files:

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import re
 import sys
 import warnings
 from collections.abc import Callable, Sequence
@@ -31,7 +32,11 @@ EXIT_PIPE = 141
 """The status of a command whose output pipe closed (128 + SIGPIPE, as the shell's tools)."""
 
 MAX_MESSAGE = 300
-"""The longest error line [characters]; a longer message is cut with "…"."""
+"""The length [characters] past which an error line's long words (paths, names from a file)
+are shortened; the line itself is never cut: its numbers and its fix stay (long lists are
+already shortened where they are made, "… and N more", :func:`pinarm.errors.listing`)."""
+
+_LONG_WORD = re.compile(r"\S{61,}")
 
 
 COMMANDS: list[Callable[[Any], None]] = [
@@ -96,18 +101,25 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 def one_line(message: str, limit: int = MAX_MESSAGE) -> str:
-    """``message`` on one line (whitespace runs become one space), at most ``limit`` characters:
-    a longer one loses its middle, so that what is wrong (its start) and the fix (its end) stay."""
+    """``message`` on one line (whitespace runs become one space). Past ``limit`` characters,
+    each word of more than 60 characters that is not a path (a name read from a file) is
+    shortened to its start and end; nothing else is cut, so what is wrong, the file, every
+    number and the fix stay."""
     text = " ".join(message.split())
     if len(text) <= limit:
         return text
-    head = limit * 2 // 5
-    return text[:head] + "…" + text[len(text) - (limit - head - 1) :]
+    return _LONG_WORD.sub(lambda m: _shorten(m.group(0)), text)
+
+
+def _shorten(word: str) -> str:
+    if "/" in word or any(c.isdigit() for c in word[:40]) and word.replace(".", "").isdigit():
+        return word  # a path the user gave, or a number
+    return word[:36] + "…" + word[-20:]
 
 
 def _error(command: str, message: str, kind: str = "error", tail: str = "") -> None:
     head = f"pinarm {command}: {kind}: "
-    line = head + one_line(message, MAX_MESSAGE - len(head) - len(tail)) + tail
+    line = head + one_line(message, max(MAX_MESSAGE - len(head) - len(tail), 0)) + tail
     try:
         print(line, file=sys.stderr)
     except OSError:  # stderr is gone too

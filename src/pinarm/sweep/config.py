@@ -30,7 +30,7 @@ from collections.abc import Mapping
 from typing import Any
 
 from pinarm.arm.load import LOAD_OPTIONS
-from pinarm.errors import ConfigurationError
+from pinarm.errors import ConfigurationError, listing
 from pinarm.sweep.space import Space, dimension_from_dict
 
 KEYS: dict[str, tuple[str, ...]] = {
@@ -59,14 +59,14 @@ def check_config(data: Mapping[str, Any], source: str = "config") -> dict[str, d
     for name, body in data.items():
         if name not in KEYS:
             raise ConfigurationError(
-                f"{source}: unknown section [{name}]; valid sections: {', '.join(KEYS)}"
+                f"{source}: unknown section [{name}]; valid sections: {listing(list(KEYS), 10)}"
             )
         if not isinstance(body, Mapping):
             raise ConfigurationError(f"{source}: [{name}] must be a table of keys, got {body!r}")
         for key in body:
             if key not in KEYS[name]:
                 raise ConfigurationError(
-                    f"{source}: unknown key {key!r} in [{name}]; valid keys: {', '.join(KEYS[name])}"
+                    f"{source}: unknown key {key!r} in [{name}]; valid keys: {listing(KEYS[name], 10)}"
                 )
         out[name] = dict(body)
     for kind in ("pid", "smc", "ctc"):
