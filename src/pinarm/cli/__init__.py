@@ -112,7 +112,7 @@ def one_line(message: str, limit: int = MAX_MESSAGE) -> str:
 
 
 def _shorten(word: str) -> str:
-    if "/" in word or any(c.isdigit() for c in word[:40]) and word.replace(".", "").isdigit():
+    if "/" in word or word.replace(".", "").isdigit():
         return word  # a path the user gave, or a number
     return word[:36] + "…" + word[-20:]
 
