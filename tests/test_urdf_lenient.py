@@ -168,3 +168,17 @@ def test_what_makes_the_dynamics_undefined_is_refused_in_both_modes(tmp_path: Pa
     for strict in (True, False):
         with pytest.raises(URDFError, match="nothing with mass moves"):
             pinarm.load_arm(path, strict=strict)
+
+
+@pytest.mark.parametrize(
+    "where",
+    ['<mass value="5<?xml version="1.0"?>0"/>', '<mass value="5"/><?xml version="1.0"?>'],
+    ids=["inside_an_attribute", "inside_the_markup"],
+)
+def test_a_declaration_inside_the_markup_is_not_removed(where: str) -> None:
+    """The leniency applies to the prolog only: a declaration inside an attribute value (which
+    would read 5…0 as 50 kg) or after the first element is a URDFError, not a silent change."""
+    text = VALID.replace('<mass value="1"/>', where, 1)
+    assert text != VALID
+    with pytest.raises(pinarm.URDFError, match=r"(?i)xml"):
+        arm_from_document(parse_urdf(text.encode(), "probe.urdf"))

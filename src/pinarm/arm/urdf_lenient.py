@@ -63,28 +63,62 @@ def _where(path: str, where: str | None) -> str:
 
 def xml_declarations(data: bytes, report: Report) -> bytes:
     """``data`` with XML declarations lxml would refuse removed (with a warning): a version other
-    than 1.x (``<?xml version="0.0"?>``, as pybullet writes) or a declaration that is not at the
-    start of the file. A declared encoding is honoured: the text is re-encoded as UTF-8."""
-    found = list(_DECLARATION.finditer(data))
+    than 1.x (``<?xml version="0.0"?>``, as pybullet writes) or a declaration after a comment,
+    in the file's prolog only (before its first element). A ``<?xml ...?>`` inside the markup or
+    an attribute value is left for the XML parser to refuse: removing it there would change
+    the numbers (``value="5<?xml ...?>0"`` is not 50). A declared encoding is honoured: the text
+    is re-encoded as UTF-8."""
+    found = _prolog_declarations(data)
     if not found:
         return data
     first = found[0]
-    fine = len(found) == 1 and first.start() == 0 and _VERSION_1.match(first.group()) is not None
+    fine = len(found) == 1 and first[0] == 0 and _VERSION_1.match(data[first[0] : first[1]])
     if fine:
         return data
-    encoding = _ENCODING.search(first.group())
+    encoding = _ENCODING.search(data[first[0] : first[1]])
     text = data
     if encoding is not None:
         try:
             text = data.decode(encoding.group(1).decode()).encode()
         except (LookupError, UnicodeDecodeError):
             return data  # lxml reports the encoding problem
-    declarations = [m.group().decode(errors="replace") for m in _DECLARATION.finditer(text)]
+        found = _prolog_declarations(text)
+    declarations = [text[a:b].decode(errors="replace") for a, b in found]
     report.note(
         f"XML declaration {', '.join(declarations)} ignored (urdfdom ignores it too; lxml refuses "
         "a version other than 1.x or a declaration after other content)"
     )
-    return _DECLARATION.sub(b"", text)
+    for a, b in reversed(found):
+        text = text[:a] + text[b:]
+    return text
+
+
+def _prolog_declarations(data: bytes) -> list[tuple[int, int]]:
+    """The (start, end) of each ``<?xml ...?>`` before the first element, skipping whitespace,
+    comments and other processing instructions (a linear scan)."""
+    out = []
+    i, n = 0, len(data)
+    while i < n:
+        while i < n and data[i] in b" \t\r\n\xef\xbb\xbf":
+            i += 1
+        if data.startswith(b"<!--", i):
+            end = data.find(b"-->", i + 4)
+            if end < 0:
+                break
+            i = end + 3
+        elif data.startswith(b"<?", i):
+            m = _DECLARATION.match(data, i)
+            end = data.find(b"?>", i + 2)
+            if end < 0:
+                break
+            if m is not None:
+                out.append((i, m.end()))
+                i = m.end()
+            else:
+                i = end + 2
+        else:
+            break
+    return out
 
 
 def attach_world(root: etree._Element, report: Report) -> None:
