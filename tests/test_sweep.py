@@ -225,27 +225,73 @@ def test_sweep_errors_are_pinarm_errors(arm: pinarm.Arm) -> None:
         )  # fmt: skip
 
 
+def _stub_chunks(
+    monkeypatch: pytest.MonkeyPatch, seconds_per_rollout: float, calls: int
+) -> list[int]:
+    """Replace run_chunk by one that takes ``seconds_per_rollout`` per rollout, records each
+    chunk's size and stops the sweep (Ctrl-C) at its ``calls``-th chunk."""
+    import time
+
+    from pinarm.sweep import run
+    from pinarm.sweep.case import ChunkOutput
+
+    seen: list[int] = []
+
+    def fake(case: object, idx: np.ndarray, cols: object, keep: object = ()) -> ChunkOutput:
+        seen.append(len(idx))
+        if len(seen) == calls:
+            raise KeyboardInterrupt
+        time.sleep(seconds_per_rollout * len(idx))
+        ok = np.ones(len(idx), dtype=bool)
+        return ChunkOutput(np.asarray(idx), {"success": ok}, ("",) * len(idx), ())
+
+    monkeypatch.setattr(run, "run_chunk", fake)
+    return seen
+
+
 def test_a_long_sweep_holds_one_chunk_of_trajectories_at_a_time(
     arm: pinarm.Arm, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    """100,000 rollouts of 10 s: every batch is at most one chunk, whose trajectories fit the
-    chunk budget (the engine is stubbed: only the chunking is measured)."""
-    from pinarm.sweep import case, run
+    """100,000 rollouts of 10 s: the first chunk measures (FIRST_CHUNK rollouts); however fast
+    the rollouts, no chunk is larger than the memory budget (the engine is stubbed)."""
+    from pinarm.sweep import run
 
     size = run.chunk_size(None, arm, 10.0, 1e-3)
     per_rollout = 8 * 10001 * (arm.nq + 6 * arm.nv)
     assert 1 <= size <= run.MAX_CHUNK and size * per_rollout <= run.CHUNK_BYTES
-    seen: list[int] = []
-
-    def engine(*args: object, q0: np.ndarray, **kw: object) -> object:
-        seen.append(len(q0))
-        raise KeyboardInterrupt  # stop after the first chunk: nothing else is needed
-
-    monkeypatch.setattr(case, "simulate_batch", engine)
+    seen = _stub_chunks(monkeypatch, 0.0, calls=4)
     space = Space({"payload": Uniform(0.0, 1.0, step=0.1)}, n=100_000, seed=0)
-    with pytest.raises(KeyboardInterrupt):
+    with pytest.raises(KeyboardInterrupt) as err:
         sweep(arm, _smc(arm), pinarm.Step(PICK, initial=REST), 10.0, q0=REST, space=space)
-    assert seen == [size]
+    assert seen[0] == run.FIRST_CHUNK and seen[1:] == [size] * 3  # the last one interrupted
+    assert len(err.value.partial) == run.FIRST_CHUNK + 2 * size  # type: ignore[attr-defined]
+
+
+def test_chunks_are_sized_to_take_about_chunk_seconds(
+    arm: pinarm.Arm, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Rollouts of 0.1 s each: after the first chunk, chunks hold at most CHUNK_SECONDS / 0.1
+    rollouts (an interrupt loses at most about CHUNK_SECONDS of work)."""
+    from pinarm.sweep import run
+
+    seen = _stub_chunks(monkeypatch, 0.1, calls=3)
+    space = Space({"payload": Uniform(0.0, 1.0)}, n=1000, seed=0)
+    with pytest.raises(KeyboardInterrupt):
+        sweep(arm, _smc(arm), pinarm.Step(PICK, initial=REST), 1.0, q0=REST, space=space)
+    assert seen[0] == run.FIRST_CHUNK
+    assert all(1 <= n <= run.CHUNK_SECONDS / 0.1 for n in seen[1:])
+
+
+def test_the_table_does_not_depend_on_the_chunking(arm: pinarm.Arm) -> None:
+    """The same space gives the same table with chunks of 1, of 3 and sized by time."""
+    space = Space({"payload": Uniform(0.0, 1.0), "k": Grid([10.0, 30.0])}, n=3, seed=1)
+    args = (arm, _smc(arm), pinarm.Step(PICK, initial=REST), 0.3)
+    tables = [
+        sweep(*args, q0=REST, space=space, chunk=c, metrics=["peak_torque", "tracking_rms"]).table
+        for c in (1, 3, None)
+    ]
+    for t in tables[1:]:
+        assert t.equals(tables[0])
 
 
 def test_ctrl_c_keeps_the_finished_chunks(arm: pinarm.Arm) -> None:

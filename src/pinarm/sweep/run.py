@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+import contextlib
 import copy
 import math
+import signal
+import threading
 import time
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -30,16 +33,54 @@ CHUNK_BYTES = 256 * 2**20
 MAX_CHUNK = 1024
 """The largest default chunk (rollouts per batch)."""
 
+CHUNK_SECONDS = 0.5
+"""How long a default chunk should take [s]: the first chunk is small (:data:`FIRST_CHUNK`
+rollouts), and each next one is sized from the time per rollout measured so far, so that an
+interrupt keeps all but the last half second of work and the progress bar moves about twice a
+second."""
+
+FIRST_CHUNK = 4
+"""The rollouts of the first default chunk, which measures the time per rollout."""
+
 Progress = Callable[[int, int], None]
 """Called with (rollouts done, rollouts in all) after every chunk."""
 
 
 class SweepInterrupted(KeyboardInterrupt):
-    """Ctrl-C during a sweep; :attr:`partial` holds the chunks that finished."""
+    """Ctrl-C (or SIGTERM) during a sweep; :attr:`partial` holds the chunks that finished and
+    :attr:`signal` names the signal (``"SIGINT"`` or ``"SIGTERM"``)."""
 
-    def __init__(self, partial: SweepResult) -> None:
-        super().__init__(f"sweep interrupted after {len(partial)} rollouts")
+    def __init__(self, partial: SweepResult, signal: str = "SIGINT") -> None:
+        super().__init__(f"sweep interrupted ({signal}) after {len(partial)} rollouts")
         self.partial = partial
+        self.signal = signal
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, raised in the main thread while a sweep runs (a batch system's time limit)."""
+
+
+@contextlib.contextmanager
+def terminate_as_interrupt() -> Iterator[None]:
+    """Within the block, SIGTERM raises :class:`Terminated` (a KeyboardInterrupt) in the main
+    thread, so that it keeps the finished work as Ctrl-C does; outside the main thread, or when
+    someone else handles SIGTERM, nothing changes."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.getsignal(signal.SIGTERM)
+    if previous not in (signal.SIG_DFL, None):
+        yield
+        return
+
+    def handler(signum: int, frame: Any) -> None:
+        raise Terminated()
+
+    signal.signal(signal.SIGTERM, handler)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
 
 
 def sweep(
@@ -92,7 +133,8 @@ def sweep(
         client: a ``dask.distributed.Client`` to run the chunks on.
         scheduler: ``"local"`` (a LocalCluster on 127.0.0.1, torn down afterwards) or a Dask
             scheduler address (``"tcp://host:8786"``); default in-process, no Dask.
-        chunk: rollouts per batch; default as many as fit :data:`CHUNK_BYTES` (≤ 1024).
+        chunk: rollouts per batch; default sized to take about :data:`CHUNK_SECONDS` each
+            (measured as the sweep runs), at most what fits :data:`CHUNK_BYTES` and 1024.
         seed: the seed of the space's draws (overrides ``space.seed``).
         dt, integrator, control_dt, torque_limit: as for :func:`pinarm.simulate`.
         keep: rollout indices whose trajectories the result keeps.
@@ -101,6 +143,9 @@ def sweep(
             Pinocchio's. On a busy machine 1 can be many times faster (idle OpenMP threads spin).
         progress: called with (rollouts done, total) after every chunk.
 
+    Ctrl-C and SIGTERM (while no other SIGTERM handler is set) stop the sweep after the chunk
+    running, keeping every finished chunk (:class:`SweepInterrupted`).
+
     Returns:
         The :class:`~pinarm.sweep.SweepResult`, in rollout order. The same inputs and seed give
         the same numbers in-process and on Dask.
@@ -108,7 +153,8 @@ def sweep(
     Raises:
         ConfigurationError: an unknown parameter or metric, a bad range, draws without a seed,
             an unreachable scheduler.
-        SweepInterrupted: on Ctrl-C; its ``partial`` result holds the finished chunks.
+        SweepInterrupted: on Ctrl-C or SIGTERM; its ``partial`` result holds the finished
+            chunks (``complete=False``).
     """
     start = time.perf_counter()
     case, columns = _case(
@@ -117,8 +163,8 @@ def sweep(
         control_dt=control_dt, torque_limit=torque_limit, num_threads=num_threads,
     )  # fmt: skip
     total = len(columns["index"])
-    size = chunk_size(chunk, arm, duration, dt)
-    tasks = chunks(columns, size, tuple(int(k) for k in keep))
+    cap = chunk_size(chunk, arm, duration, dt)
+    plan = Plan(columns, tuple(int(k) for k in keep))
     outputs: list[ChunkOutput] = []
 
     def done(out: ChunkOutput) -> None:
@@ -127,16 +173,53 @@ def sweep(
             progress(sum(len(o.indices) for o in outputs), total)
 
     lost: list[str] = []
-    try:
-        if client is None and scheduler is None:
-            for idx, cols, kept in tasks:
-                done(run_chunk(case, idx, cols, kept))
-        else:
-            with connect(client, scheduler, workers) as dask_client:
-                lost = run_on_dask(dask_client, case, tasks, done)
-    except KeyboardInterrupt:
-        raise SweepInterrupted(_assemble(case, columns, outputs, start, ["interrupted"])) from None
+    with terminate_as_interrupt():
+        try:
+            pos, size, seconds = 0, (cap if chunk is not None else min(FIRST_CHUNK, cap)), None
+            remote = client is not None or scheduler is not None
+            while pos < total and (not remote or (seconds is None and chunk is None)):
+                tick = time.perf_counter()
+                done(run_chunk(case, *plan.task(pos, pos + size)))
+                n = min(size, total - pos)
+                pos += n
+                per = (time.perf_counter() - tick) / n
+                seconds = per * size
+                if chunk is None:
+                    size = int(max(1, min(cap, CHUNK_SECONDS / max(per, 1e-9))))
+            if pos < total:
+                tasks = [plan.task(lo, lo + size) for lo in range(pos, total, size)]
+                with connect(client, scheduler, workers) as dask_client:
+                    lost = run_on_dask(dask_client, case, tasks, done, seconds)
+        except KeyboardInterrupt as err:
+            name = "SIGTERM" if isinstance(err, Terminated) else "SIGINT"
+            partial = _assemble(case, columns, outputs, start, [f"interrupted ({name})"])
+            raise SweepInterrupted(partial, name) from None
     return _assemble(case, columns, outputs, start, lost)
+
+
+class Plan:
+    """The rollouts in chunk order (rollouts that share a plant together, sorted by the plant's
+    parameters); :meth:`task` cuts a chunk from it."""
+
+    def __init__(self, columns: Mapping[str, np.ndarray], keep: tuple[int, ...]) -> None:
+        plant_keys = [k for k in columns if split_name(k)[0] in (*PLANT_PARAMETERS, "plant")]
+        self.order = (
+            np.lexsort([np.asarray(columns[k]) for k in reversed(plant_keys)])
+            if plant_keys
+            else np.arange(len(columns["index"]))
+        )
+        self.columns = columns
+        self.params = [k for k in columns if k != "index"]
+        self.wanted = set(keep)
+
+    def task(self, lo: int, hi: int) -> Task:
+        """The chunk of the rollouts at positions ``lo`` to ``hi`` (in chunk order)."""
+        idx = self.order[lo:hi]
+        return (
+            np.asarray(self.columns["index"])[idx],
+            {k: np.asarray(self.columns[k])[idx] for k in self.params},
+            tuple(int(i) for i in idx if int(i) in self.wanted),
+        )
 
 
 def chunk_size(chunk: int | None, arm: Arm, duration: float, dt: float) -> int:
@@ -151,26 +234,9 @@ def chunk_size(chunk: int | None, arm: Arm, duration: float, dt: float) -> int:
 
 
 def chunks(columns: Mapping[str, np.ndarray], size: int, keep: tuple[int, ...]) -> list[Task]:
-    """The chunks, rollouts that share a plant together (sorted by the plant's parameters)."""
-    plant_keys = [k for k in columns if split_name(k)[0] in (*PLANT_PARAMETERS, "plant")]
-    order = (
-        np.lexsort([np.asarray(columns[k]) for k in reversed(plant_keys)])
-        if plant_keys
-        else np.arange(len(columns["index"]))
-    )
-    params = [k for k in columns if k != "index"]
-    tasks: list[Task] = []
-    wanted = set(keep)
-    for lo in range(0, order.size, size):
-        idx = order[lo : lo + size]
-        tasks.append(
-            (
-                np.asarray(columns["index"])[idx],
-                {k: np.asarray(columns[k])[idx] for k in params},
-                tuple(int(i) for i in idx if int(i) in wanted),
-            )
-        )
-    return tasks
+    """The chunks of ``size`` rollouts, rollouts that share a plant together (see :class:`Plan`)."""
+    plan = Plan(columns, keep)
+    return [plan.task(lo, lo + size) for lo in range(0, len(plan.order), size)]
 
 
 def _case(

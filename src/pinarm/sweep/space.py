@@ -63,10 +63,33 @@ def _quantised(x: np.ndarray, step: float | None) -> np.ndarray:
     return x if step is None else np.round(x / step) * step
 
 
+MAX_ROLLOUTS = 10_000_000
+"""The most rollouts a space may expand to; a bigger one is refused before its table is built."""
+
+
 def _finite(name: str, **values: float | None) -> None:
     for key, v in values.items():
-        if v is not None and not math.isfinite(v):
+        if v is None:
+            continue
+        if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)):
+            raise ConfigurationError(f"{name}: {key} must be a number, got {v!r}")
+        if not math.isfinite(v):
             raise ConfigurationError(f"{name}: {key} must be a finite number, got {v!r}")
+
+
+def _count(name: str, value: object) -> int:
+    """A count given by a user (``n``, ``num``): a whole number >= 1, no larger than
+    :data:`MAX_ROLLOUTS`."""
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise ConfigurationError(f"{name} must be a whole number >= 1, got {value!r}")
+    if not (math.isfinite(value) and value == int(value) and value >= 1):
+        raise ConfigurationError(f"{name} must be a whole number >= 1, got {value!r}")
+    if value > MAX_ROLLOUTS:
+        raise ConfigurationError(
+            f"{name} = {int(value)} is more than the {MAX_ROLLOUTS} rollouts a sweep may have "
+            "(pinarm.sweep.space.MAX_ROLLOUTS); split the sweep"
+        )
+    return int(value)
 
 
 @dataclass(frozen=True)
@@ -80,7 +103,10 @@ class Grid:
     values: tuple[float, ...]
 
     def __init__(self, values: npt.ArrayLike) -> None:
-        arr = np.atleast_1d(np.asarray(values, dtype=float))
+        try:
+            arr = np.atleast_1d(np.asarray(values, dtype=float))
+        except (TypeError, ValueError):
+            raise ConfigurationError(f"Grid: the values must be numbers, got {values!r}") from None
         if arr.ndim != 1 or arr.size == 0:
             raise ConfigurationError(f"Grid: needs at least one value, got {values!r}")
         if not np.isfinite(arr).all():
@@ -91,17 +117,13 @@ class Grid:
     def linspace(cls, low: float, high: float, num: int) -> Grid:
         """``num`` evenly spaced values from ``low`` to ``high`` (both included)."""
         _check_range("Grid.linspace", low, high)
-        if int(num) < 1:
-            raise ConfigurationError(f"Grid.linspace: num must be >= 1, got {num!r}")
-        return cls(np.linspace(low, high, int(num)))
+        return cls(np.linspace(low, high, _count("Grid.linspace: num", num)))
 
     @classmethod
     def logspace(cls, low: float, high: float, num: int) -> Grid:
         """``num`` values from ``low`` to ``high``, evenly spaced on a log scale (``low`` > 0)."""
         _check_range("Grid.logspace", low, high, positive=True)
-        if int(num) < 1:
-            raise ConfigurationError(f"Grid.logspace: num must be >= 1, got {num!r}")
-        return cls(np.geomspace(low, high, int(num)))
+        return cls(np.geomspace(low, high, _count("Grid.logspace: num", num)))
 
 
 def _check_range(name: str, low: float, high: float, *, positive: bool = False) -> None:
@@ -171,7 +193,10 @@ class Normal:
 
 
 def _check_step(name: str, step: float | None) -> None:
-    if step is not None and not (math.isfinite(step) and step > 0):
+    if step is not None and (
+        isinstance(step, bool) or not isinstance(step, (int, float)) or not math.isfinite(step)
+        or not step > 0
+    ):  # fmt: skip
         raise ConfigurationError(f"{name}: step must be a number > 0, got {step!r}")
 
 
@@ -209,15 +234,28 @@ class Space:
                     f"space: {name!r} must be a Grid, Uniform, LogUniform or Normal, "
                     f"got {type(dim).__name__}"
                 )
-        if self.method not in METHODS:
+        if not isinstance(self.method, str) or self.method not in METHODS:
             raise ConfigurationError(
                 f"space: method must be one of {', '.join(METHODS)}, got {self.method!r}"
             )
-        if self.random and (self.n is None or int(self.n) < 1):
+        if self.random and self.n is None:
             raise ConfigurationError(
-                f"space: n (the number of draws of the distributions) must be >= 1, got {self.n!r}"
+                "space: n (the number of draws of the distributions) must be >= 1, got None"
             )
+        if self.n is not None:
+            _count("space: n (the number of draws of the distributions)", self.n)
+        if self.seed is not None and (
+            isinstance(self.seed, bool) or not isinstance(self.seed, (int, np.integer))
+            or self.seed < 0
+        ):  # fmt: skip
+            raise ConfigurationError(f"space: seed must be a whole number >= 0, got {self.seed!r}")
         object.__setattr__(self, "names", tuple(self.params))
+        if self.size > MAX_ROLLOUTS:
+            raise ConfigurationError(
+                f"space: {self.size} rollouts (grid points × draws) are more than the "
+                f"{MAX_ROLLOUTS} a sweep may have (pinarm.sweep.space.MAX_ROLLOUTS); use fewer "
+                "grid values or draws, or split the sweep"
+            )
 
     @property
     def random(self) -> bool:
@@ -281,7 +319,12 @@ def dimension_from_dict(name: str, spec: Mapping[str, object] | Sequence[float])
     ``{loguniform = [low, high]}``, ``{normal = [mean, std], step = ...}``.
     """
     if not isinstance(spec, Mapping):
-        return Grid(np.asarray(spec, dtype=float))
+        if not isinstance(spec, Sequence) or isinstance(spec, str):
+            raise ConfigurationError(
+                f"space: {name!r} must be a list of values or a table such as "
+                f"{{uniform = [low, high]}}, got {spec!r}"
+            )
+        return Grid(spec)
     kinds = ("grid", "linspace", "logspace", "uniform", "loguniform", "normal")
     given = [k for k in spec if k in kinds]
     extra = [k for k in spec if k not in (*kinds, "step")]
@@ -294,9 +337,13 @@ def dimension_from_dict(name: str, spec: Mapping[str, object] | Sequence[float])
     args = spec[kind]
     if not isinstance(args, Sequence) or isinstance(args, str):
         raise ConfigurationError(f"space: {name!r}: {kind} takes a list of numbers, got {args!r}")
+    if not all(isinstance(a, (int, float)) and not isinstance(a, bool) for a in args):
+        raise ConfigurationError(f"space: {name!r}: {kind} takes a list of numbers, got {args!r}")
     values = [float(a) for a in args]
     step = spec.get("step")
-    step_value = None if step is None else float(step)  # type: ignore[arg-type]
+    if step is not None and (isinstance(step, bool) or not isinstance(step, (int, float))):
+        raise ConfigurationError(f"space: {name!r}: step must be a number > 0, got {step!r}")
+    step_value = None if step is None else float(step)
     need = {"linspace": 3, "logspace": 3, "uniform": 2, "loguniform": 2, "normal": 2}
     if kind in need and len(values) != need[kind]:
         raise ConfigurationError(
@@ -306,7 +353,7 @@ def dimension_from_dict(name: str, spec: Mapping[str, object] | Sequence[float])
         return Grid(values)
     if kind in ("linspace", "logspace"):
         make = Grid.linspace if kind == "linspace" else Grid.logspace
-        return make(values[0], values[1], int(values[2]))
+        return make(values[0], values[1], _count(f"space: {name!r}: {kind}'s num", values[2]))
     if kind == "uniform":
         return Uniform(values[0], values[1], step_value)
     if kind == "loguniform":
