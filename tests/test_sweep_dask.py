@@ -130,3 +130,93 @@ def test_a_dead_worker_loses_only_its_chunk(watchdog: None) -> None:
     assert sorted(kept + lost) == [0, 1, 2, 3]
     assert result.table["success"].all()
     assert not _settle(before)
+
+
+class _Peer:
+    """A TCP server on 127.0.0.1 that accepts and then says ``banner`` (or nothing), for at most
+    ``life`` seconds; torn down on exit."""
+
+    def __init__(self, banner: bytes | None, life: float = 30.0) -> None:
+        import socket
+        import threading
+
+        self.sock = socket.socket()
+        self.sock.bind(("127.0.0.1", 0))
+        self.sock.listen(4)
+        self.sock.settimeout(life)
+        self.address = f"tcp://127.0.0.1:{self.sock.getsockname()[1]}"
+        self.banner = banner
+        self.conns: list[socket.socket] = []
+        self.thread = threading.Thread(target=self._serve, daemon=True)
+        self.thread.start()
+
+    def _serve(self) -> None:
+        try:
+            while True:
+                conn, _ = self.sock.accept()
+                self.conns.append(conn)
+                if self.banner is not None:
+                    conn.sendall(self.banner)
+        except OSError:
+            return
+
+    def __enter__(self) -> _Peer:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        for conn in self.conns:
+            conn.close()
+        self.sock.close()
+        self.thread.join(5)
+
+
+@pytest.mark.parametrize(
+    ("banner", "words"),
+    [
+        (None, "no answer"),
+        (b"SSH-2.0-OpenSSH_9.2\r\n", "not as a Dask scheduler"),
+        (b"HTTP/1.1 400 Bad Request\r\n\r\n", "not as a Dask scheduler"),
+    ],
+    ids=["silent", "ssh", "http"],
+)
+def test_a_peer_that_is_not_a_scheduler_is_one_line_within_seconds(
+    watchdog: None, banner: bytes | None, words: str
+) -> None:
+    """A peer that accepts and stays silent, or answers with another protocol's bytes (which
+    Dask read as a frame of exabytes): one ConfigurationError within the connect timeout."""
+    from pinarm.sweep.distributed import CONNECT_TIMEOUT
+
+    arm = pinarm.load_arm()
+    with _Peer(banner) as peer:
+        start = time.monotonic()
+        with pytest.raises(ConfigurationError, match=words) as err:
+            sweep(
+                arm, pinarm.PID(kp=50.0, ki=0.0, kd=10.0), pinarm.Step(PICK), 0.1, q0=REST,
+                scheduler=peer.address,
+            )  # fmt: skip
+        assert time.monotonic() - start < CONNECT_TIMEOUT + 5
+    assert "\n" not in str(err.value)
+
+
+@pytest.mark.slow
+def test_a_scheduler_without_workers_is_one_line(
+    watchdog: None, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A scheduler with no worker: a ConfigurationError after WORKER_TIMEOUT, not a wait for
+    ever; the sweep never ran a rollout there."""
+    import dask.distributed as dd
+
+    from pinarm.sweep import distributed
+
+    monkeypatch.setattr(distributed, "WORKER_TIMEOUT", 2.0)
+    arm = pinarm.load_arm()
+    with dd.LocalCluster(
+        n_workers=0, host="127.0.0.1", dashboard_address=None, processes=False, protocol="tcp"
+    ) as cluster:
+        start = time.monotonic()
+        with pytest.raises(ConfigurationError, match="has no worker after 2 s"):
+            sweep(
+                arm, pinarm.PID(kp=50.0, ki=0.0, kd=10.0), pinarm.Step(PICK), 0.1, q0=REST,
+                scheduler=cluster.scheduler_address,
+            )  # fmt: skip
+        assert time.monotonic() - start < 30

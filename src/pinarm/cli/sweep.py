@@ -17,8 +17,9 @@ from typing import Any, TextIO
 
 import numpy as np
 
-from pinarm.cli._shared import output_folder
+from pinarm.cli._shared import out_path, output_folder
 from pinarm.cli.arm_options import add_arm_flags, given_options
+from pinarm.errors import ConfigurationError
 
 OUTPUTS = ("results.parquet", "results.csv", "sweep.html", "config.toml")
 """The files every sweep writes, besides the PNGs."""
@@ -36,7 +37,11 @@ def add(sub: Any) -> None:
     )
     p.add_argument("--config", metavar="FILE", required=True, help="the sweep's TOML config")
     p.add_argument(
-        "--out", metavar="DIR", default="out/sweep", help="output folder (default out/sweep)"
+        "--out",
+        metavar="DIR",
+        type=out_path,
+        default=Path("out/sweep"),
+        help="output folder (default out/sweep)",
     )
     p.add_argument(
         "--scheduler",
@@ -50,7 +55,7 @@ def add(sub: Any) -> None:
         metavar="N",
         type=int,
         default=None,
-        help="worker processes of --scheduler local (default 2)",
+        help="worker processes of --scheduler local (default 2; only with --scheduler local)",
     )
     p.add_argument(
         "--threads",
@@ -103,37 +108,51 @@ def run(args: argparse.Namespace) -> int:
     from pinarm.cli._sweep_jobs import build_jobs
     from pinarm.study.config.toml import read_toml
     from pinarm.sweep.config import check_config
+    from pinarm.sweep.run import Terminated, terminate_as_interrupt
 
+    if args.workers is not None and args.scheduler != "local":
+        raise ConfigurationError(
+            "--workers: sets the worker processes of --scheduler local; add --scheduler local, "
+            "or drop --workers (a remote scheduler has its own workers)"
+        )
     path = Path(args.config)
     config = check_config(read_toml(path), source=str(path))
+    output = _output_options(config["output"])
     out = Path(args.out)
     output_folder(out)
     jobs = build_jobs(config, path.parent, given_options(args))
     bar = ProgressBar(sum(job.size for job in jobs))
     options = {"scheduler": args.scheduler, "workers": args.workers, "num_threads": args.threads}
     results: list[tuple[Any, Any]] = []
-    interrupted = False
-    try:
-        for job in jobs:
-            results.append((job, job.run(progress=bar, **options)))
-            bar.next_job(job.size)
-    except KeyboardInterrupt as err:
-        from pinarm.sweep import SweepInterrupted
+    stopped = ""  # the signal that stopped the sweep
+    with terminate_as_interrupt():
+        try:
+            for job in jobs:
+                results.append((job, job.run(progress=bar, **options)))
+                bar.next_job(job.size)
+        except KeyboardInterrupt as err:
+            from pinarm.sweep import SweepInterrupted
 
-        interrupted = True
-        if isinstance(err, SweepInterrupted):
-            results.append((jobs[len(results)], err.partial))
-    finally:
-        bar.close()
+            stopped = "SIGTERM" if isinstance(err, Terminated) else "SIGINT"
+            if isinstance(err, SweepInterrupted):
+                stopped = err.signal
+                if len(err.partial):
+                    results.append((jobs[len(results)], err.partial))
+        finally:
+            bar.close()
+    status = 143 if stopped == "SIGTERM" else 130
+    total = sum(job.size for job in jobs)
     if not results:
-        print("pinarm sweep: interrupted before any chunk finished", file=sys.stderr)
-        return 130
+        print(f"pinarm sweep: stopped by {stopped} before any chunk finished; nothing written",
+              file=sys.stderr)  # fmt: skip
+        return status
+    interrupted = bool(stopped)
     table = write_results(
         results,
         out,
         path,
-        animations=not args.no_animations and not interrupted,
-        fps=float(config["output"].get("fps", 30.0)),
+        animations=output["animations"] and not args.no_animations and not interrupted,
+        fps=output["fps"],
         config=config,
     )
     ok = 100 * float(np.mean(table["success"])) if len(table) else float("nan")
@@ -147,12 +166,34 @@ def run(args: argparse.Namespace) -> int:
             )
             print(f"{job.label}: best gains {gains}")
     if interrupted:
+        (out / INCOMPLETE).write_text(
+            f"pinarm sweep was stopped by {stopped}: {len(table)} of {total} rollouts finished "
+            "and are in results.parquet / results.csv; the others did not run.\n",
+            encoding="utf-8",
+        )
         print(
-            f"pinarm sweep: interrupted; wrote the {len(table)} rollouts that finished",
+            f"pinarm sweep: stopped by {stopped}; wrote the {len(table)} of {total} rollouts "
+            f"that finished (marked incomplete: {out / INCOMPLETE})",
             file=sys.stderr,
         )
-        return 130
+        return status
+    (out / INCOMPLETE).unlink(missing_ok=True)
     return 0
+
+
+INCOMPLETE = "INCOMPLETE.txt"
+"""Written into the output folder when a sweep was stopped (Ctrl-C or SIGTERM): what it holds."""
+
+
+def _output_options(section: dict[str, Any]) -> dict[str, Any]:
+    """``[output]``'s ``animations`` (true or false) and ``fps`` (a number in (0, 240])."""
+    animations = section.get("animations", True)
+    if not isinstance(animations, bool):
+        raise ConfigurationError(f"[output] animations: true or false, got {animations!r}")
+    fps = section.get("fps", 30.0)
+    if isinstance(fps, bool) or not isinstance(fps, (int, float)) or not 0 < fps <= 240:
+        raise ConfigurationError(f"[output] fps: a number in (0, 240] [frames/s], got {fps!r}")
+    return {"animations": animations, "fps": float(fps)}
 
 
 def write_results(

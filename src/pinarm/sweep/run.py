@@ -173,28 +173,34 @@ def sweep(
             progress(sum(len(o.indices) for o in outputs), total)
 
     lost: list[str] = []
+    remote = client is not None or scheduler is not None
     with terminate_as_interrupt():
         try:
-            pos, size, seconds = 0, (cap if chunk is not None else min(FIRST_CHUNK, cap)), None
-            remote = client is not None or scheduler is not None
-            while pos < total and (not remote or (seconds is None and chunk is None)):
-                tick = time.perf_counter()
-                done(run_chunk(case, *plan.task(pos, pos + size)))
-                n = min(size, total - pos)
-                pos += n
-                per = (time.perf_counter() - tick) / n
-                seconds = per * size
-                if chunk is None:
-                    size = int(max(1, min(cap, CHUNK_SECONDS / max(per, 1e-9))))
-            if pos < total:
-                tasks = [plan.task(lo, lo + size) for lo in range(pos, total, size)]
-                with connect(client, scheduler, workers) as dask_client:
+            with connect(client, scheduler, workers) if remote else _nothing() as dask_client:
+                pos, seconds = 0, None
+                size = cap if chunk is not None else min(FIRST_CHUNK, cap)
+                while pos < total and (not remote or (seconds is None and chunk is None)):
+                    tick = time.perf_counter()  # a first chunk here measures the time per rollout
+                    done(run_chunk(case, *plan.task(pos, pos + size)))
+                    n = min(size, total - pos)
+                    pos += n
+                    per = (time.perf_counter() - tick) / n
+                    seconds = per * size
+                    if chunk is None:
+                        size = int(max(1, min(cap, CHUNK_SECONDS / max(per, 1e-9))))
+                if pos < total:
+                    tasks = [plan.task(lo, lo + size) for lo in range(pos, total, size)]
                     lost = run_on_dask(dask_client, case, tasks, done, seconds)
         except KeyboardInterrupt as err:
             name = "SIGTERM" if isinstance(err, Terminated) else "SIGINT"
             partial = _assemble(case, columns, outputs, start, [f"interrupted ({name})"])
             raise SweepInterrupted(partial, name) from None
     return _assemble(case, columns, outputs, start, lost)
+
+
+@contextlib.contextmanager
+def _nothing() -> Iterator[None]:
+    yield None
 
 
 class Plan:
