@@ -147,6 +147,17 @@ def broadcast(arr: np.ndarray, n: int, name: str) -> np.ndarray:
     return np.broadcast_to(arr, (n,)).copy()
 
 
+def number(x: object, name: str, unit: str = "") -> float:
+    """``x`` as a float: a real number (not a bool, not text), else one
+    :class:`ConfigurationError` naming ``name``; finiteness is the caller's rule."""
+    if isinstance(x, (bool, np.bool_)) or not isinstance(x, (int, float, np.integer, np.floating)):
+        if not (isinstance(x, np.ndarray) and x.ndim == 0 and x.dtype.kind in "iuf"):
+            raise ConfigurationError(
+                f"{name}: expected a number{f' [{unit}]' if unit else ''}, got {x!r}"
+            )
+    return float(x)  # type: ignore[arg-type]
+
+
 def positive_time(x: float, name: str) -> float:
     """A time [s] as a float, checked finite and > 0."""
     try:

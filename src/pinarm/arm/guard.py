@@ -62,12 +62,18 @@ class Limits:
         max_depth: the most joints between the root link and any link; Pinocchio's parser recurses
             once per level and overflows the C stack past about 3,600.
         max_file_bytes: the largest URDF file [bytes] read.
+        max_mesh_bytes: the largest mesh file [bytes] loaded (a larger one's visual or
+            collision is skipped with a warning).
+        max_mesh_triangles: the most triangles a binary STL may declare (checked from its
+            header before loading).
     """
 
     max_links: int = 1000
     max_nv: int = 256
     max_depth: int = 1000
     max_file_bytes: int = 64 * 2**20
+    max_mesh_bytes: int = 256 * 2**20
+    max_mesh_triangles: int = 5_000_000
 
 
 limits = Limits()

@@ -15,7 +15,12 @@ from lxml import etree
 from pinarm.arm.arm import Arm
 from pinarm.arm.guard import MAX_GRAVITY, audit_model, check_file, check_source
 from pinarm.arm.lock import Locked, locked_positions, reduce
-from pinarm.arm.meshes import drop_meshes_coal_rejects, drop_unloadable_meshes, resolve_meshes
+from pinarm.arm.meshes import (
+    drop_meshes_coal_rejects,
+    drop_non_finite,
+    drop_unloadable_meshes,
+    resolve_meshes,
+)
 from pinarm.arm.mimic import Mimic, lock_followers, mimic_joints
 from pinarm.arm.native import call_parser, check_mass_matrix
 from pinarm.arm.packages import PackageMap, ancestors, ros_package_path
@@ -239,7 +244,7 @@ class GeometryBuilder:
 
     def _build(self, m: pin.Model, geom_type: pin.GeometryType) -> pin.GeometryModel:
         def build(text: str) -> pin.GeometryModel:
-            return call_parser(
+            geometry = call_parser(
                 self.path,
                 "load the geometry",
                 lambda: pin.buildGeomFromUrdfString(
@@ -247,6 +252,7 @@ class GeometryBuilder:
                 ),
                 strict=self.strict,
             )
+            return drop_non_finite(geometry, self.path)
 
         try:
             return build(self.xml)

@@ -26,8 +26,13 @@ def locked_positions(locked: Locked | None) -> dict[str, float | None]:
         locked = [locked]
     if isinstance(locked, Mapping):
         items = dict(locked)
-    else:
+    elif isinstance(locked, (list, tuple, set, frozenset)):
         items = dict.fromkeys(locked)
+    else:
+        raise ConfigurationError(
+            "locked: expected joint names or a mapping {name: position}, "
+            f"got {type(locked).__name__}"
+        )
     out: dict[str, float | None] = {}
     for name, value in items.items():
         if not isinstance(name, str):

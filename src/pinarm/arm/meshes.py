@@ -11,19 +11,23 @@ drops those that fail, so that one bad file costs its visual, not the whole geom
 
 from __future__ import annotations
 
+import os
+import re
+import stat
 import warnings
 from collections.abc import Sequence
 from functools import partial
 from pathlib import Path
+from typing import Any
 from urllib.parse import unquote, urlparse
 
 import numpy as np
 from lxml import etree
 
-from pinarm.arm.guard import quietly
+from pinarm.arm.guard import limits, quietly, read_regular
 from pinarm.arm.packages import PackageMap
 from pinarm.arm.urdf import URDFDocument
-from pinarm.errors import MeshLoadWarning, MeshNotFoundWarning, listing
+from pinarm.errors import MeshLoadWarning, MeshNotFoundWarning, URDFError, listing
 
 MESH_SUFFIXES = frozenset(
     ".stl .dae .obj .ply .3ds .fbx .gltf .glb .off .x .blend .ase .lwo .lws .ms3d .ac .dxf .3mf "
@@ -72,24 +76,58 @@ def resolve_meshes(
     return dirs
 
 
+_NON_FINITE = re.compile(rb"(?i)(?<![\w.])[-+]?(nan|inf(inity)?)(?![\w.])")
+"""A NaN or infinity written as text (an ASCII STL's or OBJ's vertex)."""
+
+
 def mesh_problem(path: Path) -> str | None:
-    """Why the mesh file ``path`` cannot be loaded, from a cheap look at it, or ``None``."""
+    """Why the mesh file ``path`` cannot be loaded, from a cheap look at it, or ``None``: not a
+    mesh format, not a regular file, empty, larger than ``limits.max_mesh_bytes``, a binary STL
+    declaring more than ``limits.max_mesh_triangles`` or not the size it declares, or an STL or
+    OBJ with a non-finite vertex."""
     suffix = path.suffix.lower()
     if suffix not in MESH_SUFFIXES:
         return "not a mesh file (its name has no mesh format's suffix, such as .stl or .dae)"
     try:
-        size = path.stat().st_size
-        with path.open("rb") as f:
-            head = f.read(84)
+        info = os.stat(path)
     except OSError as err:
         return f"cannot be read: {err.strerror or err}"
+    if not stat.S_ISREG(info.st_mode):
+        return "is not a regular file (a pipe, socket or device)"
+    size = info.st_size
     if size == 0:
         return "the file is empty"
-    if suffix == ".stl" and not head.lstrip().lower().startswith(b"solid"):
-        triangles = int.from_bytes(head[80:84], "little") if len(head) == 84 else -1
+    if size > limits.max_mesh_bytes:
+        return (
+            f"has {size} bytes, more than the limit of {limits.max_mesh_bytes} "
+            "(pinarm.arm.limits.max_mesh_bytes)"
+        )
+    if suffix not in (".stl", ".obj"):
+        return None
+    try:
+        data = read_regular(path, limits.max_mesh_bytes, "mesh file")
+    except URDFError as err:
+        return err.problem
+    if suffix == ".stl" and not data[:84].lstrip().lower().startswith(b"solid"):
+        triangles = int.from_bytes(data[80:84], "little") if len(data) >= 84 else -1
+        if triangles > limits.max_mesh_triangles:
+            return (
+                f"declares {triangles} triangles, more than the limit of "
+                f"{limits.max_mesh_triangles} (pinarm.arm.limits.max_mesh_triangles)"
+            )
         if size != 84 + 50 * triangles:
             return f"not an STL file ({size} bytes: neither ASCII nor binary STL)"
+        records = np.frombuffer(data, dtype=_STL_RECORD, count=triangles, offset=84)
+        if not np.isfinite(records["vertices"]).all():
+            return "has a vertex that is not a finite number (NaN or infinity)"
+        return None
+    if _NON_FINITE.search(data):
+        return "has a vertex that is not a finite number (NaN or infinity)"
     return None
+
+
+_STL_RECORD = np.dtype([("normal", "<f4", (3,)), ("vertices", "<f4", (3, 3)), ("attribute", "<u2")])
+"""One triangle of a binary STL (50 bytes)."""
 
 
 def drop_unloadable_meshes(doc: URDFDocument) -> None:
@@ -102,6 +140,25 @@ def drop_unloadable_meshes(doc: URDFDocument) -> None:
         problem = mesh_problem(Path(mesh.get("filename") or ""))
         if problem is not None:
             _drop_unloadable(doc.path, mesh, problem)
+
+
+def drop_non_finite(geometry: Any, path: str) -> Any:
+    """Remove from a built ``pin.GeometryModel`` each mesh whose vertices are not all finite
+    (a format :func:`mesh_problem` does not read), warning; returns the model."""
+    import coal
+
+    for obj in list(geometry.geometryObjects):
+        geom = obj.geometry
+        if isinstance(geom, coal.BVHModelBase) and geom.num_vertices:
+            if not np.isfinite(np.asarray(geom.vertices(), dtype=float)).all():
+                warnings.warn(
+                    f"{path}: {obj.name}: mesh {obj.meshPath!r} has a vertex that is not a finite "
+                    "number (NaN or infinity); this geometry is skipped",
+                    MeshLoadWarning,
+                    stacklevel=4,
+                )
+                geometry.removeGeometryObject(obj.name)
+    return geometry
 
 
 def drop_meshes_coal_rejects(root: etree._Element, path: str, element: str) -> bool:

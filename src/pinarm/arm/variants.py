@@ -13,13 +13,13 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 import pinocchio as pin
 
-from pinarm._validate import per_joint
+from pinarm._validate import number, per_joint
 from pinarm.errors import ConfigurationError
 
 
 def payload_mass(mass: float) -> float:
     """``mass`` [kg] as a float, refused unless finite and ≥ 0."""
-    mass = float(mass)
+    mass = number(mass, "payload mass", "kg")
     if not np.isfinite(mass) or mass < 0:
         raise ConfigurationError(f"payload mass must be a finite number >= 0 kg, got {mass}")
     return mass

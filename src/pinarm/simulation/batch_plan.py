@@ -13,7 +13,7 @@ import pinocchio as pin
 from pinarm.arm import Arm
 from pinarm.errors import ConfigurationError, ShapeError
 from pinarm.simulation.batch_result import BatchResult
-from pinarm.simulation.checks import format_bytes
+from pinarm.simulation.checks import float_array, format_bytes, rollout_count
 from pinarm.simulation.result import SimulationResult
 
 MAX_BATCH_BYTES = 8 * 2**30
@@ -22,10 +22,11 @@ MAX_BATCH_BYTES = 8 * 2**30
 
 def initial_states(arm: Arm, q0: npt.ArrayLike) -> np.ndarray:
     """``q0`` as configurations (B, nq): rows of nq entries, or of nv joint angles."""
-    q = np.asarray(q0, dtype=np.float64)
+    q = float_array(q0, "q0")
     if q.ndim != 2 or q.shape[1] not in (arm.nq, arm.nv) or len(q) == 0:
         rows = q.shape[0] if q.ndim == 2 and len(q) else 1
         raise ShapeError("q0 (one row of nq entries per rollout)", (rows, arm.nq), q.shape)
+    rollout_count(len(q))
     if not np.isfinite(q).all():
         row = int(np.argwhere(~np.isfinite(q))[0, 0])
         raise ConfigurationError(f"q0: rollout {row} has non-finite entries {q[row].tolist()}")
@@ -38,7 +39,7 @@ def velocities(arm: Arm, v0: npt.ArrayLike | None, rows: int) -> np.ndarray:
     """``v0`` as (B, nv), zeros by default."""
     if v0 is None:
         return np.zeros((rows, arm.nv))
-    v = np.array(v0, dtype=np.float64)
+    v = np.array(float_array(v0, "v0"))
     if v.shape != (rows, arm.nv):
         raise ShapeError("v0 (one row per rollout)", (rows, arm.nv), v.shape)
     if not np.isfinite(v).all():

@@ -25,7 +25,37 @@ MAX_SAMPLES = 50_000_000
 MAX_RUN_BYTES = 4 * 2**30
 """The most memory [bytes] a run's arrays may take; more is refused before allocating."""
 
+MAX_ROLLOUTS = 1_000_000
+"""The most rollouts one :func:`pinarm.simulate_batch` call may run (each holds its state, its
+controller's and its reference's); a sweep runs more in chunks."""
+
 Disturbance = Callable[[float], npt.ArrayLike]
+
+
+def float_array(value: Any, name: str) -> np.ndarray:
+    """``value`` as a float array, or a :class:`ConfigurationError` naming ``name`` (text,
+    ``None`` entries or ragged rows instead of numbers)."""
+    try:
+        return np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError, OverflowError):
+        raise ConfigurationError(
+            f"{name}: expected numbers (one row per rollout), got {_preview(value)}"
+        ) from None
+
+
+def rollout_count(rows: int) -> int:
+    """``rows`` checked against :data:`MAX_ROLLOUTS`."""
+    if rows > MAX_ROLLOUTS:
+        raise ConfigurationError(
+            f"q0: {rows} rollouts in one batch are more than {MAX_ROLLOUTS} "
+            "(pinarm.simulation.checks.MAX_ROLLOUTS); run them in chunks (pinarm.sweep does)"
+        )
+    return rows
+
+
+def _preview(value: Any) -> str:
+    text = repr(value)
+    return text if len(text) <= 80 else text[:60] + f"… ({len(text)} characters)"
 
 
 def as_controller(controller: Any) -> Controller:

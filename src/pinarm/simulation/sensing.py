@@ -37,6 +37,9 @@ from pinarm.errors import ConfigurationError
 
 VELOCITIES = ("true", "filtered")
 
+MAX_DELAY = 100_000
+"""The longest delay [control periods]: the sensor holds that many measurements per rollout."""
+
 
 @dataclass(frozen=True)
 class Sensor:
@@ -79,14 +82,25 @@ class Sensor:
                 f"Sensor delay: must be a whole number of control periods >= 0, got {d!r}; "
                 "to delay by a time, choose control_dt so that it is a multiple of it"
             )
+        if d > MAX_DELAY:
+            raise ConfigurationError(
+                f"Sensor delay: {int(d)} control periods is more than {MAX_DELAY} "
+                "(pinarm.simulation.sensing.MAX_DELAY); the sensor would hold that many "
+                "measurements"
+            )
         object.__setattr__(self, "delay", int(d))
-        if self.velocity not in VELOCITIES:
+        if not isinstance(self.velocity, str) or self.velocity not in VELOCITIES:
             raise ConfigurationError(
                 f"Sensor velocity: expected one of {', '.join(map(repr, VELOCITIES))}, "
                 f"got {self.velocity!r}"
             )
-        if self.seed is not None and not isinstance(self.seed, (int, np.integer)):
-            raise ConfigurationError(f"Sensor seed: expected an int or None, got {self.seed!r}")
+        seed = self.seed
+        if seed is not None and (
+            isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0
+        ):
+            raise ConfigurationError(
+                f"Sensor seed: expected a whole number >= 0 or None, got {seed!r}"
+            )
 
     @property
     def noisy(self) -> bool:

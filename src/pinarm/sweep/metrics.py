@@ -51,6 +51,8 @@ def check_metrics(names: Sequence[str] | None, step: bool) -> tuple[str, ...]:
     """The metrics to compute: ``names`` checked, or every one that applies."""
     if names is None:
         return tuple(m for m in METRICS if step or m not in STEP_METRICS)
+    if isinstance(names, str) or not isinstance(names, (list, tuple)):
+        raise ConfigurationError(f"metrics: expected a list of metric names, got {names!r}")
     out = []
     for name in names:
         if name not in METRICS:

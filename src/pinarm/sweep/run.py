@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from pinarm._validate import positive_time
+from pinarm._validate import number, positive_time
 from pinarm.arm import Arm
 from pinarm.controllers.base import Controller
 from pinarm.errors import ConfigurationError, ShapeError
@@ -231,7 +231,7 @@ class Plan:
 def chunk_size(chunk: int | None, arm: Arm, duration: float, dt: float) -> int:
     """``chunk`` checked, or the largest that keeps a chunk's trajectories in :data:`CHUNK_BYTES`."""
     if chunk is not None:
-        if int(chunk) < 1:
+        if number(chunk, "chunk") != int(chunk) or int(chunk) < 1:
             raise ConfigurationError(f"chunk: need at least 1 rollout per chunk, got {chunk!r}")
         return int(chunk)
     samples = math.floor(duration / dt + 1e-9) + 1

@@ -12,7 +12,7 @@ import numpy as np
 import numpy.typing as npt
 import pinocchio as pin
 
-from pinarm._validate import sampled, time_vector
+from pinarm._validate import number, sampled, time_vector
 from pinarm.errors import ConfigurationError, ShapeError
 
 FPS_RANGE = (30.0, 60.0)
@@ -23,8 +23,8 @@ MAX_FRAMES = 100_000
 
 def check_rate(fps: float, speed: float) -> tuple[float, float]:
     """Validate the display rate [frames/s] (30–60) and the speed factor (> 0)."""
-    fps = float(fps)
-    speed = float(speed)
+    fps = number(fps, "fps", "frames/s")
+    speed = number(speed, "speed")
     lo, hi = FPS_RANGE
     if not lo <= fps <= hi:
         raise ConfigurationError(
