@@ -114,7 +114,9 @@ def test_filtered_velocity_is_a_low_passed_finite_difference(paper_arm) -> None:
         ({"quantization": -1e-3}, "Sensor quantization: every entry must be >= 0"),
         ({"velocity": "estimated"}, "Sensor velocity: expected one of 'true', 'filtered'"),
         ({"cutoff": 0.0}, "Sensor cutoff: every entry must be > 0"),
-        ({"seed": 1.5}, "Sensor seed: expected an int"),
+        ({"seed": 1.5}, "Sensor seed: expected a whole number"),
+        ({"seed": -1}, "Sensor seed: expected a whole number >= 0"),
+        ({"delay": 10**9}, "more than 100000"),
     ],
 )
 def test_bad_sensors_are_one_clear_line(kwargs, words) -> None:
