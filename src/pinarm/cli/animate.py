@@ -192,10 +192,11 @@ def run(args: argparse.Namespace) -> int:
             f"--size: applies to a video --out ({', '.join(VIDEOS)}), not {args.out.name!r}"
         )
     if video:
-        from pinarm.viz.video import parse_size, require
+        from pinarm.viz.video import check_browser, parse_size, require, writable_folder
 
         size = parse_size(args.size)
-        require()  # before the runs: say what to install at once
+        writable_folder(args.out.parent)
+        check_browser(require()[1])  # before the runs: what to install, a browser that fails
     arm, runs = simulate_runs(args)
     if len(runs) == 1:
         kind, result = runs[0]

@@ -105,6 +105,10 @@ _CAPTURE = """(panel) => {
 view, the legend, the clock (moved into the legend) and the plot panel stay."""
 
 
+MAX_FRAMES = 18_000
+"""The most frames a video may have (10 min at 30 fps; filming takes about 0.1 s a frame)."""
+
+
 def frame_times(duration: float, fps: float) -> np.ndarray:
     """The display times [s] a video of a ``duration`` [s] recording shows at ``fps``."""
     n = round(duration * fps) + 1
@@ -136,10 +140,16 @@ def save_video(
         The path written.
 
     Raises:
-        ConfigurationError: an unknown file type, a bad ``fps`` or ``size``.
+        ConfigurationError: an unknown file type, a bad ``fps`` or ``size``, ``path`` a folder
+            or in a folder that cannot be written, more than :data:`MAX_FRAMES` frames (all
+            checked before filming), or Chromium could not start.
         MissingDependencyError: playwright, imageio-ffmpeg or Chromium is not installed.
     """
     out = Path(path)
+    if out.is_dir():
+        raise ConfigurationError(
+            f"path: {out} is a folder; give a video file name such as {out / 'video.mp4'}"
+        )
     style = FORMATS.get(out.suffix.lower())
     if style is None:
         raise ConfigurationError(
@@ -149,9 +159,16 @@ def save_video(
     fps = float(fps)
     if not np.isfinite(fps) or not 1.0 <= fps <= 120.0:
         raise ConfigurationError(f"fps: expected frames per second in [1, 120], got {fps:g}")
+    frames = round(recording.duration * fps) + 1
+    if frames > MAX_FRAMES:
+        raise ConfigurationError(
+            f"the video would have {frames} frames ({recording.duration:g} s at {fps:g} fps), "
+            f"more than {MAX_FRAMES} (pinarm.viz.video.MAX_FRAMES, about "
+            f"{MAX_FRAMES * 0.1 / 60:.0f} min of filming); record faster (speed=) or use a lower fps"
+        )
+    writable_folder(out.parent)
     write_frames, launch = require()
     times = frame_times(recording.duration, fps)
-    out.parent.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(prefix="pinarm-video-") as folder:
         page_path = Path(folder) / "page.html"
         page_path.write_text(recording.html(), encoding="utf-8")
@@ -182,6 +199,25 @@ def require() -> tuple[Callable[..., Any], Callable[[int, int], Any]]:
     pages; raises :class:`MissingDependencyError` naming what to install when one is missing
     (so a command can check before it simulates)."""
     return _encoder(), _launcher()
+
+
+def writable_folder(folder: Path) -> None:
+    """Create ``folder`` and check it can be written, before any filming."""
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as err:
+        raise ConfigurationError(
+            f"path: cannot create the folder {folder} ({err.strerror or err}); give a writable one"
+        ) from None
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise ConfigurationError(f"path: cannot write to the folder {folder}; give a writable one")
+
+
+def check_browser(launch: Callable[[int, int], Any]) -> None:
+    """Open and close a blank page in Chromium: a browser that cannot start is one
+    :class:`ConfigurationError` before any work, not an error after simulating."""
+    with launch(64, 64) as page:
+        page.evaluate("1")
 
 
 def is_video_file(path: Path) -> bool:
@@ -274,9 +310,16 @@ def _launcher() -> Callable[[int, int], Any]:
     @contextmanager
     def open_page(width: int, height: int) -> Iterator[Any]:
         with sync_playwright() as p:
-            browser = p.chromium.launch(
-                executable_path=executable, args=list(CHROMIUM_ARGS), headless=True
-            )
+            try:
+                browser = p.chromium.launch(
+                    executable_path=executable, args=list(CHROMIUM_ARGS), headless=True
+                )
+            except Exception as err:  # playwright's Error: the browser did not start
+                first = str(err).strip().splitlines()[0] if str(err).strip() else type(err).__name__
+                raise ConfigurationError(
+                    f"Chromium ({executable}) could not start: {first[:200]}; check that it runs "
+                    f"({executable} --headless --version)"
+                ) from None
             try:
                 yield browser.new_page(viewport={"width": width, "height": height})
             finally:
