@@ -170,6 +170,8 @@ def layout(draw: st.DrawFn) -> list[tuple[str, str]]:
 def _make(root: Path, entries: list[tuple[str, str]]) -> None:
     for rel, kind in entries:
         path = root / rel
+        if os.path.lexists(path / "package.xml"):
+            continue  # never write into a FIFO made by an earlier entry (the test would block)
         try:
             path.parent.mkdir(parents=True, exist_ok=True)
             if kind == "dir":
