@@ -106,7 +106,8 @@ class XacroLimitError(URDFError):
 
     Attributes:
         limit: the attribute of the limit passed (``"max_seconds"``, ``"max_bytes"``,
-            ``"max_depth"``, ``"max_files"``, ``"max_items"`` or ``"max_int_bits"``).
+            ``"max_depth"``, ``"max_files"``, ``"max_items"``, ``"max_int_bits"`` or
+            ``"max_yaml_values"``).
     """
 
     def __init__(self, path: str | Path, problem: str, limit: str) -> None:

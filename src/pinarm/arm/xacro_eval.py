@@ -36,6 +36,8 @@ class XacroLimits:
         max_files: the most files (includes and YAML) read.
         max_items: the longest list, string, range or YAML document an expression makes.
         max_int_bits: the largest integer an expression makes [bits].
+        max_yaml_values: the most values a YAML file read by ``load_yaml`` holds (an alias
+            counts each time it is used, so a "billion laughs" file stops at once).
     """
 
     max_seconds: float = 5.0
@@ -44,6 +46,7 @@ class XacroLimits:
     max_files: int = 500
     max_items: int = 1_000_000
     max_int_bits: int = 4096
+    max_yaml_values: int = 100_000
 
 
 xacro_limits = XacroLimits()

@@ -148,6 +148,7 @@ class Expander:
         own = [d for d in ancestors(path.parent) if package_name(d) is not None][:1]
         self.allowed: list[Path] = [path.parent.resolve(), *(d.resolve() for d in own)]
         self.files = [path]
+        self.yaml_nodes = 0
         xacro_ns = {
             "load_yaml": Function(self.load_yaml),
             "dotify": Function(NameSpace),
@@ -271,10 +272,18 @@ class Expander:
             value = yaml.load(data, Loader=_yaml_loader(self))
         except yaml.YAMLError as err:
             raise URDFError(path, f"not valid YAML: {err}") from None
+        self.yaml_nodes = 0
         return self._dotted(value, 0)
 
     def _dotted(self, value: Any, depth: int) -> Any:
-        self.budget.grow(1)
+        self.yaml_nodes += 1  # an alias counts each time it is used: a "billion laughs" stops
+        if self.yaml_nodes > self.budget.limits.max_yaml_values:
+            self.budget.fail(
+                "max_yaml_values",
+                f"YAML file has more than {self.budget.limits.max_yaml_values} values (aliases "
+                "counted where they are used)",
+            )
+        self.budget.step()
         if depth > self.budget.limits.max_depth:
             self.budget.fail("max_depth", "a YAML document nests too deep")
         if isinstance(value, dict):
