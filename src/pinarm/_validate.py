@@ -155,7 +155,7 @@ def number(x: object, name: str, unit: str = "") -> float:
             raise ConfigurationError(
                 f"{name}: expected a number{f' [{unit}]' if unit else ''}, got {x!r}"
             )
-    return float(x)  # type: ignore[arg-type]
+    return float(x)
 
 
 def positive_time(x: float, name: str) -> float:

@@ -30,7 +30,7 @@ from lxml import etree
 from pinarm.arm.guard import limits, read_regular
 from pinarm.arm.packages import PackageMap, ancestors, inside, package_name
 from pinarm.arm.xacro_eval import Budget, Evaluator, Function, NameSpace, global_names
-from pinarm.errors import URDFError, XacroUnsafeError, listing
+from pinarm.errors import MissingDependencyError, URDFError, XacroUnsafeError, listing
 
 XACRO_NS = "http://www.ros.org/wiki/xacro"
 _LEXER = [
@@ -265,7 +265,12 @@ class Expander:
         return candidate, read_regular(candidate, limits.max_file_bytes, what)
 
     def load_yaml(self, name: str) -> Any:
-        import yaml
+        try:
+            import yaml
+        except ImportError:
+            raise MissingDependencyError(
+                "xacro.load_yaml", "PyYAML", "pip install 'pinarm[xacro]' (or pyyaml)"
+            ) from None
 
         path, data = self.open(str(name), "YAML file")
         try:
