@@ -117,3 +117,11 @@ def test_a_config_value_of_the_wrong_type_is_one_line(
     assert main(["sweep", "--config", str(path), "--out", str(tmp_path / "o")]) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and words in err and "internal error" not in err, err
+
+
+def test_a_gain_the_controller_does_not_take_is_one_line(tmp_path: Path) -> None:
+    """[controllers.smc] kp = 0 (found by the fuzz: a raw TypeError) names the kind's gains."""
+    with pytest.raises(pinarm.PinarmError, match=r"'kp' is not a gain of smc; its gains are"):
+        build_jobs(
+            check_config({"controllers": {"smc": {"kp": 0}}, "task": {"duration": 0.02}}), tmp_path
+        )

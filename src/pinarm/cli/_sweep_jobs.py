@@ -153,7 +153,14 @@ def build_jobs(
             arm, kind, float(c.get("bandwidth", rules.DEFAULT_BANDWIDTH)),
             largest_step=task.largest_step, control_period=period,
         )  # fmt: skip
-        gains.update(dict(c.get(kind, {})))
+        given = dict(c.get(kind, {}))
+        unknown = [k for k in given if k not in gains]
+        if unknown:
+            raise ConfigurationError(
+                f"[controllers.{kind}]: {', '.join(map(repr, unknown))} is not a gain of "
+                f"{kind}; its gains are {', '.join(gains)}"
+            )
+        gains.update(given)
         if kind == "smc" and "switching" in c:
             gains["switching"] = c["switching"]
         controller = make_controller(kind, arm, **gains)
