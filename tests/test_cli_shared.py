@@ -137,3 +137,20 @@ def test_animate_uses_the_design_rule_by_default(
     assert main(["animate", "--duration", "0.1", "--out", out]) == 0
     assert main(["animate", "--duration", "0.1", "--gain-rule", "bandwidth", "--out", out]) == 0
     assert rules == ["design", "bandwidth"]
+
+
+def test_a_target_or_place_beyond_a_joint_limit_is_a_named_error() -> None:
+    """--target (or --place) outside a joint's limits names the joint and its limits (23.6),
+    like --start; the defaults are kept inside the limits."""
+    import pinarm
+    from pinarm.errors import ConfigurationError
+
+    arm = pinarm.load_arm("ur5")
+    _, hi = arm.joint_limits()
+    beyond = [float(hi[0]) + 1.0, *[0.0] * (arm.nv - 1)]
+    with pytest.raises(ConfigurationError, match=r"--target: joint .* is outside its limits"):
+        build_task(arm, "step", target=beyond)
+    with pytest.raises(ConfigurationError, match=r"--place: joint .* is outside its limits"):
+        build_task(arm, "pick-place", place=beyond)
+    task = build_task(arm, "pick-place")
+    assert task.duration > 0

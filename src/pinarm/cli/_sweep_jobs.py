@@ -8,6 +8,7 @@ from typing import Any
 
 import numpy as np
 
+from pinarm.analytic import PAPER
 from pinarm.arm import Arm
 from pinarm.arm.load import load_arm
 from pinarm.cli.arm_options import section_options
@@ -19,8 +20,9 @@ from pinarm.sweep.config import space_from_config
 from pinarm.sweep.search import SearchResult, search_gains
 from pinarm.sweep.space import Space
 
-PAPER_GRAVITY = 9.8
-"""The paper's g [m/s²], the default gravity of its arm in a sweep (as in ``pinarm compare``)."""
+PAPER_GRAVITY = PAPER.g
+"""The paper's g [m/s²] (:data:`pinarm.analytic.PAPER`), the default gravity of its arm in a sweep
+(as in ``pinarm compare``)."""
 
 
 class Job:

@@ -75,7 +75,8 @@ def build_task(
 
     The arm starts at rest at ``start`` (default neutral, a joint whose neutral position is
     outside its limits moved 10 % of its range inside them; a ``start`` outside the limits is
-    refused, naming the joint); the step target (and the pick pose) is ``start`` + :data:`SWING`
+    refused, naming the joint, and so is a ``target`` or ``place`` given outside them); the step
+    target (and the pick pose) is ``start`` + :data:`SWING`
     on even joints and − :data:`SWING` on odd ones, kept 10 % of the range inside the limits
     (:meth:`~pinarm.Arm.joint_limits`); the place pose mirrors it. Poses are joint positions
     [rad or m per joint].
@@ -96,6 +97,8 @@ def build_task(
     home = _check_inside_limits(arm, _pose(arm, start, _default_start(arm), "start"), "start")
     swing = SWING * np.where(np.arange(arm.nv) % 2 == 0, 1.0, -1.0)
     pick = _pose(arm, target, _inside_limits(arm, home + swing), "target")
+    if target is not None:  # a target the user gave must be reachable (the default is inside)
+        _check_inside_limits(arm, pick, "target")
     reference: Step | Sinusoid | PickAndPlace
     if reference_kind == "step":
         reference, steps = Step(pick, initial=home), [pick - home]
@@ -104,6 +107,8 @@ def build_task(
         reference, steps = Sinusoid(amp, frequency, offset=home), [amp]
     else:
         drop = _pose(arm, place, _inside_limits(arm, home - swing), "place")
+        if place is not None:
+            _check_inside_limits(arm, drop, "place")
         poses = {"home": home, "pick": pick, "place": drop}
         reference = PickAndPlace(poses, move_time, dwell_time)
         steps = [pick - home, drop - pick, home - drop]
