@@ -226,26 +226,29 @@ def test_sweep_errors_are_pinarm_errors(arm: pinarm.Arm) -> None:
 
 
 def _stub_chunks(
-    monkeypatch: pytest.MonkeyPatch, seconds_per_rollout: float, calls: int
+    monkeypatch: pytest.MonkeyPatch, fixed: float, per_rollout: float, calls: int
 ) -> list[int]:
-    """Replace run_chunk by one that takes ``seconds_per_rollout`` per rollout, records each
-    chunk's size and stops the sweep (Ctrl-C) at its ``calls``-th chunk."""
-    import time
+    """Replace run_chunk by one whose chunk of b rollouts takes ``fixed + per_rollout * b``
+    seconds of a fake clock (the sweep's time.perf_counter), records each chunk's size and stops
+    the sweep (Ctrl-C) at its ``calls``-th chunk."""
+    import types
 
     from pinarm.sweep import run
     from pinarm.sweep.case import ChunkOutput
 
     seen: list[int] = []
+    clock = [0.0]
 
     def fake(case: object, idx: np.ndarray, cols: object, keep: object = ()) -> ChunkOutput:
         seen.append(len(idx))
         if len(seen) == calls:
             raise KeyboardInterrupt
-        time.sleep(seconds_per_rollout * len(idx))
+        clock[0] += fixed + per_rollout * len(idx)
         ok = np.ones(len(idx), dtype=bool)
         return ChunkOutput(np.asarray(idx), {"success": ok}, ("",) * len(idx), ())
 
     monkeypatch.setattr(run, "run_chunk", fake)
+    monkeypatch.setattr(run, "time", types.SimpleNamespace(perf_counter=lambda: clock[0]))
     return seen
 
 
@@ -259,7 +262,7 @@ def test_a_long_sweep_holds_one_chunk_of_trajectories_at_a_time(
     size = run.chunk_size(None, arm, 10.0, 1e-3)
     per_rollout = 8 * 10001 * (arm.nq + 6 * arm.nv)
     assert 1 <= size <= run.MAX_CHUNK and size * per_rollout <= run.CHUNK_BYTES
-    seen = _stub_chunks(monkeypatch, 0.0, calls=4)
+    seen = _stub_chunks(monkeypatch, 0.0, 1e-6, calls=4)
     space = Space({"payload": Uniform(0.0, 1.0, step=0.1)}, n=100_000, seed=0)
     with pytest.raises(KeyboardInterrupt) as err:
         sweep(arm, _smc(arm), pinarm.Step(PICK, initial=REST), 10.0, q0=REST, space=space)
@@ -267,19 +270,25 @@ def test_a_long_sweep_holds_one_chunk_of_trajectories_at_a_time(
     assert len(err.value.partial) == run.FIRST_CHUNK + 2 * size  # type: ignore[attr-defined]
 
 
-def test_chunks_are_sized_to_take_about_chunk_seconds(
+def test_chunks_are_sized_from_their_measured_cost(
     arm: pinarm.Arm, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    """Rollouts of 0.1 s each: after the first chunk, chunks hold at most CHUNK_SECONDS / 0.1
-    rollouts (an interrupt loses at most about CHUNK_SECONDS of work)."""
+    """Chunks costing 0.3 s + 0.02 s per rollout: after the first two (4, then 16 rollouts) the
+    fit gives the chunk of OVERHEAD times the fixed cost (60 rollouts, 1.5 s); rollouts of 0.5 s
+    each with no fixed cost give chunks of CHUNK_SECONDS (2 rollouts)."""
     from pinarm.sweep import run
 
-    seen = _stub_chunks(monkeypatch, 0.1, calls=3)
     space = Space({"payload": Uniform(0.0, 1.0)}, n=1000, seed=0)
+    args = (arm, _smc(arm), pinarm.Step(PICK, initial=REST), 1.0)
+    seen = _stub_chunks(monkeypatch, 0.3, 0.02, calls=5)
     with pytest.raises(KeyboardInterrupt):
-        sweep(arm, _smc(arm), pinarm.Step(PICK, initial=REST), 1.0, q0=REST, space=space)
-    assert seen[0] == run.FIRST_CHUNK
-    assert all(1 <= n <= run.CHUNK_SECONDS / 0.1 for n in seen[1:])
+        sweep(*args, q0=REST, space=space)
+    assert seen[:2] == [run.FIRST_CHUNK, 4 * run.FIRST_CHUNK]
+    assert seen[2] == seen[3] == round(run.OVERHEAD * 0.3 / 0.02)
+    seen = _stub_chunks(monkeypatch, 0.0, 0.5, calls=5)
+    with pytest.raises(KeyboardInterrupt):
+        sweep(*args, q0=REST, space=space)
+    assert seen[2:4] == [round(run.CHUNK_SECONDS / 0.5)] * 2
 
 
 def test_the_table_does_not_depend_on_the_chunking(arm: pinarm.Arm) -> None:

@@ -121,7 +121,7 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.out)
     output_folder(out)
     jobs = build_jobs(config, path.parent, given_options(args))
-    bar = ProgressBar(sum(job.size for job in jobs))
+    bar = Ticking(ProgressBar(sum(job.size for job in jobs)))
     options = {"scheduler": args.scheduler, "workers": args.workers, "num_threads": args.threads}
     results: list[tuple[Any, Any]] = []
     stopped = ""  # the signal that stopped the sweep
@@ -179,6 +179,42 @@ def run(args: argparse.Namespace) -> int:
         return status
     (out / INCOMPLETE).unlink(missing_ok=True)
     return 0
+
+
+class Ticking:
+    """A progress bar redrawn at least once a second (its rate and ETA move while a chunk runs),
+    from a helper thread, and at every chunk from the sweep."""
+
+    def __init__(self, bar: Any, period: float = 1.0) -> None:
+        import threading
+
+        self.bar, self.period = bar, period
+        self.last: tuple[int, int] = (0, 0)
+        self.lock = threading.Lock()
+        self.stop = threading.Event()
+        self.thread = threading.Thread(target=self._tick, daemon=True, name="pinarm-progress")
+        self.thread.start()
+
+    def _tick(self) -> None:
+        while not self.stop.wait(self.period):
+            with self.lock:
+                self.bar(*self.last)
+
+    def __call__(self, done: int, total: int) -> None:
+        with self.lock:
+            self.last = (done, total)
+            self.bar(done, total)
+
+    def next_job(self, size: int) -> None:
+        with self.lock:
+            self.last = (0, self.last[1])
+            self.bar.next_job(size)
+
+    def close(self) -> None:
+        self.stop.set()
+        self.thread.join(2 * self.period)
+        with self.lock:
+            self.bar.close()
 
 
 INCOMPLETE = "INCOMPLETE.txt"

@@ -33,14 +33,52 @@ CHUNK_BYTES = 256 * 2**20
 MAX_CHUNK = 1024
 """The largest default chunk (rollouts per batch)."""
 
-CHUNK_SECONDS = 0.5
-"""How long a default chunk should take [s]: the first chunk is small (:data:`FIRST_CHUNK`
-rollouts), and each next one is sized from the time per rollout measured so far, so that an
-interrupt keeps all but the last half second of work and the progress bar moves about twice a
-second."""
+CHUNK_SECONDS = 1.0
+"""How long a default chunk should take [s], when its fixed cost allows (see :class:`Sizer`):
+an interrupt keeps all but the chunk running, and the progress bar moves with every chunk."""
+
+OVERHEAD = 4.0
+"""A default chunk is at least this many times its fixed cost (the per-step loop, the same for
+1 rollout or 1000): batching keeps at least 80 % of its throughput."""
 
 FIRST_CHUNK = 4
-"""The rollouts of the first default chunk, which measures the time per rollout."""
+"""The rollouts of the first default chunk, which starts the measurement of the chunk cost."""
+
+
+class Sizer:
+    """Default chunk sizes from the chunks measured so far: a chunk of b rollouts takes
+    T(b) = a + c·b (a: the per-step loop, shared by the batch; c: per rollout), fitted from the
+    smallest and the largest chunk run; the next chunk takes about :data:`CHUNK_SECONDS`, or
+    :data:`OVERHEAD` × a when that is longer, at most ``cap`` rollouts."""
+
+    def __init__(self, cap: int) -> None:
+        self.cap = cap
+        self.samples: list[tuple[int, float]] = []
+
+    def first(self) -> int:
+        return min(FIRST_CHUNK, self.cap)
+
+    def add(self, size: int, seconds: float) -> None:
+        self.samples.append((size, max(seconds, 1e-9)))
+
+    def next(self) -> int:
+        (b1, t1), (b2, t2) = min(self.samples), max(self.samples)
+        if b2 == b1:  # one size so far: take all the cost as per rollout, grow at least 4x
+            return self._clamp(max(4 * b2, CHUNK_SECONDS * b2 / t2))
+        c = (t2 - t1) / (b2 - b1)
+        if c <= 0:  # the fixed cost hides the rest: grow
+            return self._clamp(2 * b2)
+        a = max(t1 - c * b1, 0.0)
+        return self._clamp(max((CHUNK_SECONDS - a) / c, OVERHEAD * a / c))
+
+    @property
+    def chunk_seconds(self) -> float:
+        """The longest chunk measured [s]."""
+        return max(t for _, t in self.samples)
+
+    def _clamp(self, size: float) -> int:
+        return int(max(1, min(self.cap, size)))
+
 
 Progress = Callable[[int, int], None]
 """Called with (rollouts done, rollouts in all) after every chunk."""
@@ -133,8 +171,9 @@ def sweep(
         client: a ``dask.distributed.Client`` to run the chunks on.
         scheduler: ``"local"`` (a LocalCluster on 127.0.0.1, torn down afterwards) or a Dask
             scheduler address (``"tcp://host:8786"``); default in-process, no Dask.
-        chunk: rollouts per batch; default sized to take about :data:`CHUNK_SECONDS` each
-            (measured as the sweep runs), at most what fits :data:`CHUNK_BYTES` and 1024.
+        chunk: rollouts per batch; default sized from the chunks measured as the sweep runs
+            (:class:`Sizer`: about :data:`CHUNK_SECONDS`, or :data:`OVERHEAD` times the fixed
+            cost), at most what fits :data:`CHUNK_BYTES` and 1024.
         seed: the seed of the space's draws (overrides ``space.seed``).
         dt, integrator, control_dt, torque_limit: as for :func:`pinarm.simulate`.
         keep: rollout indices whose trajectories the result keeps.
@@ -177,19 +216,20 @@ def sweep(
     with terminate_as_interrupt():
         try:
             with connect(client, scheduler, workers) if remote else _nothing() as dask_client:
-                pos, seconds = 0, None
-                size = cap if chunk is not None else min(FIRST_CHUNK, cap)
-                while pos < total and (not remote or (seconds is None and chunk is None)):
-                    tick = time.perf_counter()  # a first chunk here measures the time per rollout
+                pos, sizer = 0, Sizer(cap)
+                size = cap if chunk is not None else sizer.first()
+                probes = 2 if chunk is None else 0  # chunks run here before going remote
+                while pos < total and (not remote or len(sizer.samples) < probes):
+                    tick = time.perf_counter()
                     done(run_chunk(case, *plan.task(pos, pos + size)))
                     n = min(size, total - pos)
                     pos += n
-                    per = (time.perf_counter() - tick) / n
-                    seconds = per * size
+                    sizer.add(n, time.perf_counter() - tick)
                     if chunk is None:
-                        size = int(max(1, min(cap, CHUNK_SECONDS / max(per, 1e-9))))
+                        size = sizer.next()
                 if pos < total:
                     tasks = [plan.task(lo, lo + size) for lo in range(pos, total, size)]
+                    seconds = sizer.chunk_seconds if sizer.samples else None
                     lost = run_on_dask(dask_client, case, tasks, done, seconds)
         except KeyboardInterrupt as err:
             name = "SIGTERM" if isinstance(err, Terminated) else "SIGINT"
