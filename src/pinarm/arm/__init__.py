@@ -6,7 +6,7 @@ from pinarm.arm.guard import Limits, limits
 from pinarm.arm.load import arm_from_document, load_arm
 from pinarm.arm.robots import default_urdf, robot_names
 from pinarm.arm.urdf import URDFDocument, parse_urdf
-from pinarm.arm.xacro_eval import XacroLimits, xacro_limits
+from pinarm.arm.xacro_budget import XacroLimits, xacro_limits
 
 __all__ = [
     "Arm",

@@ -19,7 +19,6 @@ with defaults, ``^`` forwarding, ``*block`` and ``**block``), ``xacro:if``/``unl
 
 from __future__ import annotations
 
-import re
 import sys
 from collections.abc import Callable, Iterator, Mapping
 from pathlib import Path
@@ -29,114 +28,23 @@ from lxml import etree
 
 from pinarm.arm.guard import limits, read_regular
 from pinarm.arm.packages import PackageMap, ancestors, inside, package_name
-from pinarm.arm.xacro_eval import Budget, Evaluator, Function, NameSpace, global_names
+from pinarm.arm.xacro_budget import Budget, NameSpace
+from pinarm.arm.xacro_elements import Elements
+from pinarm.arm.xacro_eval import Evaluator
+from pinarm.arm.xacro_functions import Function, global_names
+from pinarm.arm.xacro_scope import (
+    _PARSER,
+    XACRO_NS,
+    Scope,
+    _local,
+    append_text,
+    next_token,
+    tokenize,
+)
 from pinarm.errors import MissingDependencyError, URDFError, XacroUnsafeError, listing
 
-XACRO_NS = "http://www.ros.org/wiki/xacro"
-_LEXER = [
-    ("dollars", re.compile(r"\$\$+(\{|\()")),
-    ("expr", re.compile(r"\$\{[^\}]*\}")),
-    ("ext", re.compile(r"\$\([^\)]*\)")),
-    ("text", re.compile(r"[^$]+|\$+[^{($]+|\$+$")),
-]
-_PARSER = etree.XMLParser(resolve_entities=False, no_network=True, huge_tree=False, remove_pis=True)
-_MACRO_ARG = re.compile(
-    r"^\s*([^\s:=]+?)\s*:?=\s*(\^\|?)?(\$\{.*?\}|\$\(.*?\)|(?:'.*?'|\".*?\"|[^\s'\"]+)+|)(?:\s+|$)(.*)"
-)
 
-
-class Scope:
-    """Properties of one scope (the file, a macro call, a namespace), lazily evaluated."""
-
-    def __init__(self, parent: Scope | None = None, namespace: bool = False) -> None:
-        self.parent = parent
-        self.namespace = namespace
-        self.values: dict[str, Any] = {}
-        self.raw: set[str] = set()
-        self.resolving: list[str] = []
-
-    def lookup(self, name: str, x: Expander) -> Any:
-        scope: Scope | None = self
-        while scope is not None:
-            if name in scope.values:
-                return scope.resolve(name, x)
-            scope = scope.parent
-        raise KeyError(name)
-
-    def resolve(self, name: str, x: Expander) -> Any:
-        if name in self.raw:
-            if name in self.resolving:
-                raise x.error(
-                    f"circular property definition: {' -> '.join([*self.resolving, name])}"
-                )
-            self.resolving.append(name)
-            x.budget.enter(f"property {name!r}")
-            try:
-                self.values[name] = literal(x.text(self.values[name], self))
-            finally:
-                x.budget.leave()
-                self.resolving.remove(name)
-            self.raw.discard(name)
-        return self.values[name]
-
-    def set(self, name: str, value: Any, lazy: bool) -> None:
-        value = literal(value)
-        self.values[name] = value
-        if lazy and isinstance(value, str):
-            self.raw.add(name)
-        else:
-            self.raw.discard(name)
-
-    def top(self) -> Scope:
-        scope = self
-        while scope.parent is not None and scope.parent.parent is not None:
-            scope = scope.parent
-        return scope
-
-
-def literal(value: Any) -> Any:
-    """xacro's reading of a property's text: '…' a string, else int, float, boolean or text."""
-    if not isinstance(value, str):
-        return value
-    if len(value) >= 2 and value[0] == value[-1] == "'":
-        return value[1:-1]
-    if "_" in value:
-        return value
-    for convert in (int, float):
-        try:
-            return convert(value)
-        except (ValueError, OverflowError):
-            pass
-    return {"true": True, "True": True, "false": False, "False": False}.get(value, value)
-
-
-def boolean(value: Any, condition: str, x: Expander) -> bool:
-    if isinstance(value, str):
-        if value in ("true", "True"):
-            return True
-        if value in ("false", "False"):
-            return False
-        try:
-            return bool(float(value))
-        except ValueError:
-            raise x.error(f"condition {condition!r} is {value!r}, not a boolean") from None
-    return bool(value)
-
-
-class Macro:
-    def __init__(self, body: etree._Element, params: list[str], defaults: dict[str, Any]) -> None:
-        self.body, self.params, self.defaults = body, params, defaults
-
-
-def _local(el: etree._Element) -> str | None:
-    """The xacro tag of ``el`` (``"macro"`` for ``xacro:macro``), or ``None``."""
-    if not isinstance(el.tag, str):
-        return None
-    q = etree.QName(el)
-    return q.localname if q.namespace == XACRO_NS or el.prefix == "xacro" else None
-
-
-class Expander:
+class Expander(Elements):
     """One safe expansion of a xacro file (see the module's docstring)."""
 
     def __init__(self, path: Path, args: Mapping[str, str], packages: PackageMap) -> None:
@@ -154,7 +62,7 @@ class Expander:
             "dotify": Function(NameSpace),
             "arg": Function(lambda name: self.args[name]),
             "tokenize": Function(
-                lambda s, sep=",; ", skip_empty=True: _tokenize(s, sep, skip_empty)
+                lambda s, sep=",; ", skip_empty=True: tokenize(s, sep, skip_empty)
             ),
             "fatal": Function(self._fatal),
             "message": Function(lambda *a, **k: ""),
@@ -178,7 +86,7 @@ class Expander:
         rest = text
         while rest:
             self.budget.step()
-            kind, token = _token(rest)
+            kind, token = next_token(rest)
             if not token:
                 raise self.error(f"invalid expression: {rest[:80]!r}")
             rest = rest[len(token) :]
@@ -326,11 +234,11 @@ class Expander:
     ) -> None:
         """Expand the content of ``src`` (its text and children) into ``dst``."""
         if src.text:
-            _append_text(dst, str(self.text(src.text, scope)), self.budget)
+            append_text(dst, str(self.text(src.text, scope)), self.budget)
         for child in src:
             self.node(child, dst, macros, scope)
             if child.tail:
-                _append_text(dst, str(self.text(child.tail, scope)), self.budget)
+                append_text(dst, str(self.text(child.tail, scope)), self.budget)
 
     def node(
         self, el: etree._Element, dst: etree._Element, macros: dict[str, Any], scope: Scope
@@ -352,252 +260,6 @@ class Expander:
             handler(el, dst, macros, scope)
         else:
             self.call(el, tag, dst, macros, scope)
-
-    def attr(self, el: etree._Element, name: str, required: bool = True) -> str | None:
-        value = el.get(name)
-        if value is None and required:
-            raise self.error(f"<xacro:{_local(el)}> needs the attribute {name!r}")
-        return value
-
-    def x_property(
-        self, el: etree._Element, dst: etree._Element, macros: Any, scope: Scope
-    ) -> None:
-        name = str(self.text(self.attr(el, "name") or "", scope))
-        if not name.isidentifier() or name.startswith("__"):
-            raise self.error(f"property name {name!r} is not a valid identifier")
-        value, default = el.get("value"), el.get("default")
-        remove = boolean(self.text(el.get("remove", "false"), scope), "remove", self)
-        if remove:
-            s: Scope | None = scope
-            while s is not None and s.parent is not None:
-                s.values.pop(name, None)
-                s = s.parent
-            return
-        if default is not None:
-            try:
-                scope.lookup(name, self)
-                return
-            except KeyError:
-                value = default
-        stored: Any = value
-        if value is None:
-            name, stored = "**" + name, el
-        lazy = boolean(self.text(el.get("lazy_eval", "true"), scope), "lazy_eval", self)
-        target = scope
-        where = el.get("scope")
-        if where == "global":
-            target, lazy = scope.top(), False
-        elif where == "parent":
-            if scope.parent is None or scope.parent.parent is None:
-                return
-            target, lazy = scope.parent, False
-            if not scope.namespace:
-                while target.namespace and target.parent is not None:
-                    target = target.parent
-        if not lazy and isinstance(stored, str):
-            stored = self.text(stored, scope)
-        target.set(name, stored, lazy)
-
-    def x_macro(self, el: etree._Element, dst: etree._Element, macros: Any, scope: Scope) -> None:
-        name = self.attr(el, "name") or ""
-        params_text = el.get("params") or ""
-        params: list[str] = []
-        defaults: dict[str, Any] = {}
-        while params_text and not params_text.isspace():
-            self.budget.step()
-            m = _MACRO_ARG.match(params_text)
-            if m:
-                param, forward, default, params_text = m.groups()
-                defaults[param] = (param if forward else None, default or None)
-            else:
-                parts = params_text.lstrip().split(None, 1)
-                param, params_text = parts[0], parts[1] if len(parts) > 1 else ""
-            params.append(param)
-        macros[name.removeprefix("xacro:")] = Macro(el, params, defaults)
-
-    def x_arg(self, el: etree._Element, dst: etree._Element, macros: Any, scope: Scope) -> None:
-        name = str(self.text(self.attr(el, "name") or "", scope))
-        if name not in self.args:
-            self.args[name] = str(self.text(self.attr(el, "default") or "", scope))
-
-    def x_if(self, el: etree._Element, dst: etree._Element, macros: Any, scope: Scope) -> None:
-        cond = self.attr(el, "value") or ""
-        if boolean(self.text(cond, scope), cond, self) == (_local(el) == "if"):
-            self.children(el, dst, macros, scope)
-
-    x_unless = x_if
-
-    def x_include(self, el: etree._Element, dst: etree._Element, macros: Any, scope: Scope) -> None:
-        name = str(self.text(self.attr(el, "filename") or "", scope))
-        ns = el.get("ns")
-        if ns:
-            ns = str(self.text(ns, scope))
-            macros[ns] = inner_macros = {}
-            inner_scope = Scope(scope, namespace=True)
-            scope.values[ns] = _NamespaceProxy(inner_scope, self)
-        else:
-            inner_macros, inner_scope = macros, scope
-        optional = boolean(self.text(el.get("optional", "false"), scope), "optional", self)
-        try:
-            path, data = self.open(name, "include")
-        except URDFError:
-            if optional and not Path(name).exists():
-                return
-            raise
-        try:
-            root = etree.fromstring(data, _PARSER)
-        except etree.XMLSyntaxError as err:
-            raise URDFError(path, f"not well-formed XML: {err}") from None
-        self.budget.enter(f"include {name}")
-        self.files.append(path)
-        try:
-            self.children(root, dst, inner_macros, inner_scope)
-        finally:
-            self.files.pop()
-            self.budget.leave()
-
-    def x_insert_block(
-        self, el: etree._Element, dst: etree._Element, macros: Any, scope: Scope
-    ) -> None:
-        name = self.attr(el, "name") or ""
-        for key, content_only in (("**" + name, True), ("*" + name, False)):
-            try:
-                block = scope.lookup(key, self)
-            except KeyError:
-                continue
-            if content_only:
-                self.children(block, dst, macros, scope)
-            else:
-                self.node(block, dst, macros, scope)
-            return
-        raise self.error(f"undefined block {name!r}")
-
-    def x_element(self, el: etree._Element, dst: etree._Element, macros: Any, scope: Scope) -> None:
-        name = str(self.text(el.get(f"{{{XACRO_NS}}}name") or el.get("xacro:name") or "", scope))
-        if not re.fullmatch(r"(?:[^\W\d]|:)[\w.:-]*", name) or ":" in name:
-            raise self.error(f"xacro:element: invalid element name {name!r}")
-        new = etree.SubElement(dst, name)
-        self.attributes(el, new, scope)
-        self.children(el, new, macros, scope)
-
-    def x_attribute(
-        self, el: etree._Element, dst: etree._Element, macros: Any, scope: Scope
-    ) -> None:
-        name = str(self.text(self.attr(el, "name") or "", scope))
-        value = str(self.text(self.attr(el, "value") or "", scope))
-        if not re.fullmatch(r"[^\W\d][\w.-]*", name):
-            raise self.error(f"xacro:attribute: invalid attribute name {name!r}")
-        dst.set(name, value)
-
-    def x_call(self, el: etree._Element, dst: etree._Element, macros: Any, scope: Scope) -> None:
-        name = str(self.text(self.attr(el, "macro") or "", scope))
-        self.call(el, name, dst, macros, scope, skip=("macro",))
-
-    def call(
-        self,
-        el: etree._Element,
-        name: str,
-        dst: etree._Element,
-        macros: dict[str, Any],
-        scope: Scope,
-        skip: tuple[str, ...] = (),
-    ) -> None:
-        found_macros, found_scope, macro = macros, scope, macros.get(name)
-        if macro is None and "." in name:
-            *spaces, last = name.split(".")
-            for ns in spaces:
-                found_macros = found_macros.get(ns, {}) if isinstance(found_macros, dict) else {}
-                proxy = found_scope.values.get(ns) if found_scope else None
-                found_scope = proxy.scope if isinstance(proxy, _NamespaceProxy) else found_scope
-            macro = found_macros.get(last) if isinstance(found_macros, dict) else None
-        if not isinstance(macro, Macro):
-            raise self.error(f"unknown macro name: xacro:{name}")
-        self.budget.enter(f"macro {name}")
-        try:
-            local = Scope(found_scope)
-            params = list(macro.params)
-            for key, value in el.attrib.items():
-                if key in skip:
-                    continue
-                if key not in params:
-                    raise self.error(f"macro {name}: invalid parameter {key!r}")
-                params.remove(key)
-                local.set(key, self.text(value, scope), lazy=False)
-            holder = etree.Element("blocks")
-            self.children(el, holder, macros, scope)
-            blocks = iter(list(holder))
-            for param in [p for p in params if p.startswith("*")]:
-                block = next(blocks, None)
-                if block is None:
-                    raise self.error(f"macro {name}: not enough blocks")
-                params.remove(param)
-                local.values[param] = block
-            left = next(blocks, None)
-            if left is not None:
-                raise self.error(f"macro {name}: unused block <{left.tag}>")
-            for param in list(params):
-                forward, default = macro.defaults.get(param, (None, None))
-                if forward is None and default is None:
-                    continue
-                if forward is not None:
-                    try:
-                        value = scope.lookup(forward, self)
-                    except KeyError:
-                        if default is None:
-                            raise self.error(f"undefined property to forward: {forward}") from None
-                        value = self.text(default, scope)
-                else:
-                    value = self.text(default, scope)
-                local.set(param, value, lazy=False)
-                params.remove(param)
-            if params:
-                raise self.error(f"macro {name}: undefined parameters {', '.join(params)}")
-            self.children(macro.body, dst, {**macros, **_names(found_macros)}, local)
-        finally:
-            self.budget.leave()
-
-
-class _NamespaceProxy(NameSpace):
-    """A namespace (``xacro:include ns="x"``): ``x.prop`` reads the include's properties."""
-
-    def __init__(self, scope: Scope, x: Expander) -> None:
-        super().__init__()
-        self.scope, self.x = scope, x
-
-    def __contains__(self, key: object) -> bool:
-        return isinstance(key, str) and key in self.scope.values
-
-    def __getitem__(self, key: str) -> Any:
-        return self.scope.resolve(key, self.x)
-
-
-def _token(text: str) -> tuple[str, str]:
-    """The first token of ``text`` by xacro's lexer: its kind and its text ("" if none)."""
-    for kind, rx in _LEXER:
-        m = rx.match(text)
-        if m:
-            return kind, m.group(0)
-    return "", ""
-
-
-def _names(macros: Any) -> dict[str, Any]:
-    return macros if isinstance(macros, dict) else {}
-
-
-def _append_text(dst: etree._Element, text: str, budget: Budget) -> None:
-    if not text:
-        return
-    budget.grow(len(text))
-    if len(dst):
-        last = dst[-1]
-        last.tail = (last.tail or "") + text
-    else:
-        dst.text = (dst.text or "") + text
-
-
-def _tokenize(s: str, sep: str, skip_empty: bool) -> list[str]:
-    parts = re.split(f"[{re.escape(sep)}]", s)
-    return [p for p in parts if p] if skip_empty else parts
 
 
 _UNITS = {"!radians": 1.0, "!degrees": 3.141592653589793 / 180.0, "!meters": 1.0,
