@@ -14,7 +14,7 @@ with defaults, ``^`` forwarding, ``*block`` and ``**block``), ``xacro:if``/``unl
 - ``$(env NAME)`` and ``$(optenv NAME ...)`` read ``xacro_args`` (what the user passes), never the
   process's environment; ``$(cwd)`` is refused;
 - the time, output size, nesting and files of an expansion are bounded
-  (:data:`~pinarm.arm.xacro_eval.xacro_limits`).
+  (:data:`pinarm.arm.xacro_limits`).
 """
 
 from __future__ import annotations
