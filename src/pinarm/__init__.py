@@ -30,6 +30,8 @@ from pinarm.errors import (
     UnknownRobotError,
     URDFError,
     URDFWarning,
+    XacroLimitError,
+    XacroUnsafeError,
 )
 from pinarm.references import (
     CartesianPickAndPlace,
@@ -110,6 +112,8 @@ __all__ = [  # noqa: RUF022 (plain sorted(), as tests/test_smoke.py checks)
     "URDFError",
     "URDFWarning",
     "UnknownRobotError",
+    "XacroLimitError",
+    "XacroUnsafeError",
     "ZeroTorque",
     "design",
     "identify",
