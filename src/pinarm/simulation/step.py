@@ -16,6 +16,7 @@ from typing import Any, NamedTuple, Protocol
 import numpy as np
 
 from pinarm.references.base import RefSample
+from pinarm.simulation.events import Contacts, limit_events
 from pinarm.simulation.plant import Event, Stepper, StopRows
 from pinarm.simulation.sensing import Measurement
 
@@ -167,6 +168,7 @@ def run_fixed(p: Plan, r: Record, out: Outcome) -> None:
     prev: tuple[np.ndarray, np.ndarray] | None = None
     full = (n_total // ratio) * ratio  # intervals from here on are cut short by the end
     stops = p.stops is not None
+    ev = (p.stops, dt, p.names, p.vmax)
     one_row = rows == 1
     for i in range(0, n_total, ratio):
         t = i * dt
@@ -245,9 +247,9 @@ def run_fixed(p: Plan, r: Record, out: Outcome) -> None:
         q, v, failed = step[0], step[1], step[2]
         if stops:
             if whole:
-                _events(p, i, n, advance, r.q, r.v, i, step, active, contacts, out.events)  # type: ignore[arg-type]
+                limit_events(*ev, i, n, advance, r.q, r.v, i, step, active, contacts, out.events)  # type: ignore[arg-type]
             else:
-                _events(p, i, n, advance, Q, V, 0, step, active, contacts, out.events)  # type: ignore[arg-type]
+                limit_events(*ev, i, n, advance, Q, V, 0, step, active, contacts, out.events)  # type: ignore[arg-type]
         if failed is not None and whole:
             Q, V, A = r.q[i : i + n], r.v[i : i + n], r.a[i : i + n]
         if failed is None:
@@ -341,55 +343,3 @@ def blank(r: Record, k: int, n_ok: int, shared: bool) -> None:
         if x is not None:
             x[n_ok:, k] = np.nan
     r.s[n_ok:, k] = np.nan
-
-
-class Contacts:
-    """Which stops are pressed and which joints are beyond their velocity limit, per running row
-    (an event is recorded when one starts)."""
-
-    def __init__(self, rows: int, nq: int, vmax: np.ndarray) -> None:
-        self.pressed = np.zeros((rows, nq), dtype=bool)
-        self.fast = np.zeros((rows, len(vmax)), dtype=bool)
-        self.any_pressed = self.any_fast = False
-        slowest = float(vmax.min()) if len(vmax) else np.inf
-        self.vmin2 = slowest * slowest  # |v_j| > vmax_j for some row implies Σ v² > min(vmax)²
-
-    def select(self, keep: np.ndarray) -> None:
-        self.pressed, self.fast = self.pressed[keep], self.fast[keep]
-        self.any_pressed, self.any_fast = bool(self.pressed.any()), bool(self.fast.any())
-
-
-def _events(
-    p: Plan, i: int, n: int, advance: bool, Q: np.ndarray, V: np.ndarray, at: int, step: Any,
-    active: np.ndarray, c: Contacts, events: list[list[Event]],
-) -> None:  # fmt: skip
-    """The joint-limit events of one interval: a stop hit when a clamp starts, a velocity
-    excess when |q̇| rises above the limit (after every step, as the clamp)."""
-    stops, dt, names, vmax = p.stops, p.dt, p.names, p.vmax
-    assert stops is not None
-    hits, hit_v = step.hits, step.hit_v
-    last = n if advance else n - 1
-    h = 0
-    for j in range(1, last + 1):
-        vj = V[at + j] if j < n else step.v
-        if len(hits) or c.any_pressed:
-            qj = Q[at + j] if j < n else step.q
-            now = np.zeros_like(c.pressed)
-            while h < len(hits) and hits[h, 0] == j:
-                _, k, iq = hits[h]
-                now[k, iq] = True
-                if not c.pressed[k, iq]:
-                    kind = "upper" if qj[k, iq] >= stops.upper[iq] else "lower"
-                    iv = int(stops.v_index[iq])
-                    events[int(active[k])].append(
-                        Event((i + j) * dt, names[iv], kind, float(hit_v[h]))
-                    )
-                h += 1
-            c.pressed, c.any_pressed = now, bool(now.any())
-        if c.any_fast or np.vdot(vj, vj) > c.vmin2:
-            over = np.abs(vj) > vmax
-            for k, iv in zip(*np.nonzero(over & ~c.fast), strict=True):
-                events[int(active[k])].append(
-                    Event((i + j) * dt, names[iv], "velocity", float(vj[k, iv]))
-                )
-            c.fast, c.any_fast = over, bool(over.any())
