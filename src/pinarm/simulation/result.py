@@ -258,7 +258,8 @@ class BatchResult:
             events=self.events[b] if self.events else (),
             switching_law=None if law is None else SwitchingLaw(
                 law.switching, law.lam[b], law.k[b], law.phi[b]),
-            delay=self.delay, configuration=cut(self.configuration),
+            delay=self.delay,
+            configuration=None if self.configuration is self.q else cut(self.configuration),
             position_units=self.position_units, velocity_units=self.velocity_units,
             effort_units=self.effort_units,
         )  # fmt: skip
