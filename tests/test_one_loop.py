@@ -155,3 +155,43 @@ def test_default_threads_is_one_unless_the_environment_says(monkeypatch) -> None
     monkeypatch.setenv("PINARM_NUM_THREADS", "two")
     with pytest.raises(pinarm.ConfigurationError, match="PINARM_NUM_THREADS: expected a thread"):
         default_threads()
+
+
+def test_grouped_and_single_plants_step_in_one_batch(paper_arm) -> None:
+    """Rows sharing a plant run in one parallel call, a plant of its own by the one-row kernel,
+    both in the same batch (with friction and stops): every rollout equals its simulate."""
+    heavy, light = paper_arm.with_payload(1.0), paper_arm.with_payload(0.2)
+    plants = [heavy, light, heavy, paper_arm.with_payload(0.5), light, heavy]
+    rng = np.random.default_rng(7)
+    q0 = rng.uniform(-0.5, 0.5, (6, 2))
+    v0 = rng.uniform(-0.3, 0.3, (6, 2))
+    smc = pinarm.SlidingMode(paper_arm, lam=5.0, k=20.0, phi=0.2, switching="tanh")
+    step = pinarm.Step([0.6, -0.4])
+    kw = {"friction": pinarm.Friction(0.1, 0.2), "joint_limits": True, "control_dt": 2e-3}
+    batch = pinarm.simulate_batch(paper_arm, smc, step, 0.08, q0=q0, v0=v0, plants=plants, **kw)
+    for b in range(6):
+        run = pinarm.simulate(plants[b], smc, step, 0.08, q0=q0[b], v0=v0[b], **kw)
+        got, want = arrays(batch[b]), arrays(run)
+        for field in want:
+            np.testing.assert_allclose(
+                got[field], want[field], 1e-10, 1e-10, err_msg=f"{b} {field}"
+            )
+
+
+def test_a_rollout_that_blows_up_inside_a_control_period_fails_alone(paper_arm) -> None:
+    """With the torque held over 5 steps, a rollout that diverges mid-period stops where
+    simulate stops it (message, valid samples, last state), and the other rows go on."""
+    q0 = np.zeros((20, 2))
+    pid = pinarm.PID(kp=50.0, ki=0.0, kd=5.0)
+    step = pinarm.Step([0.5, 0.2])
+    kp = np.full(20, 60.0)
+    kp[[3, 11]] = [1e12, 3e11]
+    batch = pinarm.simulate_batch(paper_arm, pid, step, 0.5, q0=q0, dt=0.01, control_dt=0.05,
+                                  gains={"kp": kp})  # fmt: skip
+    assert (~batch.success).sum() == 2 and not batch.success[[3, 11]].any()
+    for b in (3, 11, 0):
+        one = pinarm.PID(kp=kp[b], ki=0.0, kd=5.0)
+        run = pinarm.simulate(paper_arm, one, step, 0.5, q0=q0[b], dt=0.01, control_dt=0.05)
+        assert batch[b].message == run.message and batch.n_valid[b] == len(run.t)
+        np.testing.assert_allclose(batch[b].q, run.q, 1e-10, 1e-10)
+        np.testing.assert_allclose(batch.final_q[b], run.q[-1], 1e-10, 1e-10)
