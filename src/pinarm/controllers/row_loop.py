@@ -84,10 +84,13 @@ class RowLoop(Controller):
             ctl.bind(arm, None if limit is None else (limit if limit.ndim == 1 else limit[b]))
             copies.append(ctl)
         self.copies = copies
+        self.reset()
 
     def set_rows(self, rows: int, gains: Mapping[str, npt.ArrayLike] | None = None) -> None:
+        """The row count; the copies are built, bound and reset by :meth:`bind` (a reset here
+        would reach the wrapped controller before its ``bind``)."""
         self.rows = rows
-        self.reset()
+        Controller.reset(self)
 
     def reset(self) -> None:
         """Reset every row's copy."""

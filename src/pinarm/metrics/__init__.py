@@ -24,8 +24,8 @@ from pinarm.metrics.tracking import (
 from pinarm.metrics.verdict import Verdict, verdict
 
 __all__ = [
-    "SETTLING_BAND",
     "ChatteringIndex",
+    "SETTLING_BAND",
     "StepInfo",
     "TrackingMetrics",
     "Verdict",
