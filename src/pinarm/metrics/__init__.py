@@ -24,8 +24,8 @@ from pinarm.metrics.tracking import (
 from pinarm.metrics.verdict import Verdict, verdict
 
 __all__ = [
-    "ChatteringIndex",
     "SETTLING_BAND",
+    "ChatteringIndex",
     "StepInfo",
     "TrackingMetrics",
     "Verdict",
