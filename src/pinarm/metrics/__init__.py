@@ -11,7 +11,7 @@
 """
 
 from pinarm.metrics.jsonable import to_jsonable
-from pinarm.metrics.step import SETTLING_BAND, StepInfo, step_info
+from pinarm.metrics.step import StepInfo, step_info
 from pinarm.metrics.torque import ChatteringIndex, chattering_index, peak_torque, rms_torque
 from pinarm.metrics.tracking import (
     TrackingMetrics,
@@ -24,7 +24,6 @@ from pinarm.metrics.tracking import (
 from pinarm.metrics.verdict import Verdict, verdict
 
 __all__ = [
-    "SETTLING_BAND",
     "ChatteringIndex",
     "StepInfo",
     "TrackingMetrics",
