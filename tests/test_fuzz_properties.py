@@ -120,13 +120,14 @@ VECTORS = st.one_of(
 
 def _check_simulate(duration, dt, control_dt, integrator, torque_limit, q0, v0) -> None:  # type: ignore[no-untyped-def]
     arm = pinarm.load_arm()
+    step = 1e-3 if dt is None else dt  # simulate's default dt when none is given
     steps = (
-        duration / dt
-        if isinstance(duration, (int, float)) and isinstance(dt, (int, float)) and dt
+        duration / step
+        if isinstance(duration, (int, float)) and isinstance(step, (int, float)) and step
         else 0
     )
     if isinstance(steps, float) and math.isfinite(steps) and 50 < steps < 5e7:
-        duration = 50 * dt  # a legitimate but long run: keep the example quick
+        duration = 50 * step  # a legitimate but long run: keep the example quick
     kwargs = {"dt": dt} if dt is not None else {}
     pid = pinarm.PID(kp=50.0, kd=10.0, ki=1.0)
     try:
