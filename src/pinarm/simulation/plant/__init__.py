@@ -3,9 +3,13 @@
 :mod:`~pinarm.simulation.plant.model` holds the options :func:`pinarm.simulate` takes
 (:class:`Friction`, the stops' :class:`Event`); :mod:`~pinarm.simulation.plant.seam` the
 interface of a plant stepper, and :mod:`~pinarm.simulation.plant.numpy_stepper` its reference
-implementation.
+implementation (the tests' oracle) and :mod:`~pinarm.simulation.plant.compiled` the compiled one
+(the extension ``pinarm._stepper``), the default wherever it is built.
 """
 
+from pinarm.errors import ConfigurationError
+from pinarm.simulation.plant import compiled
+from pinarm.simulation.plant.compiled import CompiledStepper
 from pinarm.simulation.plant.model import (
     Event,
     Friction,
@@ -26,18 +30,32 @@ from pinarm.simulation.plant.seam import (
     StopRows,
 )
 
-STEPPERS = {"numpy": NumpyStepper}
-"""The plant steppers by name (a compiled one registers here)."""
+STEPPERS: dict[str, type] = {"numpy": NumpyStepper, "compiled": CompiledStepper}
+"""The plant steppers by name."""
 
 
-def make_stepper(plant: PlantRows, backend: str = "numpy") -> Stepper:
-    """The stepper ``backend`` for ``plant``."""
-    return STEPPERS[backend](plant)
+def default_backend() -> str:
+    """``"compiled"`` where the extension is built (every pip install), else ``"numpy"`` (a bare
+    source checkout on ``PYTHONPATH``)."""
+    return "compiled" if compiled.available() else "numpy"
+
+
+def make_stepper(plant: PlantRows, backend: str | None = None) -> Stepper:
+    """The stepper ``backend`` (``"compiled"``, ``"numpy"``; ``None``: :func:`default_backend`)
+    for ``plant``."""
+    name = default_backend() if backend is None else backend
+    if name not in STEPPERS:
+        raise ConfigurationError(
+            f"backend: expected one of {sorted(STEPPERS)} or None, got {backend!r}"
+        )
+    stepper: Stepper = STEPPERS[name](plant)
+    return stepper
 
 
 __all__ = [
     "STEPPERS",
     "VELOCITY_BOUND",
+    "CompiledStepper",
     "Event",
     "Friction",
     "FrictionLaw",
@@ -49,6 +67,7 @@ __all__ = [
     "Stepper",
     "StopRows",
     "Stops",
+    "default_backend",
     "make_stepper",
     "plant_model",
     "resolve_friction",

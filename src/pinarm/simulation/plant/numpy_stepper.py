@@ -84,9 +84,7 @@ class NumpyStepper:
             b = len(q)
             if b == 1:
                 return self._row(0, q, v, tau, ext, n, advance, Q, V, A, F, 0)
-            parts = [
-                self._row(r, q, v, tau, ext, n, advance, Q, V, A, F, r) for r in range(b)
-            ]
+            parts = [self._row(r, q, v, tau, ext, n, advance, Q, V, A, F, r) for r in range(b)]
             return _merge(parts, q, v)
         if self.singles:
             return self._mixed(q, v, tau, ext, n, advance, Q, V, A, F)
@@ -342,7 +340,9 @@ def _clamp_rows(
     return np.minimum(np.maximum(q, s.lo), s.hi), v
 
 
-def _hit_arrays(hits: list[tuple[int, int, int]], hit_v: list[float]) -> tuple[np.ndarray, np.ndarray]:
+def _hit_arrays(
+    hits: list[tuple[int, int, int]], hit_v: list[float]
+) -> tuple[np.ndarray, np.ndarray]:
     if not hits:
         return _NO_HITS, _NO_HIT_V
     return np.array(hits, dtype=np.intp).reshape(-1, 3), np.array(hit_v)
