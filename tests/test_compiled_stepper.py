@@ -11,6 +11,7 @@ arm's own energies, independently of either stepper.
 from __future__ import annotations
 
 import os
+import zlib
 
 import numpy as np
 import pinocchio as pin
@@ -18,6 +19,8 @@ import pytest
 
 import pinarm
 from mixed_arm import write_mixed_arm
+from pinarm.controllers.factory import KINDS, default_gains, make_controller
+from pinarm.simulation import plant as plant_mod
 from pinarm.simulation.plant import FrictionRows, PlantRows, StopRows, compiled
 from pinarm.simulation.plant.numpy_stepper import NumpyStepper
 
@@ -135,3 +138,48 @@ def test_an_interval_equals_the_numpy_stepper(
         assert (got[0].failed is None) == (ref[0].failed is None)
         np.testing.assert_array_equal(got[0].hits, ref[0].hits)
         _same(got[0].hit_v, ref[0].hit_v, TOL_STEP)
+
+
+def _run(monkeypatch: pytest.MonkeyPatch, backend: str, *args, **kwargs):  # type: ignore[no-untyped-def]
+    monkeypatch.setattr(plant_mod, "BACKEND", backend)
+    return pinarm.simulate_batch(*args, **kwargs)
+
+
+FIELDS = ("q", "v", "a", "tau", "configuration", "tau_friction", "final_q", "final_v", "s")
+
+
+def _same_runs(ref, got) -> None:  # type: ignore[no-untyped-def]
+    for name in FIELDS:
+        x, y = getattr(ref, name), getattr(got, name)
+        assert (x is None) == (y is None), name
+        if x is not None:
+            _same(np.asarray(y), np.asarray(x), TOL_RUN)
+    np.testing.assert_array_equal(got.n_valid, ref.n_valid)
+    np.testing.assert_array_equal(got.success, ref.success)
+    assert [[(e.t, e.joint, e.kind) for e in r] for r in got.events] == [
+        [(e.t, e.joint, e.kind) for e in r] for r in ref.events
+    ]
+
+
+@pytest.mark.parametrize("name", ARMS)
+@pytest.mark.parametrize("kind", KINDS)
+def test_a_run_equals_the_numpy_stepper(
+    request: pytest.FixtureRequest, monkeypatch: pytest.MonkeyPatch, name: str, kind: str
+) -> None:
+    """simulate_batch over 0.2 s with distinct plants, random starts, friction, joint stops and a
+    control period of 2 steps gives the numpy stepper's trajectories to 1e-10, every controller
+    kind, every arm."""
+    arm = _arms(request, name)
+    rng = np.random.default_rng(zlib.crc32(f"{name} {kind}".encode()))
+    b = 3
+    q, v = _states(arm, b, rng)
+    ctl = make_controller(kind, arm, **default_gains(arm, kind, rule="bandwidth"))
+    plants = [arm, arm.with_payload(0.5), arm.with_payload(1.5)]
+    start = arm.angles(q[0])
+    step = pinarm.Step(start + 0.2, initial=start)
+    opts = dict(q0=q, v0=0.1 * v, dt=2e-3, control_dt=4e-3, plants=plants, torque_limit="urdf",
+                friction=pinarm.Friction(viscous=0.05, coulomb=0.1, armature=0.01),
+                integrator="rk4" if kind != "pid" else "euler")  # fmt: skip
+    ref = _run(monkeypatch, "numpy", arm, ctl, step, 0.2, **opts)
+    got = _run(monkeypatch, "compiled", arm, ctl, step, 0.2, **opts)
+    _same_runs(ref, got)

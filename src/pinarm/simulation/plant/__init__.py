@@ -34,9 +34,16 @@ STEPPERS: dict[str, type] = {"numpy": NumpyStepper, "compiled": CompiledStepper}
 """The plant steppers by name."""
 
 
+BACKEND: str | None = None
+"""The stepper :func:`make_stepper` picks when asked for none; ``None``: :func:`default_backend`.
+The tests and benchmarks set it to ``"numpy"`` to run the reference stepper."""
+
+
 def default_backend() -> str:
-    """``"compiled"`` where the extension is built (every pip install), else ``"numpy"`` (a bare
-    source checkout on ``PYTHONPATH``)."""
+    """:data:`BACKEND` when set, else ``"compiled"`` where the extension is built (every pip
+    install), else ``"numpy"`` (a bare source checkout on ``PYTHONPATH``)."""
+    if BACKEND is not None:
+        return BACKEND
     return "compiled" if compiled.available() else "numpy"
 
 
