@@ -20,6 +20,7 @@ import pytest
 import pinarm
 from mixed_arm import write_mixed_arm
 from pinarm.controllers.factory import KINDS, default_gains, make_controller
+from pinarm.errors import ConfigurationError, ShapeError
 from pinarm.simulation import plant as plant_mod
 from pinarm.simulation.plant import FrictionRows, PlantRows, StopRows, compiled
 from pinarm.simulation.plant.numpy_stepper import NumpyStepper
@@ -183,3 +184,172 @@ def test_a_run_equals_the_numpy_stepper(
     ref = _run(monkeypatch, "numpy", arm, ctl, step, 0.2, **opts)
     got = _run(monkeypatch, "compiled", arm, ctl, step, 0.2, **opts)
     _same_runs(ref, got)
+
+
+def test_a_blow_up_ends_where_the_numpy_stepper_ends_it(
+    paper_arm: pinarm.Arm, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A rollout driven unstable (a PID far too stiff for dt) fails at the same sample, with the
+    same last valid state, as with the numpy stepper; the stable rollouts beside it go on."""
+    arm = paper_arm
+    q0 = np.tile([-1.0, 0.5], (3, 1))
+    kp = np.array([[100.0], [1e9], [300.0]]) * np.ones((3, 2))
+    ctl = pinarm.PID(kp=100.0, ki=0.0, kd=10.0)
+    step = pinarm.Step([-0.5, 0.2], initial=[-1.0, 0.5])
+    opts = dict(q0=q0, dt=5e-3, gains={"kp": kp})
+    ref = _run(monkeypatch, "numpy", arm, ctl, step, 1.0, **opts)
+    got = _run(monkeypatch, "compiled", arm, ctl, step, 1.0, **opts)
+    assert list(got.success) == [True, False, True]
+    _same_runs(ref, got)
+    np.testing.assert_array_equal(got.failure_time, ref.failure_time)
+
+
+def _energy(arm: pinarm.Arm, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+    return np.array(
+        [arm.kinetic_energy(qi, vi) + arm.potential_energy(qi) for qi, vi in zip(q, v, strict=True)]
+    )
+
+
+@pytest.mark.parametrize(("integrator", "order"), [("rk4", 4), ("euler", 1)])
+def test_energy_is_conserved_to_the_integrators_order(
+    paper_arm: pinarm.Arm, monkeypatch: pytest.MonkeyPatch, integrator: str, order: int
+) -> None:
+    """A passive frictionless arm (zero torque) keeps its energy (the arm's own kinetic plus
+    potential energy, computed apart from the stepper): the largest drift over 1 s shrinks by
+    about 2^order when dt halves (RK4: 16, semi-implicit Euler: 2)."""
+    arm = paper_arm
+    q0 = np.array([[0.3, -0.4]])
+    drift = []
+    for dt in (4e-3, 2e-3):
+        res = _run(monkeypatch, "compiled", arm, pinarm.ZeroTorque(), None, 1.0, q0=q0, dt=dt,
+                   v0=[[1.0, -2.0]], integrator=integrator)  # fmt: skip
+        e = _energy(arm, res.configuration[0], res.v[0])
+        drift.append(np.abs(e - e[0]).max())
+    ratio = drift[0] / drift[1]
+    assert 2**order * 0.6 < ratio < 2**order * 1.6, (drift, ratio)
+    assert drift[1] < (1e-5 if order == 4 else 0.2) * (1 + abs(e[0]))
+
+
+def test_rows_do_not_depend_on_the_thread_count(ur5: pinarm.Arm) -> None:
+    """64 rows with 64 distinct plants give bit-identical samples on 1 and on 2 threads."""
+    rng = np.random.default_rng(3)
+    b = 64
+    plant1 = _plant(ur5, b, rng, plants=b, friction=True, threads=1)
+    plant2 = PlantRows(plant1.models, plant1.group, "rk4", plant1.dt, plant1.friction, None, 2)
+    q, v = _states(ur5, b, rng)
+    tau = rng.normal(0.0, 5.0, (b, ur5.nv))
+    one = _interval(compiled.CompiledStepper(plant1), q, v, tau, None, 5, True, True)
+    two = _interval(compiled.CompiledStepper(plant2), q, v, tau, None, 5, True, True)
+    for x, y in zip(one[1:], two[1:], strict=True):
+        np.testing.assert_array_equal(x, y)
+    np.testing.assert_array_equal(one[0].q, two[0].q)
+
+
+def test_rows_dropped_after_a_failure_keep_their_own_plants(ur5: pinarm.Arm) -> None:
+    """After set_rows (rows dropped), each remaining row still steps on its own plant and
+    friction: the same numbers as the numpy stepper given the same rows."""
+    rng = np.random.default_rng(5)
+    b = 6
+    plant = _plant(ur5, b, rng, plants=b, friction=True)
+    keep = np.array([0, 2, 5])
+    q, v = _states(ur5, 3, rng)
+    tau = rng.normal(0.0, 5.0, (3, ur5.nv))
+    out = []
+    for stepper in (NumpyStepper(plant), compiled.CompiledStepper(plant)):
+        stepper.set_rows(keep)
+        out.append(_interval(stepper, q, v, tau, None, 3, True, True))
+    for x, y in zip(out[0][1:], out[1][1:], strict=True):
+        _same(y, x, TOL_STEP)
+
+
+def _bad_plant(arm: pinarm.Arm, mixed: pinarm.Arm, what: str) -> PlantRows:
+    base = dict(models=(arm.model,), group=np.zeros(2, dtype=np.intp), integrator="rk4",
+                dt=1e-3, friction=None, stops=None, threads=1)  # fmt: skip
+    if what == "sizes":
+        base["models"] = (arm.model, mixed.model)
+        base["group"] = np.array([0, 1])
+    elif what == "group":
+        base["group"] = np.array([0, 1])
+    elif what == "empty":
+        base["group"] = np.zeros(0, dtype=np.intp)
+    elif what == "threads":
+        base["threads"] = 0
+    elif what == "dt":
+        base["dt"] = float("nan")
+    elif what == "friction":
+        base["friction"] = FrictionRows(np.zeros((2, 2)), np.zeros((2, 2)), np.zeros((2, 2)))
+    elif what == "stops":
+        base["stops"] = StopRows(np.array([-1.0, -1.0]), np.array([1.0, 1.0]), np.array([0, 7]))
+    elif what == "integrator":
+        base["integrator"] = "adaptive"
+    return PlantRows(**base)  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize(
+    ("what", "words"),
+    [
+        ("sizes", "every row's plant must be the same arm"),
+        ("group", "every entry must index plant.models"),
+        ("empty", "B = 0"),
+        ("threads", "plant.threads: expected a count >= 1"),
+        ("dt", "plant.dt: expected a finite step > 0"),
+        ("friction", "v_s finite and > 0"),
+        ("stops", "stops.v_index"),
+        ("integrator", "plant.integrator"),
+    ],
+)
+def test_a_bad_plant_is_refused_before_the_extension_runs(
+    paper_arm: pinarm.Arm, mixed: pinarm.Arm, what: str, words: str
+) -> None:
+    """Models of different sizes, rows pointing at no model, B = 0, no threads, a bad dt, bad
+    friction or stops: a named one-line error, before any C++ runs."""
+    with pytest.raises(ConfigurationError, match=words):
+        compiled.CompiledStepper(_bad_plant(paper_arm, mixed, what))
+
+
+def test_bad_arrays_get_named_errors(paper_arm: pinarm.Arm) -> None:
+    """Arrays of the wrong shape, a missing friction output, a bad n or bad rows: named errors."""
+    rng = np.random.default_rng(1)
+    plant = _plant(paper_arm, 2, rng, friction=True)
+    s = compiled.CompiledStepper(plant)
+    q, v, tau = np.zeros((2, 2)), np.zeros((2, 2)), np.zeros((2, 2))
+    Q, V, A, F = (np.empty((3, 2, 2)) for _ in range(4))
+    with pytest.raises(ShapeError, match="q"):
+        s.step_interval(np.zeros((3, 2)), v, tau, None, 3, True, Q, V, A, F)
+    with pytest.raises(ShapeError, match="A"):
+        s.step_interval(q, v, tau, None, 3, True, Q, V, np.empty((2, 2, 2)), F)
+    with pytest.raises(ConfigurationError, match="F: the plant has friction"):
+        s.step_interval(q, v, tau, None, 3, True, Q, V, A, None)
+    with pytest.raises(ConfigurationError, match="n: expected a sample count >= 1"):
+        s.step_interval(q, v, tau, None, 0, True, Q[:0], V[:0], A[:0], F[:0])
+    with pytest.raises(ConfigurationError, match="set_rows"):
+        s.set_rows(np.array([1, 0]))
+    with pytest.raises(ConfigurationError, match="set_rows"):
+        s.set_rows(np.array([0, 2]))
+
+
+def test_the_extension_itself_refuses_bad_arrays(paper_arm: pinarm.Arm) -> None:
+    """Called directly (past the Python checks), the extension raises on bad shapes, indices and
+    objects instead of reading or writing out of bounds."""
+    ext = compiled._stepper
+    with pytest.raises(TypeError):
+        ext.Plants([object()], 1)
+    plants = ext.Plants([paper_arm.model], 1)
+    z = np.zeros
+    good = dict(group=z(2, dtype=np.int64), q=z((2, 2)), v=z((2, 2)), tau=z((2, 2)), ext=None,
+                n=1, advance=True, rk4=True, dt=1e-3, Q=z((1, 2, 2)), V=z((1, 2, 2)),
+                A=z((1, 2, 2)), F=None, viscous=None, coulomb=None, inv_v_s=None, lower=None,
+                upper=None, v_index=None, hit=None, hit_v=None, q_end=z((2, 2)), v_end=z((2, 2)),
+                failed=z(2, dtype=np.int64), bound2=1e12, threads=1)  # fmt: skip
+    plants.step(**good)
+    for key, bad in [("group", np.array([0, 3])), ("q", z((3, 2))), ("Q", z((2, 2, 2))),
+                     ("n", 0), ("ext", z((1, 2, 5))), ("F", z((1, 2, 2)))]:  # fmt: skip
+        with pytest.raises((ValueError, TypeError)):
+            plants.step(**{**good, key: bad})
+
+
+def test_a_huge_batch_is_refused_up_front(paper_arm: pinarm.Arm) -> None:
+    """A batch whose trajectories would not fit in memory is refused before anything runs."""
+    q0 = np.zeros((300_000, 2))
+    with pytest.raises(ConfigurationError, match=r"memory|GiB|fit"):
+        pinarm.simulate_batch(paper_arm, pinarm.ZeroTorque(), None, 10.0, q0=q0)
