@@ -350,6 +350,6 @@ def test_the_extension_itself_refuses_bad_arrays(paper_arm: pinarm.Arm) -> None:
 
 def test_a_huge_batch_is_refused_up_front(paper_arm: pinarm.Arm) -> None:
     """A batch whose trajectories would not fit in memory is refused before anything runs."""
-    q0 = np.zeros((300_000, 2))
+    q0 = np.zeros((2000, 2))
     with pytest.raises(ConfigurationError, match=r"memory|GiB|fit"):
-        pinarm.simulate_batch(paper_arm, pinarm.ZeroTorque(), None, 10.0, q0=q0)
+        pinarm.simulate_batch(paper_arm, pinarm.ZeroTorque(), None, 1000.0, q0=q0)
