@@ -7,7 +7,7 @@ project(pinarm_stepper LANGUAGES NONE)
 include(CheckLanguage)
 check_language(CXX)
 if(NOT CMAKE_CXX_COMPILER)
-  message(FATAL_ERROR "pinarm: no C++17 compiler found; install one (Debian/Ubuntu: apt-get install g++), then install pinarm again")
+  message(FATAL_ERROR " pinarm: no C++17 compiler found; install one (Debian/Ubuntu: apt-get install g++), then install pinarm again")
 endif()
 enable_language(CXX)
 set(CMAKE_CXX_STANDARD 17)
@@ -16,7 +16,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 
 find_package(Python 3.10 COMPONENTS Interpreter Development.Module)
 if(NOT Python_Development.Module_FOUND)
-  message(FATAL_ERROR "pinarm: the Python headers (Python.h) of ${Python_EXECUTABLE} are missing; install them (Debian/Ubuntu: apt-get install python3-dev), then install pinarm again")
+  message(FATAL_ERROR " pinarm: the Python headers (Python.h) of ${Python_EXECUTABLE} are missing; install them (Debian/Ubuntu: apt-get install python3-dev), then install pinarm again")
 endif()
 
 # The cmeel wheels (pin, libpinocchio, cmeel-boost, cmeel-eigen) install their CMake configs here.
@@ -24,7 +24,7 @@ execute_process(
   COMMAND "${Python_EXECUTABLE}" -c "import cmeel.consts as c, pathlib, sys; print(next(p / c.CMEEL_PREFIX for p in map(pathlib.Path, sys.path) if (p / c.CMEEL_PREFIX / 'lib' / 'cmake' / 'pinocchio').is_dir()))"
   OUTPUT_VARIABLE PINARM_CMEEL_PREFIX OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE _cmeel_rc ERROR_QUIET)
 if(NOT _cmeel_rc EQUAL 0)
-  message(FATAL_ERROR "pinarm: Pinocchio's CMake files were not found in the build environment; build with pip (it installs pin==4.1.0 and cmeel-eigen from pyproject.toml), or pip install pin==4.1.0 cmeel-eigen for --no-build-isolation")
+  message(FATAL_ERROR " pinarm: Pinocchio's CMake files were not found in the build environment; build with pip (it installs pin==4.1.0 and cmeel-eigen from pyproject.toml), or pip install pin==4.1.0 cmeel-eigen for --no-build-isolation")
 endif()
 list(PREPEND CMAKE_PREFIX_PATH "${PINARM_CMEEL_PREFIX}")
 
@@ -32,13 +32,13 @@ execute_process(
   COMMAND "${Python_EXECUTABLE}" -m nanobind --cmake_dir
   OUTPUT_VARIABLE nanobind_ROOT OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE _nb_rc ERROR_QUIET)
 if(NOT _nb_rc EQUAL 0)
-  message(FATAL_ERROR "pinarm: nanobind is missing from the build environment; build with pip, or pip install nanobind for --no-build-isolation")
+  message(FATAL_ERROR " pinarm: nanobind is missing from the build environment; build with pip, or pip install nanobind for --no-build-isolation")
 endif()
 find_package(nanobind CONFIG REQUIRED)
 
 find_package(Eigen3 3.4 CONFIG QUIET)
 if(NOT Eigen3_FOUND)
-  message(FATAL_ERROR "pinarm: Eigen's headers were not found; build with pip (it installs cmeel-eigen), or pip install cmeel-eigen for --no-build-isolation")
+  message(FATAL_ERROR " pinarm: Eigen's headers were not found; build with pip (it installs cmeel-eigen), or pip install cmeel-eigen for --no-build-isolation")
 endif()
 set(Boost_NO_WARN_NEW_VERSIONS ON)
 find_package(pinocchio 4.1.0 EXACT CONFIG REQUIRED)

@@ -6,7 +6,10 @@ STAMP := $(VENV)/.installed
 
 .PHONY: demo test lint venv clean bench notebook figure
 
-$(STAMP): pyproject.toml
+# The install compiles pinarm._stepper (CMakeLists.txt): a C++ compiler and Python's headers first.
+$(STAMP): pyproject.toml CMakeLists.txt src/cpp/stepper.cpp
+	@command -v c++ >/dev/null 2>&1 || command -v g++ >/dev/null 2>&1 || { echo "pinarm: no C++ compiler found; install one (Debian/Ubuntu: apt-get install g++), then run make again"; exit 1; }
+	@$(PYTHON) -c "import os, sys, sysconfig; sys.exit(not os.path.isfile(os.path.join(sysconfig.get_paths()['include'], 'Python.h')))" || { echo "pinarm: the Python headers (Python.h) of $(PYTHON) are missing; install them (Debian/Ubuntu: apt-get install python3-dev), then run make again"; exit 1; }
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -e '.[test]'
