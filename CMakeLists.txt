@@ -52,3 +52,5 @@ target_compile_definitions(_stepper PRIVATE PINARM_PINOCCHIO_VERSION="${pinocchi
 # At run time the libraries are the pin wheel's, next to pinarm in site-packages.
 set_target_properties(_stepper PROPERTIES INSTALL_RPATH "$ORIGIN/../cmeel.prefix/lib" BUILD_WITH_INSTALL_RPATH OFF)
 install(TARGETS _stepper LIBRARY DESTINATION pinarm)
+# The package's URDFs (the paper's arm): the checkout's urdf/ folder is pinarm/urdf in the wheel.
+install(DIRECTORY urdf/ DESTINATION pinarm/urdf)

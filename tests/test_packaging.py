@@ -1,4 +1,5 @@
-"""The built wheel carries pinarm's URDFs and finds them without the source checkout."""
+"""The built wheel carries pinarm's URDFs and its compiled plant stepper, and finds both without
+the source checkout."""
 
 from __future__ import annotations
 
@@ -15,7 +16,8 @@ ROOT = Path(__file__).resolve().parents[1]
 
 @pytest.fixture(scope="module")
 def wheel(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """A wheel of the project, built offline with the hatchling installed in the venv."""
+    """A wheel of the project, built offline with the scikit-build-core, nanobind, pin and
+    cmeel-eigen installed in the venv (the `test` extra), compiling ``pinarm._stepper``."""
     dist = tmp_path_factory.mktemp("dist")
     pip = [sys.executable, "-m", "pip", "--disable-pip-version-check", "-q"]
     offline = ["--no-deps", "--no-build-isolation", "--no-index"]
@@ -38,16 +40,23 @@ def test_wheel_contains_the_urdf(wheel: Path) -> None:
             zf.read("pinarm/urdf/two_link.urdf") == (ROOT / "urdf" / "two_link.urdf").read_bytes()
         )
         assert "pinarm/py.typed" in zf.namelist()
+        assert any(n.startswith("pinarm/_stepper.") and n.endswith(".so") for n in zf.namelist())
 
 
 def test_unpacked_wheel_loads_the_paper_arm(wheel: Path, tmp_path: Path) -> None:
-    """Imported from the unpacked wheel (outside the checkout), ``load_arm()`` finds its own URDF."""
+    """Imported from the unpacked wheel (outside the checkout), ``load_arm()`` finds its own URDF
+    and the compiled stepper loads (its libraries found through the pin wheel beside it)."""
     site = tmp_path / "site"
     with zipfile.ZipFile(wheel) as zf:
         zf.extractall(site)
     elsewhere = tmp_path / "elsewhere"
     elsewhere.mkdir()
-    code = "import pinarm; print(pinarm.__file__); print(pinarm.load_arm().urdf_path)"
+    # the editable install's import hook (scikit-build-core's) would map pinarm to the checkout
+    code = (
+        "import sys; sys.meta_path[:] = [f for f in sys.meta_path if 'ScikitBuild' not in "
+        "type(f).__name__]; import pinarm, pinarm._stepper as s; print(pinarm.__file__); "
+        "print(pinarm.load_arm().urdf_path); print(s.__file__)"
+    )
     run = subprocess.run(
         [sys.executable, "-c", code],
         cwd=elsewhere,
@@ -58,6 +67,7 @@ def test_unpacked_wheel_loads_the_paper_arm(wheel: Path, tmp_path: Path) -> None
         check=False,
     )
     assert run.returncode == 0, run.stderr
-    module, urdf = (Path(line) for line in run.stdout.splitlines())
+    module, urdf, stepper = (Path(line) for line in run.stdout.splitlines())
     assert module.is_relative_to(site)
+    assert stepper.is_relative_to(site / "pinarm")
     assert urdf == site / "pinarm" / "urdf" / "two_link.urdf"
