@@ -353,3 +353,29 @@ def test_a_huge_batch_is_refused_up_front(paper_arm: pinarm.Arm) -> None:
     q0 = np.zeros((2000, 2))
     with pytest.raises(ConfigurationError, match=r"memory|GiB|fit"):
         pinarm.simulate_batch(paper_arm, pinarm.ZeroTorque(), None, 1000.0, q0=q0)
+
+
+@pytest.mark.parametrize("name", ["paper_arm", "panda"])
+def test_the_adaptive_integrator_calls_the_compiled_dynamics(
+    request: pytest.FixtureRequest, monkeypatch: pytest.MonkeyPatch, name: str
+) -> None:
+    """integrator="adaptive" keeps scipy's solve_ivp and evaluates the compiled forward dynamics
+    (counted), giving the run of Pinocchio's bindings to 1e-10."""
+    arm = _arms(request, name)
+    q0 = np.tile(arm.neutral(), (2, 1))
+    ctl = make_controller("smc", arm, **default_gains(arm, "smc", rule="bandwidth"))
+    step = pinarm.Step(arm.angles(q0[0]) + 0.1, initial=arm.angles(q0[0]))
+    opts = dict(q0=q0, dt=5e-3, integrator="adaptive", plants=[arm, arm.with_payload(0.3)],
+                friction=pinarm.Friction(viscous=0.1))  # fmt: skip
+    ref = _run(monkeypatch, "numpy", arm, ctl, step, 0.1, **opts)
+    calls = []
+    original = compiled.CompiledStepper.forward_dynamics
+
+    def counted(self, *args, **kwargs):  # type: ignore[no-untyped-def]
+        calls.append(1)
+        return original(self, *args, **kwargs)
+
+    monkeypatch.setattr(compiled.CompiledStepper, "forward_dynamics", counted)
+    got = _run(monkeypatch, "compiled", arm, ctl, step, 0.1, **opts)
+    assert len(calls) > 40
+    _same_runs(ref, got)

@@ -34,8 +34,18 @@ def run_adaptive(
     stepper: Any = p.stepper
     g = int(stepper.plant.group[b])
     model = stepper.plant.models[g]
-    data = model.createData()
-    aba = forward_dynamics(model)
+    # the plant stepper's own forward dynamics (the compiled one's), else Pinocchio's bindings
+    compiled_fd = getattr(stepper, "forward_dynamics", None)
+    if compiled_fd is None:
+        data, fd = model.createData(), forward_dynamics(model)
+
+        def aba(q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> Any:
+            return fd(model, data, q, v, tau)
+    else:
+
+        def aba(q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> Any:
+            return compiled_fd(b, q, v, tau)
+
     nv, dt = int(model.nv), p.dt
     euclid = model.nq == model.nv
     fr = stepper.plant.friction
@@ -91,7 +101,7 @@ def run_adaptive(
                 r.tau_ext[i, k] = ext  # type: ignore[index]
             tau_p = tau + ext
         tf = None if fric is None else fric(v)
-        a = aba(model, data, q, v, tau_p if tf is None else tau_p + tf)
+        a = aba(q, v, tau_p if tf is None else tau_p + tf)
         if keep:
             r.q[i, k], r.v[i, k], r.tau[i, k], r.a[i, k] = q, v, tau, a
             if s_cur is not None:
@@ -116,7 +126,7 @@ def run_adaptive(
             qs = qi + y[:nv] if euclid else pin.integrate(model, qi, y[:nv])
             vs = y[nv:]
             tp = tau_p if fric is None else tau_p + fric(vs)
-            return np.concatenate((vs, aba(model, data, qs, vs, tp)))
+            return np.concatenate((vs, aba(qs, vs, tp)))
 
         try:
             sol = solve_ivp(
@@ -144,7 +154,9 @@ def _fail(p: Plan, r: Record, out: Outcome, b: int, n: int, failure: Failure) ->
     """Rollout b stopped: valid samples (those with a finite torque and acceleration) up to n."""
     k = int(p.record[b])
     if k >= 0:
-        while n > 0 and not (np.isfinite(r.tau[n - 1, k]).all() and np.isfinite(r.a[n - 1, k]).all()):
+        while n > 0 and not (
+            np.isfinite(r.tau[n - 1, k]).all() and np.isfinite(r.a[n - 1, k]).all()
+        ):
             n -= 1
         blank(r, k, n, p.ref_index is None)
     out.n_valid[b] = n
