@@ -21,6 +21,7 @@ torques are not errors at this level: as in the reference stepper, they end the 
 
 from __future__ import annotations
 
+import importlib
 from typing import Any
 
 import numpy as np
@@ -29,8 +30,9 @@ import pinocchio as pin
 from pinarm.errors import ConfigurationError, ShapeError
 from pinarm.simulation.plant.seam import VELOCITY_BOUND, Interval, PlantRows
 
+_stepper: Any
 try:  # built by the project's install (scikit-build-core); absent in a bare source checkout
-    from pinarm import _stepper  # type: ignore[attr-defined]
+    _stepper = importlib.import_module("pinarm._stepper")
 except ImportError as err:  # pragma: no cover - exercised only without the build
     _stepper = None
     IMPORT_ERROR: str = str(err)
@@ -218,10 +220,10 @@ class CompiledStepper:
             if mine is not theirs:
                 theirs[...] = mine  # type: ignore[index]
         hits, hv = _NO_HITS, _NO_HIT_V
-        if n_hits:
+        if n_hits and hit is not None and hit_v is not None:
             j, r, iq = np.nonzero(hit)
             hits = np.column_stack((j + 1, r, iq)).astype(np.intp)
-            hv = hit_v[j, r, iq]  # type: ignore[index]
+            hv = hit_v[j, r, iq]
         return Interval(q_end, v_end, failed.astype(np.intp) if n_failed else None, hits, hv)
 
     def forward_dynamics(
