@@ -13,19 +13,18 @@ import pinocchio as pin
 
 from pinarm._validate import positive_time
 from pinarm.arm import Arm
-from pinarm.arm.mimic import has_mimic
 from pinarm.controllers.base import Controller
+from pinarm.controllers.row_loop import OneRow, RowLoop, as_rows
 from pinarm.errors import ConfigurationError, ShapeError
 from pinarm.references.base import Reference
 from pinarm.references.step import Step
 from pinarm.simulation import plan as rows_plan
-from pinarm.simulation._rows import bind_rows
 from pinarm.simulation.assemble import assemble
 from pinarm.simulation.checks import (
     as_controller,
     as_reference,
     bad_output,
-    check_controller_output,
+    check_rows_output,
     control_ratio,
     nonfinite_output,
     sampler,
@@ -252,20 +251,12 @@ def run_batch(
     if isinstance(threads, bool) or not isinstance(threads, (int, np.integer)) or threads < 1:
         raise ConfigurationError(f"num_threads: expected a count >= 1, got {num_threads!r}")
     threads = int(threads)
-    template_limit = None if limit is None else (limit if limit.ndim == 1 else limit[0])
-    controller.bind(arm, template_limit)
+    row_ctl = as_rows(controller)
+    row_ctl.bind(arm, limit, rows=rows, gains=gains, threads=threads)
     samplers = tuple(sampler(r) for r in refs)
-    check_controller_output(controller, samplers[0], q_start[0], v_start[0])
-    controller.reset()
-    measure = (
-        None
-        if sensing is None
-        else Measurement(sensing[0], arm, dt * ratio, sensing[1])
-    )
-    # the vectorised laws take nq = nv, and their rneaInParallel crashes on mimic joints
-    model = getattr(controller, "model", arm.model)
-    vectorise = integrator != "adaptive" and arm.nq == arm.nv and not has_mimic(model)
-    row_ctl, table = bind_rows(controller, arm, limit, rows, gains, threads, vectorise=vectorise)
+    check_rows_output(row_ctl, samplers, ref_index, q_start, v_start)
+    row_ctl.reset()
+    measure = None if sensing is None else Measurement(sensing[0], arm, dt * ratio, sensing[1])
     plant = PlantRows(models, group, "rk4" if integrator == "adaptive" else integrator, dt,
                       fr_rows, stop_rows, threads)  # fmt: skip
     record = np.full(rows, -1, dtype=np.intp)
@@ -287,7 +278,7 @@ def run_batch(
         else:
             _fixed(p, rec, out, controller, arm.nv)
     _cut_nonfinite(p, rec, out)
-    return assemble(arm, controller, p, rec, out, indices, integrator, table, sensing)
+    return assemble(arm, controller, p, rec, out, indices, integrator, row_ctl.row_gains, sensing)
 
 
 def _fixed(p: Plan, rec: Record, out: Outcome, controller: Controller, nv: int) -> None:
@@ -307,11 +298,23 @@ def _fixed(p: Plan, rec: Record, out: Outcome, controller: Controller, nv: int) 
 
 
 def _adaptive(
-    arm: Arm, p: Plan, rec: Record, out: Outcome, row_ctl: Any, rtol: float, atol: float
+    arm: Arm, p: Plan, rec: Record, out: Outcome, row_ctl: Controller, rtol: float, atol: float
 ) -> None:
-    """``"adaptive"``: scipy's solve_ivp per sample interval, one rollout after the other."""
-    for b in range(len(p.q0)):
-        run_adaptive(arm, p, rec, out, b, row_ctl.controllers[b], rtol, atol)
+    """``"adaptive"``: scipy's solve_ivp per sample interval, one rollout after the other, each
+    with its own one-row controller (a RowLoop's copy, or a rows controller's row)."""
+    rows = len(p.q0)
+    for b in range(rows):
+        if isinstance(row_ctl, RowLoop):
+            one: Controller = row_ctl.copies[b]
+        else:  # this rollout's gains on a controller of one row
+            gains = {name: g[b] for name, g in row_ctl.row_gains.items()}
+            ctl = row_ctl.with_gains(gains) if rows > 1 else row_ctl
+            if ctl is not row_ctl:
+                limit = None if p.limit is None else (p.limit if p.limit.ndim == 1 else p.limit[b])
+                ctl.bind(arm, limit, threads=1)
+            one = OneRow(ctl)
+        one.reset()
+        run_adaptive(arm, p, rec, out, b, one, rtol, atol)
 
 
 def _cut_nonfinite(p: Plan, rec: Record, out: Outcome) -> None:
