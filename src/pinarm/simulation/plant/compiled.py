@@ -186,12 +186,19 @@ class CompiledStepper:
     def step_interval(
         self, q: np.ndarray, v: np.ndarray, tau: np.ndarray, ext: np.ndarray | None, n: int,
         advance: bool, Q: np.ndarray, V: np.ndarray, A: np.ndarray, F: np.ndarray | None,
+        at: int = 0,
     ) -> Interval:  # fmt: skip
         """See :meth:`pinarm.simulation.plant.seam.Stepper.step_interval`."""
         b, nq, nv = self.b, self.nq, self.nv
         if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
             raise ConfigurationError(f"n: expected a sample count >= 1, got {n!r}")
         n = int(n)
+        if isinstance(at, bool) or not isinstance(at, (int, np.integer)) or at < 0:
+            raise ConfigurationError(f"at: expected a sample index >= 0, got {at!r}")
+        at = int(at)
+        if isinstance(Q, np.ndarray) and len(Q) != n:  # a whole record: this interval's samples
+            Q, V, A = Q[at : at + n], V[at : at + n], A[at : at + n]
+            F = None if F is None else F[at : at + n]
         q = _array(q, "q", (b, nq))
         v = _array(v, "v", (b, nv))
         tau = _array(tau, "tau", (b, nv))
