@@ -46,7 +46,8 @@ set(Boost_USE_DEBUG_RUNTIME OFF)
 set(Boost_NO_WARN_NEW_VERSIONS ON)
 find_package(Boost 1.90 CONFIG REQUIRED COMPONENTS python311)
 
-nanobind_add_module(_stepper NB_STATIC src/cpp/stepper.cpp)
+# NOMINSIZE: nanobind would compile the module with -Os, which makes Pinocchio's ABA ~4x slower.
+nanobind_add_module(_stepper NB_STATIC NOMINSIZE src/cpp/stepper.cpp)
 target_link_libraries(_stepper PRIVATE pinocchio::pinocchio_default Boost::python311)
 target_compile_definitions(_stepper PRIVATE PINARM_PINOCCHIO_VERSION="${pinocchio_VERSION}")
 # At run time the libraries are the pin wheel's, next to pinarm in site-packages.

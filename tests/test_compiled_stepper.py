@@ -333,17 +333,29 @@ def test_the_extension_itself_refuses_bad_arrays(paper_arm: pinarm.Arm) -> None:
     objects instead of reading or writing out of bounds."""
     ext = compiled._stepper
     with pytest.raises(TypeError):
-        ext.Plants([object()], 1)
-    plants = ext.Plants([paper_arm.model], 1)
+        ext.Plants([object()], 1, True, 1e-3, 1e12)
+    with pytest.raises(ValueError):
+        ext.Plants([paper_arm.model], 1, True, float("nan"), 1e12)
+    plants = ext.Plants([paper_arm.model], 1, True, 1e-3, 1e12)
     z = np.zeros
-    good = dict(group=z(2, dtype=np.int64), q=z((2, 2)), v=z((2, 2)), tau=z((2, 2)), ext=None,
-                n=1, advance=True, rk4=True, dt=1e-3, Q=z((1, 2, 2)), V=z((1, 2, 2)),
-                A=z((1, 2, 2)), F=None, viscous=None, coulomb=None, inv_v_s=None, lower=None,
-                upper=None, v_index=None, hit=None, hit_v=None, q_end=z((2, 2)), v_end=z((2, 2)),
-                failed=z(2, dtype=np.int64), bound2=1e12, threads=1)  # fmt: skip
+    with pytest.raises(ValueError):
+        plants.configure(np.array([0, 3]), None, None, None, None, None, None)
+    with pytest.raises(ValueError):
+        plants.configure(z(2, dtype=np.int64), z((2, 2)), None, None, None, None, None)
+    with pytest.raises(ValueError):
+        lo, hi = np.array([-1.0, -1.0]), np.array([1.0, 1.0])
+        plants.configure(z(2, dtype=np.int64), None, None, None, lo, hi, np.array([0, 9]))
+    with pytest.raises(ValueError):  # stepping before any rows are configured
+        plants.step(z((2, 2)), z((2, 2)), z((2, 2)), None, 1, True, z((1, 2, 2)), z((1, 2, 2)),
+                    z((1, 2, 2)), None, None, None, z((2, 2)), z((2, 2)), z(2, dtype=np.int64), 1)  # fmt: skip
+    plants.configure(z(2, dtype=np.int64), None, None, None, None, None, None)
+    good = dict(q=z((2, 2)), v=z((2, 2)), tau=z((2, 2)), ext=None, n=1, advance=True,
+                Q=z((1, 2, 2)), V=z((1, 2, 2)), A=z((1, 2, 2)), F=None, hit=None, hit_v=None,
+                q_end=z((2, 2)), v_end=z((2, 2)), failed=z(2, dtype=np.int64), threads=1)  # fmt: skip
     plants.step(**good)
-    for key, bad in [("group", np.array([0, 3])), ("q", z((3, 2))), ("Q", z((2, 2, 2))),
-                     ("n", 0), ("ext", z((1, 2, 5))), ("F", z((1, 2, 2)))]:  # fmt: skip
+    for key, bad in [("q", z((3, 2))), ("Q", z((2, 2, 2))), ("n", 0), ("ext", z((1, 2, 5))),
+                     ("F", z((1, 2, 2))), ("hit", z((1, 2, 2), dtype=np.int8)),
+                     ("failed", z(3, dtype=np.int64))]:  # fmt: skip
         with pytest.raises((ValueError, TypeError)):
             plants.step(**{**good, key: bad})
 

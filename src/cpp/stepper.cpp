@@ -88,8 +88,10 @@ void need(bool ok, const std::string& what) {
 
 class Plants {
  public:
-  Plants(std::vector<nb::object> models, int threads)
-      : objects_(std::move(models)), threads_(std::max(1, threads)) {
+  Plants(std::vector<nb::object> models, int threads, bool rk4, double dt, double bound2)
+      : objects_(std::move(models)), threads_(std::max(1, threads)), rk4_(rk4), dt_(dt),
+        bound2_(bound2) {
+    need(std::isfinite(dt) && dt > 0.0, "dt must be finite and > 0");
     need(!objects_.empty(), "no models");
     for (auto& o : objects_) {
       const Model* m = extract_model(o);
@@ -118,20 +120,60 @@ class Plants {
     return out;
   }
 
-  // One control interval of n samples for b rows (see pinarm.simulation.plant.seam).
-  std::pair<int64_t, int64_t> step(
-      Arr<const int64_t> group, Arr<const double> q, Arr<const double> v, Arr<const double> tau,
-      std::optional<Arr<const double>> ext, int n, bool advance, bool rk4, double dt,
-      Arr<double> Q, Arr<double> V, Arr<double> A, std::optional<Arr<double>> F,
-      std::optional<Arr<const double>> fb, std::optional<Arr<const double>> fc,
-      std::optional<Arr<const double>> finv, std::optional<Arr<const double>> lo,
-      std::optional<Arr<const double>> hi, std::optional<Arr<const int64_t>> v_index,
-      std::optional<Arr<int8_t>> hit, std::optional<Arr<double>> hit_v, Arr<double> q_end,
-      Arr<double> v_end, Arr<int64_t> failed, double bound2, int threads) {
-    need(group.ndim() == 1, "group must be (b,)");
+  // The active rows (copied): each row's plant, friction (−b, −F_c, 1/v_s per joint) and the
+  // joint stops; fixed until the next call (after rows are dropped).
+  void configure(Arr<const int64_t> group, std::optional<Arr<const double>> fb,
+                 std::optional<Arr<const double>> fc, std::optional<Arr<const double>> finv,
+                 std::optional<Arr<const double>> lo, std::optional<Arr<const double>> hi,
+                 std::optional<Arr<const int64_t>> v_index) {
+    need(group.ndim() == 1 && group.shape(0) > 0, "group must be (b,), b >= 1");
     const std::size_t B = group.shape(0);
+    for (std::size_t r = 0; r < B; ++r)
+      need(group.data()[r] >= 0 && std::size_t(group.data()[r]) < plants_.size(),
+           "group index out of range");
+    const bool fric = fb.has_value();
+    need(fc.has_value() == fric && finv.has_value() == fric,
+         "friction needs viscous, coulomb and 1/v_s together");
+    if (fric) {
+      check2(*fb, B, nv_, "viscous");
+      check2(*fc, B, nv_, "coulomb");
+      check2(*finv, B, nv_, "1/v_s");
+    }
+    const bool stops = lo.has_value();
+    need(hi.has_value() == stops && v_index.has_value() == stops,
+         "stops need lower, upper and v_index together");
+    if (stops) {
+      need(lo->ndim() == 1 && int(lo->shape(0)) == nq_, "lower must be (nq,)");
+      need(hi->ndim() == 1 && int(hi->shape(0)) == nq_, "upper must be (nq,)");
+      need(v_index->ndim() == 1 && int(v_index->shape(0)) == nq_, "v_index must be (nq,)");
+      for (int i = 0; i < nq_; ++i) {
+        const int64_t iv = v_index->data()[i];
+        const bool limited = std::isfinite(lo->data()[i]) || std::isfinite(hi->data()[i]);
+        need(iv >= -1 && iv < nv_ && (iv >= 0 || !limited), "v_index out of range");
+      }
+    }
+    group_.assign(group.data(), group.data() + B);
+    auto copy = [](auto& dst, const auto& src, std::size_t size) {
+      if (src) dst.assign(src->data(), src->data() + size); else dst.clear();
+    };
+    copy(nb_, fb, B * nv_);
+    copy(nfc_, fc, B * nv_);
+    copy(inv_, finv, B * nv_);
+    copy(lo_, lo, std::size_t(nq_));
+    copy(hi_, hi, std::size_t(nq_));
+    copy(v_index_, v_index, std::size_t(nq_));
+  }
+
+  // One control interval of n samples for the configured rows (see pinarm.simulation.plant.seam).
+  std::pair<int64_t, int64_t> step(
+      Arr<const double> q, Arr<const double> v, Arr<const double> tau,
+      std::optional<Arr<const double>> ext, int n, bool advance, Arr<double> Q, Arr<double> V,
+      Arr<double> A, std::optional<Arr<double>> F, std::optional<Arr<int8_t>> hit,
+      std::optional<Arr<double>> hit_v, Arr<double> q_end, Arr<double> v_end,
+      Arr<int64_t> failed, int threads) {
+    const std::size_t B = group_.size();
+    need(B > 0, "configure() the rows first");
     need(n >= 1, "n must be >= 1");
-    need(std::isfinite(dt) && dt > 0.0, "dt must be finite and > 0");
     check2(q, B, nq_, "q");
     check2(v, B, nv_, "v");
     check2(tau, B, nv_, "tau");
@@ -142,60 +184,42 @@ class Plants {
     check3(A, n, B, nv_, "A");
     need(failed.ndim() == 1 && failed.shape(0) == B, "failed must be (b,)");
     if (ext) check3(*ext, n, B, nv_, "ext");
-    const bool fric = fb.has_value();
-    need(fc.has_value() == fric && finv.has_value() == fric && F.has_value() == fric,
-         "friction needs viscous, coulomb, 1/v_s and F together");
-    if (fric) {
-      check2(*fb, B, nv_, "viscous");
-      check2(*fc, B, nv_, "coulomb");
-      check2(*finv, B, nv_, "1/v_s");
-      check3(*F, n, B, nv_, "F");
-    }
-    const bool stops = lo.has_value();
-    need(hi.has_value() == stops && v_index.has_value() == stops && hit.has_value() == stops &&
-             hit_v.has_value() == stops,
-         "stops need lower, upper, v_index, hit and hit_v together");
+    const bool fric = !nb_.empty();
+    need(F.has_value() == fric, "F (n, b, nv) is required exactly when the rows have friction");
+    if (fric) check3(*F, n, B, nv_, "F");
+    const bool stops = !lo_.empty();
+    need(hit.has_value() == stops && hit_v.has_value() == stops,
+         "hit and hit_v are required exactly when the rows have stops");
     if (stops) {
-      need(lo->ndim() == 1 && int(lo->shape(0)) == nq_, "lower must be (nq,)");
-      need(hi->ndim() == 1 && int(hi->shape(0)) == nq_, "upper must be (nq,)");
-      need(v_index->ndim() == 1 && int(v_index->shape(0)) == nq_, "v_index must be (nq,)");
-      for (int i = 0; i < nq_; ++i) {
-        const int64_t iv = v_index->data()[i];
-        const bool limited = std::isfinite(lo->data()[i]) || std::isfinite(hi->data()[i]);
-        need(iv >= -1 && iv < nv_ && (iv >= 0 || !limited), "v_index out of range");
-      }
       check3(*hit, n, B, nq_, "hit");
       check3(*hit_v, n, B, nq_, "hit_v");
     }
-    const int64_t* g = group.data();
-    for (std::size_t r = 0; r < B; ++r)
-      need(g[r] >= 0 && std::size_t(g[r]) < plants_.size(), "group index out of range");
     Job job;
-    job.group = g;
+    job.group = group_.data();
     job.q = q.data();
     job.v = v.data();
     job.tau = tau.data();
     job.ext = ext ? ext->data() : nullptr;
     job.n = n;
     job.steps = advance ? n : n - 1;
-    job.rk4 = rk4;
-    job.dt = dt;
+    job.rk4 = rk4_;
+    job.dt = dt_;
     job.Q = Q.data();
     job.V = V.data();
     job.A = A.data();
     job.F = fric ? F->data() : nullptr;
-    job.nb = fric ? fb->data() : nullptr;
-    job.nfc = fric ? fc->data() : nullptr;
-    job.inv = fric ? finv->data() : nullptr;
-    job.lo = stops ? lo->data() : nullptr;
-    job.hi = stops ? hi->data() : nullptr;
-    job.v_index = stops ? v_index->data() : nullptr;
+    job.nb = fric ? nb_.data() : nullptr;
+    job.nfc = fric ? nfc_.data() : nullptr;
+    job.inv = fric ? inv_.data() : nullptr;
+    job.lo = stops ? lo_.data() : nullptr;
+    job.hi = stops ? hi_.data() : nullptr;
+    job.v_index = stops ? v_index_.data() : nullptr;
     job.hit = stops ? hit->data() : nullptr;
     job.hit_v = stops ? hit_v->data() : nullptr;
     job.q_end = q_end.data();
     job.v_end = v_end.data();
     job.failed = failed.data();
-    job.bound2 = bound2;
+    job.bound2 = bound2_;
     job.B = B;
     run(job, threads);
     int64_t n_failed = 0, n_hits = 0;
@@ -413,6 +437,10 @@ class Plants {
   std::vector<nb::object> objects_;
   std::vector<Plant> plants_;
   int threads_;
+  bool rk4_;
+  double dt_, bound2_;
+  std::vector<int64_t> group_, v_index_;
+  std::vector<double> nb_, nfc_, inv_, lo_, hi_;
   int nq_ = 0, nv_ = 0;
   bool euclid_ = true;
   std::vector<std::vector<std::unique_ptr<Data>>> datas_;
@@ -423,19 +451,20 @@ NB_MODULE(_stepper, m) {
   m.doc() = "pinarm's compiled plant stepper (see pinarm.simulation.plant.compiled)";
   m.attr("PINOCCHIO_VERSION") = PINARM_PINOCCHIO_VERSION;
   nb::class_<Plants>(m, "Plants")
-      .def(nb::init<std::vector<nb::object>, int>(), nb::arg("models"), nb::arg("threads"))
+      .def(nb::init<std::vector<nb::object>, int, bool, double, double>(), nb::arg("models"),
+           nb::arg("threads"), nb::arg("rk4"), nb::arg("dt"), nb::arg("bound2"))
       .def_prop_ro("nq", &Plants::nq)
       .def_prop_ro("nv", &Plants::nv)
       .def_prop_ro("threads", &Plants::threads)
       .def_prop_ro("mimic", &Plants::mimic)
       .def("__len__", &Plants::size)
-      .def("step", &Plants::step, nb::arg("group"), nb::arg("q"), nb::arg("v"), nb::arg("tau"),
-           nb::arg("ext").none(), nb::arg("n"), nb::arg("advance"), nb::arg("rk4"), nb::arg("dt"),
-           nb::arg("Q"), nb::arg("V"), nb::arg("A"), nb::arg("F").none(),
-           nb::arg("viscous").none(), nb::arg("coulomb").none(), nb::arg("inv_v_s").none(),
-           nb::arg("lower").none(), nb::arg("upper").none(), nb::arg("v_index").none(),
-           nb::arg("hit").none(), nb::arg("hit_v").none(), nb::arg("q_end"), nb::arg("v_end"),
-           nb::arg("failed"), nb::arg("bound2"), nb::arg("threads"))
+      .def("configure", &Plants::configure, nb::arg("group"), nb::arg("viscous").none(),
+           nb::arg("coulomb").none(), nb::arg("inv_v_s").none(), nb::arg("lower").none(),
+           nb::arg("upper").none(), nb::arg("v_index").none())
+      .def("step", &Plants::step, nb::arg("q"), nb::arg("v"), nb::arg("tau"),
+           nb::arg("ext").none(), nb::arg("n"), nb::arg("advance"), nb::arg("Q"), nb::arg("V"),
+           nb::arg("A"), nb::arg("F").none(), nb::arg("hit").none(), nb::arg("hit_v").none(),
+           nb::arg("q_end"), nb::arg("v_end"), nb::arg("failed"), nb::arg("threads"))
       .def("accel", &Plants::accel, nb::arg("plant"), nb::arg("q"), nb::arg("v"),
            nb::arg("tau"), nb::arg("out"), nb::arg("world"));
 }

@@ -7,6 +7,8 @@ implementation (the tests' oracle) and :mod:`~pinarm.simulation.plant.compiled` 
 (the extension ``pinarm._stepper``), the default wherever it is built.
 """
 
+import os
+
 from pinarm.errors import ConfigurationError
 from pinarm.simulation.plant import compiled
 from pinarm.simulation.plant.compiled import CompiledStepper
@@ -34,9 +36,10 @@ STEPPERS: dict[str, type] = {"numpy": NumpyStepper, "compiled": CompiledStepper}
 """The plant steppers by name."""
 
 
-BACKEND: str | None = None
-"""The stepper :func:`make_stepper` picks when asked for none; ``None``: :func:`default_backend`.
-The tests and benchmarks set it to ``"numpy"`` to run the reference stepper."""
+BACKEND: str | None = os.environ.get("PINARM_BACKEND") or None
+"""The stepper :func:`make_stepper` picks when asked for none (``None``: :func:`default_backend`);
+from the environment variable ``PINARM_BACKEND`` at import. The tests and benchmarks set it to
+``"numpy"`` to run the reference stepper."""
 
 
 def default_backend() -> str:

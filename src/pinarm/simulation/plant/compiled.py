@@ -81,8 +81,20 @@ def _array(x: Any, name: str, shape: tuple[int, ...], dtype: type = np.float64) 
     return x
 
 
+_F64 = np.dtype(np.float64)
+
+
+def _fast(x: Any, name: str, shape: tuple[int, ...]) -> np.ndarray:
+    """:func:`_array` with the common case (already right) first."""
+    if type(x) is np.ndarray and x.shape == shape and x.dtype == _F64 and x.flags.c_contiguous:
+        return x
+    return _array(x, name, shape)
+
+
 def _out(x: Any, name: str, shape: tuple[int, ...]) -> np.ndarray:
     """An output array of ``shape``: ``x`` itself when the extension can write it in place."""
+    if type(x) is np.ndarray and x.shape == shape and x.dtype == _F64 and x.flags.carray:
+        return x
     if not isinstance(x, np.ndarray):
         raise ConfigurationError(f"{name}: expected a numpy array, got {type(x).__name__}")
     if x.shape != shape:
@@ -165,7 +177,7 @@ class CompiledStepper:
         self.rk4 = plant.integrator == "rk4"
         self.dt = dt
         self.threads = int(threads)
-        self.ext = _stepper.Plants(list(models), self.threads)
+        self.ext = _stepper.Plants(list(models), self.threads, self.rk4, dt, _BOUND2)
         self.set_rows(np.arange(rows, dtype=np.intp))
 
     def set_rows(self, rows: np.ndarray) -> None:
@@ -179,9 +191,13 @@ class CompiledStepper:
             )
         self.rows = rows
         self.b = len(rows)
-        self.active_group = np.ascontiguousarray(self.group[rows])
         fr = self._fr_all
         self.fr = None if fr is None else tuple(np.ascontiguousarray(x[rows]) for x in fr)
+        st = self._stops
+        self.ext.configure(
+            np.ascontiguousarray(self.group[rows]), *(self.fr or (None, None, None)),
+            *(st or (None, None, None)),
+        )  # fmt: skip
 
     def step_interval(
         self, q: np.ndarray, v: np.ndarray, tau: np.ndarray, ext: np.ndarray | None, n: int,
@@ -199,30 +215,23 @@ class CompiledStepper:
         if isinstance(Q, np.ndarray) and len(Q) != n:  # a whole record: this interval's samples
             Q, V, A = Q[at : at + n], V[at : at + n], A[at : at + n]
             F = None if F is None else F[at : at + n]
-        q = _array(q, "q", (b, nq))
-        v = _array(v, "v", (b, nv))
-        tau = _array(tau, "tau", (b, nv))
+        q, v, tau = _fast(q, "q", (b, nq)), _fast(v, "v", (b, nv)), _fast(tau, "tau", (b, nv))
         if ext is not None:
             ext = _array(ext, "ext", (n, b, nv))
         Qc, Vc, Ac = _out(Q, "Q", (n, b, nq)), _out(V, "V", (n, b, nv)), _out(A, "A", (n, b, nv))
-        fr = self.fr
-        if fr is not None and F is None:
+        if self.fr is not None and F is None:
             raise ConfigurationError("F: the plant has friction, so F (n, b, nv) is required")
-        Fc = None if fr is None else _out(F, "F", (n, b, nv))
-        st = self._stops
+        Fc = None if self.fr is None else _out(F, "F", (n, b, nv))
         hit = hit_v = None
-        if st is not None:
+        if self._stops is not None:
             hit = np.empty((n, b, nq), dtype=np.int8)
             hit_v = np.empty((n, b, nq))
         q_end, v_end = np.empty((b, nq)), np.empty((b, nv))
         failed = np.empty(b, dtype=np.int64)
         nt = max(1, min(self.threads, b // ROWS_PER_THREAD))
         n_failed, n_hits = self.ext.step(
-            self.active_group, q, v, tau, ext, n, bool(advance), self.rk4, self.dt, Qc, Vc, Ac,
-            Fc, *(fr if fr is not None else (None, None, None)),
-            *(st if st is not None else (None, None, None)), hit, hit_v, q_end, v_end, failed,
-            _BOUND2, nt,
-        )  # fmt: skip
+            q, v, tau, ext, n, bool(advance), Qc, Vc, Ac, Fc, hit, hit_v, q_end, v_end, failed, nt
+        )
         for mine, theirs in ((Qc, Q), (Vc, V), (Ac, A), (Fc, F)):
             if mine is not theirs:
                 theirs[...] = mine  # type: ignore[index]
