@@ -186,6 +186,8 @@ def batched(name: str, quick: bool) -> dict[str, float]:
     rng = np.random.default_rng(1)
     plants = [arm.with_payload(float(x)) for x in rng.uniform(0.1, 2.0, rows)]
     out = {
+        "stepper_shared": stepper_rate(arm, rows, steps),
+        "stepper_distinct": stepper_rate(arm, rows, steps, plants),
         "shared": batch_rate(arm, rows, steps, num_threads=1),
         "distinct": batch_rate(arm, rows, steps, plants=plants, num_threads=1),
         "shared_1t_wall": batch_rate(arm, rows, steps, clock=WALL, num_threads=1),
@@ -197,6 +199,27 @@ def batched(name: str, quick: bool) -> dict[str, float]:
     plant_mod.BACKEND = None
     out["bare"] = best(lambda: bare_loop(arm, rows, steps, 1), rows * steps, repeat=2)
     return out
+
+
+def stepper_rate(arm: pinarm.Arm, rows: int, steps: int, plants: list[Any] | None = None) -> float:
+    """The compiled stepper alone (no controller, no loop): ``steps`` intervals of one RK4 step,
+    a constant torque, ``rows`` rows [rollout-steps/s]."""
+    from pinarm.simulation.plant import PlantRows, compiled
+
+    models = (arm.model,) if plants is None else tuple(p.model for p in plants)
+    group = np.zeros(rows, dtype=np.intp) if plants is None else np.arange(rows, dtype=np.intp)
+    s = compiled.CompiledStepper(PlantRows(models, group, "rk4", 1e-3))
+    q0, v0 = np.tile(arm.neutral(), (rows, 1)), np.zeros((rows, arm.nv))
+    tau = np.full((rows, arm.nv), 0.1)
+    Q, V, A = np.empty((1, rows, arm.nq)), np.empty((1, rows, arm.nv)), np.empty((1, rows, arm.nv))
+
+    def run() -> None:
+        q, v = q0, v0
+        for _ in range(steps):
+            out = s.step_interval(q, v, tau, None, 1, True, Q, V, A, None)
+            q, v = out.q, out.v
+
+    return best(run, rows * steps, repeat=2)
 
 
 def continuous_paper_arm() -> pinarm.Arm:
@@ -218,6 +241,10 @@ def special_joints(quick: bool) -> dict[str, float]:
         "continuous": batch_rate(continuous_paper_arm(), rows, steps),
         "paper": batch_rate(load("paper"), rows, steps),
     }
+    for name, arm in (("panda_full", pinarm.load_arm("panda", gravity=9.8)),
+                      ("panda_arm", load("panda")), ("continuous", continuous_paper_arm()),
+                      ("paper", load("paper"))):  # fmt: skip
+        out[f"stepper_{name}"] = stepper_rate(arm, rows, 4 * steps)
     plant_mod.BACKEND = "numpy"
     out["numpy_panda_full"] = batch_rate(pinarm.load_arm("panda", gravity=9.8), rows, steps)
     out["numpy_continuous"] = batch_rate(continuous_paper_arm(), rows, steps)
@@ -279,6 +306,8 @@ def main() -> None:
               f"2 threads (wall) {r['shared_2t_wall']:9.0f}  bare rnea+aba loop {r['bare']:9.0f}  "
               f"numpy shared {r['numpy_shared']:9.0f}  numpy distinct {r['numpy_distinct']:9.0f}")  # fmt: skip
         print(f"         distinct / shared   {verdict(r['distinct'] / r['shared'], 0.8)}")
+        print(f"           the stepper alone: {r['stepper_distinct']:9.0f} / "
+              f"{r['stepper_shared']:9.0f} = {r['stepper_distinct'] / r['stepper_shared']:5.2f} x")  # fmt: skip
         print(f"         shared / bare loop  {verdict(r['shared'] / r['bare'], 1.0)}")
         print(
             f"         2 / 1 threads       {verdict(r['shared_2t_wall'] / r['shared_1t_wall'], 1.7)}"
@@ -290,6 +319,9 @@ def main() -> None:
           f"{r['panda_arm']:9.0f}  -> {verdict(r['panda_full'] / r['panda_arm'], 0.8)}")  # fmt: skip
     print(f"  paper arm, continuous elbow {r['continuous']:9.0f}  paper arm {r['paper']:9.0f}  "
           f"-> {verdict(r['continuous'] / r['paper'], 0.8)}")  # fmt: skip
+    for a, b_ in (("panda_full", "panda_arm"), ("continuous", "paper")):
+        x, y = r[f"stepper_{a}"], r[f"stepper_{b_}"]
+        print(f"  the stepper alone: {a} {x:9.0f} / {b_} {y:9.0f} = {x / y:5.2f} x")
     print(f"  compiled / numpy: full Panda {r['panda_full'] / r['numpy_panda_full']:6.2f} x, "
           f"continuous {r['continuous'] / r['numpy_continuous']:6.2f} x")  # fmt: skip
     if args.cli:

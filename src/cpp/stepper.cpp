@@ -23,7 +23,7 @@
 #include <pinocchio/multibody/data.hpp>
 #include <pinocchio/multibody/model.hpp>
 
-#include <Eigen/LU>
+#include <Eigen/Cholesky>
 
 #include <algorithm>
 #include <cmath>
@@ -71,12 +71,12 @@ struct Plant {
 struct Stage {
   Vec q2, q3, q4, x, v2, v3, v4, k1, k2, k3, k4, tp, t;
   Eigen::MatrixXd M;
-  Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+  Eigen::LLT<Eigen::MatrixXd> llt;
   void resize(int nq, int nv) {
     for (Vec* w : {&q2, &q3, &q4}) w->resize(nq);
     for (Vec* w : {&x, &v2, &v3, &v4, &k1, &k2, &k3, &k4, &tp, &t}) w->resize(nv);
     M.resize(nv, nv);
-    lu = Eigen::PartialPivLU<Eigen::MatrixXd>(nv);
+    llt = Eigen::LLT<Eigen::MatrixXd>(nv);
   }
 };
 
@@ -102,6 +102,11 @@ class Plants {
     for (auto& p : plants_)
       need(p.model->nq == nq_ && p.model->nv == nv_, "models of different sizes");
     euclid_ = nq_ == nv_;
+    // A pinocchio::Data holds no model parameter, only sizes and the tree: plants with the
+    // first one's tree (every payload or mass variant of an arm) share its Data on a thread,
+    // which keeps a batch of distinct plants in cache.
+    for (std::size_t i = 0; i < plants_.size(); ++i)
+      slot_.push_back(same_tree(*plants_[0].model, *plants_[i].model) ? 0 : i);
     datas_.resize(threads_);
     for (auto& d : datas_) d.resize(plants_.size());
     stages_.resize(threads_);
@@ -275,9 +280,20 @@ class Plants {
   }
 
   Data& data(int thread, std::size_t plant) {
-    auto& slot = datas_[thread][plant];
-    if (!slot) slot = std::make_unique<Data>(*plants_[plant].model);
+    const std::size_t k = slot_[plant];
+    auto& slot = datas_[thread][k];
+    if (!slot) slot = std::make_unique<Data>(*plants_[k].model);
     return *slot;
+  }
+
+  static bool same_tree(const Model& a, const Model& b) {
+    if (a.njoints != b.njoints || a.nq != b.nq || a.nv != b.nv || a.parents != b.parents)
+      return false;
+    for (int j = 1; j < a.njoints; ++j)
+      if (a.joints[j].shortname() != b.joints[j].shortname() ||
+          a.joints[j].idx_q() != b.joints[j].idx_q() || a.joints[j].idx_v() != b.joints[j].idx_v())
+        return false;
+    return true;
   }
 
   static const Vec& fd(const Plant& p, Data& d, Stage& s, const Eigen::Ref<const Vec>& q,
@@ -288,11 +304,9 @@ class Plants {
     }
     // Pinocchio 4.1's ABA does not support mimic joints: M(q)⁻¹ (τ − h(q, v)) from CRBA and RNEA.
     pinocchio::crba(*p.model, d, q);
-    s.M = d.M;
-    s.M.triangularView<Eigen::StrictlyLower>() = s.M.transpose().triangularView<Eigen::StrictlyLower>();
     s.t = tau - pinocchio::nonLinearEffects(*p.model, d, q, v);
-    s.lu.compute(s.M);
-    d.ddq = s.lu.solve(s.t);
+    s.llt.compute(d.M.selfadjointView<Eigen::Upper>());  // M is symmetric positive definite
+    d.ddq = s.llt.solve(s.t);
     return d.ddq;
   }
 
@@ -443,6 +457,7 @@ class Plants {
   std::vector<double> nb_, nfc_, inv_, lo_, hi_;
   int nq_ = 0, nv_ = 0;
   bool euclid_ = true;
+  std::vector<std::size_t> slot_;
   std::vector<std::vector<std::unique_ptr<Data>>> datas_;
   std::vector<Stage> stages_;
 };
