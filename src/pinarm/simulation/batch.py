@@ -76,8 +76,9 @@ def simulate_batch(
     reference[b], duration, dt, q0[b], v0[b], ...)``, number for number.
 
     :func:`pinarm.simulate` is this function at B = 1: one loop steps every rollout, the
-    controller on all rows at once (the PID, sliding-mode, computed-torque and zero-torque laws
-    vectorised; any other controller one copy per rollout), the plant through the stepper of
+    controller on all rows at once (every built-in kind computes on rows; a controller that
+    computes one row runs one copy per rollout, :class:`~pinarm.controllers.RowLoop`, slower),
+    the plant through the stepper of
     :mod:`pinarm.simulation.plant` (rollouts that share a plant model in one
     ``abaInParallel`` call; arms with mimic joints, whose ``*InParallel`` Pinocchio 4.1 does
     not support, one rollout after the other in the same loop). A rollout that blows up is
@@ -98,9 +99,8 @@ def simulate_batch(
         torque_limit: as in :func:`simulate` (``"urdf"`` reads ``arm``'s effort limits), or
             one limit per rollout: shape (B, nv) (or (B, 1)).
         plants: ``None``, or B arms with ``arm``'s joints (payloads, scaled masses, ...).
-        gains: per-rollout gains overriding the template's, name → (B,) or (B, nv): ``kp``,
-            ``ki``, ``kd`` (PID); ``lam``, ``k``, ``phi`` (SlidingMode); ``kp``, ``kd``
-            (ComputedTorquePD).
+        gains: per-rollout gains overriding the template's, name → (B,) or (B, nv): any gain
+            the controller's class declares in its ``GAINS`` (e.g. ``ki`` of an IntegralSMC).
         keep: which trajectories to return: ``"all"``, ``"final"`` (none: only the final
             states and outcomes, no (B, N, nv) arrays) or a list of rollout indices.
         num_threads: threads of the plant's parallel calls; default
@@ -256,7 +256,10 @@ def run_batch(
     samplers = tuple(sampler(r) for r in refs)
     check_rows_output(row_ctl, samplers, ref_index, q_start, v_start)
     row_ctl.reset()
-    measure = None if sensing is None else Measurement(sensing[0], arm, dt * ratio, sensing[1])
+    updates = n_steps // ratio + 1
+    measure = (
+        None if sensing is None else Measurement(sensing[0], arm, dt * ratio, sensing[1], updates)
+    )
     plant = PlantRows(models, group, "rk4" if integrator == "adaptive" else integrator, dt,
                       fr_rows, stop_rows, threads)  # fmt: skip
     record = np.full(rows, -1, dtype=np.intp)
@@ -286,15 +289,23 @@ def _fixed(p: Plan, rec: Record, out: Outcome, controller: Controller, nv: int) 
     try:
         run_fixed(p, rec, out)
     except (TypeError, ValueError) as err:  # a callable's output went bad after t = 0
-        if (bad := bad_output(err, controller, nv)) is None:
-            raise
-        t_bad, i, reason = bad
-        for b in np.flatnonzero(out.n_valid > i).tolist():
-            if b not in out.failures:
-                out.n_valid[b] = i
-                out.failures[b] = Failure(t_bad, p.v0[b], p.v0[b], reason)
-                if p.record[b] >= 0:
-                    blank(rec, int(p.record[b]), i, p.ref_index is None)
+        _bad_output(err, p, rec, out, controller, nv, np.flatnonzero(out.n_valid > 0))
+
+
+def _bad_output(
+    err: Exception, p: Plan, rec: Record, out: Outcome, controller: Controller, nv: int,
+    rows: np.ndarray,
+) -> None:  # fmt: skip
+    """The rollouts ``rows`` (not failed yet) stop where a callable failed, or ``err`` is a bug."""
+    if (bad := bad_output(err, controller, nv)) is None:
+        raise err
+    t_bad, i, reason = bad
+    for b in rows.tolist():
+        if b not in out.failures:
+            out.n_valid[b] = min(int(out.n_valid[b]), i)
+            out.failures[b] = Failure(t_bad, p.v0[b], p.v0[b], reason)
+            if p.record[b] >= 0:
+                blank(rec, int(p.record[b]), int(out.n_valid[b]), p.ref_index is None)
 
 
 def _adaptive(
@@ -314,7 +325,10 @@ def _adaptive(
                 ctl.bind(arm, limit, threads=1)
             one = OneRow(ctl)
         one.reset()
-        run_adaptive(arm, p, rec, out, b, one, rtol, atol)
+        try:
+            run_adaptive(arm, p, rec, out, b, one, rtol, atol)
+        except (TypeError, ValueError) as err:  # a callable's output went bad after t = 0
+            _bad_output(err, p, rec, out, one, arm.nv, np.array([b]))
 
 
 def _cut_nonfinite(p: Plan, rec: Record, out: Outcome) -> None:
