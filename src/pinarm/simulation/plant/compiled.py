@@ -191,6 +191,7 @@ class CompiledStepper:
             )
         self.rows = rows
         self.b = len(rows)
+        self.nt = max(1, min(self.threads, self.b // ROWS_PER_THREAD))
         fr = self._fr_all
         self.fr = None if fr is None else tuple(np.ascontiguousarray(x[rows]) for x in fr)
         st = self._stops
@@ -206,12 +207,14 @@ class CompiledStepper:
     ) -> Interval:  # fmt: skip
         """See :meth:`pinarm.simulation.plant.seam.Stepper.step_interval`."""
         b, nq, nv = self.b, self.nq, self.nv
-        if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
-            raise ConfigurationError(f"n: expected a sample count >= 1, got {n!r}")
-        n = int(n)
-        if isinstance(at, bool) or not isinstance(at, (int, np.integer)) or at < 0:
-            raise ConfigurationError(f"at: expected a sample index >= 0, got {at!r}")
-        at = int(at)
+        if type(n) is not int or n < 1:  # the loop's plain ints pass at once
+            if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
+                raise ConfigurationError(f"n: expected a sample count >= 1, got {n!r}")
+            n = int(n)
+        if type(at) is not int or at < 0:
+            if isinstance(at, bool) or not isinstance(at, (int, np.integer)) or at < 0:
+                raise ConfigurationError(f"at: expected a sample index >= 0, got {at!r}")
+            at = int(at)
         if isinstance(Q, np.ndarray) and len(Q) != n:  # a whole record: this interval's samples
             Q, V, A = Q[at : at + n], V[at : at + n], A[at : at + n]
             F = None if F is None else F[at : at + n]
@@ -228,13 +231,14 @@ class CompiledStepper:
             hit_v = np.empty((n, b, nq))
         q_end, v_end = np.empty((b, nq)), np.empty((b, nv))
         failed = np.empty(b, dtype=np.int64)
-        nt = max(1, min(self.threads, b // ROWS_PER_THREAD))
         n_failed, n_hits = self.ext.step(
-            q, v, tau, ext, n, bool(advance), Qc, Vc, Ac, Fc, hit, hit_v, q_end, v_end, failed, nt
-        )
-        for mine, theirs in ((Qc, Q), (Vc, V), (Ac, A), (Fc, F)):
-            if mine is not theirs:
-                theirs[...] = mine  # type: ignore[index]
+            q, v, tau, ext, n, advance is True or bool(advance), Qc, Vc, Ac, Fc, hit, hit_v,
+            q_end, v_end, failed, self.nt,
+        )  # fmt: skip
+        if Qc is not Q or Vc is not V or Ac is not A or Fc is not F:
+            for mine, theirs in ((Qc, Q), (Vc, V), (Ac, A), (Fc, F)):
+                if mine is not theirs:
+                    theirs[...] = mine  # type: ignore[index]
         hits, hv = _NO_HITS, _NO_HIT_V
         if n_hits and hit is not None and hit_v is not None:
             j, r, iq = np.nonzero(hit)
