@@ -263,7 +263,7 @@ def cli_times() -> dict[str, float]:
     with tempfile.TemporaryDirectory() as tmp:
         commands = {
             "compare": ["compare", "--no-animations", "--out", f"{tmp}/compare"],
-            "sweep": ["sweep", str(root / "examples/sweeps/robustness_paper_arm.toml"),
+            "sweep": ["sweep", "--config", str(root / "examples/sweeps/robustness_paper_arm.toml"),
                       "--out", f"{tmp}/sweep"],
         }  # fmt: skip
         for backend in ("numpy", "compiled"):
