@@ -95,6 +95,16 @@ def _run_and_stop(tmp_path: Path, sig: int, extra: list[str], limit: float = 120
     return status, printed.decode(errors="replace"), counted, out
 
 
+SUMMARY_LINE = re.compile(r"^(\S[^:]*: \d+ rollouts\b|  [^:]+ \[[^\]]*\]: )")
+"""The lines of the summary ``pinarm sweep`` prints (sweep.summary.format_text): a controller's
+``LABEL: N rollouts: ...`` and its indented ``  metric [unit]: ...`` statistics."""
+
+
+def _pinarms(line: str) -> bool:
+    """Whether a printed line is one of pinarm's own (not Dask's, not a traceback's)."""
+    return line.startswith(("pinarm", "wrote")) or bool(SUMMARY_LINE.match(line))
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize(
     ("sig", "status", "name"), [(signal.SIGTERM, 143, "SIGTERM"), (signal.SIGINT, 130, "SIGINT")]
@@ -114,7 +124,7 @@ def test_a_stopped_sweep_writes_what_finished(
     assert name in (out / "INCOMPLETE.txt").read_text()
     assert "Traceback" not in printed, printed
     lines = [ln for ln in re.split(r"[\r\n]+", printed) if ln.strip()]
-    assert all(ln.startswith(("pinarm", "wrote")) for ln in lines), lines
+    assert all(_pinarms(ln) for ln in lines), lines
 
 
 @pytest.mark.slow
@@ -128,6 +138,4 @@ def test_ctrl_c_on_a_local_cluster_prints_pinarms_lines_only(tmp_path: Path) -> 
     assert code == 130, printed
     assert (out / "results.parquet").is_file() and (out / "INCOMPLETE.txt").is_file()
     lines = [ln for ln in re.split(r"[\r\n]+", printed) if ln.strip()]
-    assert "Traceback" not in printed and all(ln.startswith(("pinarm", "wrote")) for ln in lines), (
-        lines
-    )
+    assert "Traceback" not in printed and all(_pinarms(ln) for ln in lines), lines

@@ -18,7 +18,7 @@ import numpy.typing as npt
 
 from pinarm.arm import Arm
 from pinarm.controllers import gains as rules
-from pinarm.controllers.factory import default_gains, make_controller
+from pinarm.controllers.factory import default_gains, gain_specs, make_controller
 from pinarm.metrics.step import StepInfo, step_info
 from pinarm.references.step import Step
 from pinarm.simulation.batch import simulate_batch
@@ -173,7 +173,7 @@ class SpecSearch:
         on an arm whose batch is vectorised, minutes on one simulated rollout by rollout
         (continuous or mimic joints).
         """
-        names = ("kp", "ki", "kd")
+        names = tuple(spec.name for spec in gain_specs("pid"))
         nv = self.arm.nv
         mean = np.log(np.concatenate([np.asarray(first[n], dtype=float) for n in names]))
         dim = mean.size

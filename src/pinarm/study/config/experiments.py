@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from pinarm.controllers.factory import gain_specs
 from pinarm.errors import ConfigurationError
 from pinarm.metrics.step import SETTLING_BAND
 from pinarm.study.config.fields import Checked, Vec
@@ -247,7 +248,8 @@ class IdentificationSettings(Checked):
     def __post_init__(self) -> None:
         if not isinstance(self.enabled, bool):
             raise ConfigurationError(f"enabled: expected true or false, got {self.enabled!r}")
-        for name in ("excitation_duration", "period", "duration", "omega", "lam", "k", "phi", "dt"):
+        smc = tuple(spec.name for spec in gain_specs("smc"))  # lam, k, phi: the SMC of G
+        for name in ("excitation_duration", "period", "duration", "omega", *smc, "dt"):
             self._number(name, positive=True)
         for name in ("payload", "viscous", "coulomb", "noise", "window_start"):
             self._number(name, minimum=0.0)
