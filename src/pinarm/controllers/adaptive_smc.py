@@ -7,8 +7,8 @@ import numpy as np
 import numpy.typing as npt
 
 from pinarm.arm import Arm
-from pinarm.controllers.base import GainSpec
 from pinarm.controllers.sliding_mode import LAM, PHI, SlidingMode
+from pinarm.controllers.spec import GainSpec
 from pinarm.references.base import RefSample
 
 

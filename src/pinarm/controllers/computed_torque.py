@@ -6,7 +6,8 @@ import numpy as np
 import numpy.typing as npt
 
 from pinarm.arm import Arm
-from pinarm.controllers.base import GainSpec, ModelBasedController
+from pinarm.controllers.model_based import ModelBasedController
+from pinarm.controllers.spec import GainSpec
 from pinarm.references.base import RefSample
 
 

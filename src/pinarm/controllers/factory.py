@@ -13,11 +13,13 @@ import numpy.typing as npt
 
 from pinarm.arm import Arm
 from pinarm.controllers import gains as rules
-from pinarm.controllers.base import Controller, GainSpec, ModelBasedController
 from pinarm.controllers.computed_torque import ComputedTorquePD
 from pinarm.controllers.integral_smc import IntegralSMC
+from pinarm.controllers.interface import Controller
+from pinarm.controllers.model_based import ModelBasedController
 from pinarm.controllers.pid import PID
 from pinarm.controllers.sliding_mode import SlidingMode
+from pinarm.controllers.spec import GainSpec
 from pinarm.controllers.super_twisting import SuperTwistingSMC
 from pinarm.controllers.zero import ZeroTorque
 from pinarm.errors import ConfigurationError

@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from pinarm.controllers.base import Controller
+from pinarm.controllers.interface import Controller
 from pinarm.errors import ConfigurationError
 from pinarm.references.base import RefSample
 

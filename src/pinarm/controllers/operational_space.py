@@ -7,7 +7,8 @@ import numpy.typing as npt
 import pinocchio as pin
 
 from pinarm.arm import Arm
-from pinarm.controllers.base import GainSpec, ModelBasedController
+from pinarm.controllers.model_based import ModelBasedController
+from pinarm.controllers.spec import GainSpec
 from pinarm.errors import ConfigurationError
 from pinarm.references.base import RefSample
 from pinarm.references.cartesian import CartesianPickAndPlace

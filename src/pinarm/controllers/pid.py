@@ -6,7 +6,8 @@ import numpy as np
 import numpy.typing as npt
 
 from pinarm._validate import broadcast, shared_size
-from pinarm.controllers.base import Controller, GainSpec
+from pinarm.controllers.interface import Controller
+from pinarm.controllers.spec import GainSpec
 from pinarm.errors import ConfigurationError
 from pinarm.references.base import RefSample
 

@@ -17,7 +17,7 @@ import numpy.typing as npt
 import pinocchio as pin
 
 from pinarm.arm import Arm
-from pinarm.controllers.base import Controller, _nominal
+from pinarm.controllers.interface import Controller, _nominal
 from pinarm.controllers.spec import row_gains
 from pinarm.errors import ConfigurationError
 from pinarm.references.base import RefSample

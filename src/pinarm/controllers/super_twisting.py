@@ -6,8 +6,9 @@ import numpy as np
 import numpy.typing as npt
 
 from pinarm.arm import Arm
-from pinarm.controllers.base import GainSpec, ModelBasedController
+from pinarm.controllers.model_based import ModelBasedController
 from pinarm.controllers.sliding_mode import LAM
+from pinarm.controllers.spec import GainSpec
 from pinarm.references.base import RefSample
 
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from pinarm.controllers.base import Controller
+from pinarm.controllers.interface import Controller
 from pinarm.references.base import RefSample
 
 
