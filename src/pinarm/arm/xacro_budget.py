@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, TypeAlias
 
 from pinarm.errors import XacroLimitError
 
@@ -95,6 +95,15 @@ class Budget:
         )
 
 
-class NameSpace(dict[str, Any]):
+Value: TypeAlias = Any
+"""A value of a xacro expression: an int, float, str, bool or ``None``; a list, tuple, dict or
+:class:`NameSpace` of values; a ``slice`` or ``range``; a callable
+(:class:`~pinarm.arm.xacro_functions.Function`, :class:`~pinarm.arm.xacro_eval.Method`); or what a
+YAML file holds. The evaluator applies Python's own operators to these and lets Python refuse a
+wrong mix at run time (``"a" - 1``), so no static type narrower than this can be written for them:
+this alias is the one place that says so."""
+
+
+class NameSpace(dict[str, Value]):
     """A dict whose keys are reachable as attributes in an expression (``math.pi``, ``ns.x``,
     a YAML mapping's ``cfg.link.mass``)."""

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import re
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 from lxml import etree
 
@@ -15,6 +15,7 @@ from pinarm.arm.xacro_scope import (
     _PARSER,
     XACRO_NS,
     Macro,
+    MacroTable,
     NamespaceProxy,
     Scope,
     _local,
@@ -24,7 +25,7 @@ from pinarm.arm.xacro_scope import (
 from pinarm.errors import URDFError
 
 if TYPE_CHECKING:
-    from pinarm.arm.xacro_budget import Budget
+    from pinarm.arm.xacro_budget import Budget, Value
 
 
 class Elements:
@@ -35,15 +36,15 @@ class Elements:
         args: dict[str, str]
         files: list[Path]
 
-        def text(self, text: str, scope: Scope) -> Any: ...
+        def text(self, text: str, scope: Scope) -> Value: ...
         def error(self, problem: str) -> URDFError: ...
         def open(self, name: str, what: str) -> tuple[Path, bytes]: ...
         def attributes(self, src: etree._Element, dst: etree._Element, scope: Scope) -> None: ...
         def children(
-            self, src: etree._Element, dst: etree._Element, macros: dict[str, Any], scope: Scope
+            self, src: etree._Element, dst: etree._Element, macros: MacroTable, scope: Scope
         ) -> None: ...
         def node(
-            self, el: etree._Element, dst: etree._Element, macros: dict[str, Any], scope: Scope
+            self, el: etree._Element, dst: etree._Element, macros: MacroTable, scope: Scope
         ) -> None: ...
 
     def attr(self, el: etree._Element, name: str, required: bool = True) -> str | None:
@@ -53,7 +54,7 @@ class Elements:
         return value
 
     def x_property(
-        self, el: etree._Element, dst: etree._Element, macros: Any, scope: Scope
+        self, el: etree._Element, dst: etree._Element, macros: MacroTable, scope: Scope
     ) -> None:
         name = str(self.text(self.attr(el, "name") or "", scope))
         if not name.isidentifier() or name.startswith("__"):
@@ -72,7 +73,7 @@ class Elements:
                 return
             except KeyError:
                 value = default
-        stored: Any = value
+        stored: Value = value
         if value is None:
             name, stored = "**" + name, el
         lazy = boolean(self.text(el.get("lazy_eval", "true"), scope), "lazy_eval", self)
@@ -91,11 +92,13 @@ class Elements:
             stored = self.text(stored, scope)
         target.set(name, stored, lazy)
 
-    def x_macro(self, el: etree._Element, dst: etree._Element, macros: Any, scope: Scope) -> None:
+    def x_macro(
+        self, el: etree._Element, dst: etree._Element, macros: MacroTable, scope: Scope
+    ) -> None:
         name = self.attr(el, "name") or ""
         params_text = el.get("params") or ""
         params: list[str] = []
-        defaults: dict[str, Any] = {}
+        defaults: dict[str, tuple[str | None, str | None]] = {}
         while params_text and not params_text.isspace():
             self.budget.step()
             m = _MACRO_ARG.match(params_text)
@@ -108,19 +111,25 @@ class Elements:
             params.append(param)
         macros[name.removeprefix("xacro:")] = Macro(el, params, defaults)
 
-    def x_arg(self, el: etree._Element, dst: etree._Element, macros: Any, scope: Scope) -> None:
+    def x_arg(
+        self, el: etree._Element, dst: etree._Element, macros: MacroTable, scope: Scope
+    ) -> None:
         name = str(self.text(self.attr(el, "name") or "", scope))
         if name not in self.args:
             self.args[name] = str(self.text(self.attr(el, "default") or "", scope))
 
-    def x_if(self, el: etree._Element, dst: etree._Element, macros: Any, scope: Scope) -> None:
+    def x_if(
+        self, el: etree._Element, dst: etree._Element, macros: MacroTable, scope: Scope
+    ) -> None:
         cond = self.attr(el, "value") or ""
         if boolean(self.text(cond, scope), cond, self) == (_local(el) == "if"):
             self.children(el, dst, macros, scope)
 
     x_unless = x_if
 
-    def x_include(self, el: etree._Element, dst: etree._Element, macros: Any, scope: Scope) -> None:
+    def x_include(
+        self, el: etree._Element, dst: etree._Element, macros: MacroTable, scope: Scope
+    ) -> None:
         name = str(self.text(self.attr(el, "filename") or "", scope))
         ns = el.get("ns")
         if ns:
@@ -150,7 +159,7 @@ class Elements:
             self.budget.leave()
 
     def x_insert_block(
-        self, el: etree._Element, dst: etree._Element, macros: Any, scope: Scope
+        self, el: etree._Element, dst: etree._Element, macros: MacroTable, scope: Scope
     ) -> None:
         name = self.attr(el, "name") or ""
         for key, content_only in (("**" + name, True), ("*" + name, False)):
@@ -165,7 +174,9 @@ class Elements:
             return
         raise self.error(f"undefined block {name!r}")
 
-    def x_element(self, el: etree._Element, dst: etree._Element, macros: Any, scope: Scope) -> None:
+    def x_element(
+        self, el: etree._Element, dst: etree._Element, macros: MacroTable, scope: Scope
+    ) -> None:
         name = str(self.text(el.get(f"{{{XACRO_NS}}}name") or el.get("xacro:name") or "", scope))
         if not re.fullmatch(r"(?:[^\W\d]|:)[\w.:-]*", name) or ":" in name:
             raise self.error(f"xacro:element: invalid element name {name!r}")
@@ -174,7 +185,7 @@ class Elements:
         self.children(el, new, macros, scope)
 
     def x_attribute(
-        self, el: etree._Element, dst: etree._Element, macros: Any, scope: Scope
+        self, el: etree._Element, dst: etree._Element, macros: MacroTable, scope: Scope
     ) -> None:
         name = str(self.text(self.attr(el, "name") or "", scope))
         value = str(self.text(self.attr(el, "value") or "", scope))
@@ -182,7 +193,9 @@ class Elements:
             raise self.error(f"xacro:attribute: invalid attribute name {name!r}")
         dst.set(name, value)
 
-    def x_call(self, el: etree._Element, dst: etree._Element, macros: Any, scope: Scope) -> None:
+    def x_call(
+        self, el: etree._Element, dst: etree._Element, macros: MacroTable, scope: Scope
+    ) -> None:
         name = str(self.text(self.attr(el, "macro") or "", scope))
         self.call(el, name, dst, macros, scope, skip=("macro",))
 
@@ -191,11 +204,12 @@ class Elements:
         el: etree._Element,
         name: str,
         dst: etree._Element,
-        macros: dict[str, Any],
+        macros: MacroTable,
         scope: Scope,
         skip: tuple[str, ...] = (),
     ) -> None:
-        found_macros, found_scope, macro = macros, scope, macros.get(name)
+        found_macros: Macro | MacroTable = macros
+        found_scope, macro = scope, macros.get(name)
         if macro is None and "." in name:
             *spaces, last = name.split(".")
             for ns in spaces:
@@ -230,17 +244,17 @@ class Elements:
                 raise self.error(f"macro {name}: unused block <{left.tag}>")
             for param in list(params):
                 forward, default = macro.defaults.get(param, (None, None))
-                if forward is None and default is None:
-                    continue
-                if forward is not None:
+                if forward is None:
+                    if default is None:
+                        continue
+                    value = self.text(default, scope)
+                else:
                     try:
                         value = scope.lookup(forward, self)
                     except KeyError:
                         if default is None:
                             raise self.error(f"undefined property to forward: {forward}") from None
                         value = self.text(default, scope)
-                else:
-                    value = self.text(default, scope)
                 local.set(param, value, lazy=False)
                 params.remove(param)
             if params:

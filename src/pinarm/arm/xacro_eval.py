@@ -17,9 +17,8 @@ import ast
 import operator
 import re
 from collections.abc import Callable, Mapping
-from typing import Any
 
-from pinarm.arm.xacro_budget import Budget, NameSpace
+from pinarm.arm.xacro_budget import Budget, NameSpace, Value
 from pinarm.arm.xacro_functions import Function
 from pinarm.errors import XacroUnsafeError
 
@@ -27,7 +26,7 @@ from pinarm.errors import XacroUnsafeError
 class Method:
     """A permitted method of a str, list or dict, bound to its object."""
 
-    def __init__(self, obj: Any, name: str) -> None:
+    def __init__(self, obj: Value, name: str) -> None:
         self.obj, self.name = obj, name
 
 
@@ -40,18 +39,18 @@ METHODS: dict[type, frozenset[str]] = {
 }  # fmt: skip
 """The methods an expression may call, per type."""
 
-_BIN: dict[type, Callable[[Any, Any], Any]] = {
+_BIN: dict[type, Callable[[Value, Value], Value]] = {
     ast.Add: operator.add, ast.Sub: operator.sub, ast.Mult: operator.mul,
     ast.Div: operator.truediv, ast.FloorDiv: operator.floordiv, ast.Mod: operator.mod,
     ast.Pow: operator.pow, ast.LShift: operator.lshift, ast.RShift: operator.rshift,
     ast.BitAnd: operator.and_, ast.BitOr: operator.or_, ast.BitXor: operator.xor,
 }  # fmt: skip
-_CMP: dict[type, Callable[[Any, Any], Any]] = {
+_CMP: dict[type, Callable[[Value, Value], Value]] = {
     ast.Eq: operator.eq, ast.NotEq: operator.ne, ast.Lt: operator.lt, ast.LtE: operator.le,
     ast.Gt: operator.gt, ast.GtE: operator.ge, ast.In: lambda a, b: a in b,
     ast.NotIn: lambda a, b: a not in b, ast.Is: operator.is_, ast.IsNot: operator.is_not,
 }  # fmt: skip
-_UNARY: dict[type, Callable[[Any], Any]] = {
+_UNARY: dict[type, Callable[[Value], Value]] = {
     ast.USub: operator.neg, ast.UAdd: operator.pos, ast.Not: operator.not_,
     ast.Invert: operator.invert,
 }  # fmt: skip
@@ -61,7 +60,7 @@ MAX_EXPRESSION = 10_000
 """The longest expression text [characters]."""
 
 
-def _size(value: Any) -> int:
+def _size(value: Value) -> int:
     return len(value) if isinstance(value, (str, list, tuple, dict, range)) else 1
 
 
@@ -73,11 +72,11 @@ class Evaluator:
         functions: names usable in every expression (:func:`global_names` and the caller's).
     """
 
-    def __init__(self, budget: Budget, functions: Mapping[str, Any]) -> None:
+    def __init__(self, budget: Budget, functions: Mapping[str, Value]) -> None:
         self.budget = budget
         self.functions = dict(functions)
 
-    def evaluate(self, text: str, lookup: Callable[[str], Any]) -> Any:
+    def evaluate(self, text: str, lookup: Callable[[str], Value]) -> Value:
         """The value of the expression ``text``; names are looked up with ``lookup`` first."""
         if len(text) > MAX_EXPRESSION:
             raise XacroUnsafeError(
@@ -91,7 +90,7 @@ class Evaluator:
             ) from None
         return self._eval(tree.body, lookup)
 
-    def _name(self, name: str, lookup: Callable[[str], Any]) -> Any:
+    def _name(self, name: str, lookup: Callable[[str], Value]) -> Value:
         if name.startswith("__"):
             raise XacroUnsafeError(self.budget.path, f"the name {name!r} is not allowed")
         try:
@@ -102,7 +101,7 @@ class Evaluator:
             return self.functions[name]
         raise NameError(f"name '{name}' is not defined")
 
-    def _eval(self, node: ast.AST, lookup: Callable[[str], Any]) -> Any:
+    def _eval(self, node: ast.AST, lookup: Callable[[str], Value]) -> Value:
         self.budget.step()
         ev = self._eval
         if isinstance(node, ast.Constant):
@@ -116,7 +115,7 @@ class Evaluator:
         if isinstance(node, ast.UnaryOp) and type(node.op) in _UNARY:
             return _UNARY[type(node.op)](ev(node.operand, lookup))
         if isinstance(node, ast.BoolOp):
-            value: Any = None
+            value: Value = None
             for operand in node.values:
                 value = ev(operand, lookup)
                 if isinstance(node.op, ast.And) and not value:
@@ -176,7 +175,7 @@ class Evaluator:
             "properties and macros); load a file you trust with trust_xacro=True",
         )
 
-    def _attribute(self, obj: Any, name: str) -> Any:
+    def _attribute(self, obj: Value, name: str) -> Value:
         if name.startswith("_"):
             raise XacroUnsafeError(self.budget.path, f"the attribute {name!r} is not allowed")
         if isinstance(obj, NameSpace) and name in obj:
@@ -191,7 +190,7 @@ class Evaluator:
             f"the attribute {name!r} of a {type(obj).__name__} is not allowed in an expression",
         )
 
-    def _call(self, func: Any, args: list[Any], kwargs: dict[str, Any]) -> Any:
+    def _call(self, func: Value, args: list[Value], kwargs: dict[str, Value]) -> Value:
         if isinstance(func, Method):
             if func.name == "replace" and len(args) >= 2:
                 s, old, new = func.obj, str(args[0]), str(args[1])
@@ -210,7 +209,7 @@ class Evaluator:
             return result
         return list(result) if type(result).__name__.endswith("_iterator") else result
 
-    def _binary(self, op: ast.operator, a: Any, b: Any) -> Any:
+    def _binary(self, op: ast.operator, a: Value, b: Value) -> Value:
         budget = self.budget
         if isinstance(op, ast.Pow) and isinstance(a, int) and isinstance(b, int) and b > 0:
             budget.bits(max(abs(a).bit_length(), 1) * b if abs(a) > 1 else 1, "a power")

@@ -24,7 +24,7 @@ def is_xacro(path: Path) -> bool:
     return path.name.lower().endswith(XACRO_SUFFIX)
 
 
-def expand_xacro(path: Path, args: Mapping[str, Any] | None, packages: PackageMap) -> bytes:
+def expand_xacro(path: Path, args: Mapping[str, object] | None, packages: PackageMap) -> bytes:
     """The URDF that xacro makes of ``path`` with the arguments ``args``, as UTF-8 XML.
 
     Raises:

@@ -5,18 +5,19 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Mapping
-from typing import Any
 
-from pinarm.arm.xacro_budget import Budget, NameSpace
+from pinarm.arm.xacro_budget import Budget, NameSpace, Value
 
 
 class Function:
     """A function an expression may call, with a check of its arguments' sizes."""
 
-    def __init__(self, func: Callable[..., Any], check: Callable[..., None] | None = None) -> None:
+    def __init__(
+        self, func: Callable[..., Value], check: Callable[..., None] | None = None
+    ) -> None:
         self.func, self.check = func, check
 
-    def call(self, budget: Budget, args: list[Any], kwargs: dict[str, Any]) -> Any:
+    def call(self, budget: Budget, args: list[Value], kwargs: dict[str, Value]) -> Value:
         for a in args:
             if isinstance(a, (range, list, tuple, str, dict)):
                 budget.items(len(a), "an argument")
@@ -28,25 +29,25 @@ class Function:
         return result
 
 
-def _check_range(budget: Budget, *args: Any, **_: Any) -> None:
+def _check_range(budget: Budget, *args: Value, **_: Value) -> None:
     budget.items(len(range(*args)), "range()")
 
 
-def _check_small(budget: Budget, *args: Any, **_: Any) -> None:
+def _check_small(budget: Budget, *args: Value, **_: Value) -> None:
     if any(isinstance(a, int) and a > 1000 for a in args):
         budget.fail("max_int_bits", f"factorial/comb/perm of {max(args)} is too large")
 
 
-def _check_pow(budget: Budget, a: Any = 0, b: Any = 0, *rest: Any) -> None:
+def _check_pow(budget: Budget, a: Value = 0, b: Value = 0, *rest: Value) -> None:
     if isinstance(a, int) and isinstance(b, int) and b > 0 and abs(a) > 1 and not rest:
         budget.bits(abs(a).bit_length() * b, "pow()")
 
 
-def _check_str(budget: Budget, value: Any = "", *_: Any) -> None:
+def _check_str(budget: Budget, value: Value = "", *_: Value) -> None:
     budget.items(len(repr(value)) if isinstance(value, (list, tuple, dict)) else 1, "str()")
 
 
-def _listing(func: Callable[..., Any]) -> Callable[..., list[Any]]:
+def _listing(func: Callable[..., Value]) -> Callable[..., list[Value]]:
     return lambda *a: list(func(*a))
 
 
@@ -67,9 +68,9 @@ _MATH_CHECKS = {"factorial": _check_small, "comb": _check_small, "perm": _check_
                 "pow": _check_pow}  # fmt: skip
 
 
-def math_names() -> dict[str, Any]:
+def math_names() -> dict[str, Value]:
     """Every public name of :mod:`math`, callables wrapped as :class:`Function`."""
-    out: dict[str, Any] = {}
+    out: dict[str, Value] = {}
     for name, value in vars(math).items():
         if name.startswith("_"):
             continue
@@ -77,11 +78,11 @@ def math_names() -> dict[str, Any]:
     return out
 
 
-def global_names(xacro: Mapping[str, Any]) -> dict[str, Any]:
+def global_names(xacro: Mapping[str, Value]) -> dict[str, Value]:
     """The names every expression sees: xacro's built-ins, ``math``'s names (also as ``math.x``),
     ``python.x`` and ``xacro.x`` (``xacro``: the functions of that namespace)."""
     m = math_names()
-    names: dict[str, Any] = {**m, **BUILTINS, "True": True, "False": False}
+    names: dict[str, Value] = {**m, **BUILTINS, "True": True, "False": False}
     names["math"] = NameSpace(m)
     names["python"] = NameSpace({**BUILTINS, "True": True, "False": False})
     names["xacro"] = NameSpace(xacro)

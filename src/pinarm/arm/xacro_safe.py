@@ -28,13 +28,14 @@ from lxml import etree
 
 from pinarm.arm.guard import limits, read_regular
 from pinarm.arm.packages import PackageMap, ancestors, inside, package_name
-from pinarm.arm.xacro_budget import Budget, NameSpace
+from pinarm.arm.xacro_budget import Budget, NameSpace, Value
 from pinarm.arm.xacro_elements import Elements
 from pinarm.arm.xacro_eval import Evaluator
 from pinarm.arm.xacro_functions import Function, global_names
 from pinarm.arm.xacro_scope import (
     _PARSER,
     XACRO_NS,
+    MacroTable,
     Scope,
     _local,
     append_text,
@@ -75,14 +76,14 @@ class Expander(Elements):
     def error(self, problem: str) -> URDFError:
         return URDFError(self.files[-1], f"xacro: {problem}")
 
-    def _fatal(self, *args: Any) -> None:
+    def _fatal(self, *args: object) -> None:
         raise self.error("xacro.fatal: " + " ".join(map(str, args)))
 
     # -- text ------------------------------------------------------------------------------------
 
-    def text(self, text: str, scope: Scope) -> Any:
+    def text(self, text: str, scope: Scope) -> Value:
         """``text`` with its ``${...}`` and ``$(...)`` evaluated; a lone expression keeps its type."""
-        results: list[Any] = []
+        results: list[Value] = []
         rest = text
         while rest:
             self.budget.step()
@@ -172,7 +173,7 @@ class Expander(Elements):
             self.budget.fail("max_files", f"reads more than {self.budget.limits.max_files} files")
         return candidate, read_regular(candidate, limits.max_file_bytes, what)
 
-    def load_yaml(self, name: str) -> Any:
+    def load_yaml(self, name: str) -> Value:
         try:
             import yaml
         except ImportError:
@@ -188,7 +189,7 @@ class Expander(Elements):
         self.yaml_nodes = 0
         return self._dotted(value, 0)
 
-    def _dotted(self, value: Any, depth: int) -> Any:
+    def _dotted(self, value: Value, depth: int) -> Value:
         self.yaml_nodes += 1  # an alias counts each time it is used: a "billion laughs" stops
         if self.yaml_nodes > self.budget.limits.max_yaml_values:
             self.budget.fail(
@@ -230,7 +231,7 @@ class Expander(Elements):
             dst.set(key, text)
 
     def children(
-        self, src: etree._Element, dst: etree._Element, macros: dict[str, Any], scope: Scope
+        self, src: etree._Element, dst: etree._Element, macros: MacroTable, scope: Scope
     ) -> None:
         """Expand the content of ``src`` (its text and children) into ``dst``."""
         if src.text:
@@ -241,7 +242,7 @@ class Expander(Elements):
                 append_text(dst, str(self.text(child.tail, scope)), self.budget)
 
     def node(
-        self, el: etree._Element, dst: etree._Element, macros: dict[str, Any], scope: Scope
+        self, el: etree._Element, dst: etree._Element, macros: MacroTable, scope: Scope
     ) -> None:
         self.budget.grow(16)
         if not isinstance(el.tag, str):  # a comment: kept as it is
@@ -284,7 +285,7 @@ def _yaml_loader(x: Expander) -> Any:
     return Loader
 
 
-def _no_names(name: str) -> Any:
+def _no_names(name: str) -> Value:
     raise KeyError(name)
 
 

@@ -4,11 +4,11 @@
 from __future__ import annotations
 
 import re
-from typing import Any, Protocol
+from typing import Protocol, TypeAlias
 
 from lxml import etree
 
-from pinarm.arm.xacro_budget import Budget, NameSpace
+from pinarm.arm.xacro_budget import Budget, NameSpace, Value
 from pinarm.errors import URDFError
 
 
@@ -17,7 +17,7 @@ class Resolver(Protocol):
 
     budget: Budget
 
-    def text(self, text: str, scope: Scope) -> Any: ...
+    def text(self, text: str, scope: Scope) -> Value: ...
 
     def error(self, problem: str) -> URDFError: ...
 
@@ -41,11 +41,11 @@ class Scope:
     def __init__(self, parent: Scope | None = None, namespace: bool = False) -> None:
         self.parent = parent
         self.namespace = namespace
-        self.values: dict[str, Any] = {}
+        self.values: dict[str, Value] = {}
         self.raw: set[str] = set()
         self.resolving: list[str] = []
 
-    def lookup(self, name: str, x: Resolver) -> Any:
+    def lookup(self, name: str, x: Resolver) -> Value:
         scope: Scope | None = self
         while scope is not None:
             if name in scope.values:
@@ -53,7 +53,7 @@ class Scope:
             scope = scope.parent
         raise KeyError(name)
 
-    def resolve(self, name: str, x: Resolver) -> Any:
+    def resolve(self, name: str, x: Resolver) -> Value:
         if name in self.raw:
             if name in self.resolving:
                 raise x.error(
@@ -69,7 +69,7 @@ class Scope:
             self.raw.discard(name)
         return self.values[name]
 
-    def set(self, name: str, value: Any, lazy: bool) -> None:
+    def set(self, name: str, value: Value, lazy: bool) -> None:
         value = literal(value)
         self.values[name] = value
         if lazy and isinstance(value, str):
@@ -84,7 +84,7 @@ class Scope:
         return scope
 
 
-def literal(value: Any) -> Any:
+def literal(value: Value) -> Value:
     """xacro's reading of a property's text: '…' a string, else int, float, boolean or text."""
     if not isinstance(value, str):
         return value
@@ -100,7 +100,7 @@ def literal(value: Any) -> Any:
     return {"true": True, "True": True, "false": False, "False": False}.get(value, value)
 
 
-def boolean(value: Any, condition: str, x: Resolver) -> bool:
+def boolean(value: Value, condition: str, x: Resolver) -> bool:
     if isinstance(value, str):
         if value in ("true", "True"):
             return True
@@ -114,8 +114,17 @@ def boolean(value: Any, condition: str, x: Resolver) -> bool:
 
 
 class Macro:
-    def __init__(self, body: etree._Element, params: list[str], defaults: dict[str, Any]) -> None:
+    def __init__(
+        self,
+        body: etree._Element,
+        params: list[str],
+        defaults: dict[str, tuple[str | None, str | None]],
+    ) -> None:
         self.body, self.params, self.defaults = body, params, defaults
+
+
+MacroTable: TypeAlias = dict[str, "Macro | MacroTable"]
+"""The macros in reach by name; an included namespace (``ns="x"``) is a nested table under its name."""
 
 
 def _local(el: etree._Element) -> str | None:
@@ -136,7 +145,7 @@ class NamespaceProxy(NameSpace):
     def __contains__(self, key: object) -> bool:
         return isinstance(key, str) and key in self.scope.values
 
-    def __getitem__(self, key: str) -> Any:
+    def __getitem__(self, key: str) -> Value:
         return self.scope.resolve(key, self.x)
 
 
@@ -149,7 +158,7 @@ def next_token(text: str) -> tuple[str, str]:
     return "", ""
 
 
-def macro_table(macros: Any) -> dict[str, Any]:
+def macro_table(macros: Macro | MacroTable | None) -> MacroTable:
     return macros if isinstance(macros, dict) else {}
 
 
