@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import os
 from collections.abc import Callable, Mapping, Sequence
-from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -21,6 +20,7 @@ from pinarm.references.step import Step
 from pinarm.simulation import plan as rows_plan
 from pinarm.simulation.assemble import assemble
 from pinarm.simulation.checks import (
+    Disturbance,
     as_controller,
     as_reference,
     bad_output,
@@ -47,11 +47,20 @@ BATCH_INTEGRATORS = INTEGRATORS
 
 KeepSpec = str | Sequence[int] | npt.ArrayLike
 
+ControllerArg = Controller | Callable[..., object]
+"""A controller as given: a :class:`~pinarm.controllers.Controller` or ``f(t, q, v, ref) -> tau``."""
+ReferenceArg = Reference | Callable[[float], object] | Sequence[object] | None
+"""A reference as given: one for every rollout, a function ``t -> (q_d, qd_d, qdd_d)``, one per
+rollout, or ``None`` (hold the start pose)."""
+FrictionArg = Friction | str | Sequence[object] | None
+DisturbanceArg = Disturbance | Sequence[Disturbance] | None
+TorqueLimitArg = float | npt.ArrayLike | str | None
+
 
 def simulate_batch(
     arm: Arm,
-    controller: Controller | Callable[..., Any],
-    reference: Reference | Callable[[float], Any] | Sequence[Any] | None,
+    controller: ControllerArg,
+    reference: ReferenceArg,
     duration: float,
     *,
     dt: float = 1e-3,
@@ -59,13 +68,13 @@ def simulate_batch(
     v0: npt.ArrayLike | None = None,
     integrator: str = "rk4",
     control_dt: float | None = None,
-    torque_limit: float | npt.ArrayLike | str | None = None,
+    torque_limit: TorqueLimitArg = None,
     plants: Sequence[Arm] | None = None,
     gains: Mapping[str, npt.ArrayLike] | None = None,
     keep: KeepSpec = "all",
     num_threads: int | None = None,
-    friction: Friction | str | Sequence[Any] | None = None,
-    disturbance: Callable[[float], Any] | Sequence[Callable[[float], Any]] | None = None,
+    friction: FrictionArg = None,
+    disturbance: DisturbanceArg = None,
     joint_limits: bool = False,
     sensor: Sensor | Sequence[Sensor] | None = None,
     seeds: Sequence[int] | npt.ArrayLike | None = None,
@@ -193,7 +202,7 @@ def _integrator(name: str) -> str:
 
 
 def _references(
-    arm: Arm, reference: Any, q_start: np.ndarray, rows: int
+    arm: Arm, reference: ReferenceArg, q_start: np.ndarray, rows: int
 ) -> tuple[list[Reference], np.ndarray | None]:
     """The distinct references and each rollout's (``None``: one shared by all)."""
     if reference is None:
@@ -221,11 +230,13 @@ def _references(
 
 
 def run_batch(
-    arm: Arm, controller: Any, reference: Any, duration: float, dt: float, q_start: np.ndarray,
-    v_start: np.ndarray, integrator: str, control_dt: float | None, torque_limit: Any,
-    disturbance: Any, *, rtol: float, atol: float, friction: Any, joint_limits: Any,
-    sensor: Any, plants: Any = None, gains: Any = None, keep: Any = "all",
-    num_threads: int | None = None, seeds: Any = None,
+    arm: Arm, controller: ControllerArg, reference: ReferenceArg, duration: float, dt: float,
+    q_start: np.ndarray, v_start: np.ndarray, integrator: str, control_dt: float | None,
+    torque_limit: TorqueLimitArg, disturbance: DisturbanceArg, *, rtol: float, atol: float,
+    friction: FrictionArg, joint_limits: bool, sensor: Sensor | Sequence[Sensor] | None,
+    plants: Sequence[Arm] | None = None, gains: Mapping[str, npt.ArrayLike] | None = None,
+    keep: KeepSpec = "all", num_threads: int | None = None,
+    seeds: Sequence[int] | npt.ArrayLike | None = None,
 ) -> BatchResult:  # fmt: skip
     """Check the options of B rows whose start states are checked, plan, step, assemble."""
     controller = as_controller(controller)

@@ -3,16 +3,14 @@
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Any
 
 import numpy.typing as npt
 
 from pinarm._validate import positive_time
 from pinarm.arm import Arm
-from pinarm.controllers.base import Controller
 from pinarm.errors import ConfigurationError
 from pinarm.references.base import Reference
-from pinarm.simulation.batch import INTEGRATOR_ALIASES, INTEGRATORS, run_batch
+from pinarm.simulation.batch import INTEGRATOR_ALIASES, INTEGRATORS, ControllerArg, run_batch
 from pinarm.simulation.checks import (
     Disturbance,
     as_controller,
@@ -29,8 +27,8 @@ __all__ = ["INTEGRATORS", "INTEGRATOR_ALIASES", "simulate"]
 
 def simulate(
     arm: Arm,
-    controller: Controller | Callable[..., Any],
-    reference: Reference | Callable[[float], Any] | None,
+    controller: ControllerArg,
+    reference: Reference | Callable[[float], object] | None,
     duration: float,
     dt: float = 1e-3,
     q0: npt.ArrayLike | None = None,
