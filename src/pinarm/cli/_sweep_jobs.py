@@ -4,21 +4,26 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from pinarm.analytic import PAPER
 from pinarm.arm import Arm
-from pinarm.arm.load import load_arm
+from pinarm.arm.load import PathLike, load_arm
 from pinarm.cli.arm_options import section_options
-from pinarm.cli.task import build_task
+from pinarm.cli.task import Task, build_task
 from pinarm.controllers import gains as rules
+from pinarm.controllers.base import Controller
 from pinarm.controllers.factory import check_kind, default_gains, label, make_controller
 from pinarm.errors import ConfigurationError
 from pinarm.sweep.config import space_from_config
 from pinarm.sweep.space import Space
 from pinarm.tuning.search import SearchResult, search_gains
+
+if TYPE_CHECKING:
+    from pinarm.sweep.result import SweepResult
+    from pinarm.sweep.run import Progress
 
 PAPER_GRAVITY = PAPER.g
 """The paper's g [m/s²] (:data:`pinarm.analytic.PAPER`), the default gravity of its arm in a sweep
@@ -40,8 +45,8 @@ class Job:
         self,
         kind: str,
         arm: Arm,
-        controller: Any,
-        task: Any,
+        controller: Controller,
+        task: Task,
         options: dict[str, Any],
         space: Space | None,
         search: Mapping[str, Any] | None,
@@ -61,11 +66,11 @@ class Job:
     def run(
         self,
         *,
-        progress: Any,
+        progress: Progress | None,
         scheduler: str | None,
         workers: int | None,
         num_threads: int | None = None,
-    ) -> Any:
+    ) -> SweepResult:
         """Run it; returns the :class:`~pinarm.sweep.SweepResult` (a search's history)."""
         from pinarm.sweep import sweep
 
@@ -91,7 +96,7 @@ class Job:
         """The gains a search found ({} for a sweep)."""
         return {} if self.found is None else self.found.gains
 
-    def describe(self, result: Any) -> str:
+    def describe(self, result: SweepResult) -> str:
         """One line on the job's outcome for sweep.html."""
         text = result.summary(self.label).line()
         if self.found is not None:
@@ -180,7 +185,7 @@ def _arm(section: Mapping[str, Any], folder: Path, flags: Mapping[str, Any]) -> 
     robot = section.get("robot", "paper")
     if not isinstance(robot, str) or not isinstance(section.get("urdf", ""), str):
         raise ConfigurationError("[arm]: robot and urdf must be strings")
-    source: Any
+    source: PathLike | None
     if flags.get("arm") is not None:
         source = flags["arm"]
     elif "urdf" in section:

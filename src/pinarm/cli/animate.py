@@ -30,7 +30,7 @@ from pinarm.cli.progress import ProgressBar
 from pinarm.errors import ConfigurationError, PinarmError
 
 
-def add(sub: Any) -> None:
+def add(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Register ``pinarm animate``."""
     p = sub.add_parser(
         "animate",

@@ -15,7 +15,7 @@ EXIT_FAIL = 1
 """``pinarm check``'s status with failures (2, an arm that cannot be loaded, is the CLI's error)."""
 
 
-def add(sub: Any) -> None:
+def add(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Register ``pinarm check``."""
     from pinarm.check.run import ENGINES, SAMPLES
 

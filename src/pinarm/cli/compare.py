@@ -6,13 +6,12 @@ import argparse
 import sys
 from dataclasses import replace
 from pathlib import Path
-from typing import Any
 
 from pinarm.cli._shared import out_path, output_folder
 from pinarm.cli.progress import ProgressBar
 
 
-def add_compare(sub: Any) -> None:
+def add_compare(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Register the ``compare`` subcommand."""
     p = sub.add_parser(
         "compare",

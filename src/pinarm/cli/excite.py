@@ -4,7 +4,6 @@
 from __future__ import annotations
 
 import argparse
-from typing import Any
 
 from pinarm.arm.load import load_arm
 from pinarm.cli._shared import add_load_flags, default_of, load, out_path
@@ -21,7 +20,7 @@ def add_arm_source(p: argparse.ArgumentParser) -> None:
     )
 
 
-def add(sub: Any) -> None:
+def add(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Register ``pinarm excite``."""
     from pinarm.identify.excitation import Excitation
 

@@ -6,7 +6,6 @@ from __future__ import annotations
 import argparse
 import os
 from pathlib import Path
-from typing import Any
 
 from pinarm.cli._shared import add_load_flags, default_of, load, out_path, output_folder
 from pinarm.cli.excite import add_arm_source
@@ -15,7 +14,7 @@ OUTPUTS = ("identified.urdf", "parameters.csv", "report.html")
 """The files ``pinarm identify`` writes in ``--out``."""
 
 
-def add(sub: Any) -> None:
+def add(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Register ``pinarm identify``."""
     from pinarm.identify.estimate import identify
 

@@ -4,14 +4,13 @@ from __future__ import annotations
 
 import argparse
 import json
-from typing import Any
 
 from pinarm.arm.load import load_arm
 from pinarm.cli._shared import add_load_flags, default_of, load
 from pinarm.errors import PinarmError
 
 
-def add(sub: Any) -> None:
+def add(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Register ``pinarm info``."""
     p = sub.add_parser(
         "info",

@@ -47,7 +47,7 @@ def plain(text: str) -> str:
     return text.replace("``", "")
 
 
-def add(sub: Any) -> None:
+def add(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Register ``pinarm simulate``."""
     from pinarm.controllers.sliding_mode import SWITCHING
     from pinarm.simulation import simulate

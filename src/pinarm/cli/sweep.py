@@ -12,7 +12,7 @@ import argparse
 import shutil
 import sys
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -21,11 +21,18 @@ from pinarm.cli.arm_options import add_arm_flags, given_options
 from pinarm.cli.progress import ProgressBar
 from pinarm.errors import ConfigurationError
 
+if TYPE_CHECKING:
+    import pandas as pd
+
+    from pinarm.cli._sweep_jobs import Job
+    from pinarm.sweep.result import SweepResult
+    from pinarm.viz.recording import Recording
+
 OUTPUTS = ("results.parquet", "results.csv", "sweep.html", "config.toml")
 """The files every sweep writes, besides the PNGs."""
 
 
-def add(sub: Any) -> None:
+def add(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Register the ``sweep`` subcommand."""
     p = sub.add_parser(
         "sweep",
@@ -109,7 +116,7 @@ def run(args: argparse.Namespace) -> int:
     jobs = build_jobs(config, path.parent, given_options(args))
     bar = Ticking(ProgressBar(sum(job.size for job in jobs)))
     options = {"scheduler": args.scheduler, "workers": args.workers, "num_threads": args.threads}
-    results: list[tuple[Any, Any]] = []
+    results: list[tuple[Job, SweepResult]] = []
     stopped = ""  # the signal that stopped the sweep
     with terminate_as_interrupt():
         try:
@@ -169,7 +176,7 @@ class Ticking:
     """A progress bar redrawn at least once a second (its rate and ETA move while a chunk runs),
     from a helper thread, and at every chunk from the sweep."""
 
-    def __init__(self, bar: Any, period: float = 1.0) -> None:
+    def __init__(self, bar: ProgressBar, period: float = 1.0) -> None:
         import threading
 
         self.bar, self.period = bar, period
@@ -217,14 +224,14 @@ def _output_options(section: dict[str, Any]) -> dict[str, Any]:
 
 
 def write_results(
-    results: list[tuple[Any, Any]],
+    results: list[tuple[Job, SweepResult]],
     out: Path,
     config_path: Path,
     *,
     record: int,
     fps: float,
     config: dict[str, Any],
-) -> Any:
+) -> pd.DataFrame:
     """Write every file of the sweep into ``out``; returns the combined table.
 
     Args:
@@ -281,8 +288,12 @@ MAX_FRONT = 8
 
 
 def _view(
-    results: list[tuple[Any, Any]], metric: str, n: int, fps: float, fronts: list[dict[str, Any]]
-) -> tuple[Any, list[tuple[int, int]]]:
+    results: list[tuple[Job, SweepResult]],
+    metric: str,
+    n: int,
+    fps: float,
+    fronts: list[dict[str, Any]],
+) -> tuple[Recording | None, list[tuple[int, int]]]:
     """The embedded view: ``n`` rollouts of each controller by rank of ``metric`` (best, median,
     worst first) and up to :data:`MAX_FRONT` of a search's Pareto front, rerun as one batch
     each and drawn as one :func:`pinarm.viz.batch.record_groups` page."""
@@ -303,6 +314,6 @@ def _view(
         embedded += [(gi, i) for i in chosen]
     if not groups:
         return None, []
-    arm = results[0][1].case.arm
+    arm = results[0][0].arm  # the arm every job swept (its case.arm)
     title = f"pinarm sweep: {arm.name}, {len(embedded)} embedded rollouts"
     return record_groups(arm, groups, fps=fps, title=title), embedded
