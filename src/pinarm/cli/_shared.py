@@ -15,7 +15,7 @@ import inspect
 import os
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import Any, NoReturn
+from typing import TYPE_CHECKING, Any, NoReturn
 
 from pinarm._validate import positive_time
 from pinarm.cli.arm_options import (  # noqa: F401  (re-exported while the branches merge)
@@ -42,6 +42,9 @@ from pinarm.controllers import PID, SlidingMode
 from pinarm.controllers import gains as rules
 from pinarm.controllers.factory import KINDS, default_gains, gain_flags, gain_specs, options
 from pinarm.errors import ConfigurationError
+
+if TYPE_CHECKING:
+    from pinarm.arm import Arm
 
 
 def default_of(function: Callable[..., Any], name: str) -> Any:
@@ -163,7 +166,7 @@ def add_gain_flags(p: argparse.ArgumentParser) -> argparse._ArgumentGroup:
 
 
 def task_gains(
-    arm: Any, kind: str, task: Task, args: argparse.Namespace, control_period: float
+    arm: Arm, kind: str, task: Task, args: argparse.Namespace, control_period: float
 ) -> dict[str, Any]:
     """The gains of ``kind`` for ``task`` by the flags' rule (:func:`default_gains`)."""
     bounds = {"--payload-bound": args.payload_bound, "--disturbance-bound": args.disturbance_bound}
@@ -207,7 +210,7 @@ OPTION_FLAGS = {
 
 
 def explicit_gains(
-    arm: Any, kind: str, gains: dict[str, Any], args: argparse.Namespace
+    arm: Arm, kind: str, gains: dict[str, Any], args: argparse.Namespace
 ) -> tuple[list[str], dict[str, Any]]:
     """Put the gains given by flags into ``gains``; return their names and the kind's options.
 
@@ -252,7 +255,7 @@ def parse_numbers(text: str) -> float | list[float]:
     return values[0] if len(values) == 1 else values
 
 
-def check_per_joint(arm: Any, value: float | list[float], flag: str) -> None:
+def check_per_joint(arm: Arm, value: float | list[float], flag: str) -> None:
     """A per-joint value must have one entry per joint of the arm."""
     if isinstance(value, list) and len(value) != arm.nv:
         raise ConfigurationError(

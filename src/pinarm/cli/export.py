@@ -11,17 +11,21 @@ beyond numpy; Parquet needs pyarrow (``pip install 'pinarm[parquet]'``).
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from pinarm.errors import ConfigurationError, MissingDependencyError
 from pinarm.simulation.columns import TIME, column
 
+if TYPE_CHECKING:
+    from pinarm.arm import Arm
+    from pinarm.simulation.result import SimulationResult
+
 PARQUET_INSTALL = "pip install 'pinarm[parquet]'"
 
 
-def _units(arm: Any, nv: int) -> dict[str, tuple[str, ...]]:
+def _units(arm: Arm, nv: int) -> dict[str, tuple[str, ...]]:
     """Each joint's unit per kind of signal, from the arm (:attr:`pinarm.Arm.position_units`
     and friends, the one owner); radians when the arm does not match the run."""
     kinds = {"position": "rad", "velocity": "rad/s", "acceleration": "rad/s²", "effort": "N·m"}
@@ -32,7 +36,7 @@ def _units(arm: Any, nv: int) -> dict[str, tuple[str, ...]]:
     return out
 
 
-def time_series(result: Any, arm: Any) -> dict[str, np.ndarray]:
+def time_series(result: SimulationResult, arm: Arm) -> dict[str, np.ndarray]:
     """The run's signals as named columns (name with unit → values, shape (N,)), in order."""
     nv = result.e.shape[1]
     names = list(result.joint_names) or [f"joint{j + 1}" for j in range(nv)]
@@ -63,7 +67,7 @@ def _target(path: Path, flag: str) -> Path:
     return path
 
 
-def write_csv(result: Any, arm: Any, path: Path) -> Path:
+def write_csv(result: SimulationResult, arm: Arm, path: Path) -> Path:
     """Write :func:`time_series` as CSV (UTF-8, a header row of names with units)."""
     columns = time_series(result, arm)
     out = _target(Path(path), "--csv")
@@ -88,7 +92,7 @@ def check_parquet() -> None:
         raise MissingDependencyError("--parquet", "pyarrow", PARQUET_INSTALL) from None
 
 
-def write_parquet(result: Any, arm: Any, path: Path) -> Path:
+def write_parquet(result: SimulationResult, arm: Arm, path: Path) -> Path:
     """Write :func:`time_series` as a Parquet file (one float64 column per name)."""
     check_parquet()
     import pyarrow as pa

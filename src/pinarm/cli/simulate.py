@@ -13,7 +13,7 @@ import argparse
 import json
 import re
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from pinarm.cli._shared import (
     GAIN_FLAGS,
@@ -36,6 +36,9 @@ from pinarm.cli.plant import add_plant_flags, plant_options, plant_setup, verdic
 from pinarm.cli.summary import number, print_outcome, print_table
 from pinarm.controllers.factory import gain_help
 from pinarm.errors import ConfigurationError
+
+if TYPE_CHECKING:
+    from pinarm.simulation.result import SimulationResult
 
 TRANSIENT = 1.0
 """Tracking metrics are also reported after this time [s] when the run is longer."""
@@ -252,7 +255,7 @@ def run(args: argparse.Namespace) -> int:
     return 0 if result.success else 1
 
 
-def print_summary(result: Any, metrics: dict[str, Any], out: Path) -> None:
+def print_summary(result: SimulationResult, metrics: dict[str, Any], out: Path) -> None:
     """The console summary: the verdict and the gain rule, the gains used per joint, then what
     happened per joint (:func:`pinarm.cli.summary.print_outcome`)."""
     print("\n".join(verdict_lines(result)))

@@ -5,12 +5,15 @@ from __future__ import annotations
 
 import argparse
 import inspect
-from typing import Any, NamedTuple
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
 
 from pinarm.errors import ConfigurationError
 from pinarm.references import PickAndPlace, Sinusoid, Step
+
+if TYPE_CHECKING:
+    from pinarm.arm import Arm
 
 
 def add_task_flags(p: argparse.ArgumentParser, *, reference: str) -> None:
@@ -59,7 +62,7 @@ class Task(NamedTuple):
 
 
 def build_task(
-    arm: Any,
+    arm: Arm,
     reference_kind: str,
     *,
     start: float | list[float] | None = None,
@@ -119,7 +122,7 @@ def build_task(
     return Task(reference, home, float(duration), np.max(np.abs(steps), axis=0))
 
 
-def _pose(arm: Any, value: Any, default: np.ndarray, name: str) -> np.ndarray:
+def _pose(arm: Arm, value: Any, default: np.ndarray, name: str) -> np.ndarray:
     if value is None:
         return default
     arr = np.asarray(value, dtype=float)
@@ -141,7 +144,7 @@ MAX_POSE = 1e6
 gain rules, the metrics and the plots stay finite well beyond any real joint's range."""
 
 
-def _inside_limits(arm: Any, pose: np.ndarray) -> np.ndarray:
+def _inside_limits(arm: Arm, pose: np.ndarray) -> np.ndarray:
     """``pose`` clipped to 10 % of each joint's range inside its limits (joints without limits
     are left as they are)."""
     lo, hi = arm.joint_limits()
@@ -150,7 +153,7 @@ def _inside_limits(arm: Any, pose: np.ndarray) -> np.ndarray:
     return np.clip(pose, lo + margin, hi - margin)
 
 
-def _default_start(arm: Any) -> np.ndarray:
+def _default_start(arm: Arm) -> np.ndarray:
     """The neutral pose, with each joint whose neutral position lies outside its limits moved
     10 % of its range inside them (Kinova's neutral pose is outside the limits of 3 joints)."""
     lo, hi = arm.joint_limits()
@@ -159,7 +162,7 @@ def _default_start(arm: Any) -> np.ndarray:
     return np.where(outside, _inside_limits(arm, neutral), neutral)
 
 
-def _check_inside_limits(arm: Any, pose: np.ndarray, name: str) -> np.ndarray:
+def _check_inside_limits(arm: Arm, pose: np.ndarray, name: str) -> np.ndarray:
     """Refuse a pose the user gave that lies outside a joint's limits, naming the joint."""
     lo, hi = arm.joint_limits()
     for j in np.flatnonzero((pose < lo) | (pose > hi)):
