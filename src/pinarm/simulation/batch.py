@@ -20,7 +20,6 @@ from pinarm.references.step import Step
 from pinarm.simulation import plan as rows_plan
 from pinarm.simulation.assemble import assemble
 from pinarm.simulation.checks import (
-    Disturbance,
     as_controller,
     as_reference,
     bad_output,
@@ -31,7 +30,8 @@ from pinarm.simulation.checks import (
     step_count,
 )
 from pinarm.simulation.loops import run_adaptive
-from pinarm.simulation.plant import VELOCITY_BOUND, Friction, PlantRows, make_stepper
+from pinarm.simulation.plan import DisturbanceArg, FrictionArg, KeepSpec, TorqueLimitArg
+from pinarm.simulation.plant import VELOCITY_BOUND, PlantRows, make_stepper
 from pinarm.simulation.result import BatchResult
 from pinarm.simulation.sensing import Measurement, Sensor
 from pinarm.simulation.step import Failure, Outcome, Plan, Record, allocate, blank, run_fixed
@@ -45,16 +45,11 @@ INTEGRATOR_ALIASES = {"semi-implicit": "euler", "semi-implicit-euler": "euler"}
 BATCH_INTEGRATORS = INTEGRATORS
 """The integrators of :func:`simulate_batch` (``"adaptive"``: one rollout after the other)."""
 
-KeepSpec = str | Sequence[int] | npt.ArrayLike
-
 ControllerArg = Controller | Callable[..., object]
 """A controller as given: a :class:`~pinarm.controllers.Controller` or ``f(t, q, v, ref) -> tau``."""
 ReferenceArg = Reference | Callable[[float], object] | Sequence[object] | None
 """A reference as given: one for every rollout, a function ``t -> (q_d, qd_d, qdd_d)``, one per
 rollout, or ``None`` (hold the start pose)."""
-FrictionArg = Friction | str | Sequence[object] | None
-DisturbanceArg = Disturbance | Sequence[Disturbance] | None
-TorqueLimitArg = float | npt.ArrayLike | str | None
 
 
 def simulate_batch(

@@ -13,6 +13,7 @@ import pinocchio as pin
 from pinarm.arm import Arm
 from pinarm.errors import ConfigurationError, ShapeError
 from pinarm.simulation.checks import (
+    Disturbance,
     check_disturbance,
     float_array,
     format_bytes,
@@ -29,6 +30,15 @@ from pinarm.simulation.plant import (
     resolve_friction,
 )
 from pinarm.simulation.sensing import Sensor
+
+KeepSpec = str | Sequence[int] | npt.ArrayLike
+"""Which rollouts' trajectories a batch keeps: ``"all"``, ``"final"`` or their indices."""
+FrictionArg = Friction | str | Sequence[object] | None
+"""The friction option as given: one for every rollout, or a sequence of B."""
+DisturbanceArg = Disturbance | Sequence[Disturbance] | None
+"""The disturbance as given: one ``f(t) -> tau_ext`` for every rollout, or a sequence of B."""
+TorqueLimitArg = float | npt.ArrayLike | str | None
+"""The torque limit as given: a number, one per joint, ``"urdf"``, or one row per rollout."""
 
 MAX_BATCH_BYTES = 8 * 2**30
 """The most memory the kept trajectories of one batch may take; more is refused up front."""
@@ -76,7 +86,7 @@ def velocities(arm: Arm, v0: npt.ArrayLike | None, rows: int) -> np.ndarray:
     return v
 
 
-def torque_limits(arm: Arm, value: Any, rows: int) -> np.ndarray | None:
+def torque_limits(arm: Arm, value: TorqueLimitArg, rows: int) -> np.ndarray | None:
     """The torque limit: (nv,) shared by every rollout (a number, one per joint, ``"urdf"``),
     or (B, nv) per rollout (a 2-D array of shape (B, nv), or (B, 1) for one number each)."""
     if value is None or isinstance(value, str) or np.ndim(value) < 2:
@@ -105,7 +115,7 @@ def fingerprint(model: pin.Model) -> bytes:
 
 
 def plants(
-    arm: Arm, given: Sequence[Arm] | None, friction: Any, rows: int
+    arm: Arm, given: Sequence[Arm] | None, friction: FrictionArg, rows: int
 ) -> tuple[tuple[pin.Model, ...], np.ndarray, FrictionRows | None]:
     """The distinct plant models (armature added), each row's, (B,) intp, and the friction rows.
 
@@ -237,7 +247,7 @@ def disturbances(disturbance: Any, rows: int, nv: int) -> Any:
     return tuple(listed)
 
 
-def kept(keep: Any, rows: int) -> np.ndarray:
+def kept(keep: KeepSpec, rows: int) -> np.ndarray:
     """The indices of the rollouts whose trajectories are kept, sorted."""
     if isinstance(keep, str):
         if keep == "all":
