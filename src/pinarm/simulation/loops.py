@@ -39,11 +39,11 @@ def run_adaptive(
     if compiled_fd is None:
         data, fd = model.createData(), forward_dynamics(model)
 
-        def aba(q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> Any:
+        def aba(q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
             return fd(model, data, q, v, tau)
     else:
 
-        def aba(q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> Any:
+        def aba(q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
             return compiled_fd(b, q, v, tau)
 
     nv, dt = int(model.nv), p.dt
@@ -119,7 +119,9 @@ def run_adaptive(
         qi = q
         budget[0] += ADAPTIVE_BUDGET
 
-        def rhs(_t: float, y: np.ndarray, qi: np.ndarray = qi, tau_p: np.ndarray = tau_p) -> Any:
+        def rhs(
+            _t: float, y: np.ndarray, qi: np.ndarray = qi, tau_p: np.ndarray = tau_p
+        ) -> np.ndarray:
             budget[0] -= 1
             if budget[0] < 0:
                 raise _OverBudget(_t)

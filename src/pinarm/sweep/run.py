@@ -9,6 +9,7 @@ import signal
 import threading
 import time
 from collections.abc import Callable, Iterator, Mapping, Sequence
+from types import FrameType
 from typing import Any
 
 import numpy as np
@@ -19,7 +20,9 @@ from pinarm.arm import Arm
 from pinarm.controllers.base import Controller
 from pinarm.errors import ConfigurationError, ShapeError
 from pinarm.references.step import Step
+from pinarm.simulation.batch import ReferenceArg
 from pinarm.simulation.checks import as_reference, torque_limit_vector
+from pinarm.simulation.plan import TorqueLimitArg
 from pinarm.sweep.case import Case, ChunkOutput, run_chunk
 from pinarm.sweep.chunks import CHUNK_SECONDS, FIRST_CHUNK, OVERHEAD, Plan, Sizer
 from pinarm.sweep.distributed import Task, connect, run_on_dask
@@ -76,7 +79,7 @@ def terminate_as_interrupt() -> Iterator[None]:
         yield
         return
 
-    def handler(signum: int, frame: Any) -> None:
+    def handler(signum: int, frame: FrameType | None) -> None:
         raise Terminated()
 
     signal.signal(signal.SIGTERM, handler)
@@ -89,7 +92,7 @@ def terminate_as_interrupt() -> Iterator[None]:
 def sweep(
     arm: Arm,
     controller: Controller,
-    reference: Any,
+    reference: ReferenceArg,
     duration: float,
     *,
     q0: npt.ArrayLike,
@@ -229,7 +232,7 @@ def chunks(columns: Mapping[str, np.ndarray], size: int, keep: tuple[int, ...]) 
 def _case(
     arm: Arm,
     controller: Controller,
-    reference: Any,
+    reference: ReferenceArg,
     duration: float,
     *,
     q0: npt.ArrayLike,
@@ -242,7 +245,7 @@ def _case(
     dt: float,
     integrator: str,
     control_dt: float | None,
-    torque_limit: Any,
+    torque_limit: TorqueLimitArg,
     num_threads: int | None,
 ) -> tuple[Case, dict[str, np.ndarray]]:
     """The shared setting and the parameter columns (``index`` first) of a sweep."""
@@ -292,7 +295,7 @@ def _case(
 def prepare(
     arm: Arm,
     controller: Controller,
-    reference: Any,
+    reference: ReferenceArg,
     duration: float,
     *,
     q0: npt.ArrayLike,

@@ -24,6 +24,7 @@ import numpy.typing as npt
 from pinarm.arm import Arm
 from pinarm.controllers.base import Controller
 from pinarm.errors import ConfigurationError
+from pinarm.simulation.batch import ReferenceArg
 from pinarm.sweep.gains import nominal_gains, with_gains
 from pinarm.sweep.metrics import METRICS
 from pinarm.sweep.result import SweepResult, require
@@ -137,7 +138,7 @@ class _Box:
 def search_gains(
     arm: Arm,
     controller: Controller,
-    reference: Any,
+    reference: ReferenceArg,
     duration: float,
     *,
     q0: npt.ArrayLike,

@@ -20,7 +20,7 @@ linear in rollouts × frames for the poses and in rollouts alone for the curves.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import meshcat
 import meshcat.geometry as mg
@@ -42,6 +42,9 @@ from pinarm.viz.recording import Recording
 from pinarm.viz.sampling import check_rate, frame_times
 from pinarm.viz.scene import ArmScene, hex_color
 
+if TYPE_CHECKING:
+    from pinarm.simulation.result import BatchResult
+
 GHOST_OPACITY = 0.22
 """The opacity of a ghost that is not highlighted (the highlighted one is opaque)."""
 STEEL = 7850.0
@@ -51,7 +54,7 @@ PAYLOAD_COLOR = (0.35, 0.35, 0.38)
 
 def record_batch(
     arm: Arm,
-    batch_result: Any,
+    batch_result: BatchResult,
     *,
     rollouts: Sequence[int] | None = None,
     highlight: int | None = None,

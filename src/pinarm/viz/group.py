@@ -5,12 +5,15 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from pinarm.arm import Arm
 from pinarm.errors import ConfigurationError
+
+if TYPE_CHECKING:
+    from pinarm.simulation.result import BatchResult
 
 
 @dataclass(frozen=True)
@@ -38,7 +41,7 @@ class Rollout:
     n_valid: int
 
 
-def rollouts_of(result: Any) -> list[Rollout]:
+def rollouts_of(result: BatchResult) -> list[Rollout]:
     """Every kept rollout of a :class:`~pinarm.simulation.BatchResult`: the one place that reads
     it (``t``, ``q``, ``q_ref``, ``e``, ``tau``, ``s``, ``success``, ``indices``, ``n_valid``)."""
     for name in ("t", "q", "q_ref", "e", "tau", "success", "indices", "n_valid"):
