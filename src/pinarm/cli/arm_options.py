@@ -13,7 +13,7 @@ from __future__ import annotations
 import argparse
 import inspect
 import re
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -22,14 +22,14 @@ from pinarm.arm.load import LOAD_OPTIONS, load_arm
 from pinarm.errors import ConfigurationError
 
 
-def _default(name: str) -> Any:
+def _default(name: str) -> object:
     return inspect.signature(load_arm).parameters[name].default
 
 
 class Deferred:
     """A flag's default that costs an import, read when the command runs or shows its help."""
 
-    def __init__(self, read: Any, what: str) -> None:
+    def __init__(self, read: Callable[[], object], what: str) -> None:
         self.read = read
         self.what = what
 
@@ -131,7 +131,7 @@ def add_load_flags(
 
 def load_options(args: argparse.Namespace) -> dict[str, Any]:
     """:func:`~pinarm.load_arm`'s keyword arguments from the flags of :func:`add_load_flags`."""
-    dirs: list[Any] = []
+    dirs: list[str] = []
     packages: dict[str, str] = {}
     for entry in getattr(args, "package_dir", None) or []:
         if isinstance(entry, tuple):
@@ -203,8 +203,8 @@ def section_options(
     return out
 
 
-def _section_dirs(value: Any, folder: Path, where: str) -> Any:
-    def path(v: Any) -> Path:
+def _section_dirs(value: object, folder: Path, where: str) -> list[Path] | dict[str, Path]:
+    def path(v: object) -> Path:
         if not isinstance(v, str) or not v.strip():
             raise ConfigurationError(f"{where} package_dirs: a folder path, got {v!r}")
         p = Path(v).expanduser()
