@@ -5,7 +5,6 @@ from __future__ import annotations
 import linecache
 import math
 from collections.abc import Callable, Sequence
-from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -32,7 +31,7 @@ controller's and its reference's); a sweep runs more in chunks."""
 Disturbance = Callable[[float], npt.ArrayLike]
 
 
-def float_array(value: Any, name: str) -> np.ndarray:
+def float_array(value: object, name: str) -> np.ndarray:
     """``value`` as a float array, or a :class:`ConfigurationError` naming ``name`` (text,
     ``None`` entries or ragged rows instead of numbers)."""
     try:
@@ -53,12 +52,12 @@ def rollout_count(rows: int) -> int:
     return rows
 
 
-def _preview(value: Any) -> str:
+def _preview(value: object) -> str:
     text = repr(value)
     return text if len(text) <= 80 else text[:60] + f"… ({len(text)} characters)"
 
 
-def as_controller(controller: Any) -> Controller:
+def as_controller(controller: object) -> Controller:
     """A Controller as it is; any other callable wrapped in a FunctionController."""
     if isinstance(controller, Controller):
         return controller
@@ -70,7 +69,7 @@ def as_controller(controller: Any) -> Controller:
     return FunctionController(controller)
 
 
-def as_reference(reference: Any, nv: int) -> Reference:
+def as_reference(reference: object, nv: int) -> Reference:
     """A Reference of size nv; any other callable wrapped in a FunctionReference."""
     if not isinstance(reference, Reference):
         if not callable(reference):
@@ -297,7 +296,7 @@ def bad_output(err: Exception, controller: Controller, nv: int) -> tuple[float, 
     for call, who in names.items():
         if call in line.replace("disturbance(", "dist("):
             return t, i, f"at t = {t:g} s {who} failed ({type(err).__name__}: {err!s:.100})"
-    outputs: list[tuple[str, Any, int]] = [("reference(", frame.get("ref"), 3)]
+    outputs: list[tuple[str, object, int]] = [("reference(", frame.get("ref"), 3)]
     outputs.append(("compute(", frame.get("u"), 1))
     if "ext" in frame:  # a disturbance was given and called
         outputs.append(("dist(", frame.get("ext"), 1))
@@ -307,7 +306,7 @@ def bad_output(err: Exception, controller: Controller, nv: int) -> tuple[float, 
     return None
 
 
-def _output_problem(value: Any, rows: int, nv: int) -> str:
+def _output_problem(value: object, rows: int, nv: int) -> str:
     """What is wrong with a callable's output (``""`` if nothing): ``rows`` vectors of size nv."""
     if value is None:
         return "None"
