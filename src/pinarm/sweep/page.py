@@ -27,7 +27,7 @@ import math
 import secrets
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -36,6 +36,10 @@ from pinarm.sweep.metrics import METRICS
 from pinarm.sweep.pareto import pareto_mask
 from pinarm.sweep.record import primary_metric
 from pinarm.sweep.summary import GroupSummary, describe, label, summary_table
+
+if TYPE_CHECKING:
+    from pinarm.sweep.result import SweepResult
+    from pinarm.viz.recording import Recording
 
 _SCRIPT = Path(__file__).with_name("explore.js")
 
@@ -99,7 +103,7 @@ def _cell(value: Any) -> Any:
 
 
 def explorer_data(
-    parts: Sequence[tuple[str, str, Any]],
+    parts: Sequence[tuple[str, str, SweepResult]],
     embedded: Sequence[tuple[int, int]],
     fronts: Sequence[Mapping[str, Any]] = (),
 ) -> dict[str, Any]:
@@ -148,7 +152,7 @@ def explorer_data(
 
 
 def pareto_fronts(
-    parts: Sequence[tuple[str, str, Any]], x: str, y: str, searched: Sequence[bool]
+    parts: Sequence[tuple[str, str, SweepResult]], x: str, y: str, searched: Sequence[bool]
 ) -> list[dict[str, Any]]:
     """The Pareto front of ``x`` and ``y`` (both minimised) of each searched controller, as
     positions in the page's rows, and the rollout indices on it."""
@@ -173,7 +177,7 @@ def page(
     lines: Sequence[str],
     summaries: Sequence[GroupSummary],
     data: Mapping[str, Any],
-    view: Any,
+    view: Recording | None,
     config_text: str,
 ) -> str:
     """The whole ``sweep.html``.
