@@ -118,7 +118,7 @@ def record_comparison(
 
 
 def _colors(
-    colors: Sequence[Sequence[float]] | None, n: int, controllers: Sequence[Any] = ()
+    colors: Sequence[Sequence[float]] | None, n: int, controllers: Sequence[object] = ()
 ) -> list[tuple[float, float, float]]:
     """One RGB tint per run: the given colors, checked; or by default the study's color of each
     run's controller kind (:data:`pinarm.style.CONTROLLER_COLORS`, by the result's
@@ -180,7 +180,9 @@ def _run(
     return Run(arm=arm, t=t, q=qs, q_ref=q_ref, label=label, tint=tint, signals=signals)
 
 
-def _configurations(arm: Arm, q: Any, configurations: Any) -> Any:
+def _configurations(
+    arm: Arm, q: npt.ArrayLike, configurations: npt.ArrayLike | None
+) -> npt.ArrayLike:
     """Configurations (N, nq): ``configurations`` when given, else ``q``, whose rows of joint
     positions (N, nv) become configurations when nq ≠ nv."""
     if configurations is not None:
