@@ -6,7 +6,6 @@ import os
 import warnings
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 import pinocchio as pin
@@ -45,7 +44,7 @@ def load_arm(
     gravity: float = STANDARD_GRAVITY,
     strict: bool = True,
     locked: Locked | None = None,
-    xacro_args: Mapping[str, Any] | None = None,
+    xacro_args: Mapping[str, str | float | bool] | None = None,
     trust_xacro: bool = False,
 ) -> Arm:
     """Load a fixed-base arm from a URDF.
@@ -330,7 +329,7 @@ def _search_dirs(
     ``AMENT_PREFIX_PATH``, then example-robot-data's share folder."""
     explicit: dict[str, Path] = {}
     given: list[Path] = []
-    entries: list[Any]
+    entries: list[object]
     if extra is None:
         entries = []
     elif isinstance(extra, (str, os.PathLike, Mapping)):
@@ -359,7 +358,7 @@ def _search_dirs(
     return dirs, PackageMap(urdf.parent, explicit, list(dict.fromkeys(given)), system)
 
 
-def _xacro_args(args: Mapping[str, Any] | None) -> dict[str, str]:
+def _xacro_args(args: Mapping[str, object] | None) -> dict[str, str]:
     if args is None:
         return {}
     if not isinstance(args, Mapping):
@@ -378,7 +377,7 @@ def _xacro_args(args: Mapping[str, Any] | None) -> dict[str, str]:
     return out
 
 
-def _folder(d: Any) -> Path:
+def _folder(d: object) -> Path:
     if not isinstance(d, (str, os.PathLike)):
         raise ConfigurationError(f"package_dirs: a folder must be a path, got {type(d).__name__}")
     p = Path(os.fspath(d)).expanduser()

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from typing import Any
+from typing import Any, SupportsFloat
 
 from pinarm.cli._shared import default_of
 from pinarm.metrics import step_info
@@ -16,7 +16,9 @@ ROUND_OFF = 5e-3
 (9.6e-13 %) is zero."""
 
 
-def number(value: Any, digits: int = 4, *, zero_below: float = 0.0, missing: str = "-") -> str:
+def number(
+    value: SupportsFloat | None, digits: int = 4, *, zero_below: float = 0.0, missing: str = "-"
+) -> str:
     """``value`` to ``digits`` significant digits; ``missing`` for None or NaN; 0 for
     ``|value| < zero_below`` (round-off)."""
     if value is None or (isinstance(value, float) and math.isnan(value)):
