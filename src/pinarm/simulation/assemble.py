@@ -89,7 +89,9 @@ def assemble(
     )  # fmt: skip
 
 
-def switching_law(controller: Controller, table: Mapping[str, np.ndarray], rows: int) -> Any:
+def switching_law(
+    controller: Controller, table: Mapping[str, np.ndarray], rows: int
+) -> SwitchingLaw | None:
     """The sliding-mode law of the paper's SMC, per row (the verdict's sampled-stability check)."""
     if type(controller) is not SlidingMode:
         return None

@@ -2,11 +2,10 @@
 
 from __future__ import annotations
 
-from typing import Any
-
 import numpy as np
 
 from pinarm.simulation.plant import Event, StopRows
+from pinarm.simulation.plant.seam import Interval
 
 
 class Contacts:
@@ -27,7 +26,7 @@ class Contacts:
 
 def limit_events(
     stops: StopRows, dt: float, names: tuple[str, ...], vmax: np.ndarray, i: int, n: int,
-    advance: bool, Q: np.ndarray, V: np.ndarray, at: int, step: Any, active: np.ndarray,
+    advance: bool, Q: np.ndarray, V: np.ndarray, at: int, step: Interval, active: np.ndarray,
     c: Contacts, events: list[list[Event]],
 ) -> None:  # fmt: skip
     """The joint-limit events of the interval of samples i .. i + n − 1: a stop hit when a

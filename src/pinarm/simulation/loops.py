@@ -17,6 +17,7 @@ from pinarm.arm.mimic import forward_dynamics
 from pinarm.controllers.base import Controller
 from pinarm.references.base import RefSample
 from pinarm.simulation.plant import VELOCITY_BOUND, Stops
+from pinarm.simulation.sensing import Measurement
 from pinarm.simulation.step import Failure, Outcome, Plan, Record, blank
 
 ADAPTIVE_BUDGET = 2000
@@ -165,7 +166,7 @@ def _fail(p: Plan, r: Record, out: Outcome, b: int, n: int, failure: Failure) ->
     out.failures[b] = failure
 
 
-def _one_row(sense: Any, b: int) -> Any:
+def _one_row(sense: Measurement, b: int) -> Measurement:
     """Row b of a measurement, alone (its own generator, filter and delay line)."""
     import copy
 
