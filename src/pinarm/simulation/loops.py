@@ -17,6 +17,7 @@ from pinarm.arm.mimic import forward_dynamics
 from pinarm.controllers.base import Controller
 from pinarm.references.base import RefSample
 from pinarm.simulation.plant import VELOCITY_BOUND, Stops
+from pinarm.simulation.sensing import Measurement
 from pinarm.simulation.step import Failure, Outcome, Plan, Record, blank
 
 ADAPTIVE_BUDGET = 2000
@@ -39,11 +40,11 @@ def run_adaptive(
     if compiled_fd is None:
         data, fd = model.createData(), forward_dynamics(model)
 
-        def aba(q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> Any:
+        def aba(q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
             return fd(model, data, q, v, tau)
     else:
 
-        def aba(q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> Any:
+        def aba(q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
             return compiled_fd(b, q, v, tau)
 
     nv, dt = int(model.nv), p.dt
@@ -119,7 +120,9 @@ def run_adaptive(
         qi = q
         budget[0] += ADAPTIVE_BUDGET
 
-        def rhs(_t: float, y: np.ndarray, qi: np.ndarray = qi, tau_p: np.ndarray = tau_p) -> Any:
+        def rhs(
+            _t: float, y: np.ndarray, qi: np.ndarray = qi, tau_p: np.ndarray = tau_p
+        ) -> np.ndarray:
             budget[0] -= 1
             if budget[0] < 0:
                 raise _OverBudget(_t)
@@ -163,7 +166,7 @@ def _fail(p: Plan, r: Record, out: Outcome, b: int, n: int, failure: Failure) ->
     out.failures[b] = failure
 
 
-def _one_row(sense: Any, b: int) -> Any:
+def _one_row(sense: Measurement, b: int) -> Measurement:
     """Row b of a measurement, alone (its own generator, filter and delay line)."""
     import copy
 
