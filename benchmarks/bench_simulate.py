@@ -43,6 +43,7 @@ import numpy as np
 import pinocchio as pin
 
 import pinarm
+from pinarm.arm.mimic import has_mimic
 
 DT, DURATION = 1e-3, 10.0
 N_STEPS = round(DURATION / DT)
@@ -234,6 +235,11 @@ def main() -> None:
             )
         for name in args.arms:
             arm = pinarm.load_arm(name, gravity=9.8)
+            if has_mimic(arm.model):
+                print(
+                    f"{name:10} {arm.nv:>3}  skipped: the bare loops' pin.aba takes no mimic joint"
+                )
+                continue
             best = bench(name, arm, args.repeat, plant)
             rate = {k: N_STEPS / v for k, v in best.items()}
             tail = (
