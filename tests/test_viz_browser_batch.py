@@ -198,8 +198,9 @@ def test_brushing_a_histogram_filters_the_table(page: Any, sweep_page: Path) -> 
     canvas.scroll_into_view_if_needed()
     box = canvas.bounding_box()
     y = box["y"] + box["height"] / 2
-    page.mouse.move(box["x"] + 0.5 * box["width"], y)  # hover: the bar's range and its counts
-    tip = page.evaluate("() => document.getElementById('sweep-tip').textContent")
+    page.mouse.move(box["x"] - 20, y)  # off the canvas first: the next move is a real move
+    page.mouse.move(box["x"] + 0.5 * box["width"], y, steps=3)  # hover: the bar's range, counts
+    tip = wait_until(page, "document.getElementById('sweep-tip').textContent", 10)
     assert "RMS torque [N·m]:" in tip and "PID:" in tip and "rollouts" in tip
     page.mouse.move(box["x"] + 0.3 * box["width"], y)
     page.mouse.down()
